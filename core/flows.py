@@ -1,0 +1,47 @@
+"""EMD flows between two floating-bin histograms (paper, section 3.2)."""
+
+from __future__ import annotations
+
+import numpy as np
+import ot
+
+from .result import Flows
+
+# Points sampled along each segment to measure how much of it lies in the NOR region.
+NOR_SAMPLES = 48
+
+
+def nor_lengths(a: np.ndarray, b: np.ndarray, nor: np.ndarray) -> np.ndarray:
+    """Return, for every pair (j, k), the length of segment a_j-b_k inside the NOR region."""
+    h, w = nor.shape
+    t = (np.arange(NOR_SAMPLES) + 0.5) / NOR_SAMPLES
+    out = np.empty((len(a), len(b)))
+    d = np.sqrt(((a[:, None, :] - b[None, :, :]) ** 2).sum(-1))
+    # One source cluster at a time keeps the sample array small (Nt x samples).
+    for j in range(len(a)):
+        p = a[j][None, None, :] + (b[:, None, :] - a[j][None, None, :]) * t[None, :, None]
+        y = np.clip(np.rint(p[..., 0]).astype(np.intp), 0, h - 1)
+        x = np.clip(np.rint(p[..., 1]).astype(np.intp), 0, w - 1)
+        out[j] = nor[y, x].mean(axis=1) * d[j]
+    return out
+
+
+def emd_flows(source_means: np.ndarray, source_weights: np.ndarray,
+              target_means: np.ndarray, target_weights: np.ndarray,
+              nor: np.ndarray | None, nor_weight: float, length: float) -> Flows:
+    """Solve the exact EMD with cost t_jk = d_jk^2 + nor_weight * d_jk^NOR^2 (eq. 5).
+
+    Lengths are divided by `length` (the canvas's long side), so the weight means
+    the same at every resolution.
+    """
+    d2 = ((source_means[:, None, :] - target_means[None, :, :]) ** 2).sum(-1) / length**2
+    cost = d2
+    if nor_weight > 0 and nor is not None:
+        cost = d2 + nor_weight * (nor_lengths(source_means, target_means, nor) / length) ** 2
+    a = source_weights / source_weights.sum()
+    b = target_weights / target_weights.sum()
+    plan = ot.emd(a, b, cost, numItermax=10_000_000)
+    # Flows below 1e-12 are round-off of the network simplex, not transport.
+    plan[plan < 1e-12] = 0.0
+    return Flows(source_means=source_means, target_means=target_means,
+                 source_weights=a, target_weights=b, matrix=plan, cost=cost)

@@ -1,0 +1,157 @@
+"""The whole Earth Mover's Morphing pipeline: fcm -> flows -> transport -> denoise -> dither."""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Sequence
+
+import numpy as np
+
+from . import dither as dither_step
+from .denoise import graph_cut, thresholds_for_area
+from .fcm import histogram
+from .flows import emd_flows
+from .inputs import as_alphas, as_mask, check_count, check_pair, check_real
+from .result import MorphResult
+from .transport import blend_frame, deposits
+
+# Transport runs on a grid whose long side is at most this; the blend is then
+# resampled to the canvas. Cluster-scale structure is far coarser than that grid.
+WORK_SIZE = 512
+# Potts weights are given for a 256-pixel canvas and scaled with the long side.
+REFERENCE_SIZE = 256
+
+
+def _downsample(mask: np.ndarray, factor: int) -> np.ndarray:
+    """Coverage of each factor x factor block (the area-weighted silhouette)."""
+    if factor == 1:
+        return mask.astype(np.float32)
+    h, w = mask.shape
+    hh, ww = -(-h // factor), -(-w // factor)
+    pad = np.zeros((hh * factor, ww * factor), np.float32)
+    pad[:h, :w] = mask
+    return pad.reshape(hh, factor, ww, factor).mean(axis=(1, 3))
+
+
+def _upsample(img: np.ndarray, factor: int, shape: tuple[int, int]) -> np.ndarray:
+    """Bilinear resampling of a working-grid frame to the canvas (pixel centres aligned)."""
+    if factor == 1:
+        return img
+    out = img
+    for axis, n in enumerate(shape):
+        src = (np.arange(n) + 0.5) / factor - 0.5
+        src = np.clip(src, 0, img.shape[axis] - 1)
+        i0 = np.floor(src).astype(np.intp)
+        i1 = np.minimum(i0 + 1, img.shape[axis] - 1)
+        f = (src - i0).astype(np.float32)
+        a, b = np.take(out, i0, axis=axis), np.take(out, i1, axis=axis)
+        f = f[:, None] if axis == 0 else f[None, :]
+        out = a + (b - a) * f
+    return out
+
+
+def _points(coverage: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Pixel centres (y, x) with non-zero coverage, and that coverage."""
+    ys, xs = np.nonzero(coverage)
+    return np.stack([ys, xs], axis=1).astype(np.float64), coverage[ys, xs].astype(np.float64)
+
+
+def morph(source: np.ndarray, target: np.ndarray, frames: int | Sequence[float] = 24, *,
+          clusters: int = 200, fuzziness: float = 2.0, nor_weight: float = 0.2,
+          smoothness: float = 1.0, dither: bool = True, seed: int = 0,
+          neighbours: int = 4) -> MorphResult:
+    """Morph silhouette `source` into `target` by Earth Mover's Morphing.
+
+    source, target: 2-D masks of one shape (bool, 0/1, 0..1 float or 0..255 uint8).
+    frames: number of evenly spaced transition values alpha in [0, 1], or the values.
+    clusters: N_c, fuzzy clusters per shape (the floating-bin histogram's bins).
+    fuzziness: the FCM fuzzifier m > 1 (2 is the textbook value; smaller is more local).
+    nor_weight: lambda_NOR of eq. (5), the cost of crossing the region outside both
+        shapes. Lengths are divided by the canvas's long side, so the value means the
+        same motion at every resolution.
+    smoothness: the Potts weight of eq. (9) for a 256-pixel canvas; within a frame it is
+        scaled with the canvas's long side so features of the same relative size go.
+    dither: soften the boundary pixels with the blend (eq. 12).
+    seed: fixes the FCM initialisation, so equal inputs give bit-identical output.
+    neighbours: K, each pixel's nearest clusters kept in its fuzzy membership.
+    """
+    timings: dict[str, float] = {}
+    t0 = time.perf_counter()
+    s = as_mask(source, "source")
+    d = as_mask(target, "target")
+    alphas = as_alphas(frames)
+    check_pair(s, d, alphas)
+    clusters = check_count(clusters, "clusters", 1)
+    fuzziness = check_real(fuzziness, "fuzziness", 1.0, low_open=True)
+    nor_weight = check_real(nor_weight, "nor_weight", 0.0)
+    smoothness = check_real(smoothness, "smoothness", 0.0)
+    neighbours = check_count(neighbours, "neighbours", 1)
+    seed = check_count(seed, "seed", 0)
+    fewest = min(int(s.sum()), int(d.sum()))
+    if clusters > fewest:
+        raise ValueError(f"clusters={clusters} is more than the {fewest} pixels of the smaller "
+                         f"shape: use at most {fewest} clusters or a larger canvas")
+
+    h, w = s.shape
+    length = float(max(h, w))
+    factor = max(1, -(-max(h, w) // WORK_SIZE))
+    cov_s, cov_d = _downsample(s, factor), _downsample(d, factor)
+    work = cov_s.shape
+    pts_s, wts_s = _points(cov_s)
+    pts_d, wts_d = _points(cov_d)
+    t1 = time.perf_counter()
+    hist_s = histogram(pts_s, wts_s, clusters, fuzziness, neighbours, seed)
+    hist_d = histogram(pts_d, wts_d, clusters, fuzziness, neighbours, seed)
+    t2 = time.perf_counter()
+    timings["fcm"] = t2 - t1
+
+    nor = (cov_s < 0.5) & (cov_d < 0.5)
+    flows = emd_flows(hist_s.means, hist_s.weights, hist_d.means, hist_d.weights,
+                      nor, nor_weight, length / factor)
+    t3 = time.perf_counter()
+    timings["flows"] = t3 - t2
+
+    fwd = deposits(pts_s, wts_s, hist_s, flows.matrix, hist_d.means)
+    bwd = deposits(pts_d, wts_d, hist_d, flows.matrix.T, hist_s.means)
+    blend = np.empty((len(alphas), h, w), np.float32)
+    for i, a in enumerate(alphas):
+        if a == 0.0:
+            blend[i] = s
+        elif a == 1.0:
+            blend[i] = d
+        else:
+            blend[i] = _upsample(blend_frame(fwd, bwd, float(a), work), factor, (h, w))
+    t4 = time.perf_counter()
+    timings["transport"] = t4 - t3
+
+    # Frames are cut in order of alpha so that temporal neighbours are alpha neighbours.
+    order = np.argsort(alphas, kind="stable")
+    vol = blend[order]
+    a_sorted = alphas[order]
+    areas = (1.0 - a_sorted) * s.sum() + a_sorted * d.sum()
+    thresholds = thresholds_for_area(vol, areas)
+    fixed = (a_sorted == 0.0) | (a_sorted == 1.0)
+    fixed_labels = np.where((a_sorted[fixed] == 0.0)[:, None, None], s, d)
+    scale = length / REFERENCE_SIZE
+    weight_xy = smoothness * scale
+    binary_sorted = graph_cut(vol, thresholds, fixed, fixed_labels, weight_xy=weight_xy,
+                              weight_t=smoothness, band_radius=max(1, int(np.ceil(weight_xy))))
+    binary = np.empty_like(binary_sorted)
+    binary[order] = binary_sorted
+    thr = np.empty_like(thresholds)
+    thr[order] = thresholds
+    thresholds = thr
+    t5 = time.perf_counter()
+    timings["denoise"] = t5 - t4
+
+    out = dither_step.dither(binary, blend, thresholds) if dither else binary.astype(np.float32)
+    t6 = time.perf_counter()
+    timings["dither"] = t6 - t5
+    timings["total"] = t6 - t0
+    flows_px = type(flows)(
+        source_means=flows.source_means * factor + (factor - 1) / 2,
+        target_means=flows.target_means * factor + (factor - 1) / 2,
+        source_weights=flows.source_weights, target_weights=flows.target_weights,
+        matrix=flows.matrix, cost=flows.cost)
+    return MorphResult(frames=out, binary=binary, blend=blend, alphas=alphas, flows=flows_px,
+                       timings=timings)
