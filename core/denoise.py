@@ -40,9 +40,15 @@ def band_of(labels: np.ndarray, radius: int, free: np.ndarray) -> np.ndarray:
     return band
 
 
-def graph_cut(blend: np.ndarray, thresholds: np.ndarray, fixed: np.ndarray,
-              fixed_labels: np.ndarray, weight_xy: float, weight_t: float,
-              band_radius: int) -> np.ndarray:
+def graph_cut(
+    blend: np.ndarray,
+    thresholds: np.ndarray,
+    fixed: np.ndarray,
+    fixed_labels: np.ndarray,
+    weight_xy: float,
+    weight_t: float,
+    band_radius: int,
+) -> np.ndarray:
     """Return the minimum-energy binary labelling of the volume.
 
     Data term (eq. 10, typo corrected): label 1 costs 1 - I, label 0 costs I, with I
@@ -78,8 +84,12 @@ def graph_cut(blend: np.ndarray, thresholds: np.ndarray, fixed: np.ndarray,
             pos_c = np.minimum(pos, len(nodes) - 1)
             inside = nodes[pos_c] == nb
             if step == 1:
-                graph.add_edges(src[inside].astype(np.int32), pos_c[inside].astype(np.int32),
-                                np.full(inside.sum(), weight), np.full(inside.sum(), weight))
+                graph.add_edges(
+                    src[inside].astype(np.int32),
+                    pos_c[inside].astype(np.int32),
+                    np.full(inside.sum(), weight),
+                    np.full(inside.sum(), weight),
+                )
             # A neighbour outside the band has a known label: disagreeing with it
             # costs the Potts weight, which becomes part of this node's data term.
             out_src = src[~inside]

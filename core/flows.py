@@ -26,9 +26,15 @@ def nor_lengths(a: np.ndarray, b: np.ndarray, nor: np.ndarray) -> np.ndarray:
     return out
 
 
-def emd_flows(source_means: np.ndarray, source_weights: np.ndarray,
-              target_means: np.ndarray, target_weights: np.ndarray,
-              nor: np.ndarray | None, nor_weight: float, length: float) -> Flows:
+def emd_flows(
+    source_means: np.ndarray,
+    source_weights: np.ndarray,
+    target_means: np.ndarray,
+    target_weights: np.ndarray,
+    nor: np.ndarray | None,
+    nor_weight: float,
+    length: float,
+) -> Flows:
     """Solve the exact EMD with cost t_jk = d_jk^2 + nor_weight * d_jk^NOR^2 (eq. 5).
 
     Lengths are divided by `length` (the canvas's long side), so the weight means
@@ -43,5 +49,11 @@ def emd_flows(source_means: np.ndarray, source_weights: np.ndarray,
     plan = ot.emd(a, b, cost, numItermax=10_000_000)
     # Flows below 1e-12 are round-off of the network simplex, not transport.
     plan[plan < 1e-12] = 0.0
-    return Flows(source_means=source_means, target_means=target_means,
-                 source_weights=a, target_weights=b, matrix=plan, cost=cost)
+    return Flows(
+        source_means=source_means,
+        target_means=target_means,
+        source_weights=a,
+        target_weights=b,
+        matrix=plan,
+        cost=cost,
+    )

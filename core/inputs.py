@@ -23,8 +23,10 @@ def as_mask(image: np.ndarray, name: str) -> np.ndarray:
     if a.shape[0] < 2 or a.shape[1] < 2:
         raise ValueError(f"{name} is {a.shape[0]}x{a.shape[1]} pixels; it needs at least 2x2")
     if max(a.shape) > MAX_SIDE:
-        raise ValueError(f"{name} is {a.shape[1]}x{a.shape[0]} pixels; the largest side allowed "
-                         f"is {MAX_SIDE}: downscale the silhouettes first")
+        raise ValueError(
+            f"{name} is {a.shape[1]}x{a.shape[0]} pixels; the largest side allowed "
+            f"is {MAX_SIDE}: downscale the silhouettes first"
+        )
     if a.dtype == bool:
         mask = a
     else:
@@ -53,8 +55,9 @@ def as_alphas(frames: int | Sequence[float] | np.ndarray) -> np.ndarray:
     except (TypeError, ValueError):
         raise TypeError("frames must be an int or a 1-D sequence of alpha values") from None
     if alphas.ndim != 1 or alphas.size < 1:
-        raise ValueError(f"frames as alpha values must be a non-empty 1-D sequence, "
-                         f"got shape {alphas.shape}")
+        raise ValueError(
+            f"frames as alpha values must be a non-empty 1-D sequence, got shape {alphas.shape}"
+        )
     if not np.isfinite(alphas).all():
         raise ValueError("frames contains NaN or infinite alpha values")
     if alphas.min() < 0.0 or alphas.max() > 1.0:
@@ -65,15 +68,18 @@ def as_alphas(frames: int | Sequence[float] | np.ndarray) -> np.ndarray:
 def check_pair(source: np.ndarray, target: np.ndarray, alphas: np.ndarray) -> None:
     """Raise if the two masks cannot be morphed on one canvas within the memory budget."""
     if source.shape != target.shape:
-        raise ValueError(f"source and target must have the same shape, got {source.shape} "
-                         f"and {target.shape}: rasterize both onto one canvas")
+        raise ValueError(
+            f"source and target must have the same shape, got {source.shape} "
+            f"and {target.shape}: rasterize both onto one canvas"
+        )
     voxels = source.size * len(alphas)
     if voxels > MAX_VOXELS:
         h, w = source.shape
         raise ValueError(
             f"{w}x{h} pixels x {len(alphas)} frames = {voxels / 2**20:.0f} M voxels is more "
             f"than the {MAX_VOXELS // 2**20} M allowed (e.g. 1024x1024 x 64 frames): "
-            f"use fewer frames or a smaller canvas")
+            f"use fewer frames or a smaller canvas"
+        )
 
 
 def check_count(value: int, name: str, low: int, high: int | None = None) -> int:
@@ -86,14 +92,16 @@ def check_count(value: int, name: str, low: int, high: int | None = None) -> int
     return int(value)
 
 
-def check_real(value: float, name: str, low: float, high: float | None = None,
-               low_open: bool = False) -> float:
+def check_real(
+    value: float, name: str, low: float, high: float | None = None, low_open: bool = False
+) -> float:
     """Return `value` as a float if it lies in range, else raise with the range."""
     try:
         v = float(value)
     except (TypeError, ValueError):
         raise TypeError(f"{name} must be a number, got {type(value).__name__}") from None
-    bad = not np.isfinite(v) or v < low or (low_open and v == low) or (high is not None and v > high)
+    too_low = v < low or (low_open and v == low)
+    bad = not np.isfinite(v) or too_low or (high is not None and v > high)
     if bad:
         lo = f"> {low:g}" if low_open else f">= {low:g}"
         rng = lo if high is None else f"{lo} and <= {high:g}"

@@ -6,6 +6,7 @@ import time
 from collections.abc import Sequence
 
 import numpy as np
+from scipy import ndimage
 
 from . import dither as dither_step
 from .denoise import graph_cut, thresholds_for_area
@@ -15,11 +16,14 @@ from .inputs import as_alphas, as_mask, check_count, check_pair, check_real
 from .result import MorphResult
 from .transport import blend_frame, deposits
 
-# Transport runs on a grid whose long side is at most this; the blend is then
-# resampled to the canvas. Cluster-scale structure is far coarser than that grid.
-WORK_SIZE = 512
-# Potts weights are given for a 256-pixel canvas and scaled with the long side.
-REFERENCE_SIZE = 256
+# Transport runs on a grid coarse enough that clusters are about this many working
+# pixels apart; the blend is then resampled to the canvas. Structure finer than the
+# cluster spacing is smoothed away by the fuzzy memberships anyway, so this costs no
+# detail and bounds the work by the number of clusters, not by the canvas.
+WORK_SPACING = 6.0
+# Frames whose area after the cut is off the linear interpolation by more than this
+# fraction trigger the area-correcting second cut.
+AREA_TOLERANCE = 0.01
 
 
 def _downsample(mask: np.ndarray, factor: int) -> np.ndarray:
@@ -50,16 +54,31 @@ def _upsample(img: np.ndarray, factor: int, shape: tuple[int, int]) -> np.ndarra
     return out
 
 
+def _ramp(alpha: float) -> float:
+    """How much of the full blend smoothing applies at alpha: 0 at the ends, 1 mid-way."""
+    return float(np.sqrt(min(1.0, 4.0 * alpha * (1.0 - alpha))))
+
+
 def _points(coverage: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Pixel centres (y, x) with non-zero coverage, and that coverage."""
     ys, xs = np.nonzero(coverage)
     return np.stack([ys, xs], axis=1).astype(np.float64), coverage[ys, xs].astype(np.float64)
 
 
-def morph(source: np.ndarray, target: np.ndarray, frames: int | Sequence[float] = 24, *,
-          clusters: int = 200, fuzziness: float = 2.0, nor_weight: float = 0.2,
-          smoothness: float = 1.0, dither: bool = True, seed: int = 0,
-          neighbours: int = 4) -> MorphResult:
+def morph(
+    source: np.ndarray,
+    target: np.ndarray,
+    frames: int | Sequence[float] = 24,
+    *,
+    clusters: int = 200,
+    fuzziness: float = 2.0,
+    nor_weight: float = 0.2,
+    smoothness: float = 1.0,
+    blur: float = 0.8,
+    dither: bool = True,
+    seed: int = 0,
+    neighbours: int = 4,
+) -> MorphResult:
     """Morph silhouette `source` into `target` by Earth Mover's Morphing.
 
     source, target: 2-D masks of one shape (bool, 0/1, 0..1 float or 0..255 uint8).
@@ -69,8 +88,13 @@ def morph(source: np.ndarray, target: np.ndarray, frames: int | Sequence[float] 
     nor_weight: lambda_NOR of eq. (5), the cost of crossing the region outside both
         shapes. Lengths are divided by the canvas's long side, so the value means the
         same motion at every resolution.
-    smoothness: the Potts weight of eq. (9) for a 256-pixel canvas; within a frame it is
-        scaled with the canvas's long side so features of the same relative size go.
+    smoothness: the Potts weight of eq. (11) between 6-neighbour voxels of the graph cut,
+        against a data term of at most 1 per voxel; it removes pixel-scale noise.
+    blur: Gaussian smoothing of the blend before the cut, in units of the cluster
+        spacing sqrt(area / clusters), so it is the same at every resolution. It is
+        ramped up from 0 at the end frames so they join their neighbours smoothly.
+        Not in the paper: it removes the cluster-scale mottling that the cut alone
+        turns into torn edges and pinholes (0 gives the paper's literal blend).
     dither: soften the boundary pixels with the blend (eq. 12).
     seed: fixes the FCM initialisation, so equal inputs give bit-identical output.
     neighbours: K, each pixel's nearest clusters kept in its fuzzy membership.
@@ -85,16 +109,20 @@ def morph(source: np.ndarray, target: np.ndarray, frames: int | Sequence[float] 
     fuzziness = check_real(fuzziness, "fuzziness", 1.0, low_open=True)
     nor_weight = check_real(nor_weight, "nor_weight", 0.0)
     smoothness = check_real(smoothness, "smoothness", 0.0)
+    blur = check_real(blur, "blur", 0.0)
     neighbours = check_count(neighbours, "neighbours", 1)
     seed = check_count(seed, "seed", 0)
     fewest = min(int(s.sum()), int(d.sum()))
     if clusters > fewest:
-        raise ValueError(f"clusters={clusters} is more than the {fewest} pixels of the smaller "
-                         f"shape: use at most {fewest} clusters or a larger canvas")
+        raise ValueError(
+            f"clusters={clusters} is more than the {fewest} pixels of the smaller "
+            f"shape: use at most {fewest} clusters or a larger canvas"
+        )
 
     h, w = s.shape
     length = float(max(h, w))
-    factor = max(1, -(-max(h, w) // WORK_SIZE))
+    spacing = float(np.sqrt(min(s.sum(), d.sum()) / clusters))
+    factor = max(1, int(spacing // WORK_SPACING))
     cov_s, cov_d = _downsample(s, factor), _downsample(d, factor)
     work = cov_s.shape
     pts_s, wts_s = _points(cov_s)
@@ -106,8 +134,9 @@ def morph(source: np.ndarray, target: np.ndarray, frames: int | Sequence[float] 
     timings["fcm"] = t2 - t1
 
     nor = (cov_s < 0.5) & (cov_d < 0.5)
-    flows = emd_flows(hist_s.means, hist_s.weights, hist_d.means, hist_d.weights,
-                      nor, nor_weight, length / factor)
+    flows = emd_flows(
+        hist_s.means, hist_s.weights, hist_d.means, hist_d.weights, nor, nor_weight, length / factor
+    )
     t3 = time.perf_counter()
     timings["flows"] = t3 - t2
 
@@ -120,7 +149,11 @@ def morph(source: np.ndarray, target: np.ndarray, frames: int | Sequence[float] 
         elif a == 1.0:
             blend[i] = d
         else:
-            blend[i] = _upsample(blend_frame(fwd, bwd, float(a), work), factor, (h, w))
+            frame = blend_frame(fwd, bwd, float(a), work)
+            sigma = blur * spacing / factor * _ramp(float(a))
+            if sigma > 0:
+                frame = ndimage.gaussian_filter(frame, sigma, mode="constant")
+            blend[i] = _upsample(frame, factor, (h, w))
     t4 = time.perf_counter()
     timings["transport"] = t4 - t3
 
@@ -132,10 +165,29 @@ def morph(source: np.ndarray, target: np.ndarray, frames: int | Sequence[float] 
     thresholds = thresholds_for_area(vol, areas)
     fixed = (a_sorted == 0.0) | (a_sorted == 1.0)
     fixed_labels = np.where((a_sorted[fixed] == 0.0)[:, None, None], s, d)
-    scale = length / REFERENCE_SIZE
-    weight_xy = smoothness * scale
-    binary_sorted = graph_cut(vol, thresholds, fixed, fixed_labels, weight_xy=weight_xy,
-                              weight_t=smoothness, band_radius=max(1, int(np.ceil(weight_xy))))
+    binary_sorted = graph_cut(
+        vol,
+        thresholds,
+        fixed,
+        fixed_labels,
+        weight_xy=smoothness,
+        weight_t=smoothness,
+        band_radius=1,
+    )
+    # The Potts term trims what the threshold alone would keep (thin parts, corners),
+    # so the area falls short of the target; one more cut aims higher by the shortfall.
+    got = binary_sorted.sum(axis=(1, 2))
+    if np.any(np.abs(got - areas) > AREA_TOLERANCE * areas):
+        thresholds = thresholds_for_area(vol, np.maximum(areas + (areas - got), 1))
+        binary_sorted = graph_cut(
+            vol,
+            thresholds,
+            fixed,
+            fixed_labels,
+            weight_xy=smoothness,
+            weight_t=smoothness,
+            band_radius=1,
+        )
     binary = np.empty_like(binary_sorted)
     binary[order] = binary_sorted
     thr = np.empty_like(thresholds)
@@ -151,7 +203,11 @@ def morph(source: np.ndarray, target: np.ndarray, frames: int | Sequence[float] 
     flows_px = type(flows)(
         source_means=flows.source_means * factor + (factor - 1) / 2,
         target_means=flows.target_means * factor + (factor - 1) / 2,
-        source_weights=flows.source_weights, target_weights=flows.target_weights,
-        matrix=flows.matrix, cost=flows.cost)
-    return MorphResult(frames=out, binary=binary, blend=blend, alphas=alphas, flows=flows_px,
-                       timings=timings)
+        source_weights=flows.source_weights,
+        target_weights=flows.target_weights,
+        matrix=flows.matrix,
+        cost=flows.cost,
+    )
+    return MorphResult(
+        frames=out, binary=binary, blend=blend, alphas=alphas, flows=flows_px, timings=timings
+    )

@@ -20,8 +20,9 @@ def signed_distance(mask: np.ndarray) -> np.ndarray:
     return np.where(mask, inside - 0.5, 0.5 - outside).astype(np.float32)
 
 
-def sdf_morph(source: np.ndarray, target: np.ndarray,
-              frames: int | Sequence[float] = 24) -> MorphResult:
+def sdf_morph(
+    source: np.ndarray, target: np.ndarray, frames: int | Sequence[float] = 24
+) -> MorphResult:
     """Morph by linear interpolation of the two signed distance fields (the baseline)."""
     t0 = time.perf_counter()
     s = as_mask(source, "source")
@@ -40,5 +41,10 @@ def sdf_morph(source: np.ndarray, target: np.ndarray,
         binary[i] = s if a == 0.0 else d if a == 1.0 else blend[i] > 0.5
         if a in (0.0, 1.0):
             blend[i] = binary[i]
-    return MorphResult(frames=blend, binary=binary, blend=blend.copy(), alphas=alphas,
-                       timings={"total": time.perf_counter() - t0})
+    return MorphResult(
+        frames=blend,
+        binary=binary,
+        blend=blend.copy(),
+        alphas=alphas,
+        timings={"total": time.perf_counter() - t0},
+    )

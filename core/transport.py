@@ -20,8 +20,13 @@ class Deposits:
     weight: np.ndarray  # float32 (E,) coverage * membership * f_jk / w_j
 
 
-def deposits(points: np.ndarray, coverage: np.ndarray, hist: Histogram, plan: np.ndarray,
-             means_to: np.ndarray) -> Deposits:
+def deposits(
+    points: np.ndarray,
+    coverage: np.ndarray,
+    hist: Histogram,
+    plan: np.ndarray,
+    means_to: np.ndarray,
+) -> Deposits:
     """Split each point's membership of cluster j among j's flows f_jk (rows of `plan`)."""
     n, k = hist.index.shape
     cluster = hist.index.ravel()
@@ -37,44 +42,42 @@ def deposits(points: np.ndarray, coverage: np.ndarray, hist: Histogram, plan: np
     entry = order[starts[j][flow] + within]
     pixel = entry // k
     move = (means_to[kk] - hist.means[j]).astype(np.float32)
-    return Deposits(y=points[pixel, 0].astype(np.float32), x=points[pixel, 1].astype(np.float32),
-                    dy=move[flow, 0], dx=move[flow, 1],
-                    weight=(share[entry] * ratio[flow]).astype(np.float32))
+    return Deposits(
+        y=points[pixel, 0].astype(np.float32),
+        x=points[pixel, 1].astype(np.float32),
+        dy=move[flow, 0],
+        dx=move[flow, 1],
+        weight=(share[entry] * ratio[flow]).astype(np.float32),
+    )
 
 
-def _bilinear(dep: Deposits, t: float, gain: float, shape: tuple[int, int]
-              ) -> tuple[np.ndarray, np.ndarray]:
-    """Flat indices and weights of a bilinear splat of the deposits moved by t, times gain."""
+def _nearest(
+    dep: Deposits, t: float, gain: float, shape: tuple[int, int]
+) -> tuple[np.ndarray, np.ndarray]:
+    """Flat indices and weights of the deposits moved by t, each dropped on its nearest pixel.
+
+    Nearest-pixel drops cost a quarter of bilinear ones; the blend is smoothed at the
+    cluster scale afterwards, which hides the quantisation.
+    """
     h, w = shape
-    y = dep.y + np.float32(t) * dep.dy
-    x = dep.x + np.float32(t) * dep.dx
-    y0 = np.floor(y)
-    x0 = np.floor(x)
-    fy = y - y0
-    fx = x - x0
-    y0 = y0.astype(np.intp)
-    x0 = x0.astype(np.intp)
-    idx, wts = [], []
-    for oy, ox, wy, wx in ((0, 0, 1 - fy, 1 - fx), (0, 1, 1 - fy, fx),
-                           (1, 0, fy, 1 - fx), (1, 1, fy, fx)):
-        yy, xx = y0 + oy, x0 + ox
-        ok = (yy >= 0) & (yy < h) & (xx >= 0) & (xx < w)
-        idx.append((yy * w + xx)[ok])
-        wts.append((dep.weight * wy * wx * np.float32(gain))[ok])
-    return np.concatenate(idx), np.concatenate(wts)
+    y = np.rint(dep.y + np.float32(t) * dep.dy).astype(np.intp)
+    x = np.rint(dep.x + np.float32(t) * dep.dx).astype(np.intp)
+    ok = (y >= 0) & (y < h) & (x >= 0) & (x < w)
+    return (y * w + x)[ok], dep.weight[ok] * np.float32(gain)
 
 
-def blend_frame(forward: Deposits, backward: Deposits, alpha: float,
-                shape: tuple[int, int]) -> np.ndarray:
+def blend_frame(
+    forward: Deposits, backward: Deposits, alpha: float, shape: tuple[int, int]
+) -> np.ndarray:
     """Return I_blend = (1 - a) I_F + a I_B at transition value a (eq. 8)."""
     h, w = shape
     parts_i, parts_w = [], []
     if alpha < 1.0:
-        i, wt = _bilinear(forward, alpha, 1.0 - alpha, shape)
+        i, wt = _nearest(forward, alpha, 1.0 - alpha, shape)
         parts_i.append(i)
         parts_w.append(wt)
     if alpha > 0.0:
-        i, wt = _bilinear(backward, 1.0 - alpha, alpha, shape)
+        i, wt = _nearest(backward, 1.0 - alpha, alpha, shape)
         parts_i.append(i)
         parts_w.append(wt)
     img = np.bincount(np.concatenate(parts_i), np.concatenate(parts_w), minlength=h * w)
