@@ -1,0 +1,304 @@
+"""The shapes we test and benchmark on, as boolean masks on a canvas of any size.
+
+Every shape is defined in canvas units (the shorter side is 1, shapes are centred), so
+the same call gives the same shape at 128, 256 or 1024 pixels. `pairs()` is the named
+test set of the title-quality issue: letters, words, symbols, the paper's disk cases,
+rigid motions (with their ideal moved shape) and a drawn gait silhouette.
+
+Text needs Pillow and matplotlib's DejaVu fonts (dev-only); they are imported lazily.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from functools import cache, lru_cache
+from pathlib import Path
+
+import numpy as np
+
+from .imaging import PILLOW_HINT, require_pillow
+
+Size = int | tuple[int, int]
+Point = tuple[float, float]
+
+FONTS = {
+    "sans": "DejaVuSans.ttf",
+    "sans-bold": "DejaVuSans-Bold.ttf",
+    "serif": "DejaVuSerif.ttf",
+    "serif-bold": "DejaVuSerif-Bold.ttf",
+}
+
+
+def _shape(size: Size) -> tuple[int, int]:
+    """(H, W) of a canvas given as a side length or as (H, W)."""
+    h, w = (size, size) if isinstance(size, int | np.integer) else size
+    if int(h) < 2 or int(w) < 2:
+        raise ValueError(f"canvas must be at least 2x2 pixels, got {w}x{h}")
+    return int(h), int(w)
+
+
+def _grid(size: Size) -> tuple[np.ndarray, np.ndarray]:
+    """Pixel-centre coordinates (y, x) in canvas units: shorter side 1, centred."""
+    h, w = _shape(size)
+    n = min(h, w)
+    y = (np.arange(h) + 0.5 - (h - n) / 2) / n
+    x = (np.arange(w) + 0.5 - (w - n) / 2) / n
+    return y[:, None], x[None, :]
+
+
+def _in_disk(y, x, centre: Point, r: float) -> np.ndarray:
+    return (y - centre[0]) ** 2 + (x - centre[1]) ** 2 <= r * r
+
+
+def _in_capsule(y, x, p0: Point, p1: Point, r: float) -> np.ndarray:
+    """Points within r of the segment p0-p1 (a limb)."""
+    (y0, x0), (y1, x1) = p0, p1
+    dy, dx = y1 - y0, x1 - x0
+    t = np.clip(((y - y0) * dy + (x - x0) * dx) / max(dy * dy + dx * dx, 1e-12), 0.0, 1.0)
+    return (y - y0 - t * dy) ** 2 + (x - x0 - t * dx) ** 2 <= r * r
+
+
+def _in_ellipse(y, x, centre: Point, ry: float, rx: float, angle: float = 0.0) -> np.ndarray:
+    """Points inside an ellipse with semi-axes ry, rx, turned by `angle` radians."""
+    c, s = np.cos(angle), np.sin(angle)
+    v, u = y - centre[0], x - centre[1]
+    return ((c * v - s * u) / ry) ** 2 + ((s * v + c * u) / rx) ** 2 <= 1.0
+
+
+def _limb(y, x, joints: Sequence[Point], r: float) -> np.ndarray:
+    """A chain of capsules through the joints."""
+    out = np.zeros(np.broadcast_shapes(y.shape, x.shape), bool)
+    for p0, p1 in zip(joints[:-1], joints[1:], strict=True):
+        out |= _in_capsule(y, x, p0, p1, r)
+    return out
+
+
+def disk(size: Size, r: float = 0.3, centre: Point = (0.5, 0.5)) -> np.ndarray:
+    """A disk of radius r (canvas units) around centre (y, x)."""
+    y, x = _grid(size)
+    return _in_disk(y, x, centre, r)
+
+
+def annulus(size: Size, r_out: float = 0.3, r_in: float = 0.13) -> np.ndarray:
+    """A centred ring (genus 1): the paper's disk -> annulus destination."""
+    y, x = _grid(size)
+    return _in_disk(y, x, (0.5, 0.5), r_out) & ~_in_disk(y, x, (0.5, 0.5), r_in)
+
+
+def holed_disk(size: Size, holes: int, r: float = 0.3) -> np.ndarray:
+    """A centred disk with 1-4 round holes on a ring (the paper's double, triple, quad annuli)."""
+    if not 1 <= holes <= 4:
+        raise ValueError(f"holes must be 1..4, got {holes}")
+    if holes == 1:
+        return annulus(size, r)
+    y, x = _grid(size)
+    out = _in_disk(y, x, (0.5, 0.5), r)
+    ring, hole_r = 0.14, {2: 0.085, 3: 0.075, 4: 0.065}[holes]
+    for k in range(holes):
+        a = np.pi / 2 + 2 * np.pi * k / holes
+        out &= ~_in_disk(y, x, (0.5 - ring * np.sin(a), 0.5 + ring * np.cos(a)), hole_r)
+    return out
+
+
+def two_disks(size: Size, r: float = 0.106, gap: float = 0.72) -> np.ndarray:
+    """Two equal disks side by side, `gap` apart centre to centre: the split destination.
+
+    The defaults keep them clear of the centred disk of radius 0.15 that has their total
+    area (`split_disk`), so a method that only erodes and dilates must pop up.
+    """
+    y, x = _grid(size)
+    return _in_disk(y, x, (0.5, 0.5 - gap / 2), r) | _in_disk(y, x, (0.5, 0.5 + gap / 2), r)
+
+
+def split_disk(size: Size) -> np.ndarray:
+    """The centred source disk of the split pair: the area of `two_disks`, touching neither."""
+    return disk(size, 0.15)
+
+
+# Rigid motions: start and end disks, and the ideal shape in between.
+SLIDE = ((0.5, 0.24), (0.5, 0.76), 0.16)  # centre at alpha 0, centre at alpha 1, radius
+GROW = ((0.3, 0.28), (0.6, 0.66), 0.12, 0.19)  # centres, radius at alpha 0 and 1
+
+
+def slide_disk(size: Size, alpha: float) -> np.ndarray:
+    """The sliding disk at transition alpha (0: left, 1: right; the ideal pure translation)."""
+    (c0, c1, r) = SLIDE
+    c = (c0[0] + alpha * (c1[0] - c0[0]), c0[1] + alpha * (c1[1] - c0[1]))
+    return disk(size, r, c)
+
+
+def grow_disk(size: Size, alpha: float) -> np.ndarray:
+    """The moving, growing disk at alpha: centre interpolated, area linear in alpha.
+
+    The radius follows sqrt((1-a) r0^2 + a r1^2), not the linear radius, because the
+    morph keeps every frame's area on the linear interpolation of the end areas; with
+    a linear radius the two requirements would disagree by up to ~5 % of IoU.
+    """
+    c0, c1, r0, r1 = GROW
+    c = (c0[0] + alpha * (c1[0] - c0[0]), c0[1] + alpha * (c1[1] - c0[1]))
+    return disk(size, float(np.sqrt((1 - alpha) * r0 * r0 + alpha * r1 * r1)), c)
+
+
+def walker(size: Size, pose: str = "crossed") -> np.ndarray:
+    """A walking person seen from the side, drawn from ellipses and limbs.
+
+    pose "crossed": the back foot touches the front shin, closing a hole between the
+    legs (genus 1, like the paper's gait source); "stride": legs apart, no hole (genus 0).
+    """
+    y, x = _grid(size)
+    out = _in_disk(y, x, (0.16, 0.53), 0.062)  # head
+    out |= _in_capsule(y, x, (0.2, 0.52), (0.26, 0.5), 0.03)  # neck
+    out |= _in_ellipse(y, x, (0.37, 0.5), 0.15, 0.068, angle=0.08)  # torso
+    out |= _limb(y, x, [(0.27, 0.52), (0.4, 0.57), (0.5, 0.62)], 0.026)  # front arm
+    out |= _limb(y, x, [(0.27, 0.48), (0.4, 0.44), (0.49, 0.4)], 0.026)  # back arm
+    if pose == "crossed":
+        front = [(0.5, 0.52), (0.68, 0.6), (0.87, 0.6), (0.88, 0.67)]
+        back = [(0.5, 0.48), (0.68, 0.39), (0.8, 0.58)]
+    elif pose == "stride":
+        front = [(0.5, 0.52), (0.69, 0.6), (0.86, 0.66), (0.87, 0.73)]
+        back = [(0.5, 0.48), (0.69, 0.44), (0.85, 0.35), (0.87, 0.4)]
+    else:
+        raise ValueError(f"pose must be 'crossed' or 'stride', got {pose!r}")
+    out |= _limb(y, x, front, 0.036)
+    out |= _limb(y, x, back, 0.034)
+    return out
+
+
+# ---------------------------------------------------------------------------- text
+
+
+@cache
+def font_path(font: str) -> Path:
+    """The DejaVu TTF file for a font name ("sans", "sans-bold", "serif", "serif-bold")."""
+    if font not in FONTS:
+        raise ValueError(f"font must be one of {', '.join(FONTS)}, got {font!r}")
+    spec = importlib.util.find_spec("matplotlib")
+    if spec is None or spec.origin is None:
+        raise ImportError(f"text shapes use matplotlib's DejaVu fonts; {PILLOW_HINT}")
+    path = Path(spec.origin).parent / "mpl-data" / "fonts" / "ttf" / FONTS[font]
+    if not path.is_file():
+        raise ImportError(f"font file {path} is missing; reinstall matplotlib")
+    return path
+
+
+@lru_cache(maxsize=64)
+def _font(font: str, px: float):
+    return require_pillow().ImageFont.truetype(str(font_path(font)), px)
+
+
+_REF_PX = 400.0  # metrics are measured at this size and scaled
+
+
+def _ink_box(text: str, font: str) -> tuple[float, float, float, float]:
+    """Ink box (x0, y0, x1, y1) of text at the reference size, origin at the left baseline."""
+    return tuple(float(v) for v in _font(font, _REF_PX).getbbox(text, anchor="ls"))
+
+
+def glyphs(
+    text: str,
+    size: Size,
+    font: str = "sans",
+    *,
+    margin: float = 0.12,
+    fit: Sequence[str | tuple[str, str]] | None = None,
+) -> np.ndarray:
+    """Text rendered as a mask, centred, as large as fits within `margin` of each side.
+
+    fit: texts (or (text, font) pairs) laid out together with this one: all of them get
+    the same font size and baseline, so a pair of words morphs on a shared line. Each
+    text is centred horizontally on its own ink; vertically the common ink band is centred.
+    """
+    if not text or not text.strip():
+        raise ValueError("text must contain at least one visible character")
+    h, w = _shape(size)
+    items = [(text, font)] + [(t, font) if isinstance(t, str) else tuple(t) for t in fit or ()]
+    boxes = [_ink_box(t, f) for t, f in items]
+    width = max(b[2] - b[0] for b in boxes)
+    top, bottom = min(b[1] for b in boxes), max(b[3] for b in boxes)
+    scale = min(w * (1 - 2 * margin) / width, h * (1 - 2 * margin) / (bottom - top))
+    pil = require_pillow()
+    img = pil.Image.new("L", (w, h), 0)
+    x0, _, x1, _ = boxes[0]
+    origin = (w / 2 - scale * (x0 + x1) / 2, h / 2 - scale * (top + bottom) / 2)
+    pil.ImageDraw.Draw(img).text(
+        origin, text, fill=255, font=_font(font, _REF_PX * scale), anchor="ls"
+    )
+    mask = np.asarray(img) >= 128
+    if not mask.any():
+        raise ValueError(f"{text!r} renders to no pixel on a {w}x{h} canvas")
+    return mask
+
+
+# ---------------------------------------------------------------------------- pairs
+
+
+@dataclass(frozen=True)
+class Pair:
+    """A named source -> target test case; `ideal` gives the ideally moved shape, if known."""
+
+    name: str
+    description: str
+    build: Callable[[Size], tuple[np.ndarray, np.ndarray]]
+    ideal: Callable[[Size, float], np.ndarray] | None = None
+    needs_fonts: bool = False
+
+    def masks(self, size: Size) -> tuple[np.ndarray, np.ndarray]:
+        """(source, target) on a canvas of `size`."""
+        return self.build(size)
+
+
+def _text_pair(a: str, fa: str, b: str, fb: str) -> Callable[[Size], tuple]:
+    def build(size: Size) -> tuple[np.ndarray, np.ndarray]:
+        return glyphs(a, size, fa, fit=[(b, fb)]), glyphs(b, size, fb, fit=[(a, fa)])
+
+    return build
+
+
+def _text(name: str, a: str, fa: str, b: str, fb: str | None = None) -> Pair:
+    fb = fb or fa
+    desc = f"{a!r} ({fa}) -> {b!r} ({fb})"
+    return Pair(name, desc, _text_pair(a, fa, b, fb), needs_fonts=True)
+
+
+def pairs() -> dict[str, Pair]:
+    """The named test set (issue 5), in a stable order: name -> Pair."""
+    items = [
+        Pair("disk-annulus", "disk -> annulus (genus 0 -> 1)", lambda s: (disk(s), annulus(s))),
+        Pair("disk-2holes", "disk -> disk with 2 holes", lambda s: (disk(s), holed_disk(s, 2))),
+        Pair("disk-3holes", "disk -> disk with 3 holes", lambda s: (disk(s), holed_disk(s, 3))),
+        Pair("disk-4holes", "disk -> disk with 4 holes", lambda s: (disk(s), holed_disk(s, 4))),
+        Pair(
+            "disk-split",
+            "disk -> two distant disks (1 piece -> 2)",
+            lambda s: (split_disk(s), two_disks(s)),
+        ),
+        Pair(
+            "slide",
+            "disk sliding sideways (pure translation)",
+            lambda s: (slide_disk(s, 0.0), slide_disk(s, 1.0)),
+            ideal=slide_disk,
+        ),
+        Pair(
+            "slide-grow",
+            "disk moving and growing (translation + scaling)",
+            lambda s: (grow_disk(s, 0.0), grow_disk(s, 1.0)),
+            ideal=grow_disk,
+        ),
+        Pair(
+            "walker",
+            "walking silhouette, legs crossed (genus 1) -> striding (genus 0)",
+            lambda s: (walker(s, "crossed"), walker(s, "stride")),
+        ),
+        _text("A-B", "A", "sans", "B"),
+        _text("B-C", "B", "serif", "C"),
+        _text("3-8", "3", "sans-bold", "8"),
+        _text("Q-S", "Q", "serif-bold", "S"),
+        _text("a-a", "a", "serif", "a", "sans-bold"),
+        _text("8-i", "8", "serif", "i"),
+        _text("percent-and", "%", "sans", "&"),
+        _text("Hi-OK", "Hi", "sans-bold", "OK"),
+        _text("EMM-OK", "EMM", "sans", "OK"),
+    ]
+    return {p.name: p for p in items}
