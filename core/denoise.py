@@ -94,8 +94,9 @@ def graph_cut(
             # costs the Potts weight, which becomes part of this node's data term.
             out_src = src[~inside]
             out_lab = flat_labels[nb[~inside]]
-            np.add.at(cost0, out_src[out_lab], weight)
-            np.add.at(cost1, out_src[~out_lab], weight)
+            n = len(nodes)
+            cost0 += weight * np.bincount(out_src[out_lab], minlength=n)
+            cost1 += weight * np.bincount(out_src[~out_lab], minlength=n)
     # Label 1 is the source segment: a node that ends in the sink pays its source edge.
     graph.add_grid_tedges(np.arange(len(nodes), dtype=np.int32), cost0, cost1)
     graph.maxflow()

@@ -14,13 +14,16 @@ from .fcm import histogram
 from .flows import emd_flows
 from .inputs import as_alphas, as_mask, check_count, check_pair, check_real
 from .result import MorphResult
-from .transport import blend_frame, deposits
+from .transport import blend_frame, branches, deposits
 
 # Transport runs on a grid coarse enough that clusters are about this many working
 # pixels apart; the blend is then resampled to the canvas. Structure finer than the
 # cluster spacing is smoothed away by the fuzzy memberships anyway, so this costs no
 # detail and bounds the work by the number of clusters, not by the canvas.
 WORK_SPACING = 6.0
+# Flows of one cluster whose displacements differ by less than this many cluster
+# spacings move together (one branch); beyond it the cluster splits.
+BRANCH_RADIUS = 2.0
 # Frames whose area after the cut is off the linear interpolation by more than this
 # fraction trigger the area-correcting second cut.
 AREA_TOLERANCE = 0.01
@@ -73,8 +76,9 @@ def morph(
     clusters: int = 200,
     fuzziness: float = 2.0,
     nor_weight: float = 0.2,
-    smoothness: float = 1.0,
+    smoothness: float = 0.25,
     blur: float = 0.8,
+    coherent: bool = True,
     dither: bool = True,
     seed: int = 0,
     neighbours: int = 4,
@@ -95,6 +99,10 @@ def morph(
         ramped up from 0 at the end frames so they join their neighbours smoothly.
         Not in the paper: it removes the cluster-scale mottling that the cut alone
         turns into torn edges and pinholes (0 gives the paper's literal blend).
+    coherent: move each pixel as a whole where its clusters' flows agree (within
+        BRANCH_RADIUS cluster spacings), scattering only clusters whose mass splits.
+        Not in the paper: it keeps translated, scaled and bent shapes solid. False
+        scatters every cluster along every flow, as the paper does.
     dither: soften the boundary pixels with the blend (eq. 12).
     seed: fixes the FCM initialisation, so equal inputs give bit-identical output.
     neighbours: K, each pixel's nearest clusters kept in its fuzzy membership.
@@ -140,8 +148,13 @@ def morph(
     t3 = time.perf_counter()
     timings["flows"] = t3 - t2
 
-    fwd = deposits(pts_s, wts_s, hist_s, flows.matrix, hist_d.means)
-    bwd = deposits(pts_d, wts_d, hist_d, flows.matrix.T, hist_s.means)
+    radius = BRANCH_RADIUS * spacing / factor if coherent else 0.0
+    fwd = deposits(
+        pts_s, wts_s, hist_s, branches(flows.matrix, hist_s.means, hist_d.means, radius), coherent
+    )
+    bwd = deposits(
+        pts_d, wts_d, hist_d, branches(flows.matrix.T, hist_d.means, hist_s.means, radius), coherent
+    )
     blend = np.empty((len(alphas), h, w), np.float32)
     for i, a in enumerate(alphas):
         if a == 0.0:

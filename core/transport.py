@@ -11,59 +11,143 @@ from .fcm import Histogram
 
 @dataclass(frozen=True)
 class Deposits:
-    """Every (pixel, cluster, flow) share of one shape: where it starts, moves and weighs."""
+    """Every moving share of one shape: where it starts, how far it moves, what it weighs."""
 
     y: np.ndarray  # float32 (E,) start row
     x: np.ndarray  # float32 (E,) start column
     dy: np.ndarray  # float32 (E,) full displacement (alpha = 1)
     dx: np.ndarray
-    weight: np.ndarray  # float32 (E,) coverage * membership * f_jk / w_j
+    weight: np.ndarray  # float32 (E,) coverage * membership * share of the flow
+
+
+@dataclass(frozen=True)
+class Branches:
+    """The flows of each cluster, grouped into branches that move the same way."""
+
+    cluster: np.ndarray  # (B,) source cluster of each branch, sorted
+    ratio: np.ndarray  # (B,) its share of the cluster: sum of f_jk / w_j
+    move: np.ndarray  # (B, 2) its flow-weighted mean displacement
+
+    def count(self, clusters: int) -> np.ndarray:
+        """Number of branches of each cluster."""
+        return np.bincount(self.cluster, minlength=clusters)
+
+
+def branches(
+    plan: np.ndarray, means_from: np.ndarray, means_to: np.ndarray, radius: float
+) -> Branches:
+    """Group each cluster's flows f_jk whose displacements lie within `radius` of each other.
+
+    radius 0 keeps every flow as its own branch: the paper's literal transport.
+    """
+    j_all, k_all = np.nonzero(plan)
+    ratio_all = plan[j_all, k_all] / plan.sum(axis=1)[j_all]
+    move_all = means_to[k_all] - means_from[j_all]
+    if radius <= 0:
+        return Branches(cluster=j_all, ratio=ratio_all, move=move_all)
+    cl, ra, mv = [], [], []
+    bounds = np.searchsorted(j_all, np.arange(plan.shape[0] + 1))
+    for j in range(plan.shape[0]):
+        lo, hi = bounds[j], bounds[j + 1]
+        # Largest flows first, so a branch's centre is set by the bulk of its mass.
+        groups: list[list[float]] = []  # [ratio, weighted dy, weighted dx]
+        for f in lo + np.argsort(-ratio_all[lo:hi], kind="stable"):
+            r, (dy, dx) = ratio_all[f], move_all[f]
+            for g in groups:
+                if (g[1] / g[0] - dy) ** 2 + (g[2] / g[0] - dx) ** 2 <= radius * radius:
+                    g[0] += r
+                    g[1] += r * dy
+                    g[2] += r * dx
+                    break
+            else:
+                groups.append([r, r * dy, r * dx])
+        for r, wy, wx in groups:
+            cl.append(j)
+            ra.append(r)
+            mv.append((wy / r, wx / r))
+    return Branches(
+        cluster=np.array(cl, np.intp), ratio=np.array(ra), move=np.array(mv).reshape(-1, 2)
+    )
 
 
 def deposits(
     points: np.ndarray,
     coverage: np.ndarray,
     hist: Histogram,
-    plan: np.ndarray,
-    means_to: np.ndarray,
+    split: Branches,
+    coherent: bool = True,
 ) -> Deposits:
-    """Split each point's membership of cluster j among j's flows f_jk (rows of `plan`)."""
+    """The shares of every point: its membership of cluster j split among j's branches.
+
+    coherent: where a point's clusters each move one way, move the point as a whole by
+    their membership-weighted displacement instead of scattering it cluster by cluster,
+    so that shapes that only translate, scale or bend stay solid. Clusters whose mass
+    splits (different branches) are still scattered, which is what opens holes and
+    splits pieces.
+    """
     n, k = hist.index.shape
-    cluster = hist.index.ravel()
-    share = (hist.membership * coverage[:, None].astype(np.float32)).ravel()
-    order = np.argsort(cluster, kind="stable")
-    counts = np.bincount(cluster, minlength=plan.shape[0])
-    starts = np.cumsum(counts) - counts
-    j, kk = np.nonzero(plan)
-    ratio = plan[j, kk] / plan.sum(axis=1)[j]  # f_jk / w_j
-    per_flow = counts[j]
-    flow = np.repeat(np.arange(len(j)), per_flow)
-    within = np.arange(len(flow)) - np.repeat(np.cumsum(per_flow) - per_flow, per_flow)
-    entry = order[starts[j][flow] + within]
-    pixel = entry // k
-    move = (means_to[kk] - hist.means[j]).astype(np.float32)
+    c = len(hist.means)
+    nb = split.count(c)
+    first = np.searchsorted(split.cluster, np.arange(c))
+    cov = coverage.astype(np.float32)
+    member = hist.membership
+    parts: list[tuple[np.ndarray, np.ndarray, np.ndarray]] = []  # (pixel, move, weight)
+    scatter = np.ones((n, k), bool)
+    if coherent:
+        one = (nb == 1)[hist.index]
+        m1 = np.where(one, member, 0.0)
+        mass = m1.sum(axis=1)
+        has = mass > 0
+        move1 = split.move[first[hist.index]]  # (n, k, 2) the single branch's move
+        mean = (m1[:, :, None] * move1).sum(axis=1)[has] / mass[has, None]
+        parts.append((np.flatnonzero(has), mean, (cov * mass)[has]))
+        scatter = ~one
+    # Scattered (point, slot) entries, repeated once per branch of their cluster.
+    pix, slot = np.nonzero(scatter)
+    cl = hist.index[pix, slot]
+    reps = nb[cl]
+    e_pix = np.repeat(pix, reps)
+    e_w = np.repeat(cov[pix] * member[pix, slot], reps)
+    within = np.arange(len(e_pix)) - np.repeat(np.cumsum(reps) - reps, reps)
+    br = np.repeat(first[cl], reps) + within
+    parts.append((e_pix, split.move[br], e_w * split.ratio[br]))
+    pixel = np.concatenate([p[0] for p in parts])
+    move = np.concatenate([p[1] for p in parts]).astype(np.float32)
     return Deposits(
         y=points[pixel, 0].astype(np.float32),
         x=points[pixel, 1].astype(np.float32),
-        dy=move[flow, 0],
-        dx=move[flow, 1],
-        weight=(share[entry] * ratio[flow]).astype(np.float32),
+        dy=move[:, 0],
+        dx=move[:, 1],
+        weight=np.concatenate([p[2] for p in parts]).astype(np.float32),
     )
 
 
-def _nearest(
+def _bilinear(
     dep: Deposits, t: float, gain: float, shape: tuple[int, int]
 ) -> tuple[np.ndarray, np.ndarray]:
-    """Flat indices and weights of the deposits moved by t, each dropped on its nearest pixel.
-
-    Nearest-pixel drops cost a quarter of bilinear ones; the blend is smoothed at the
-    cluster scale afterwards, which hides the quantisation.
-    """
+    """Flat indices and weights of a bilinear (sub-pixel) splat of the deposits moved by t."""
     h, w = shape
-    y = np.rint(dep.y + np.float32(t) * dep.dy).astype(np.intp)
-    x = np.rint(dep.x + np.float32(t) * dep.dx).astype(np.intp)
-    ok = (y >= 0) & (y < h) & (x >= 0) & (x < w)
-    return (y * w + x)[ok], dep.weight[ok] * np.float32(gain)
+    y = dep.y + np.float32(t) * dep.dy
+    x = dep.x + np.float32(t) * dep.dx
+    y0 = np.floor(y)
+    x0 = np.floor(x)
+    fy = y - y0
+    fx = x - x0
+    y0 = y0.astype(np.intp)
+    x0 = x0.astype(np.intp)
+    wt = dep.weight * np.float32(gain)
+    idx, wts = [], []
+    for oy, ox, wy, wx in (
+        (0, 0, 1 - fy, 1 - fx),
+        (0, 1, 1 - fy, fx),
+        (1, 0, fy, 1 - fx),
+        (1, 1, fy, fx),
+    ):
+        yy, xx = y0 + oy, x0 + ox
+        ok = (yy >= 0) & (yy < h) & (xx >= 0) & (xx < w)
+        idx.append((yy * w + xx)[ok])
+        wts.append((wt * wy * wx)[ok])
+    return np.concatenate(idx), np.concatenate(wts)
 
 
 def blend_frame(
@@ -73,11 +157,11 @@ def blend_frame(
     h, w = shape
     parts_i, parts_w = [], []
     if alpha < 1.0:
-        i, wt = _nearest(forward, alpha, 1.0 - alpha, shape)
+        i, wt = _bilinear(forward, alpha, 1.0 - alpha, shape)
         parts_i.append(i)
         parts_w.append(wt)
     if alpha > 0.0:
-        i, wt = _nearest(backward, 1.0 - alpha, alpha, shape)
+        i, wt = _bilinear(backward, 1.0 - alpha, alpha, shape)
         parts_i.append(i)
         parts_w.append(wt)
     img = np.bincount(np.concatenate(parts_i), np.concatenate(parts_w), minlength=h * w)
