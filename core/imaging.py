@@ -72,7 +72,7 @@ def contact_sheet(
     t, h, w = np.asarray(rows_of_frames[0]).shape
     pick = pick_columns(t, columns)
     # Integer up/down sampling keeps single-pixel defects visible on the sheet.
-    cell = cell or max(96, min(192, max(h, w)))
+    cell = cell or max(96, min(256, max(h, w)))
     step = max(1, int(np.ceil(max(h, w) / cell)))
     up = max(1, cell // max(h, w)) if step == 1 else 1
     ch, cw = -(-h // step) * up, -(-w // step) * up

@@ -13,10 +13,20 @@ Run `python -m core.quality --out out/quality` for a table of every metric, EMM 
 
 from __future__ import annotations
 
+import argparse
+import json
+import sys
+import time
 from collections.abc import Callable
+from pathlib import Path
 
 import numpy as np
 from scipy import ndimage
+
+from .imaging import contact_sheet, save_png
+from .morph import morph
+from .samples import pairs
+from .sdf import sdf_morph
 
 EIGHT = np.ones((3, 3), bool)
 # Frame-to-frame pop-up tolerance: a piece must touch the previous frame dilated by L/128.
@@ -133,22 +143,75 @@ def popups(frames: np.ndarray, radius: int | None = None) -> int:
 
 
 def _inner(frames: np.ndarray, alphas: np.ndarray | None) -> np.ndarray:
-    """The frames strictly between the ends (the inputs themselves are not judged)."""
-    masks = as_masks(frames)
+    """Which frames lie strictly between the ends (the inputs themselves are not judged)."""
+    n = len(frames)
     if alphas is None:
-        return masks[1:-1]
+        return (np.arange(n) > 0) & (np.arange(n) < n - 1)
     a = np.asarray(alphas)
-    return masks[(a > 0) & (a < 1)]
+    return (a > 0) & (a < 1)
+
+
+def small_pieces(frames: np.ndarray, min_size: float, alphas: np.ndarray | None = None) -> int:
+    """Pieces smaller than `min_size`, summed over the intermediate frames (per frame)."""
+    masks = as_masks(frames)[_inner(frames, alphas)]
+    return sum(int(np.count_nonzero(piece_sizes(m) < min_size)) for m in masks)
+
+
+def small_holes(frames: np.ndarray, min_size: float, alphas: np.ndarray | None = None) -> int:
+    """Enclosed holes smaller than `min_size`, summed over the intermediate frames (per frame)."""
+    masks = as_masks(frames)[_inner(frames, alphas)]
+    return sum(int(np.count_nonzero(hole_sizes(m) < min_size)) for m in masks)
+
+
+def hole_mask(mask: np.ndarray) -> np.ndarray:
+    """The enclosed holes of one mask: background not 4-connected to the canvas border."""
+    m = np.asarray(mask, bool)
+    return ndimage.binary_fill_holes(m) & ~m
+
+
+# (t, y, x) structures: 8- or 4-connected within a frame, the same pixel across frames.
+_TUBE_8 = np.zeros((3, 3, 3), bool)
+_TUBE_8[1] = True
+_TUBE_8[0, 1, 1] = _TUBE_8[2, 1, 1] = True
+_TUBE_4 = ndimage.generate_binary_structure(3, 1)
+
+
+def _small_tubes(
+    volume: np.ndarray, structure: np.ndarray, min_size: float, inner: np.ndarray
+) -> int:
+    """Space-time components that are below min_size in every frame and never reach an end."""
+    labels, n = ndimage.label(volume, structure)
+    if n == 0:
+        return 0
+    t = np.broadcast_to(np.arange(len(volume))[:, None, None], volume.shape)
+    on = labels > 0
+    lab, frame = labels[on], t[on]
+    # Largest cross-section of each component, and whether it lives in an end frame.
+    per_frame = np.zeros((n + 1, len(volume)), np.int64)
+    np.add.at(per_frame, (lab, frame), 1)
+    biggest = per_frame.max(axis=1)[1:]
+    at_end = (per_frame[:, ~inner] > 0).any(axis=1)[1:]
+    return int(np.count_nonzero((biggest < min_size) & ~at_end))
 
 
 def specks(frames: np.ndarray, min_size: float, alphas: np.ndarray | None = None) -> int:
-    """Pieces smaller than `min_size`, summed over the intermediate frames."""
-    return sum(int(np.count_nonzero(piece_sizes(m) < min_size)) for m in _inner(frames, alphas))
+    """Specks: pieces that stay below `min_size` for their whole life (tracked over frames).
+
+    A piece is followed through the frames by pixel overlap, so a feature that grows from
+    a point or shrinks to nothing (a dot that vanishes) is not a speck, but a blob that
+    flickers into a few frames is. A fragment torn off a larger piece shows in the piece
+    counts instead (it is connected to its parent in the frame before).
+    """
+    return _small_tubes(as_masks(frames), _TUBE_8, min_size, _inner(frames, alphas))
 
 
 def pinholes(frames: np.ndarray, min_size: float, alphas: np.ndarray | None = None) -> int:
-    """Enclosed holes smaller than `min_size`, summed over the intermediate frames."""
-    return sum(int(np.count_nonzero(hole_sizes(m) < min_size)) for m in _inner(frames, alphas))
+    """Pinholes: enclosed holes that stay below `min_size` for their whole life (tracked).
+
+    A hole that opens from a point and grows, or closes by shrinking, is not a pinhole.
+    """
+    holes = np.stack([hole_mask(m) for m in as_masks(frames)])
+    return _small_tubes(holes, _TUBE_4, min_size, _inner(frames, alphas))
 
 
 def hole_changes(frames: np.ndarray, min_size: float) -> int:
@@ -314,6 +377,8 @@ def evaluate(
         "popups": popups(frames),
         "specks": specks(frames, small, alphas),
         "pinholes": pinholes(frames, small, alphas),
+        "small_pieces": small_pieces(frames, small, alphas),
+        "small_holes": small_holes(frames, small, alphas),
         "hole_changes": int(np.abs(np.diff(holes)).sum()),
         "hole_change_bound": hole_change_bound(s, d, small),
         "perimeter_ratio": perimeter_ratio(frames, alphas, s, d),
@@ -325,25 +390,162 @@ def evaluate(
     }
 
 
-def failures(metrics: dict, baseline: dict | None = None) -> list[str]:
-    """The bounds of the title-grade issue that `metrics` breaks, as short messages.
+def failures(metrics: dict, baseline: dict | None = None) -> dict[str, str]:
+    """The bounds of the title-grade issue that `metrics` breaks: metric key -> message.
 
     baseline: sdf_morph's metrics on the same pair, for the temporal-stability bound. Where
     sdf_morph is degenerate (empty frames or pop-ups) its stability is no reference and
     the bound is not checked; compare with `stability_floor` by eye.
     """
-    out = []
+    out = {}
     for key in ("area_error", "empty_frames", "popups", "specks", "pinholes", "perimeter_ratio"):
         if metrics[key] > BOUNDS[key]:
-            out.append(f"{key} {metrics[key]:.3g} > {BOUNDS[key]:g}")
+            out[key] = f"{key} {metrics[key]:.3g} > {BOUNDS[key]:g}"
     if not metrics["ends_exact"]:
-        out.append("end frames differ from the inputs")
+        out["ends_exact"] = "end frames differ from the inputs"
     if metrics["hole_changes"] > metrics["hole_change_bound"]:
-        out.append(f"hole_changes {metrics['hole_changes']} > {metrics['hole_change_bound']}")
+        out["hole_changes"] = (
+            f"hole_changes {metrics['hole_changes']} > {metrics['hole_change_bound']}"
+        )
     if metrics["rigid_iou"] is not None and metrics["rigid_iou"] < BOUNDS["rigid_iou"]:
-        out.append(f"rigid_iou {metrics['rigid_iou']:.3f} < {BOUNDS['rigid_iou']:g}")
+        out["rigid_iou"] = f"rigid_iou {metrics['rigid_iou']:.3f} < {BOUNDS['rigid_iou']:g}"
     if baseline is not None and not (baseline["empty_frames"] or baseline["popups"]):
         limit = BOUNDS["stability_vs_sdf"] * baseline["stability"]
         if metrics["stability"] > limit:
-            out.append(f"stability {metrics['stability']:.3f} > {limit:.3f} (1.2 x sdf)")
+            out["stability"] = f"stability {metrics['stability']:.3f} > {limit:.3f} (1.2 x sdf)"
     return out
+
+
+# ---------------------------------------------------------------------------- runner
+
+# Table columns: (header, metrics key, format).
+COLUMNS = (
+    ("area", "area_error", "{:.3f}"),
+    ("ends", "ends_exact", "{}"),
+    ("empty", "empty_frames", "{}"),
+    ("popup", "popups", "{}"),
+    ("speck", "specks", "{}"),
+    ("pinhl", "pinholes", "{}"),
+    ("small", "small_pieces", "{}"),
+    ("smhol", "small_holes", "{}"),
+    ("holeΔ", "hole_changes", "{}"),
+    ("perim", "perimeter_ratio", "{:.3f}"),
+    ("iou", "rigid_iou", "{:.3f}"),
+    ("stab", "stability", "{:.3f}"),
+)
+
+
+def _cell(metrics: dict, key: str, fmt: str) -> str:
+    value = metrics[key]
+    if value is None:
+        return "-"
+    if isinstance(value, bool):
+        return "ok" if value else "NO"
+    text = fmt.format(value)
+    if key == "hole_changes":
+        text += f"/{metrics['hole_change_bound']}"
+    return text
+
+
+def table_rows(name: str, runs: dict[str, dict]) -> list[list[str]]:
+    """Rows of the side-by-side table for one pair; a failed bound is marked with '!'."""
+    rows = []
+    base = runs.get("sdf")
+    for method, m in runs.items():
+        bad = failures(m, base if method != "sdf" else None)
+        cells = [name, method]
+        cells += [_cell(m, key, fmt) + ("!" if key in bad else "") for _, key, fmt in COLUMNS]
+        cells += [
+            f"{m['stability_floor']:.3f}",
+            _runs(np.array(m["pieces"])),
+            _runs(np.array(m["holes"])),
+            f"{m['seconds']:.2f}",
+        ]
+        rows.append(cells)
+    return rows
+
+
+HEADERS = ["pair", "method", *(c[0] for c in COLUMNS), "floor", "pieces", "holes", "sec"]
+
+
+def format_table(rows: list[list[str]]) -> str:
+    """Align rows under HEADERS as plain text."""
+    widths = [max(len(r[i]) for r in [HEADERS, *rows]) for i in range(len(HEADERS))]
+    lines = ["  ".join(h.ljust(w) for h, w in zip(HEADERS, widths, strict=True))]
+    lines += ["  ".join(c.ljust(w) for c, w in zip(r, widths, strict=True)) for r in rows]
+    return "\n".join(lines)
+
+
+def run_pair(pair, size: int, frames: int, morph_kwargs: dict | None = None):
+    """Morph one pair by EMM and by sdf_morph; return (metrics per method, results)."""
+    s, d = pair.masks(size)
+    ideal = None if pair.ideal is None else (lambda a: pair.ideal(size, a))
+    runs, results = {}, {}
+    for method, fn in (
+        ("emm", lambda: morph(s, d, frames, **(morph_kwargs or {}))),
+        ("sdf", lambda: sdf_morph(s, d, frames)),
+    ):
+        t0 = time.perf_counter()
+        result = fn()
+        seconds = time.perf_counter() - t0
+        m = evaluate(result, s, d, ideal)
+        m["seconds"] = seconds
+        runs[method], results[method] = m, result
+    return runs, results
+
+
+def pair_sheet(name: str, results: dict, columns: int = 8) -> np.ndarray:
+    """Contact sheet of one pair: EMM blend, EMM final frames, SDF frames."""
+    emm, sdf = results["emm"], results["sdf"]
+    alphas = [f"a={a:.2f}" for a in emm.alphas]
+    return contact_sheet(
+        [emm.blend, emm.frames, sdf.frames],
+        ["EMM blend", "EMM frames", "SDF frames"],
+        columns=columns,
+        column_labels=alphas,
+        title=name,
+    )
+
+
+def main(argv: list[str] | None = None) -> int:
+    """The quality runner: a table of every metric per pair and method, and contact sheets."""
+    known = pairs()
+    ap = argparse.ArgumentParser(prog="python -m core.quality", description=main.__doc__)
+    ap.add_argument("--out", default="out/quality", help="folder for sheets and metrics.json")
+    ap.add_argument("--size", type=int, default=256, help="canvas side in pixels")
+    ap.add_argument("--frames", type=int, default=24, help="frames per morph")
+    ap.add_argument(
+        "--pairs",
+        nargs="+",
+        default=list(known),
+        metavar="NAME",
+        help=f"pairs to run (default all): {' '.join(known)}",
+    )
+    ap.add_argument("--no-sheets", action="store_true", help="print the table only")
+    args = ap.parse_args(argv)
+    unknown = [p for p in args.pairs if p not in known]
+    if unknown:
+        ap.error(f"unknown pair(s) {', '.join(unknown)}; known: {' '.join(known)}")
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    rows, everything = [], {}
+    for name in args.pairs:
+        runs, results = run_pair(known[name], args.size, args.frames)
+        rows += table_rows(name, runs)
+        everything[name] = runs
+        if not args.no_sheets:
+            save_png(out / f"{name}.png", pair_sheet(name, results))
+        secs = ", ".join(f"{k} {v['seconds']:.2f} s" for k, v in runs.items())
+        print(f"{name}: {secs}", file=sys.stderr, flush=True)
+    print(
+        f"{args.size}x{args.size}, {args.frames} frames. '!': breaks a bound of the title-grade "
+        "issue (stab: > 1.2 x sdf, where sdf has no empty frame or pop-up). floor: the least "
+        "stab any morph can have. pieces/holes: per-frame counts, repeats collapsed."
+    )
+    print(format_table(rows))
+    (out / "metrics.json").write_text(json.dumps(everything, indent=1))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
