@@ -1,0 +1,123 @@
+"""The command line: ``blender -b file.blend -c emm bake --source A --target B ...``."""
+
+from __future__ import annotations
+
+import argparse
+from dataclasses import replace
+
+import bpy
+
+from . import transition
+from .operators import user_error
+from .runner import MorphTask
+from .settings import Settings
+
+COMMAND = "emm"
+_handle = None
+
+
+def _parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(
+        prog=f"blender -b FILE.blend -c {COMMAND}",
+        description="Earth Mover's Morphing transitions, headless.",
+    )
+    sub = p.add_subparsers(dest="action", required=True)
+    bake = sub.add_parser("bake", help="morph one object into another, then save the file")
+    bake.add_argument("--source", required=True, help="name of the object shown before")
+    bake.add_argument("--target", required=True, help="name of the object shown after")
+    bake.add_argument("--start", type=int, help="first frame of the transition")
+    bake.add_argument("--length", type=int, help="frames in the transition")
+    bake.add_argument("--name", help="name of the transition (default Source_to_Target)")
+    bake.add_argument("--resolution", type=int, help="long side of the frames in pixels")
+    bake.add_argument("--clusters", type=int)
+    bake.add_argument("--nor-weight", type=float)
+    bake.add_argument("--smoothness", type=float)
+    bake.add_argument("--seed", type=int)
+    bake.add_argument(
+        "--easing", choices=["LINEAR", "EASE_IN", "EASE_OUT", "EASE_IN_OUT", "BEZIER"]
+    )
+    bake.add_argument("--shader", choices=["PRINCIPLED", "EMISSION"])
+    bake.add_argument("--output", help="folder for the frames (default //emm/)")
+    rebake = sub.add_parser("rebake", help="bake a result again with its stored settings")
+    rebake.add_argument("--result", required=True, help="name of the result plane")
+    for q in (bake, rebake):
+        q.add_argument("--no-save", action="store_true", help="do not save the .blend after")
+    return p
+
+
+def _bake_settings(args) -> Settings:
+    s = Settings.from_pg(bpy.context.scene.emm_settings)
+    over = {
+        "start": args.start,
+        "length": args.length,
+        "name": args.name,
+        "resolution": args.resolution,
+        "clusters": args.clusters,
+        "nor_weight": args.nor_weight,
+        "smoothness": args.smoothness,
+        "seed": args.seed,
+        "easing": args.easing,
+        "shader": args.shader,
+        "output_dir": args.output,
+    }
+    s = replace(s, **{k: v for k, v in over.items() if v is not None})
+    if args.resolution is not None:
+        s = replace(s, resolution_mode="FIXED")
+    return s
+
+
+def _progress(fraction: float, status: str) -> None:
+    print(f"emm: {fraction:4.0%} {status}", flush=True)
+
+
+def execute(argv: list[str]) -> int:
+    """Run the command with `argv` (the words after ``-c emm``); return the exit code."""
+    try:
+        args = _parser().parse_args(argv)
+    except SystemExit as exc:  # argparse exits on --help and on errors
+        return int(exc.code or 0)
+    context = bpy.context
+    try:
+        if args.action == "bake":
+            src, tgt = transition.find_inputs(context, args.source, args.target)
+            plan = transition.plan(context, src, tgt, _bake_settings(args))
+            plane = None
+        else:
+            plane = transition.result_of(context, args.result)
+            plan = transition.plan_rebake(context, plane)
+        MorphTask(plan.job).run(progress=_progress)
+        plane = transition.apply(context, plan, plane)
+    except Exception as exc:
+        msg = user_error(exc)
+        if msg is None:
+            raise
+        print(f"emm: error: {msg}", flush=True)
+        return 1
+    if plan.warning:
+        print(f"emm: warning: {plan.warning}", flush=True)
+    print(f"emm: baked {plane.name!r}: {plan.settings.length} frames in {plan.folder_path}")
+    if not args.no_save:
+        if not bpy.data.filepath:
+            print(
+                "emm: error: the file has never been saved, so it cannot be saved in place; "
+                "open a saved .blend or pass --no-save",
+                flush=True,
+            )
+            return 1
+        bpy.ops.wm.save_mainfile()
+        print(f"emm: saved {bpy.data.filepath}", flush=True)
+    return 0
+
+
+def register() -> None:
+    """Register the ``emm`` command line."""
+    global _handle
+    _handle = bpy.utils.register_cli_command(COMMAND, execute)
+
+
+def unregister() -> None:
+    """Undo register()."""
+    global _handle
+    if _handle is not None:
+        bpy.utils.unregister_cli_command(_handle)
+        _handle = None

@@ -1,0 +1,85 @@
+"""Differences between Blender 4.2 LTS and 5.0 in one place, so the rest reads the same."""
+
+from __future__ import annotations
+
+import bpy
+
+# Blender's frame range (MINAFRAME / MAXAFRAME in DNA_scene_types.h).
+MIN_FRAME = -1048574
+MAX_FRAME = 1048574
+
+
+def eevee_engine_id() -> str:
+    """The render engine id of EEVEE: 'BLENDER_EEVEE_NEXT' in 4.2-4.x, 'BLENDER_EEVEE' in 5.0."""
+    return "BLENDER_EEVEE" if bpy.app.version >= (5, 0, 0) else "BLENDER_EEVEE_NEXT"
+
+
+def set_alpha_blended(material: bpy.types.Material) -> None:
+    """Make EEVEE blend the alpha (surface_render_method from 4.2; blend_method in 4.2)."""
+    if hasattr(material, "surface_render_method"):
+        material.surface_render_method = "BLENDED"
+    # 4.2 still reads blend_method for the legacy paths (and Workbench); 5.0 dropped it.
+    if bpy.app.version < (4, 3, 0) and hasattr(material, "blend_method"):
+        material.blend_method = "BLEND"
+
+
+def action_fcurves(id_data: bpy.types.ID) -> list:
+    """The F-curves animating `id_data`: its slot's channelbag (layered) or action.fcurves."""
+    anim = id_data.animation_data
+    if anim is None or anim.action is None:
+        return []
+    action = anim.action
+    if getattr(action, "is_action_layered", False) or not hasattr(action, "fcurves"):
+        from bpy_extras import anim_utils
+
+        slot = getattr(anim, "action_slot", None)
+        if slot is None:
+            return []
+        bag = anim_utils.action_get_channelbag_for_slot(action, slot)
+        return list(bag.fcurves) if bag is not None else []
+    return list(action.fcurves)
+
+
+def remove_fcurves(id_data: bpy.types.ID, data_paths: set[str]) -> None:
+    """Delete the F-curves of `id_data` whose data path is in `data_paths`."""
+    anim = id_data.animation_data
+    if anim is None or anim.action is None:
+        return
+    action = anim.action
+    if getattr(action, "is_action_layered", False) or not hasattr(action, "fcurves"):
+        from bpy_extras import anim_utils
+
+        bag = anim_utils.action_get_channelbag_for_slot(action, anim.action_slot)
+        owner = bag.fcurves if bag is not None else None
+    else:
+        owner = action.fcurves
+    if owner is None:
+        return
+    for fc in [fc for fc in owner if fc.data_path in data_paths]:
+        owner.remove(fc)
+
+
+def action_is_empty(action: bpy.types.Action) -> bool:
+    """True when the action animates nothing (no F-curve in any layer or the legacy list)."""
+    if getattr(action, "is_action_layered", False) or not hasattr(action, "fcurves"):
+        for layer in action.layers:
+            for strip in layer.strips:
+                for bag in strip.channelbags:
+                    if len(bag.fcurves):
+                        return False
+        return True
+    return len(action.fcurves) == 0
+
+
+def sequencer_strips(scene: bpy.types.Scene):
+    """The top-level strips of the scene's sequencer (`strips` in 5.0, `sequences` in 4.2)."""
+    ed = scene.sequence_editor
+    if ed is None:
+        return None
+    return ed.strips if hasattr(ed, "strips") else ed.sequences
+
+
+def path_options() -> set[str]:
+    """Options of a path property that may hold '//' paths (5.0 warns without the flag)."""
+    known = "is_path_supports_blend_relative" in bpy.types.Property.bl_rna.properties
+    return {"PATH_SUPPORTS_BLEND_RELATIVE"} if known else set()

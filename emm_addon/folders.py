@@ -1,0 +1,68 @@
+"""Output folders: where frames go, and replacing a folder of frames in one step (no bpy)."""
+
+from __future__ import annotations
+
+import os
+import shutil
+import uuid
+from pathlib import Path
+
+
+class FolderError(Exception):
+    """The output folder cannot be used; the message says why and what to do."""
+
+
+def staging_dir(final: Path) -> Path:
+    """Create and return a fresh hidden folder beside `final` to write new frames into."""
+    parent = final.parent
+    if not parent.exists():
+        grand = parent.parent
+        if not grand.is_dir():
+            raise FolderError(
+                f"the output folder {str(parent)!r} does not exist and neither does "
+                f"its parent: create it or pick another folder"
+            )
+        try:
+            parent.mkdir()
+        except OSError as exc:
+            raise FolderError(
+                f"cannot create the output folder {str(parent)!r}: {exc.strerror or exc}"
+            ) from None
+    if not parent.is_dir():
+        raise FolderError(f"the output path {str(parent)!r} is not a folder")
+    staging = parent / f".{final.name}.new-{uuid.uuid4().hex[:8]}"
+    try:
+        staging.mkdir()
+        # Root may create folders anywhere; a test write finds read-only file systems too.
+        probe = staging / ".probe"
+        probe.write_bytes(b"")
+        probe.unlink()
+    except OSError as exc:
+        shutil.rmtree(staging, ignore_errors=True)
+        raise FolderError(
+            f"cannot write frames into {str(parent)!r}: {exc.strerror or exc} "
+            f"(read-only?): pick a writable output folder"
+        ) from None
+    return staging
+
+
+def swap_in(staging: Path, final: Path) -> None:
+    """Replace `final` by `staging` with renames only, so readers never see half a sequence."""
+    old = None
+    if final.exists():
+        old = final.parent / f".{final.name}.old-{uuid.uuid4().hex[:8]}"
+        os.replace(final, old)
+    try:
+        os.replace(staging, final)
+    except OSError:
+        if old is not None:
+            os.replace(old, final)
+        raise
+    if old is not None:
+        shutil.rmtree(old, ignore_errors=True)
+
+
+def discard(staging: Path | None) -> None:
+    """Delete an unfinished staging folder (cancelled or failed bake)."""
+    if staging is not None:
+        shutil.rmtree(staging, ignore_errors=True)

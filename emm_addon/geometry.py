@@ -1,0 +1,76 @@
+"""Read evaluated object geometry and colours from Blender (modifiers, bevel, extrude included)."""
+
+from __future__ import annotations
+
+import bpy
+import numpy as np
+
+from .raster import dominant_normal
+
+
+def world_triangles(obj: bpy.types.Object, depsgraph: bpy.types.Depsgraph) -> np.ndarray:
+    """The evaluated object's filled triangles in world space, shape (N, 3, 3)."""
+    ev = obj.evaluated_get(depsgraph)
+    mesh = ev.to_mesh()
+    try:
+        if mesh is None:
+            return np.zeros((0, 3, 3))
+        mesh.calc_loop_triangles()
+        co = np.empty(len(mesh.vertices) * 3, np.float32)
+        mesh.vertices.foreach_get("co", co)
+        idx = np.empty(len(mesh.loop_triangles) * 3, np.int32)
+        mesh.loop_triangles.foreach_get("vertices", idx)
+    finally:
+        ev.to_mesh_clear()
+    m = np.array(ev.matrix_world, dtype=np.float64)
+    world = co.reshape(-1, 3).astype(np.float64) @ m[:3, :3].T + m[:3, 3]
+    return world[idx.reshape(-1, 3)]
+
+
+def object_normal(obj: bpy.types.Object, triangles: np.ndarray) -> np.ndarray | None:
+    """The normal of the plane the object lies in (text and curves: their local Z axis)."""
+    if obj.type in {"FONT", "CURVE"}:
+        z = np.array(obj.matrix_world.to_3x3().col[2], dtype=np.float64)
+        return z / np.linalg.norm(z) if np.linalg.norm(z) > 0 else None
+    return dominant_normal(triangles) if len(triangles) else None
+
+
+def object_axis_x(obj: bpy.types.Object) -> np.ndarray:
+    """The object's local X axis in world space (the canvas's image x follows it)."""
+    return np.array(obj.matrix_world.to_3x3().col[0], dtype=np.float64)
+
+
+def object_plane_point(obj: bpy.types.Object, triangles: np.ndarray) -> np.ndarray:
+    """A point of the object's plane: its origin (text, curves) or its area centroid (meshes)."""
+    if obj.type == "MESH" and len(triangles):
+        cross = np.cross(triangles[:, 1] - triangles[:, 0], triangles[:, 2] - triangles[:, 0])
+        area = np.linalg.norm(cross, axis=1)
+        if area.sum() > 0:
+            return (triangles.mean(axis=1) * area[:, None]).sum(axis=0) / area.sum()
+    return np.array(obj.matrix_world.translation, dtype=np.float64)
+
+
+def _principled_color(material: bpy.types.Material) -> tuple[float, float, float] | None:
+    tree = material.node_tree
+    if tree is None:
+        return None
+    for node in tree.nodes:
+        if node.type == "BSDF_PRINCIPLED":
+            sock = node.inputs["Base Color"]
+            if not sock.is_linked:
+                return tuple(sock.default_value)[:3]
+        elif node.type == "EMISSION":
+            sock = node.inputs["Color"]
+            if not sock.is_linked:
+                return tuple(sock.default_value)[:3]
+    return None
+
+
+def object_color(obj: bpy.types.Object) -> tuple[float, float, float]:
+    """The object's base colour (linear RGB): its material's Principled or display colour."""
+    mat = obj.active_material
+    if mat is None:
+        # Blender renders objects without a material in a light grey.
+        return (0.8, 0.8, 0.8)
+    col = _principled_color(mat)
+    return col if col is not None else tuple(mat.diffuse_color)[:3]

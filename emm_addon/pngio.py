@@ -1,0 +1,46 @@
+"""Write RGBA PNG frames through Blender's own image API (no Pillow inside Blender)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import bpy
+import numpy as np
+
+FRAME_PREFIX = "emm_"
+FRAME_DIGITS = 4
+
+
+def frame_name(index: int) -> str:
+    """File name of frame `index` (0-based); numbered from 1 as Blender's image sequences expect."""
+    return f"{FRAME_PREFIX}{index + 1:0{FRAME_DIGITS}d}.png"
+
+
+def linear_to_srgb(c: np.ndarray) -> np.ndarray:
+    """sRGB transfer function, so colours survive the PNG's 8-bit sRGB encoding."""
+    c = np.clip(c, 0.0, 1.0)
+    return np.where(c <= 0.0031308, 12.92 * c, 1.055 * np.power(c, 1 / 2.4) - 0.055)
+
+
+class FrameWriter:
+    """Writes coverage frames as straight-alpha RGBA PNGs of one colour each, one call per frame."""
+
+    def __init__(self, width: int, height: int) -> None:
+        self.image = bpy.data.images.new("EMM frame writer", width, height, alpha=True)
+        self.image.file_format = "PNG"
+        self.buffer = np.empty((height, width, 4), np.float32)
+
+    def write(self, path: Path, coverage: np.ndarray, color_linear: np.ndarray) -> None:
+        """Save one frame: colour everywhere (no dark fringe when filtered), alpha = coverage."""
+        self.buffer[..., :3] = linear_to_srgb(np.asarray(color_linear, np.float64)[:3])
+        # Blender's pixel rows start at the bottom; masks start at the top.
+        self.buffer[..., 3] = coverage[::-1]
+        self.image.pixels.foreach_set(self.buffer.ravel())
+        self.image.filepath_raw = str(path)
+        self.image.save()
+
+    def close(self) -> None:
+        """Remove the scratch image from the file's data."""
+        if self.image is not None:
+            bpy.data.images.remove(self.image)
+            self.image = None

@@ -1,0 +1,164 @@
+"""EMM_PG_settings: the bake settings, on the scene (next bake) and on each result (re-bake)."""
+
+from __future__ import annotations
+
+import bpy
+from bpy.props import (
+    BoolProperty,
+    EnumProperty,
+    FloatProperty,
+    FloatVectorProperty,
+    IntProperty,
+    PointerProperty,
+    StringProperty,
+)
+
+from .compat import path_options
+from .settings import DEFAULT_OUTPUT
+
+SHAPE_TYPES = {"FONT", "CURVE", "MESH"}
+
+
+def _is_shape(_self, obj: bpy.types.Object) -> bool:
+    return obj.type in SHAPE_TYPES
+
+
+class EMM_PG_settings(bpy.types.PropertyGroup):
+    """Settings of one Earth Mover's Morphing transition."""
+
+    source: PointerProperty(
+        name="Source",
+        type=bpy.types.Object,
+        poll=_is_shape,
+        description="The object shown before the transition",
+    )
+    target: PointerProperty(
+        name="Target",
+        type=bpy.types.Object,
+        poll=_is_shape,
+        description="The object shown after the transition",
+    )
+    name: StringProperty(
+        name="Name", default="", description="Name of the transition (empty: Source_to_Target)"
+    )
+    start: IntProperty(
+        name="Start",
+        default=1,
+        min=-1048574,
+        max=1048574,
+        description="First frame of the transition",
+    )
+    length: IntProperty(
+        name="Length", default=24, min=2, max=1000, description="Number of frames of the transition"
+    )
+    easing: EnumProperty(
+        name="Easing",
+        default="LINEAR",
+        items=[
+            ("LINEAR", "Linear", "Constant speed"),
+            ("EASE_IN", "Ease In", "Start slowly"),
+            ("EASE_OUT", "Ease Out", "End slowly"),
+            ("EASE_IN_OUT", "Ease In-Out", "Start and end slowly"),
+            ("BEZIER", "Bezier", "A quick start and a long soft landing (CSS 'ease')"),
+        ],
+    )
+    resolution_mode: EnumProperty(
+        name="Resolution",
+        default="FIXED",
+        items=[
+            ("FIXED", "Fixed", "Long side of the frames in pixels"),
+            ("RENDER", "Render", "Long side of the scene's render resolution"),
+        ],
+    )
+    resolution: IntProperty(
+        name="Pixels",
+        default=1024,
+        min=16,
+        max=8192,
+        description="Long side of the frames in pixels",
+    )
+    clusters: IntProperty(
+        name="Clusters",
+        default=200,
+        min=1,
+        max=5000,
+        description="Fuzzy clusters per shape: more follow finer detail",
+    )
+    nor_weight: FloatProperty(
+        name="Outside Cost",
+        default=0.2,
+        min=0.0,
+        soft_max=2.0,
+        description="Cost of moving through empty space (lambda_NOR)",
+    )
+    smoothness: FloatProperty(
+        name="Smoothness",
+        default=1.0,
+        min=0.0,
+        soft_max=5.0,
+        description="Graph-cut smoothness: higher removes more specks",
+    )
+    dither: BoolProperty(
+        name="Soft Edges",
+        default=True,
+        description="Anti-alias the boundary with the blend (dithering)",
+    )
+    seed: IntProperty(name="Seed", default=0, min=0, description="Fixes the clustering")
+    use_object_colors: BoolProperty(
+        name="Object Colours",
+        default=True,
+        description="Take the colours from the source's and target's materials",
+    )
+    source_color: FloatVectorProperty(
+        name="From", subtype="COLOR", size=3, min=0.0, max=1.0, default=(1.0, 1.0, 1.0)
+    )
+    target_color: FloatVectorProperty(
+        name="To", subtype="COLOR", size=3, min=0.0, max=1.0, default=(1.0, 1.0, 1.0)
+    )
+    shader: EnumProperty(
+        name="Shading",
+        default="PRINCIPLED",
+        items=[
+            ("PRINCIPLED", "Principled", "Lit like the titles' own materials"),
+            ("EMISSION", "Flat", "Emits its colour, unaffected by lights"),
+        ],
+    )
+    output_dir: StringProperty(
+        name="Folder",
+        default=DEFAULT_OUTPUT,
+        subtype="DIR_PATH",
+        options=path_options(),
+        description="Frames go to <folder>/<name>/ ('//': beside the .blend)",
+    )
+    # Set on results only.
+    is_result: BoolProperty(default=False, options={"HIDDEN"})
+    folder: StringProperty(
+        name="Frames",
+        default="",
+        subtype="DIR_PATH",
+        options=path_options(),
+        description="Where the baked frames are",
+    )
+    source_hidden: BoolProperty(default=False, options={"HIDDEN"})
+    source_render_hidden: BoolProperty(default=False, options={"HIDDEN"})
+    target_hidden: BoolProperty(default=False, options={"HIDDEN"})
+    target_render_hidden: BoolProperty(default=False, options={"HIDDEN"})
+
+
+CLASSES = (EMM_PG_settings,)
+
+
+def register() -> None:
+    """Register the settings and attach them to scenes (next bake) and objects (results)."""
+    for cls in CLASSES:
+        bpy.utils.register_class(cls)
+    bpy.types.Scene.emm_settings = PointerProperty(type=EMM_PG_settings)
+    bpy.types.Object.emm = PointerProperty(type=EMM_PG_settings)
+
+
+def unregister() -> None:
+    """Undo register()."""
+    del bpy.types.Object.emm
+    del bpy.types.Scene.emm_settings
+    for cls in reversed(CLASSES):
+        bpy.utils.unregister_class(cls)

@@ -1,0 +1,134 @@
+"""Silhouettes of triangles on a shared canvas in one plane (numpy only, no bpy).
+
+The canvas is a rectangle in a 3-D plane (origin, unit axes u and v, normal n).
+Masks use image order: row 0 is the top of the canvas (largest v).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+# Objects count as parallel when their normals differ by less than this (about 1.8 degrees).
+PARALLEL_COS = 0.9995
+
+
+@dataclass(frozen=True)
+class Canvas:
+    """A pixel grid lying in a plane of world space."""
+
+    origin: np.ndarray  # (3,) a point of the plane
+    u: np.ndarray  # (3,) unit axis, image x (columns)
+    v: np.ndarray  # (3,) unit axis, image y (rows go along -v)
+    normal: np.ndarray  # (3,) unit, u x v
+    u0: float  # plane coordinates of the canvas's lower-left corner
+    v0: float
+    pixel: float  # size of one pixel in world units
+    width: int
+    height: int
+
+    @property
+    def centre(self) -> np.ndarray:
+        """World position of the canvas's centre."""
+        cu = self.u0 + self.width * self.pixel / 2
+        cv = self.v0 + self.height * self.pixel / 2
+        return self.origin + cu * self.u + cv * self.v
+
+    @property
+    def size(self) -> tuple[float, float]:
+        """World size (along u, along v)."""
+        return self.width * self.pixel, self.height * self.pixel
+
+
+def plane_basis(normal: np.ndarray, x_hint: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Unit axes (u, v) of the plane with `normal`, u as close to `x_hint` as possible."""
+    n = normal / np.linalg.norm(normal)
+    u = x_hint - np.dot(x_hint, n) * n
+    if np.linalg.norm(u) < 1e-9:
+        # The hint is along the normal: any axis of the plane will do.
+        alt = np.array([1.0, 0.0, 0.0]) if abs(n[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
+        u = alt - np.dot(alt, n) * n
+    u = u / np.linalg.norm(u)
+    return u, np.cross(n, u)
+
+
+def dominant_normal(triangles: np.ndarray) -> np.ndarray | None:
+    """The area-weighted main direction of the triangles' normals, or None without area."""
+    cross = np.cross(triangles[:, 1] - triangles[:, 0], triangles[:, 2] - triangles[:, 0])
+    if not np.isfinite(cross).all() or np.abs(cross).sum() == 0:
+        return None
+    # Normals of front and back faces point opposite ways; the scatter matrix ignores the sign.
+    scatter = cross.T @ (cross / np.maximum(np.linalg.norm(cross, axis=1, keepdims=True), 1e-30))
+    w, vecs = np.linalg.eigh(scatter)
+    return vecs[:, np.argmax(w)]
+
+
+def project(triangles: np.ndarray, origin: np.ndarray, u: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """Plane coordinates (N, 3, 2) of world triangles (N, 3, 3), projected along the normal."""
+    rel = triangles - origin
+    return np.stack([rel @ u, rel @ v], axis=-1)
+
+
+def projected_area(tris2d: np.ndarray) -> float:
+    """Total unsigned area of 2-D triangles (overlaps counted twice)."""
+    a = tris2d[:, 1] - tris2d[:, 0]
+    b = tris2d[:, 2] - tris2d[:, 0]
+    return float(np.abs(a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]).sum() / 2)
+
+
+def fit_canvas(
+    shapes: list[np.ndarray],
+    origin: np.ndarray,
+    u: np.ndarray,
+    v: np.ndarray,
+    long_side: int,
+    margin: float = 0.05,
+) -> Canvas:
+    """The canvas holding every 2-D triangle set in `shapes`, `margin` of its size on each side."""
+    pts = np.concatenate([s.reshape(-1, 2) for s in shapes])
+    lo, hi = pts.min(axis=0), pts.max(axis=0)
+    extent = hi - lo
+    pad = margin * float(extent.max())
+    lo, extent = lo - pad, extent + 2 * pad
+    pixel = float(extent.max()) / long_side
+    width = max(2, int(np.ceil(extent[0] / pixel - 1e-6)))
+    height = max(2, int(np.ceil(extent[1] / pixel - 1e-6)))
+    # Centre the whole-pixel grid on the shapes.
+    u0 = float(lo[0] + (extent[0] - width * pixel) / 2)
+    v0 = float(lo[1] + (extent[1] - height * pixel) / 2)
+    n = np.cross(u, v)
+    return Canvas(
+        origin=origin, u=u, v=v, normal=n, u0=u0, v0=v0, pixel=pixel, width=width, height=height
+    )
+
+
+def rasterize(tris2d: np.ndarray, canvas: Canvas) -> np.ndarray:
+    """Boolean mask (H, W): pixels whose centre lies in at least one triangle."""
+    mask = np.zeros((canvas.height, canvas.width), bool)
+    # Pixel coordinates: x to the right, y downwards from the top edge.
+    px = (tris2d[..., 0] - canvas.u0) / canvas.pixel
+    py = canvas.height - (tris2d[..., 1] - canvas.v0) / canvas.pixel
+    pts = np.stack([px, py], axis=-1)
+    e1 = pts[:, 1] - pts[:, 0]
+    e2 = pts[:, 2] - pts[:, 0]
+    area2 = e1[:, 0] * e2[:, 1] - e1[:, 1] * e2[:, 0]
+    keep = np.abs(area2) > 1e-12
+    for tri, a2 in zip(pts[keep], area2[keep], strict=True):
+        x0 = max(int(np.floor(tri[:, 0].min() - 0.5)), 0)
+        x1 = min(int(np.ceil(tri[:, 0].max() - 0.5)), canvas.width - 1)
+        y0 = max(int(np.floor(tri[:, 1].min() - 0.5)), 0)
+        y1 = min(int(np.ceil(tri[:, 1].max() - 0.5)), canvas.height - 1)
+        if x1 < x0 or y1 < y0:
+            continue
+        xs = np.arange(x0, x1 + 1) + 0.5
+        ys = (np.arange(y0, y1 + 1) + 0.5)[:, None]
+        inside = np.ones((y1 - y0 + 1, x1 - x0 + 1), bool)
+        sign = 1.0 if a2 > 0 else -1.0
+        for i in range(3):
+            ax, ay = tri[i]
+            bx, by = tri[(i + 1) % 3]
+            # Edge function; >= 0 on the inner side for either winding.
+            inside &= sign * ((bx - ax) * (ys - ay) - (by - ay) * (xs - ax)) >= -1e-9
+        mask[y0 : y1 + 1, x0 : x1 + 1] |= inside
+    return mask

@@ -1,0 +1,156 @@
+"""Run a morph with progress and cancel: numpy work in a thread, Blender work on the main thread.
+
+bpy is not thread-safe, so the thread only runs ``core.morph``; frames are written by
+``poll()`` on the main thread, a few per call, so a modal operator stays responsive.
+``run()`` does the same synchronously (command line, ``--background``).
+"""
+
+from __future__ import annotations
+
+import threading
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from .. import core
+from . import folders
+from .pngio import FrameWriter, frame_name
+
+
+class CancelledError(Exception):
+    """The user cancelled the bake; nothing was changed."""
+
+
+@dataclass
+class MorphJob:
+    """Inputs of one bake: two masks on one canvas, the frame alphas and colours, the folder."""
+
+    source: np.ndarray  # bool (H, W)
+    target: np.ndarray  # bool (H, W)
+    alphas: np.ndarray  # (T,) in [0, 1]
+    colors: np.ndarray  # (T, 3) linear RGB of each frame
+    folder: Path  # final folder of the frames; replaced atomically
+    morph_options: dict = field(default_factory=dict)
+
+
+class MorphTask:
+    """One bake in progress: start(), then poll() until it returns True; or run()."""
+
+    # Share of the progress bar for computing (the rest is writing frames).
+    COMPUTE_SHARE = 0.8
+
+    def __init__(self, job: MorphJob) -> None:
+        self.job = job
+        self.progress = 0.0
+        self.status = "Starting"
+        self.error: BaseException | None = None
+        self.done = False
+        self._result = None
+        self._thread: threading.Thread | None = None
+        self._staging: Path | None = None
+        self._writer: FrameWriter | None = None
+        self._next = 0
+        self._cancelled = False
+        self._t0 = 0.0
+        # A rough guess of compute time, only for a moving progress bar.
+        self._expected = 1.0 + job.source.size * len(job.alphas) / 4e6
+
+    def start(self) -> None:
+        """Check the folder (may raise FolderError), then start the computation thread."""
+        self._staging = folders.staging_dir(self.job.folder)
+        self._t0 = time.monotonic()
+        self.status = "Computing the morph"
+        self._thread = threading.Thread(target=self._compute, name="emm-morph", daemon=True)
+        self._thread.start()
+
+    def _compute(self) -> None:
+        try:
+            self._result = core.morph(
+                self.job.source, self.job.target, self.job.alphas, **self.job.morph_options
+            )
+        except BaseException as exc:  # reported on the main thread by poll()
+            self.error = exc
+
+    def poll(self, budget: float = 0.1) -> bool:
+        """Advance the bake for about `budget` seconds; True when finished (see .error)."""
+        if self.done:
+            return True
+        if self._cancelled:
+            self._finish_failed(CancelledError("the bake was cancelled; nothing was changed"))
+            return True
+        if self._thread is not None and self._thread.is_alive():
+            elapsed = time.monotonic() - self._t0
+            self.progress = self.COMPUTE_SHARE * (1 - np.exp(-elapsed / self._expected))
+            return False
+        if self.error is not None:
+            self._finish_failed(self.error)
+            return True
+        try:
+            return self._write_some(budget)
+        except BaseException as exc:
+            self._finish_failed(exc)
+            return True
+
+    def _write_some(self, budget: float) -> bool:
+        frames = self._result.frames
+        total = len(frames)
+        if self._writer is None:
+            self._writer = FrameWriter(frames.shape[2], frames.shape[1])
+        t_end = time.monotonic() + budget
+        while self._next < total:
+            self._writer.write(
+                self._staging / frame_name(self._next),
+                frames[self._next],
+                self.job.colors[self._next],
+            )
+            self._next += 1
+            self.status = f"Writing frame {self._next} of {total}"
+            self.progress = self.COMPUTE_SHARE + (1 - self.COMPUTE_SHARE) * self._next / total
+            if time.monotonic() > t_end:
+                return False
+        self._writer.close()
+        self._writer = None
+        folders.swap_in(self._staging, self.job.folder)
+        self._staging = None
+        self.progress, self.status, self.done = 1.0, "Done", True
+        return True
+
+    def _finish_failed(self, exc: BaseException) -> None:
+        if self._writer is not None:
+            self._writer.close()
+            self._writer = None
+        folders.discard(self._staging)
+        self._staging = None
+        self.error = exc
+        self.done = True
+
+    def cancel(self) -> None:
+        """Ask to stop; the next poll() discards everything written (the thread ends on its own)."""
+        self._cancelled = True
+
+    @property
+    def result(self):
+        """The core.MorphResult once finished without error."""
+        return self._result if self.done and self.error is None else None
+
+    def run(
+        self,
+        progress: Callable[[float, str], None] | None = None,
+        should_cancel: Callable[[], bool] | None = None,
+    ) -> None:
+        """Start and wait until done, calling `progress` and `should_cancel` along the way."""
+        self.start()
+        while not self.poll(budget=0.5):
+            if progress is not None:
+                progress(self.progress, self.status)
+            if should_cancel is not None and should_cancel():
+                self.cancel()
+            if self._thread is not None and self._thread.is_alive():
+                self._thread.join(0.05)
+        if progress is not None:
+            progress(self.progress, self.status)
+        if self.error is not None:
+            raise self.error

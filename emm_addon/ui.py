@@ -1,0 +1,91 @@
+"""The "Morph" tab in the 3D viewport's sidebar."""
+
+from __future__ import annotations
+
+import bpy
+
+
+def draw_settings(layout, pg, with_objects: bool) -> None:
+    """Draw the settings of an EMM_PG_settings (shared by the new-bake and the result panels)."""
+    col = layout.column(align=True)
+    if with_objects:
+        col.prop(pg, "source")
+        col.prop(pg, "target")
+        col.prop(pg, "name")
+    col = layout.column(align=True)
+    col.prop(pg, "start")
+    col.prop(pg, "length")
+    col.prop(pg, "easing")
+    col = layout.column(align=True)
+    col.prop(pg, "resolution_mode")
+    if pg.resolution_mode == "FIXED":
+        col.prop(pg, "resolution")
+    col = layout.column(align=True)
+    col.prop(pg, "clusters")
+    col.prop(pg, "nor_weight")
+    col.prop(pg, "smoothness")
+    col.prop(pg, "dither")
+    col.prop(pg, "seed")
+    col = layout.column(align=True)
+    col.prop(pg, "shader")
+    col.prop(pg, "use_object_colors")
+    if not pg.use_object_colors:
+        row = col.row(align=True)
+        row.prop(pg, "source_color")
+        row.prop(pg, "target_color")
+    layout.prop(pg, "output_dir")
+
+
+class EMM_PT_bake(bpy.types.Panel):
+    """Bake a new transition between two objects."""
+
+    bl_label = "Earth Mover's Morph"
+    bl_idname = "EMM_PT_bake"
+    bl_space_type = "VIEW_3D"
+    bl_region_type = "UI"
+    bl_category = "Morph"
+
+    def draw(self, context) -> None:
+        layout = self.layout
+        layout.use_property_split = True
+        layout.use_property_decorate = False
+        pg = context.scene.emm_settings
+        if pg.source is None or pg.target is None:
+            layout.label(text="Pick both, or select two (target active)", icon="INFO")
+        draw_settings(layout, pg, with_objects=True)
+        layout.operator("emm.bake", icon="RENDER_ANIMATION")
+
+
+class EMM_PT_result(bpy.types.Panel):
+    """Settings of the selected result, with Re-bake and Remove."""
+
+    bl_label = "Selected Morph"
+    bl_idname = "EMM_PT_result"
+    bl_space_type = "VIEW_3D"
+    bl_region_type = "UI"
+    bl_category = "Morph"
+
+    @classmethod
+    def poll(cls, context) -> bool:
+        obj = context.active_object
+        return obj is not None and obj.emm.is_result
+
+    def draw(self, context) -> None:
+        layout = self.layout
+        layout.use_property_split = True
+        layout.use_property_decorate = False
+        pg = context.active_object.emm
+        col = layout.column(align=True)
+        names = (getattr(pg.source, "name", "?"), getattr(pg.target, "name", "?"))
+        col.label(text=" \u2192 ".join(names))
+        col.label(text=pg.folder, icon="FILE_FOLDER")
+        draw_settings(layout, pg, with_objects=False)
+        row = layout.row(align=True)
+        row.operator("emm.rebake", icon="FILE_REFRESH")
+        row.operator("emm.remove", icon="TRASH")
+
+
+CLASSES = (EMM_PT_bake, EMM_PT_result)
+
+# Blender registers them in order and unregisters them in reverse.
+register, unregister = bpy.utils.register_classes_factory(CLASSES)
