@@ -1,0 +1,187 @@
+"""Command line: morph two silhouette PNGs into a numbered PNG sequence.
+
+    python -m core SOURCE.png TARGET.png -o DIR --frames 24 [--sheet sheet.png] [--rgba]
+
+Silhouettes are read from the alpha channel when the image has one that is not fully
+opaque everywhere (inside = alpha >= 50 %), otherwise from the luminance (inside =
+lighter than 50 % grey: light shapes on a dark ground, the convention of mattes and of
+the frames this command writes, so its output can be fed back in). `--invert` swaps
+inside and outside, for dark shapes on a light ground. Pillow is needed here only.
+"""
+
+from __future__ import annotations
+
+import argparse
+import re
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+from .imaging import contact_sheet, require_pillow, save_png, to_uint8
+
+
+class CliError(Exception):
+    """A user-facing error: printed as one line, exit code 2."""
+
+
+def read_mask(path: str | Path, name: str, invert: bool = False) -> np.ndarray:
+    """Read a silhouette (bool H x W) from an image file: alpha if present, else luminance."""
+    pil = require_pillow()
+    path = Path(path)
+    if not path.is_file():
+        raise CliError(f"{name} image not found: {path}")
+    try:
+        with pil.Image.open(path) as img:
+            img.load()
+            mask = _silhouette(img)
+    except (OSError, pil.UnidentifiedImageError, ValueError) as err:
+        raise CliError(f"cannot read {name} image {path}: {err}") from None
+    return ~mask if invert else mask
+
+
+def _silhouette(img) -> np.ndarray:
+    """Inside pixels of a loaded Pillow image (see the module docstring for the rule)."""
+    has_alpha = img.mode in ("RGBA", "LA", "PA", "RGBa", "La") or "transparency" in img.info
+    if has_alpha:
+        alpha = np.asarray(img.convert("RGBA"))[..., 3]
+        if alpha.min() < 255:
+            return alpha >= 128
+    if img.mode in ("I;16", "I;16B", "I;16L", "I", "F"):
+        # 16-bit and float greys: scale by their own range, not Pillow's 8-bit clip.
+        grey = np.asarray(img, np.float64)
+        full = 1.0 if img.mode == "F" else 65535.0 if grey.max() > 255 else 255.0
+        return grey / full > 0.5
+    return np.asarray(img.convert("L")) >= 128
+
+
+def frame_name(index: int, count: int) -> str:
+    """File name of frame `index` (1-based) of `count`: frame_0001.png, at least 4 digits."""
+    return f"frame_{index:0{max(4, len(str(count)))}d}.png"
+
+
+_FRAME_FILE = re.compile(r"frame_\d{4,}\.png")
+
+
+def write_frames(frames: np.ndarray, out: Path, rgba: bool = False) -> list[Path]:
+    """Write every frame as 8-bit grey PNG (or white RGBA with alpha = coverage)."""
+    out.mkdir(parents=True, exist_ok=True)
+    paths = [out / frame_name(i + 1, len(frames)) for i in range(len(frames))]
+    for path, frame in zip(paths, frames, strict=True):
+        grey = to_uint8(frame)
+        if rgba:
+            grey = np.dstack([np.full_like(grey, 255)] * 3 + [grey])
+        save_png(path, grey)
+    # Frames left from a longer earlier run would join this sequence in any image loader.
+    for old in out.iterdir():
+        if _FRAME_FILE.fullmatch(old.name) and old not in paths:
+            old.unlink()
+    return paths
+
+
+def parser() -> argparse.ArgumentParser:
+    """The argument parser of `python -m core`."""
+    ap = argparse.ArgumentParser(
+        prog="python -m core",
+        description="Morph silhouette SOURCE into TARGET (Earth Mover's Morphing) and write "
+        "DIR/frame_0001.png ... Silhouettes come from the alpha channel if it is not fully "
+        "opaque, else from luminance (light = inside; --invert for dark shapes on light).",
+    )
+    ap.add_argument("source", help="source silhouette image (PNG or any format Pillow reads)")
+    ap.add_argument("target", help="target silhouette image, the same size as the source")
+    ap.add_argument(
+        "-o",
+        "--out",
+        required=True,
+        help="folder for the frames (created; older frame_NNNN.png files in it are replaced)",
+    )
+    ap.add_argument(
+        "--frames", type=int, default=24, help="number of frames, ends included (default 24)"
+    )
+    ap.add_argument("--sheet", help="also write a contact sheet PNG of the frames here")
+    ap.add_argument(
+        "--rgba",
+        action="store_true",
+        help="write white RGBA frames with alpha = coverage instead of grey",
+    )
+    ap.add_argument(
+        "--invert",
+        action="store_true",
+        help="dark shapes on a light ground: swap inside and outside of both inputs",
+    )
+    ap.add_argument(
+        "--sdf",
+        action="store_true",
+        help="use signed-distance interpolation (the baseline) instead of Earth Mover's Morphing",
+    )
+    morph = ap.add_argument_group("Earth Mover's Morphing settings (default: core's)")
+    morph.add_argument("--clusters", type=int, help="fuzzy clusters per shape, N_c")
+    morph.add_argument(
+        "--nor-weight",
+        type=float,
+        help="lambda_NOR, the cost of crossing the space outside both shapes",
+    )
+    morph.add_argument("--smoothness", type=float, help="Potts weight of the graph cut")
+    morph.add_argument("--seed", type=int, help="FCM seed (same seed, same frames)")
+    return ap
+
+
+def run(args: argparse.Namespace) -> str:
+    """Do what the parsed arguments say; return the summary line. Raises CliError."""
+    from . import morph, sdf_morph
+
+    settings = {k: getattr(args, k) for k in ("clusters", "nor_weight", "smoothness", "seed")}
+    settings = {k: v for k, v in settings.items() if v is not None}
+    if args.sdf and settings:
+        names = ", ".join("--" + k.replace("_", "-") for k in settings)
+        raise CliError(f"{names}: Earth Mover's Morphing settings, not used with --sdf")
+    src = read_mask(args.source, "source", args.invert)
+    dst = read_mask(args.target, "target", args.invert)
+    if src.shape != dst.shape:
+        raise CliError(
+            f"source is {src.shape[1]}x{src.shape[0]} pixels but target is "
+            f"{dst.shape[1]}x{dst.shape[0]}: both images must have the same size"
+        )
+    for name, mask, path in (("source", src, args.source), ("target", dst, args.target)):
+        if not mask.any() or mask.all():
+            what = "no pixel" if not mask.any() else "every pixel"
+            raise CliError(
+                f"{name} image {path} has {what} inside the silhouette; "
+                f"light shapes on dark are read as inside (try --invert)"
+            )
+    t0 = time.perf_counter()
+    try:
+        result = (
+            sdf_morph(src, dst, args.frames)
+            if args.sdf
+            else morph(src, dst, args.frames, **settings)
+        )
+    except (ValueError, TypeError) as err:
+        raise CliError(str(err)) from None
+    seconds = time.perf_counter() - t0
+    out = Path(args.out)
+    try:
+        write_frames(result.frames, out, args.rgba)
+        if args.sheet:
+            labels = [f"a={a:.2f}" for a in result.alphas]
+            sheet = contact_sheet(
+                [result.frames], ["SDF" if args.sdf else "EMM"], column_labels=labels
+            )
+            Path(args.sheet).parent.mkdir(parents=True, exist_ok=True)
+            save_png(args.sheet, sheet)
+    except OSError as err:
+        raise CliError(f"cannot write the frames: {err}") from None
+    h, w = src.shape
+    return f"wrote {len(result.frames)} frames ({w}x{h}) to {out} in {seconds:.2f} s"
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Entry point of `python -m core`: 0 on success, 2 with a one-line error otherwise."""
+    args = parser().parse_args(argv)
+    try:
+        print(run(args))
+    except (CliError, ImportError) as err:
+        print(f"error: {err}", file=sys.stderr)
+        return 2
+    return 0
