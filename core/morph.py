@@ -75,7 +75,7 @@ def morph(
     *,
     clusters: int = 200,
     fuzziness: float = 2.0,
-    nor_weight: float = 0.2,
+    nor_weight: float = 50.0,
     smoothness: float = 0.25,
     blur: float = 0.8,
     coherent: bool = True,

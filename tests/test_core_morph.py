@@ -1,0 +1,160 @@
+"""The paper's experiments as properties of core.morph, on small canvases."""
+
+import numpy as np
+import pytest
+
+import core
+from core import denoise, dither
+from core import quality as q
+from core.samples import annulus, disk, holed_disk, pairs, two_disks
+
+N = 128
+FRAMES = 16
+
+
+def _morph(source, target, **kwargs):
+    return core.morph(source, target, FRAMES, **kwargs)
+
+
+@pytest.fixture(scope="module")
+def ring():
+    s, d = disk(N), annulus(N)
+    return s, d, _morph(s, d)
+
+
+@pytest.fixture(scope="module")
+def split():
+    s, d = disk(N, 0.21), two_disks(N)
+    return s, d, _morph(s, d)
+
+
+def test_disk_to_annulus_opens_one_hole_early_and_keeps_it(ring):
+    s, d, m = ring
+    holes = q.hole_counts(m.binary)
+    first = int(np.argmax(holes > 0))
+    assert holes[first] == 1 and m.alphas[first] < 0.4
+    assert (holes[first:] == 1).all(), f"hole closes again: {holes}"
+    assert (q.piece_counts(m.binary) == 1).all()
+
+
+@pytest.mark.parametrize("k", [2, 3, 4])
+def test_disk_to_k_holes_has_k_holes_in_the_second_half(k):
+    s, d = disk(N), holed_disk(N, k)
+    m = _morph(s, d)
+    holes = q.hole_counts(m.binary)
+    assert (holes[m.alphas >= 0.5] == k).all(), f"holes per frame: {holes}"
+    assert (q.piece_counts(m.binary) == 1).all()
+
+
+def test_disk_to_two_disks_splits_once_without_pop_up_or_empty_frame(split):
+    s, d, m = split
+    pieces = q.piece_counts(m.binary)
+    assert q.empty_frames(m.binary) == 0
+    assert pieces[0] == 1 and pieces[-1] == 2
+    changes = np.flatnonzero(np.diff(pieces))
+    assert len(changes) == 1 and pieces[changes[0] + 1] == 2, f"pieces per frame: {pieces}"
+    assert q.popups(m.binary) == 0
+
+
+def test_emm_beats_sdf_on_pop_ups_and_area_for_a_split(split):
+    s, d, m = split
+    base = core.sdf_morph(s, d, FRAMES)
+    assert q.popups(m.binary) < q.popups(base.binary)
+    assert q.area_error(m.binary, m.alphas, s, d) < q.area_error(base.binary, base.alphas, s, d)
+
+
+@pytest.mark.parametrize("name", ["A-B", "B-C"])
+def test_nor_term_leaves_fewer_isolated_pieces_than_plain_flows(name):
+    s, d = pairs()[name].masks(N)
+
+    def isolated(nor_weight):
+        counts = q.piece_counts(_morph(s, d, nor_weight=nor_weight).binary)
+        return int(np.maximum(counts - 1, 0).sum())
+
+    with_nor, plain = isolated(50.0), isolated(0.0)
+    assert with_nor <= plain
+    if name == "A-B":  # the paper's example: the bar of the A no longer dives down
+        assert with_nor < plain
+
+
+@pytest.mark.parametrize(
+    "name", ["disk-annulus", "disk-2holes", "disk-3holes", "disk-4holes", "disk-split", "A-B"]
+)
+def test_area_follows_linear_interpolation_and_ends_are_exact(name):
+    s, d = pairs()[name].masks(N)
+    m = _morph(s, d)
+    assert q.area_error(m.binary, m.alphas, s, d) <= 0.05
+    assert np.array_equal(m.binary[0], s) and np.array_equal(m.binary[-1], d)
+
+
+def test_result_types_and_ranges(ring):
+    s, d, m = ring
+    assert m.frames.dtype == np.float32 and m.blend.dtype == np.float32
+    assert m.binary.dtype == bool and m.alphas.dtype == np.float64
+    assert m.frames.shape == m.binary.shape == m.blend.shape == (FRAMES, N, N)
+    assert m.frames.min() >= 0.0 and m.frames.max() <= 1.0
+    assert np.allclose(m.alphas, np.linspace(0, 1, FRAMES))
+    assert np.isclose(m.flows.matrix.sum(), 1.0)
+    assert np.allclose(m.flows.matrix.sum(1), m.flows.source_weights)
+    assert np.allclose(m.flows.matrix.sum(0), m.flows.target_weights)
+
+
+def test_same_input_and_seed_give_bit_identical_output(ring):
+    s, d, m = ring
+    again = _morph(s, d)
+    for name in ("frames", "binary", "blend"):
+        assert np.array_equal(getattr(m, name), getattr(again, name)), name
+    other = _morph(s, d, seed=1)
+    assert not np.array_equal(m.blend, other.blend)
+
+
+def test_dithering_softens_only_boundary_pixels(ring):
+    s, d, m = ring
+    soft = (m.frames > 0) & (m.frames < 1)
+    assert soft.any()
+    assert not (soft & ~dither.boundary(m.binary)).any()
+    hard = _morph(s, d, dither=False)
+    assert set(np.unique(hard.frames)) <= {0.0, 1.0}
+    assert np.array_equal(hard.frames.astype(bool), hard.binary)
+
+
+def test_alpha_values_can_be_given_for_easing(ring):
+    s, d, m = ring
+    eased = [0.0, 0.05, 0.2, 0.5, 0.8, 0.95, 1.0]
+    e = core.morph(s, d, eased)
+    assert np.array_equal(e.alphas, eased)
+    assert np.array_equal(e.binary[0], s) and np.array_equal(e.binary[-1], d)
+    areas = e.binary.sum(axis=(1, 2))
+    assert np.all(np.diff(areas) < 0)  # the annulus is smaller: area falls with alpha
+    # Order does not matter: frames come back in the order asked for.
+    shuffled = core.morph(s, d, eased[::-1])
+    assert np.array_equal(shuffled.binary[::-1], e.binary)
+
+
+def test_settings_are_scale_free(ring):
+    small = pairs()["Hi-OK"].masks(96)
+    big = pairs()["Hi-OK"].masks(192)
+    a = core.morph(*small, [0.0, 0.5, 1.0]).binary[1]
+    b = core.morph(*big, [0.0, 0.5, 1.0]).binary[1]
+    down = b.reshape(96, 2, 96, 2).mean(axis=(1, 3)) >= 0.5
+    assert q.iou(a, down) > 0.85
+
+
+def test_pure_translation_keeps_the_shape():
+    p = pairs()["slide"]
+    s, d = p.masks(N)
+    m = _morph(s, d)
+    assert q.rigid_iou(m.binary, m.alphas, lambda a: p.ideal(N, a)) >= 0.93
+
+
+def test_banded_cut_equals_the_full_volume_cut():
+    s, d = pairs()["A-B"].masks(64)
+    m = core.morph(s, d, 8, clusters=60)
+    areas = q.linear_areas(s, d, m.alphas)
+    thr = denoise.thresholds_for_area(m.blend, areas)
+    fixed = (m.alphas == 0) | (m.alphas == 1)
+    ends = np.stack([s, d])
+    kwargs = {"weight_xy": 0.5, "weight_t": 0.5}
+    band = denoise.graph_cut(m.blend, thr, fixed, ends, band_radius=1, **kwargs)
+    full = denoise.graph_cut(m.blend, thr, fixed, ends, band_radius=64, **kwargs)
+    assert np.array_equal(band, full)
