@@ -39,8 +39,10 @@ def save_png(path: str | Path, image: np.ndarray) -> None:
     """Write a 2-D (grey) or H x W x 4 (RGBA) image, bool/float [0, 1]/uint8, as PNG."""
     pil = require_pillow()
     a = to_uint8(image)
-    mode = "L" if a.ndim == 2 else {3: "RGB", 4: "RGBA"}[a.shape[2]]
-    pil.Image.fromarray(a, mode).save(str(path))
+    if a.ndim not in (2, 3) or (a.ndim == 3 and a.shape[2] not in (3, 4)):
+        raise ValueError(f"cannot write an image of shape {a.shape} as PNG")
+    # Pillow infers L, RGB or RGBA from a uint8 array's shape.
+    pil.Image.fromarray(np.ascontiguousarray(a)).save(str(path))
 
 
 def pick_columns(count: int, columns: int) -> np.ndarray:
@@ -90,7 +92,7 @@ def contact_sheet(
             y, x = top + r * (ch + gap), left + c * (cw + gap)
             sheet[y : y + img.shape[0], x : x + img.shape[1]] = img
     pil = require_pillow()
-    im = pil.Image.fromarray(sheet, "L")
+    im = pil.Image.fromarray(sheet)
     draw = pil.ImageDraw.Draw(im)
     font = pil.ImageFont.load_default()
     if title:
