@@ -1,0 +1,152 @@
+"""`python -m core` in a subprocess, on PNGs written by the test."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from core import samples
+
+Image = pytest.importorskip("PIL.Image")
+
+ROOT = Path(__file__).resolve().parents[1]
+N = 48
+
+
+def cli(*args: str | Path) -> subprocess.CompletedProcess:
+    return subprocess.run(
+        [sys.executable, "-m", "core", *map(str, args)],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+
+
+def write(path: Path, mask: np.ndarray, *, dark_on_light: bool = False) -> Path:
+    grey = (mask ^ dark_on_light).astype(np.uint8) * 255
+    Image.fromarray(grey).save(path)
+    return path
+
+
+def read(path: Path) -> np.ndarray:
+    with Image.open(path) as img:
+        return np.asarray(img).copy()
+
+
+@pytest.fixture(scope="module")
+def shapes():
+    return samples.disk(N, 0.3), samples.annulus(N, 0.3, 0.13)
+
+
+@pytest.fixture
+def pngs(tmp_path, shapes):
+    return write(tmp_path / "src.png", shapes[0]), write(tmp_path / "dst.png", shapes[1])
+
+
+def assert_error(result: subprocess.CompletedProcess, *words: str) -> None:
+    assert result.returncode == 2, result.stderr
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("error: "), result.stderr
+    assert "Traceback" not in result.stderr
+    for word in words:
+        assert word in lines[0]
+
+
+def test_writes_grey_frames_and_a_sheet(tmp_path, pngs, shapes):
+    out, sheet = tmp_path / "frames", tmp_path / "sheets" / "sheet.png"
+    r = cli(*pngs, "-o", out, "--frames", "6", "--sheet", sheet, "--clusters", "40")
+    assert r.returncode == 0, r.stderr
+    assert "wrote 6 frames" in r.stdout
+    files = sorted(out.iterdir())
+    assert [f.name for f in files] == [f"frame_{i:04d}.png" for i in range(1, 7)]
+    for f in files:
+        with Image.open(f) as img:
+            assert img.mode == "L" and img.size == (N, N)
+    assert np.array_equal(read(files[0]), shapes[0] * np.uint8(255))
+    assert np.array_equal(read(files[-1]), shapes[1] * np.uint8(255))
+    assert sheet.is_file() and read(sheet).shape[1] > 6 * N
+
+
+def test_rgba_frames_carry_coverage_in_alpha(tmp_path, pngs, shapes):
+    out = tmp_path / "rgba"
+    # Frames of a longer earlier run must not stay behind in the sequence.
+    out.mkdir()
+    (out / "frame_0009.png").write_bytes(b"old")
+    (out / "notes.txt").write_text("keep me")
+    r = cli(*pngs, "-o", out, "--frames", "4", "--rgba", "--sdf")
+    assert r.returncode == 0, r.stderr
+    assert sorted(f.name for f in out.glob("frame_*.png")) == [
+        f"frame_{i:04d}.png" for i in range(1, 5)
+    ]
+    assert (out / "notes.txt").is_file()
+    first, last = read(out / "frame_0001.png"), read(out / "frame_0004.png")
+    assert first.shape == (N, N, 4) and (first[..., :3] == 255).all()
+    assert np.array_equal(first[..., 3], shapes[0] * np.uint8(255))
+    assert np.array_equal(last[..., 3], shapes[1] * np.uint8(255))
+
+
+def test_alpha_channel_wins_over_colour(tmp_path, shapes):
+    src, dst = shapes
+    rgba = np.zeros((N, N, 4), np.uint8)
+    rgba[..., :3] = np.random.default_rng(0).integers(0, 256, (N, N, 3))  # noise colour
+    rgba[..., 3] = src * np.uint8(255)
+    Image.fromarray(rgba).save(tmp_path / "src.png")
+    dst_png = write(tmp_path / "dst.png", dst)
+    r = cli(tmp_path / "src.png", dst_png, "-o", tmp_path / "o", "--frames", "3", "--sdf")
+    assert r.returncode == 0, r.stderr
+    assert np.array_equal(read(tmp_path / "o" / "frame_0001.png"), src * np.uint8(255))
+
+
+def test_invert_reads_dark_shapes_on_light(tmp_path, shapes):
+    src, dst = shapes
+    pngs = [
+        write(tmp_path / f"{n}.png", m, dark_on_light=True)
+        for n, m in zip("ab", shapes, strict=True)
+    ]
+    r = cli(*pngs, "-o", tmp_path / "o", "--frames", "3", "--invert", "--sdf")
+    assert r.returncode == 0, r.stderr
+    assert np.array_equal(read(tmp_path / "o" / "frame_0001.png"), src * np.uint8(255))
+    assert np.array_equal(read(tmp_path / "o" / "frame_0003.png"), dst * np.uint8(255))
+    # Without --invert the light ground would be the shape: every pixel but the disk.
+    assert_error(
+        cli(write(tmp_path / "white.png", np.ones((N, N), bool)), pngs[1], "-o", tmp_path / "p"),
+        "every pixel",
+        "--invert",
+    )
+
+
+def test_missing_file(tmp_path, pngs):
+    assert_error(cli(tmp_path / "nope.png", pngs[1], "-o", tmp_path / "o"), "not found", "nope.png")
+
+
+def test_unreadable_image(tmp_path, pngs):
+    junk = tmp_path / "junk.png"
+    junk.write_text("not an image")
+    assert_error(cli(pngs[0], junk, "-o", tmp_path / "o"), "cannot read target", "junk.png")
+
+
+def test_size_mismatch(tmp_path, pngs):
+    small = write(tmp_path / "small.png", samples.disk(32))
+    assert_error(cli(pngs[0], small, "-o", tmp_path / "o"), "48x48", "32x32", "same size")
+
+
+def test_empty_silhouette_suggests_invert(tmp_path, pngs):
+    blank = write(tmp_path / "blank.png", np.zeros((N, N), bool))
+    assert_error(cli(blank, pngs[1], "-o", tmp_path / "o"), "no pixel", "--invert")
+
+
+def test_core_value_errors_are_one_line(tmp_path, pngs):
+    assert_error(cli(*pngs, "-o", tmp_path / "o", "--frames", "1"), "frames must be at least 2")
+    assert_error(cli(*pngs, "-o", tmp_path / "o", "--clusters", "0"), "clusters")
+    assert_error(cli(*pngs, "-o", tmp_path / "o", "--sdf", "--seed", "3"), "--seed", "--sdf")
+    assert not (tmp_path / "o").exists()
+
+
+def test_bad_arguments_exit_2(tmp_path, pngs):
+    r = cli(*pngs)  # no -o
+    assert r.returncode == 2 and "Traceback" not in r.stderr and "-o" in r.stderr
