@@ -348,6 +348,18 @@ def _runs(counts: np.ndarray) -> str:
     return "-".join(str(int(c)) for c in np.asarray(counts)[keep])
 
 
+def _crop(stacks: list[np.ndarray], margin: int) -> list[np.ndarray]:
+    """The (T, H, W) stacks cut to the rows and columns any of them covers, plus a margin."""
+    rows = np.logical_or.reduce([m.any(axis=(0, 2)) for m in stacks])
+    cols = np.logical_or.reduce([m.any(axis=(0, 1)) for m in stacks])
+    if not rows.any():
+        return stacks
+    r, c = np.flatnonzero(rows), np.flatnonzero(cols)
+    y0, y1 = max(r[0] - margin, 0), r[-1] + margin + 1
+    x0, x1 = max(c[0] - margin, 0), c[-1] + margin + 1
+    return [m[:, y0:y1, x0:x1] for m in stacks]
+
+
 def evaluate(
     result,
     source: np.ndarray,
@@ -365,16 +377,22 @@ def evaluate(
         raise ValueError(f"stage must be 'frames' or 'binary', got {stage!r}")
     order = np.argsort(np.asarray(result.alphas), kind="stable")
     alphas = np.asarray(result.alphas, np.float64)[order]
-    frames = as_masks(getattr(result, stage))[order]
+    full = as_masks(getattr(result, stage))[order]
+    radius = popup_radius(full.shape)
     s, d = np.asarray(source, bool), np.asarray(target, bool)
     small = speck_size(s, d)
+    # Every metric but the IoU is unchanged by cropping to the shapes' extent plus a margin
+    # wider than the pop-up radius (what lies outside is background joined to the border),
+    # and a 1024-px canvas is mostly empty.
+    frames, s, d = _crop([full, s[None], d[None]], radius + 2)
+    s, d = s[0], d[0]
     holes = hole_counts(frames, small)
     pieces = piece_counts(frames)
     return {
         "area_error": area_error(frames, alphas, s, d),
         "empty_frames": empty_frames(frames),
         "ends_exact": ends_exact(frames, alphas, s, d),
-        "popups": popups(frames),
+        "popups": popups(frames, radius),
         "specks": specks(frames, small, alphas),
         "pinholes": pinholes(frames, small, alphas),
         "small_pieces": small_pieces(frames, small, alphas),
@@ -382,7 +400,7 @@ def evaluate(
         "hole_changes": int(np.abs(np.diff(holes)).sum()),
         "hole_change_bound": hole_change_bound(s, d, small),
         "perimeter_ratio": perimeter_ratio(frames, alphas, s, d),
-        "rigid_iou": None if ideal is None else rigid_iou(frames, alphas, ideal),
+        "rigid_iou": None if ideal is None else rigid_iou(full, alphas, ideal),
         "stability": stability(frames),
         "stability_floor": stability_floor(s, d, len(frames) - 1),
         "pieces": pieces.tolist(),
