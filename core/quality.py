@@ -1,7 +1,7 @@
 """Quality metrics of a morph sequence (the title-grade issue), and a side-by-side runner.
 
 Every metric takes the frames as a (T, H, W) stack in temporal (alpha) order: bool, or
-float in [0, 1] read as inside where >= 0.5 (what a viewer sees of a dithered frame).
+float in [0, 1] read as inside where > 0.5 (as core reads 0..1 inputs; what a viewer sees).
 Conventions: pieces are 8-connected, holes are 4-connected background regions that do
 not reach the canvas border (the dual connectivity, so a diagonal gap is not a hole).
 Lengths that must mean the same at every resolution are fractions of the canvas's long
@@ -50,13 +50,13 @@ BOUNDS = {
 
 
 def as_masks(frames: np.ndarray) -> np.ndarray:
-    """Frames as a bool (T, H, W) stack: bool kept, numbers inside where >= 0.5."""
+    """Frames as a bool (T, H, W) stack: bool kept, numbers inside where > 0.5."""
     f = np.asarray(frames)
     if f.ndim == 2:
         f = f[None]
     if f.ndim != 3:
         raise ValueError(f"frames must be a (T, H, W) stack, got shape {f.shape}")
-    return f if f.dtype == bool else f >= 0.5
+    return f if f.dtype == bool else f > 0.5
 
 
 def speck_size(source: np.ndarray, target: np.ndarray) -> float:
@@ -370,7 +370,7 @@ def evaluate(
 ) -> dict:
     """Every metric of one morph result (frames sorted by alpha) as a dict.
 
-    stage: "frames" judges the final frames (>= 0.5), "binary" the graph-cut labels.
+    stage: "frames" judges the final frames (> 0.5), "binary" the graph-cut labels.
     ideal: alpha -> the ideally moved mask, for the rigid-motion IoU (None: not rigid).
     """
     if stage not in ("frames", "binary"):

@@ -67,7 +67,7 @@ def test_area_error_and_empty_frames():
 
 def test_float_frames_are_read_at_half():
     f = np.zeros((2, 4, 4), np.float32)
-    f[0, 0, 0], f[0, 0, 1], f[1, 1, 1] = 0.5, 0.49, 1.0
+    f[0, 0, 0], f[0, 0, 1], f[1, 1, 1] = 0.51, 0.5, 1.0
     assert q.as_masks(f).sum(axis=(1, 2)).tolist() == [1, 1]
 
 
@@ -392,3 +392,18 @@ def test_runner_prints_the_table_and_writes_sheets(tmp_path, capsys):
     assert "perim" in out and "popup" in out
     assert (tmp_path / "disk-annulus.png").is_file() and (tmp_path / "slide.png").is_file()
     assert (tmp_path / "metrics.json").is_file()
+
+
+def test_evaluate_on_a_cropped_canvas_agrees_with_the_full_frames():
+    import core
+
+    s, d = samples.walker(N, "crossed"), samples.walker(N, "stride")
+    s[:, :4] = d[:, :4] = True  # a bar on the border: the crop must keep outside outside
+    r = core.sdf_morph(s, d, 7)
+    m = q.evaluate(r, s, d)
+    small = q.speck_size(s, d)
+    assert m["holes"] == q.hole_counts(r.binary, small).tolist()
+    assert m["pieces"] == q.piece_counts(r.binary).tolist()
+    assert m["popups"] == q.popups(r.binary)
+    assert m["perimeter_ratio"] == pytest.approx(q.perimeter_ratio(r.binary, r.alphas, s, d))
+    assert m["stability"] == pytest.approx(q.stability(r.binary))
