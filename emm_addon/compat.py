@@ -18,8 +18,8 @@ def set_alpha_blended(material: bpy.types.Material) -> None:
     """Make EEVEE blend the alpha (surface_render_method from 4.2; blend_method in 4.2)."""
     if hasattr(material, "surface_render_method"):
         material.surface_render_method = "BLENDED"
-    # 4.2 still reads blend_method for the legacy paths (and Workbench); 5.0 dropped it.
-    if bpy.app.version < (4, 3, 0) and hasattr(material, "blend_method"):
+    # Legacy EEVEE paths of 4.2 read blend_method; 5.0 keeps it as a deprecated alias.
+    if hasattr(material, "blend_method"):
         material.blend_method = "BLEND"
 
 

@@ -1,0 +1,191 @@
+"""Helpers that run inside a Blender (bpy) subprocess of the tests: scenes, renders, output.
+
+Each test scenario is a small script that starts with ``from bscene import *``.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import json
+import os
+import sys
+from pathlib import Path
+
+import bpy
+import numpy as np
+from mathutils import Vector
+
+REPO = Path(os.environ.get("EMM_REPO", Path(__file__).resolve().parents[2]))
+# Small and fast: enough pixels for the shapes to be recognisable.
+FAST = dict(resolution=128, clusters=60, length=10)
+
+
+def load_addon():
+    """Import the repository as the package `emm_src` (as Blender would) and register it."""
+    if "emm_src" not in sys.modules:
+        spec = importlib.util.spec_from_file_location(
+            "emm_src", REPO / "__init__.py", submodule_search_locations=[str(REPO)]
+        )
+        mod = importlib.util.module_from_spec(spec)
+        sys.modules["emm_src"] = mod
+        spec.loader.exec_module(mod)
+        mod.register()
+    return sys.modules["emm_src"]
+
+
+def emit(data) -> None:
+    """Hand the scenario's facts to the test (the last such line of stdout counts)."""
+    print("EMM-RESULT " + json.dumps(data), flush=True)
+
+
+def new_file() -> None:
+    """An empty file with no objects."""
+    bpy.ops.wm.read_factory_settings(use_empty=True)
+
+
+def text(name: str, body: str, location=(0.0, 0.0, 0.0), color=None) -> bpy.types.Object:
+    """A text object in the XY plane, with an emission material of `color` if given."""
+    curve = bpy.data.curves.new(name, "FONT")
+    curve.body = body
+    obj = bpy.data.objects.new(name, curve)
+    obj.location = location
+    bpy.context.scene.collection.objects.link(obj)
+    if color is not None:
+        obj.data.materials.append(emission_material(name, color))
+    return obj
+
+
+def circle(name: str, radius=0.6, location=(0.0, 0.0, 0.0), color=None) -> bpy.types.Object:
+    """A filled 2-D Bezier circle."""
+    curve = bpy.data.curves.new(name, "CURVE")
+    curve.dimensions = "2D"
+    curve.fill_mode = "BOTH"
+    spline = curve.splines.new("BEZIER")
+    spline.bezier_points.add(3)
+    k = 0.5523 * radius
+    pts = [
+        ((radius, 0), (0, -k), (0, k)),
+        ((0, radius), (k, 0), (-k, 0)),
+        ((-radius, 0), (0, k), (0, -k)),
+        ((0, -radius), (-k, 0), (k, 0)),
+    ]
+    for bp, ((x, y), (hx1, hy1), (hx2, hy2)) in zip(spline.bezier_points, pts, strict=True):
+        bp.co = (x, y, 0)
+        bp.handle_left = (x + hx1, y + hy1, 0)
+        bp.handle_right = (x + hx2, y + hy2, 0)
+    spline.use_cyclic_u = True
+    obj = bpy.data.objects.new(name, curve)
+    obj.location = location
+    bpy.context.scene.collection.objects.link(obj)
+    if color is not None:
+        obj.data.materials.append(emission_material(name, color))
+    return obj
+
+
+def emission_material(name: str, color) -> bpy.types.Material:
+    """A flat material: Principled base colour and the same emission (exact in renders)."""
+    mat = bpy.data.materials.new(name)
+    if bpy.app.version < (5, 0, 0):
+        mat.use_nodes = True
+    p = mat.node_tree.nodes["Principled BSDF"]
+    p.inputs["Base Color"].default_value = (*color, 1.0)
+    p.inputs["Emission Color"].default_value = (*color, 1.0)
+    p.inputs["Emission Strength"].default_value = 1.0
+    mat.diffuse_color = (*color, 1.0)
+    return mat
+
+
+def settings(**kw):
+    """Set the scene's bake settings (FAST unless given)."""
+    pg = bpy.context.scene.emm_settings
+    for k, v in {**FAST, **kw}.items():
+        setattr(pg, k, v)
+    return pg
+
+
+def camera_over(plane: bpy.types.Object, w: int, h: int, pixels_per_canvas_pixel: float = 1.0):
+    """An orthographic camera that frames `plane` (w x h canvas pixels) exactly."""
+    scene = bpy.context.scene
+    cam_data = bpy.data.cameras.new("Cam")
+    cam_data.type = "ORTHO"
+    cam_data.ortho_scale = max(plane.dimensions.x, plane.dimensions.y)
+    cam = bpy.data.objects.new("Cam", cam_data)
+    scene.collection.objects.link(cam)
+    cam.matrix_world = plane.matrix_world.copy()
+    cam.location = plane.matrix_world @ Vector((0.0, 0.0, 5.0))
+    scene.camera = cam
+    r = scene.render
+    r.resolution_x, r.resolution_y = (
+        round(w * pixels_per_canvas_pixel),
+        round(h * pixels_per_canvas_pixel),
+    )
+    r.resolution_percentage = 100
+    r.film_transparent = True
+    r.image_settings.file_format = "PNG"
+    r.image_settings.color_mode = "RGBA"
+    scene.view_settings.view_transform = "Standard"
+    scene.world = None
+    return cam
+
+
+def render(path: Path, frame: int, engine: str) -> np.ndarray:
+    """Render `frame` with `engine` to `path`; return RGBA floats (H, W, 4), row 0 on top."""
+    scene = bpy.context.scene
+    scene.render.engine = engine
+    if engine == "CYCLES":
+        scene.cycles.samples = 8
+        scene.cycles.use_denoising = False
+        scene.cycles.device = "CPU"
+        scene.render.filter_size = 0.01
+    elif engine == "BLENDER_WORKBENCH":
+        shading = scene.display.shading
+        shading.light = "FLAT"
+        shading.color_type = "TEXTURE"
+        scene.display.render_aa = "OFF"
+    else:
+        scene.eevee.taa_render_samples = 4
+    scene.frame_set(frame)
+    scene.render.filepath = str(path)
+    bpy.ops.render.render(write_still=True)
+    return load_png(path)
+
+
+def load_png(path: Path) -> np.ndarray:
+    """RGBA floats (H, W, 4) of a PNG file as stored (no colour management), row 0 on top."""
+    img = bpy.data.images.load(str(path), check_existing=False)
+    img.colorspace_settings.name = "Non-Color"
+    w, h = img.size
+    px = np.empty(w * h * 4, np.float32)
+    img.pixels.foreach_get(px)
+    bpy.data.images.remove(img)
+    return px.reshape(h, w, 4)[::-1]
+
+
+def fingerprint(folder: Path | None = None) -> dict:
+    """What a failed bake must not change: objects, their keys and flags, data blocks, files."""
+    objs = {}
+    for o in bpy.data.objects:
+        anim = o.animation_data
+        objs[o.name] = [
+            o.hide_viewport,
+            o.hide_render,
+            o.type,
+            None if anim is None or anim.action is None else anim.action.name,
+            [round(x, 6) for x in o.matrix_world.col[3]],
+        ]
+    counts = {
+        k: len(getattr(bpy.data, k))
+        for k in ("objects", "meshes", "materials", "images", "collections", "actions", "curves")
+    }
+    files = sorted(str(p.relative_to(folder)) for p in folder.rglob("*")) if folder else []
+    return {"objects": objs, "counts": counts, "files": files}
+
+
+def fcurve_keys(obj, path: str) -> list:
+    """[(frame, value, interpolation)] of the object's F-curve on `path`."""
+    from emm_src.emm_addon import compat
+
+    for fc in compat.action_fcurves(obj):
+        if fc.data_path == path:
+            return [(kp.co[0], kp.co[1], kp.interpolation) for kp in fc.keyframe_points]
+    return []
