@@ -14,6 +14,7 @@ Run `python -m core.quality --out out/quality` for a table of every metric, EMM 
 from __future__ import annotations
 
 import argparse
+import ast
 import json
 import sys
 import time
@@ -494,7 +495,7 @@ def format_table(rows: list[list[str]]) -> str:
     return "\n".join(lines)
 
 
-def run_pair(pair, size: int, frames: int, morph_kwargs: dict | None = None):
+def run_pair(pair, size: int, frames: int, morph_kwargs: dict | None = None, stage: str = "frames"):
     """Morph one pair by EMM and by sdf_morph; return (metrics per method, results)."""
     s, d = pair.masks(size)
     ideal = None if pair.ideal is None else (lambda a: pair.ideal(size, a))
@@ -506,7 +507,7 @@ def run_pair(pair, size: int, frames: int, morph_kwargs: dict | None = None):
         t0 = time.perf_counter()
         result = fn()
         seconds = time.perf_counter() - t0
-        m = evaluate(result, s, d, ideal)
+        m = evaluate(result, s, d, ideal, stage=stage)
         m["seconds"] = seconds
         runs[method], results[method] = m, result
     return runs, results
@@ -525,6 +526,17 @@ def pair_sheet(name: str, results: dict, columns: int = 8) -> np.ndarray:
     )
 
 
+def _setting(text: str) -> tuple[str, object]:
+    """NAME=VALUE from the command line, the value read as a Python literal if it is one."""
+    name, sep, value = text.partition("=")
+    if not sep or not name.isidentifier():
+        raise argparse.ArgumentTypeError(f"expected NAME=VALUE, got {text!r}")
+    try:
+        return name, ast.literal_eval(value)
+    except (ValueError, SyntaxError):
+        return name, value
+
+
 def main(argv: list[str] | None = None) -> int:
     """The quality runner: a table of every metric per pair and method, and contact sheets."""
     known = pairs()
@@ -540,6 +552,20 @@ def main(argv: list[str] | None = None) -> int:
         help=f"pairs to run (default all): {' '.join(known)}",
     )
     ap.add_argument("--no-sheets", action="store_true", help="print the table only")
+    ap.add_argument(
+        "--stage",
+        choices=("frames", "binary"),
+        default="frames",
+        help="judge the final frames (default) or the graph-cut labels",
+    )
+    ap.add_argument(
+        "--set",
+        nargs="+",
+        default=[],
+        metavar="NAME=VALUE",
+        type=_setting,
+        help="core.morph keyword arguments, e.g. --set nor_weight=0.2 clusters=300",
+    )
     args = ap.parse_args(argv)
     unknown = [p for p in args.pairs if p not in known]
     if unknown:
@@ -548,17 +574,24 @@ def main(argv: list[str] | None = None) -> int:
     out.mkdir(parents=True, exist_ok=True)
     rows, everything = [], {}
     for name in args.pairs:
-        runs, results = run_pair(known[name], args.size, args.frames)
+        try:
+            runs, results = run_pair(
+                known[name], args.size, args.frames, dict(args.set), args.stage
+            )
+        except (TypeError, ValueError) as err:
+            ap.exit(2, f"error: {name}: {err}\n")
         rows += table_rows(name, runs)
         everything[name] = runs
         if not args.no_sheets:
             save_png(out / f"{name}.png", pair_sheet(name, results))
         secs = ", ".join(f"{k} {v['seconds']:.2f} s" for k, v in runs.items())
         print(f"{name}: {secs}", file=sys.stderr, flush=True)
+    extra = "".join(f", {k}={v!r}" for k, v in args.set)
     print(
-        f"{args.size}x{args.size}, {args.frames} frames. '!': breaks a bound of the title-grade "
-        "issue (stab: > 1.2 x sdf, where sdf has no empty frame or pop-up). floor: the least "
-        "stab any morph can have. pieces/holes: per-frame counts, repeats collapsed."
+        f"{args.size}x{args.size}, {args.frames} frames, {args.stage}{extra}. '!': breaks a "
+        "bound of the title-grade issue (stab: > 1.2 x sdf, where sdf has no empty frame or "
+        "pop-up). floor: the least stab any morph can have. pieces/holes: per-frame counts, "
+        "repeats collapsed."
     )
     print(format_table(rows))
     (out / "metrics.json").write_text(json.dumps(everything, indent=1))
