@@ -594,6 +594,12 @@ def main(argv: list[str] | None = None) -> int:
         "repeats collapsed."
     )
     print(format_table(rows))
+    for method in ("emm", "sdf"):
+        base = {n: r["sdf"] for n, r in everything.items()} if method == "emm" else {}
+        broken = {n: failures(r[method], base.get(n)) for n, r in everything.items()}
+        total = sum(len(b) for b in broken.values())
+        clean = sum(not b for b in broken.values())
+        print(f"{method}: {clean}/{len(broken)} pairs within every bound, {total} bounds broken")
     (out / "metrics.json").write_text(json.dumps(everything, indent=1))
     return 0
 
