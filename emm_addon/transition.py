@@ -409,8 +409,11 @@ def remove(plane: bpy.types.Object) -> None:
     tex = texture_node(plane)
     image = tex.image if tex is not None else None
     mesh = plane.data
+    action = plane.animation_data.action if plane.animation_data is not None else None
     colls = list(plane.users_collection)
     bpy.data.objects.remove(plane)
+    if action is not None and action.users == 0:
+        bpy.data.actions.remove(action)
     if mesh.users == 0:
         bpy.data.meshes.remove(mesh)
     if mat is not None and mat.users == 0:
