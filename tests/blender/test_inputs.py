@@ -22,7 +22,8 @@ open_curve = bpy.data.curves.new("Open", "CURVE")
 sp = open_curve.splines.new("POLY"); sp.points.add(2)
 for p, co in zip(sp.points, [(0, 0, 0, 1), (1, 0, 0, 1), (1, 1, 0, 1)]):
     p.co = co
-open_obj = bpy.data.objects.new("Open", open_curve); bpy.context.scene.collection.objects.link(open_obj)
+open_obj = bpy.data.objects.new("Open", open_curve)
+bpy.context.scene.collection.objects.link(open_obj)
 tilted = text("Tilted", "T"); tilted.rotation_euler = (0.5, 0, 0)
 tiny = text("Tiny", "x"); tiny.scale = (1e-4, 1e-4, 1e-4); tiny.location = (0.5, 0, 0)
 bpy.ops.wm.save_as_mainfile(filepath=str(tmp / "inputs.blend"))

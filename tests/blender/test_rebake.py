@@ -20,7 +20,8 @@ tmp = Path(os.environ["EMM_TMP"])
 out = {}
 
 def hashes(folder):
-    return {p.name: hashlib.sha1(p.read_bytes()).hexdigest() for p in sorted(Path(folder).iterdir())}
+    files = sorted(Path(folder).iterdir())
+    return {p.name: hashlib.sha1(p.read_bytes()).hexdigest() for p in files}
 
 def siblings(folder):
     return sorted(p.name for p in Path(folder).parent.iterdir())
@@ -102,7 +103,8 @@ res = bpy.data.objects["Disk_to_Word"]
 out["unsaved_folder"] = res.emm.folder
 out["unsaved_files"] = len(list(Path(res.emm.folder).iterdir()))
 out["unsaved_image"] = transition.texture_node(res).image.filepath
-plan = transition.plan(bpy.context, c, t, transition.Settings.from_pg(bpy.context.scene.emm_settings))
+scene_settings = transition.Settings.from_pg(bpy.context.scene.emm_settings)
+plan = transition.plan(bpy.context, c, t, scene_settings)
 np.save(tmp / "disk.npy", plan.job.source)
 out["disk_pixel"] = plan.canvas.pixel
 emit(out)
