@@ -77,6 +77,13 @@ def execute(argv: list[str]) -> int:
     except SystemExit as exc:  # argparse exits on --help and on errors
         return int(exc.code or 0)
     context = bpy.context
+    if not args.no_save and not bpy.data.filepath:
+        print(
+            "emm: error: the file has never been saved, so it cannot be saved after the bake; "
+            "open a saved .blend or pass --no-save",
+            flush=True,
+        )
+        return 1
     try:
         if args.action == "bake":
             src, tgt = transition.find_inputs(context, args.source, args.target)
@@ -97,13 +104,6 @@ def execute(argv: list[str]) -> int:
         print(f"emm: warning: {plan.warning}", flush=True)
     print(f"emm: baked {plane.name!r}: {plan.settings.length} frames in {plan.folder_path}")
     if not args.no_save:
-        if not bpy.data.filepath:
-            print(
-                "emm: error: the file has never been saved, so it cannot be saved in place; "
-                "open a saved .blend or pass --no-save",
-                flush=True,
-            )
-            return 1
         bpy.ops.wm.save_mainfile()
         print(f"emm: saved {bpy.data.filepath}", flush=True)
     return 0
