@@ -110,11 +110,15 @@ def stage(dest: Path, wheels: Path, platforms: list[str]) -> Path:
 
 
 def build(
-    wheels: Path, out: Path, platforms: list[str], python: str = sys.executable
+    wheels: Path,
+    out: Path,
+    platforms: list[str],
+    staging: Path | None = None,
+    python: str = sys.executable,
 ) -> list[Path]:
     """Stage, build with --split-platforms and validate; return the zips."""
     tool = blender_ext_tool()
-    src = stage(ROOT / "build" / "extension", wheels, platforms)
+    src = stage(staging or ROOT / "build" / "extension", wheels, platforms)
     out.mkdir(parents=True, exist_ok=True)
     before = set(out.glob("*.zip"))
     subprocess.run(
