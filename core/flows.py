@@ -4,13 +4,12 @@ from __future__ import annotations
 
 import numpy as np
 import ot
+from scipy import ndimage
 
 from .result import Flows
 
 # Points sampled along each segment to measure how much of it lies in the NOR region.
 NOR_SAMPLES = 48
-# The share of the plain (lambda_NOR = 0) flow mass whose NOR crossing counts as usual.
-NOR_USUAL_QUANTILE = 0.9
 
 
 def nor_lengths(a: np.ndarray, b: np.ndarray, nor: np.ndarray) -> np.ndarray:
@@ -28,6 +27,18 @@ def nor_lengths(a: np.ndarray, b: np.ndarray, nor: np.ndarray) -> np.ndarray:
     return out
 
 
+def enclosed_nor(source: np.ndarray, target: np.ndarray) -> np.ndarray:
+    """The NOR region enclosed by the two shapes together: holes of their union.
+
+    Flows that cross it pass through a counter (the space under the bar of an "A"
+    that the bowl of a "B" closes), which is what leaves isolated blobs. Empty space
+    that reaches the canvas border is the way between separate shapes: a translation
+    or a split must cross it, so it is not charged.
+    """
+    union = source | target
+    return ndimage.binary_fill_holes(union) & ~union
+
+
 def emd_flows(
     source_means: np.ndarray,
     source_weights: np.ndarray,
@@ -43,20 +54,12 @@ def emd_flows(
     the same at every resolution.
     """
     d2 = ((source_means[:, None, :] - target_means[None, :, :]) ** 2).sum(-1) / length**2
+    cost = d2
+    if nor_weight > 0 and nor is not None and nor.any():
+        cost = d2 + nor_weight * (nor_lengths(source_means, target_means, nor) / length) ** 2
     a = source_weights / source_weights.sum()
     b = target_weights / target_weights.sum()
-    plan = ot.emd(a, b, d2, numItermax=10_000_000)
-    cost = d2
-    if nor_weight > 0 and nor is not None:
-        crossing = nor_lengths(source_means, target_means, nor) / length
-        # Only crossing beyond what the plain flows typically cross is charged. Under a
-        # translation every flow must cross the same gap, and charging all of it would
-        # reward flows that converge through the gap's narrowest part (a sliding disk
-        # squashed flat mid-way); flows that cross far more empty space than most do
-        # (the bar of an "A" diving to the bottom of a "B") are what eq. (5) is for.
-        usual = _weighted_quantile(crossing.ravel(), plan.ravel(), NOR_USUAL_QUANTILE)
-        cost = d2 + nor_weight * np.maximum(crossing - usual, 0.0) ** 2
-        plan = ot.emd(a, b, cost, numItermax=10_000_000)
+    plan = ot.emd(a, b, cost, numItermax=10_000_000)
     # Flows below 1e-12 are round-off of the network simplex, not transport.
     plan[plan < 1e-12] = 0.0
     return Flows(
@@ -67,10 +70,3 @@ def emd_flows(
         matrix=plan,
         cost=cost,
     )
-
-
-def _weighted_quantile(values: np.ndarray, weights: np.ndarray, q: float) -> float:
-    """The q-quantile of values under the given non-negative weights."""
-    order = np.argsort(values)
-    cum = np.cumsum(weights[order])
-    return float(values[order][min(np.searchsorted(cum, q * cum[-1]), len(values) - 1)])

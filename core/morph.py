@@ -10,8 +10,9 @@ from scipy import ndimage
 
 from . import dither as dither_step
 from .denoise import graph_cut, thresholds_for_area
+from .despeckle import despeckle
 from .fcm import histogram
-from .flows import emd_flows
+from .flows import emd_flows, enclosed_nor
 from .inputs import as_alphas, as_mask, check_count, check_pair, check_real
 from .result import MorphResult
 from .transport import blend_frame, branches, deposits
@@ -75,10 +76,11 @@ def morph(
     *,
     clusters: int = 200,
     fuzziness: float = 2.0,
-    nor_weight: float = 50.0,
+    nor_weight: float = 20.0,
     smoothness: float = 0.25,
     blur: float = 0.8,
     coherent: bool = True,
+    min_feature: float = 0.005,
     dither: bool = True,
     seed: int = 0,
     neighbours: int = 4,
@@ -103,6 +105,9 @@ def morph(
         BRANCH_RADIUS cluster spacings), scattering only clusters whose mass splits.
         Not in the paper: it keeps translated, scaled and bent shapes solid. False
         scatters every cluster along every flow, as the paper does.
+    min_feature: pieces and enclosed holes that stay smaller than this fraction of the
+        mean end area for their whole life (followed over the frames) are removed from
+        the labelling; 0 keeps them. Not in the paper: specks that the cut leaves.
     dither: soften the boundary pixels with the blend (eq. 12).
     seed: fixes the FCM initialisation, so equal inputs give bit-identical output.
     neighbours: K, each pixel's nearest clusters kept in its fuzzy membership.
@@ -118,6 +123,7 @@ def morph(
     nor_weight = check_real(nor_weight, "nor_weight", 0.0)
     smoothness = check_real(smoothness, "smoothness", 0.0)
     blur = check_real(blur, "blur", 0.0)
+    min_feature = check_real(min_feature, "min_feature", 0.0, 1.0)
     neighbours = check_count(neighbours, "neighbours", 1)
     seed = check_count(seed, "seed", 0)
     fewest = min(int(s.sum()), int(d.sum()))
@@ -141,7 +147,7 @@ def morph(
     t2 = time.perf_counter()
     timings["fcm"] = t2 - t1
 
-    nor = (cov_s < 0.5) & (cov_d < 0.5)
+    nor = enclosed_nor(cov_s >= 0.5, cov_d >= 0.5)
     flows = emd_flows(
         hist_s.means, hist_s.weights, hist_d.means, hist_d.weights, nor, nor_weight, length / factor
     )
@@ -201,6 +207,9 @@ def morph(
             weight_t=smoothness,
             band_radius=1,
         )
+    if min_feature > 0:
+        smallest = min_feature * 0.5 * (s.sum() + d.sum())
+        binary_sorted = despeckle(binary_sorted, fixed, smallest)
     binary = np.empty_like(binary_sorted)
     binary[order] = binary_sorted
     thr = np.empty_like(thresholds)

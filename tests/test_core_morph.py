@@ -6,7 +6,7 @@ import pytest
 import core
 from core import denoise, dither
 from core import quality as q
-from core.samples import annulus, disk, holed_disk, pairs, two_disks
+from core.samples import annulus, disk, holed_disk, pairs
 
 N = 128
 FRAMES = 16
@@ -24,7 +24,7 @@ def ring():
 
 @pytest.fixture(scope="module")
 def split():
-    s, d = disk(N, 0.21), two_disks(N)
+    s, d = pairs()["disk-split"].masks(N)
     return s, d, _morph(s, d)
 
 
@@ -71,7 +71,7 @@ def test_nor_term_leaves_fewer_isolated_pieces_than_plain_flows(name):
         counts = q.piece_counts(_morph(s, d, nor_weight=nor_weight).binary)
         return int(np.maximum(counts - 1, 0).sum())
 
-    with_nor, plain = isolated(50.0), isolated(0.0)
+    with_nor, plain = isolated(20.0), isolated(0.0)
     assert with_nor <= plain
     if name == "A-B":  # the paper's example: the bar of the A no longer dives down
         assert with_nor < plain
@@ -131,13 +131,21 @@ def test_alpha_values_can_be_given_for_easing(ring):
     assert np.array_equal(shuffled.binary[::-1], e.binary)
 
 
-def test_settings_are_scale_free(ring):
-    small = pairs()["Hi-OK"].masks(96)
-    big = pairs()["Hi-OK"].masks(192)
-    a = core.morph(*small, [0.0, 0.5, 1.0]).binary[1]
-    b = core.morph(*big, [0.0, 0.5, 1.0]).binary[1]
-    down = b.reshape(96, 2, 96, 2).mean(axis=(1, 3)) >= 0.5
-    assert q.iou(a, down) > 0.85
+@pytest.mark.parametrize("name", ["Hi-OK", "A-B"])
+def test_settings_are_scale_free(name):
+    pair = pairs()[name]
+    runs = {n: core.morph(*pair.masks(n), [0.0, 0.5, 1.0]) for n in (256, 512)}
+
+    def motion(m, side):
+        f = m.flows
+        d = (f.target_means[None] - f.source_means[:, None]) / side
+        return (f.matrix * (d**2).sum(-1)).sum(), (f.matrix * f.cost).sum()
+
+    (move_a, cost_a), (move_b, cost_b) = motion(runs[256], 256), motion(runs[512], 512)
+    assert move_b == pytest.approx(move_a, rel=0.05)  # the same flows, relative to the canvas
+    assert cost_b == pytest.approx(cost_a, rel=0.05)  # NOR term included
+    down = runs[512].binary[1].reshape(256, 2, 256, 2).mean(axis=(1, 3)) >= 0.5
+    assert q.iou(runs[256].binary[1], down) > 0.88
 
 
 def test_pure_translation_keeps_the_shape():
