@@ -1,0 +1,89 @@
+"""The add-on's Blender-free helpers (easing, raster, folders), loaded without bpy."""
+
+from __future__ import annotations
+
+import importlib.util
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+ADDON = Path(__file__).resolve().parents[2] / "emm_addon"
+
+
+def _load(name: str):
+    """Import emm_addon/<name>.py on its own (the package's __init__ needs bpy)."""
+    spec = importlib.util.spec_from_file_location(f"emm_unit_{name}", ADDON / f"{name}.py")
+    mod = importlib.util.module_from_spec(spec)
+    sys.modules[spec.name] = mod
+    spec.loader.exec_module(mod)
+    return mod
+
+
+easing = _load("easing")
+raster = _load("raster")
+folders = _load("folders")
+
+
+@pytest.mark.parametrize("kind", easing.EASINGS)
+def test_easing_ends_and_monotonic(kind):
+    a = easing.alphas(12, kind)
+    assert a[0] == 0.0 and a[-1] == 1.0
+    assert (np.diff(a) >= 0).all() and len(a) == 12
+
+
+def test_easing_shapes():
+    lin, ein, eout = (easing.alphas(11, k) for k in ("LINEAR", "EASE_IN", "EASE_OUT"))
+    assert np.allclose(lin, np.linspace(0, 1, 11))
+    assert ein[5] < 0.5 < eout[5]
+    assert abs(easing.alphas(11, "EASE_IN_OUT")[5] - 0.5) < 1e-9
+    with pytest.raises(ValueError, match="at least 2 frames"):
+        easing.alphas(1)
+    with pytest.raises(ValueError, match="unknown easing"):
+        easing.alphas(5, "WOBBLE")
+
+
+def test_raster_square_fills_its_pixels():
+    origin = np.zeros(3)
+    u, v = raster.plane_basis(np.array([0.0, 0.0, 1.0]), np.array([1.0, 0.0, 0.0]))
+    # Two triangles of the square [0, 1] x [0, 1], and a triangle elsewhere to widen the canvas.
+    square = np.array([[[0, 0, 0], [1, 0, 0], [1, 1, 0]], [[0, 0, 0], [1, 1, 0], [0, 1, 0]]], float)
+    far = np.array([[[3, 0, 0], [4, 0, 0], [3, 1, 0]]], float)
+    flat_sq, flat_far = raster.project(square, origin, u, v), raster.project(far, origin, u, v)
+    canvas = raster.fit_canvas([flat_sq, flat_far], origin, u, v, long_side=100, margin=0.0)
+    assert (canvas.width, canvas.height) == (100, 25)
+    mask = raster.rasterize(flat_sq, canvas)
+    assert mask.sum() == 25 * 25
+    assert mask[:, :25].all() and not mask[:, 25:].any()
+    # Row 0 is the top: the far triangle's right angle is at the bottom left.
+    tri = raster.rasterize(flat_far, canvas)
+    assert tri[-1, 76] and not tri[0, 99]
+    assert abs(raster.projected_area(flat_sq) - 1.0) < 1e-12
+
+
+def test_raster_projection_along_normal():
+    normal = np.array([0.0, 0.0, 1.0])
+    tris = np.array([[[0, 0, 5], [1, 0, 5], [0, 1, 5]]], float)
+    u, v = raster.plane_basis(normal, np.array([1.0, 0.0, 0.2]))
+    assert np.allclose(u, [1, 0, 0]) and np.allclose(v, [0, 1, 0])
+    flat = raster.project(tris, np.zeros(3), u, v)
+    assert np.allclose(flat[0], [[0, 0], [1, 0], [0, 1]])
+    # Front and back faces point opposite ways; the dominant normal still is +-Z.
+    both = np.concatenate([tris, tris[:, ::-1]])
+    assert abs(abs(raster.dominant_normal(both)[2]) - 1) < 1e-12
+    assert raster.dominant_normal(np.zeros((1, 3, 3))) is None
+
+
+def test_swap_in_replaces_atomically(tmp_path):
+    final = tmp_path / "emm" / "T"
+    first = folders.staging_dir(final)
+    (first / "a.png").write_bytes(b"1")
+    folders.swap_in(first, final)
+    second = folders.staging_dir(final)
+    (second / "b.png").write_bytes(b"2")
+    folders.swap_in(second, final)
+    assert sorted(p.name for p in final.iterdir()) == ["b.png"]
+    assert sorted(p.name for p in final.parent.iterdir()) == ["T"]
+    with pytest.raises(folders.FolderError, match="does not exist"):
+        folders.staging_dir(tmp_path / "no" / "such" / "x")

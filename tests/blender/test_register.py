@@ -1,0 +1,44 @@
+"""Registration: everything the add-on adds appears on register() and goes on unregister()."""
+
+from __future__ import annotations
+
+SCENARIO = """
+mod = load_addon()
+def state():
+    return {
+        "ops": [hasattr(bpy.types, c) for c in ("EMM_OT_bake", "EMM_OT_rebake", "EMM_OT_remove")],
+        "panels": [hasattr(bpy.types, c) for c in ("EMM_PT_bake", "EMM_PT_result")],
+        "props": [hasattr(bpy.types.Scene, "emm_settings"), hasattr(bpy.types.Object, "emm")],
+    }
+out = {"registered": state()}
+out["category"] = [bpy.types.EMM_PT_bake.bl_category, bpy.types.EMM_PT_bake.bl_space_type,
+                   bpy.types.EMM_PT_bake.bl_region_type]
+out["idnames"] = [bpy.types.EMM_OT_bake.bl_idname, bpy.types.EMM_OT_rebake.bl_idname,
+                  bpy.types.EMM_OT_remove.bl_idname]
+out["labels"] = [bpy.types.EMM_OT_bake.bl_label, bpy.types.EMM_OT_bake.__doc__ is not None]
+from emm_src.emm_addon import cli
+out["cli_handle"] = cli._handle is not None
+mod.unregister()
+out["unregistered"] = state()
+out["cli_after"] = cli._handle is None
+mod.register()
+out["again"] = state()
+new_file()
+text("A", "A"); text("B", "B")
+settings()
+out["bake_again"] = list(bpy.ops.emm.bake(source="A", target="B"))
+emit(out)
+"""
+
+
+def test_register_unregister(blender):
+    r = blender(SCENARIO, name="register")
+    everything = {"ops": [True] * 3, "panels": [True] * 2, "props": [True] * 2}
+    assert r["registered"] == everything
+    assert r["unregistered"] == {"ops": [False] * 3, "panels": [False] * 2, "props": [False] * 2}
+    assert r["again"] == everything
+    assert r["category"] == ["Morph", "VIEW_3D", "UI"]
+    assert r["idnames"] == ["emm.bake", "emm.rebake", "emm.remove"]
+    assert r["labels"] == ["Bake Morph", True]
+    assert r["cli_handle"] and r["cli_after"]
+    assert r["bake_again"] == ["FINISHED"]
