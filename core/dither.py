@@ -9,32 +9,29 @@ OUTSIDE = np.float32(0.5 - 1 / 512)
 
 
 def boundary(binary: np.ndarray) -> np.ndarray:
-    """Return the inner and outer boundary pixels (4-neighbourhood) of each frame."""
+    """Return the inner and outer boundary pixels (4-neighbourhood) of a frame or frames."""
     b = binary
     diff = np.zeros_like(b)
     # A pixel is on a boundary when one of its 4 neighbours has the other label.
-    dy = b[:, 1:, :] != b[:, :-1, :]
-    dx = b[:, :, 1:] != b[:, :, :-1]
-    diff[:, 1:, :] |= dy
-    diff[:, :-1, :] |= dy
-    diff[:, :, 1:] |= dx
-    diff[:, :, :-1] |= dx
+    dy = b[..., 1:, :] != b[..., :-1, :]
+    dx = b[..., :, 1:] != b[..., :, :-1]
+    diff[..., 1:, :] |= dy
+    diff[..., :-1, :] |= dy
+    diff[..., :, 1:] |= dx
+    diff[..., :, :-1] |= dx
     return diff
 
 
-def dither(binary: np.ndarray, blend: np.ndarray, thresholds: np.ndarray) -> np.ndarray:
-    """Replace boundary pixels of the binary frames by the blend, centred on its threshold.
+def dither_frame(binary: np.ndarray, blend: np.ndarray, threshold: float) -> np.ndarray:
+    """Replace the boundary pixels of one binary frame by the blend, centred on its threshold.
 
-    Inner boundary pixels stay at least 0.5 and outer ones below it, so the frames read
-    at 0.5 are exactly the binary labelling: dithering softens edges, never moves them.
+    Inner boundary pixels stay at least 0.5 and outer ones below it, so the frame read
+    at 0.5 is exactly the binary labelling: dithering softens edges, never moves them.
     """
-    frames = binary.astype(np.float32)
-    edge = boundary(binary)
-    for i in range(len(frames)):
-        # The graph cut split the blend at thresholds[i], not at 0.5: shifting the
-        # blend by that much keeps soft edges consistent with the labelling.
-        e = edge[i]
-        soft = blend[i][e] - np.float32(thresholds[i] - 0.5)
-        inside = binary[i][e]
-        frames[i][e] = np.where(inside, np.clip(soft, 0.5, 1.0), np.clip(soft, 0.0, OUTSIDE))
-    return frames
+    frame = binary.astype(np.float32)
+    e = boundary(binary)
+    # The labelling split the blend at `threshold`, not at 0.5: shifting the blend by
+    # that much keeps soft edges consistent with it.
+    soft = blend[e] - np.float32(threshold - 0.5)
+    frame[e] = np.where(binary[e], np.clip(soft, 0.5, 1.0), np.clip(soft, 0.0, OUTSIDE))
+    return frame

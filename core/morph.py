@@ -25,6 +25,8 @@ WORK_SPACING = 6.0
 # Flows of one cluster whose displacements differ by less than this many cluster
 # spacings move together (one branch); beyond it the cluster splits.
 BRANCH_RADIUS = 2.0
+# How far past its frame's threshold the cut moves a voxel it overrules (see below).
+EDGE_MARGIN = np.float32(0.05)
 # Frames whose area after the cut is off the linear interpolation by more than this
 # fraction trigger the area-correcting second cut.
 AREA_TOLERANCE = 0.01
@@ -161,44 +163,34 @@ def morph(
     bwd = deposits(
         pts_d, wts_d, hist_d, branches(flows.matrix.T, hist_d.means, hist_s.means, radius), coherent
     )
-    blend = np.empty((len(alphas), h, w), np.float32)
+    blend_w = np.empty((len(alphas), *work), np.float32)
     for i, a in enumerate(alphas):
         if a == 0.0:
-            blend[i] = s
+            blend_w[i] = cov_s
         elif a == 1.0:
-            blend[i] = d
+            blend_w[i] = cov_d
         else:
             frame = blend_frame(fwd, bwd, float(a), work)
             sigma = blur * spacing / factor * _ramp(float(a))
             if sigma > 0:
                 frame = ndimage.gaussian_filter(frame, sigma, mode="constant")
-            blend[i] = _upsample(frame, factor, (h, w))
+            blend_w[i] = frame
     t4 = time.perf_counter()
     timings["transport"] = t4 - t3
 
-    # Frames are cut in order of alpha so that temporal neighbours are alpha neighbours.
+    # The cut runs on the working grid, where one voxel is a fraction of the cluster
+    # spacing: the labelling decides cluster-scale shape, and its edges are refined
+    # to canvas pixels afterwards. Frames are cut in order of alpha, so that temporal
+    # neighbours are alpha neighbours.
     order = np.argsort(alphas, kind="stable")
-    vol = blend[order]
+    vol = blend_w[order]
     a_sorted = alphas[order]
-    areas = (1.0 - a_sorted) * s.sum() + a_sorted * d.sum()
-    thresholds = thresholds_for_area(vol, areas)
+    areas = ((1.0 - a_sorted) * s.sum() + a_sorted * d.sum()) / factor**2
     fixed = (a_sorted == 0.0) | (a_sorted == 1.0)
-    fixed_labels = np.where((a_sorted[fixed] == 0.0)[:, None, None], s, d)
-    binary_sorted = graph_cut(
-        vol,
-        thresholds,
-        fixed,
-        fixed_labels,
-        weight_xy=smoothness,
-        weight_t=smoothness,
-        band_radius=1,
-    )
-    # The Potts term trims what the threshold alone would keep (thin parts, corners),
-    # so the area falls short of the target; one more cut aims higher by the shortfall.
-    got = binary_sorted.sum(axis=(1, 2))
-    if np.any(np.abs(got - areas) > AREA_TOLERANCE * areas):
-        thresholds = thresholds_for_area(vol, np.maximum(areas + (areas - got), 1))
-        binary_sorted = graph_cut(
+    fixed_labels = np.where((a_sorted[fixed] == 0.0)[:, None, None], cov_s >= 0.5, cov_d >= 0.5)
+
+    def cut(thresholds: np.ndarray) -> np.ndarray:
+        return graph_cut(
             vol,
             thresholds,
             fixed,
@@ -207,21 +199,44 @@ def morph(
             weight_t=smoothness,
             band_radius=1,
         )
+
+    thresholds = thresholds_for_area(vol, areas)
+    labels = cut(thresholds)
+    # The Potts term trims what the threshold alone would keep (thin parts, corners),
+    # so the area falls short of the target; one more cut aims higher by the shortfall.
+    got = labels.sum(axis=(1, 2))
+    if np.any(np.abs(got - areas)[~fixed] > AREA_TOLERANCE * areas[~fixed]):
+        thresholds = thresholds_for_area(vol, np.maximum(areas + (areas - got), 1))
+        labels = cut(thresholds)
     if min_feature > 0:
-        smallest = min_feature * 0.5 * (s.sum() + d.sum())
-        binary_sorted = despeckle(binary_sorted, fixed, smallest)
-    binary = np.empty_like(binary_sorted)
-    binary[order] = binary_sorted
-    thr = np.empty_like(thresholds)
-    thr[order] = thresholds
-    thresholds = thr
+        smallest = min_feature * 0.5 * (s.sum() + d.sum()) / factor**2
+        labels = despeckle(labels, fixed, smallest)
+    # Where the cut overruled the threshold, move the blend just across it, so that the
+    # edge refined from the blend is the labelling's edge.
+    tau = thresholds[:, None, None].astype(np.float32)
+    field = np.where(labels, np.maximum(vol, tau + EDGE_MARGIN), np.minimum(vol, tau - EDGE_MARGIN))
     t5 = time.perf_counter()
     timings["denoise"] = t5 - t4
 
-    out = dither_step.dither(binary, blend, thresholds) if dither else binary.astype(np.float32)
+    out = np.empty((len(alphas), h, w), np.float32)
+    for j, i in enumerate(order):
+        if fixed[j]:
+            out[i] = s if a_sorted[j] == 0.0 else d
+            continue
+        up = _upsample(field[j], factor, (h, w))
+        inside = up > thresholds[j]
+        out[i] = dither_step.dither_frame(inside, up, thresholds[j]) if dither else inside
+    binary = out >= 0.5
     t6 = time.perf_counter()
     timings["dither"] = t6 - t5
     timings["total"] = t6 - t0
+
+    def full_blend() -> np.ndarray:
+        full = np.empty((len(alphas), h, w), np.float32)
+        for i, a in enumerate(alphas):
+            full[i] = s if a == 0.0 else d if a == 1.0 else _upsample(blend_w[i], factor, (h, w))
+        return full
+
     flows_px = type(flows)(
         source_means=flows.source_means * factor + (factor - 1) / 2,
         target_means=flows.target_means * factor + (factor - 1) / 2,
@@ -231,5 +246,5 @@ def morph(
         cost=flows.cost,
     )
     return MorphResult(
-        frames=out, binary=binary, blend=blend, alphas=alphas, flows=flows_px, timings=timings
+        frames=out, binary=binary, blend=full_blend, alphas=alphas, flows=flows_px, timings=timings
     )

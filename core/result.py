@@ -2,7 +2,8 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from collections.abc import Callable
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -24,16 +25,38 @@ class Flows:
         return np.argwhere(self.matrix > 0)
 
 
-@dataclass
 class MorphResult:
-    """A morph sequence and its intermediate stages, one entry per transition value."""
+    """A morph sequence and its intermediate stages, one entry per transition value.
 
-    frames: np.ndarray  # float32 (T, H, W) in [0, 1]: final, dithered
-    binary: np.ndarray  # bool (T, H, W): graph-cut labelling
-    blend: np.ndarray  # float32 (T, H, W): I_blend before the graph cut
-    alphas: np.ndarray  # float64 (T,)
-    flows: Flows | None = None
-    timings: dict[str, float] = field(default_factory=dict)
+    frames: float32 (T, H, W) in [0, 1], the final dithered frames.
+    binary: bool (T, H, W), the denoised labelling (equal to frames >= 0.5).
+    blend: float32 (T, H, W), I_blend before the graph cut (made on first access).
+    alphas: float64 (T,), the transition value of each frame.
+    flows: the EMD result. timings: seconds per stage.
+    """
+
+    def __init__(
+        self,
+        frames: np.ndarray,
+        binary: np.ndarray,
+        blend: np.ndarray | Callable[[], np.ndarray],
+        alphas: np.ndarray,
+        flows: Flows | None = None,
+        timings: dict[str, float] | None = None,
+    ) -> None:
+        self.frames = frames
+        self.binary = binary
+        self._blend = blend
+        self.alphas = alphas
+        self.flows = flows
+        self.timings = timings or {}
+
+    @property
+    def blend(self) -> np.ndarray:
+        """I_blend at canvas resolution; computed once, when first asked for."""
+        if callable(self._blend):
+            self._blend = self._blend()
+        return self._blend
 
     def __len__(self) -> int:
         return len(self.alphas)
