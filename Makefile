@@ -25,7 +25,7 @@ setup: $(VENV)/.stamp
 setup42: $(VENV42)/.stamp
 
 # The main job: a real title transition, baked headless and rendered to out/.
-demo: setup
+demo: extension
 	$(PY) scripts/demo.py --out out
 
 # The whole test suite: core and Blender 5.0, then the Blender tests again on 4.2 LTS.

@@ -66,8 +66,17 @@ def _bake_settings(args) -> Settings:
     return s
 
 
-def _progress(fraction: float, status: str) -> None:
-    print(f"emm: {fraction:4.0%} {status}", flush=True)
+class _Progress:
+    """Prints the bake's progress in steps of 10 %, so logs stay short."""
+
+    def __init__(self) -> None:
+        self.shown = -1
+
+    def __call__(self, fraction: float, status: str) -> None:
+        step = int(fraction * 10)
+        if step > self.shown:
+            self.shown = step
+            print(f"emm: {fraction:4.0%} {status}", flush=True)
 
 
 def execute(argv: list[str]) -> int:
@@ -92,7 +101,7 @@ def execute(argv: list[str]) -> int:
         else:
             plane = transition.result_of(context, args.result)
             plan = transition.plan_rebake(context, plane)
-        MorphTask(plan.job).run(progress=_progress)
+        MorphTask(plan.job).run(progress=_Progress())
         plane = transition.apply(context, plan, plane)
     except Exception as exc:
         msg = user_error(exc)
