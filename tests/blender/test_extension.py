@@ -100,7 +100,9 @@ def test_zip_contents(linux_zip):
     wheels = sorted(n.split("/")[1].split("-")[0].lower() for n in names if n.startswith("wheels/"))
     assert wheels == ["pot", "pymaxflow", "scipy"]
     assert all("manylinux" in n for n in names if n.startswith("wheels/"))
-    for dev in ("core/cli.py", "core/quality.py", "core/bench.py", "core/samples.py"):
+    for dev in build_extension.CORE_DEV_MODULES:
+        assert f"core/{dev}" not in names
+    for dev in ("core/cli.py", "core/quality.py", "core/imaging.py", "core/samples.py"):
         assert dev not in names
     assert not [n for n in names if n.startswith(("tests/", "scripts/", "docs/", ".venv"))]
     manifest = zipfile.ZipFile(linux_zip).read("blender_manifest.toml").decode()

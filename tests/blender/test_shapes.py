@@ -1,0 +1,77 @@
+"""What gets rasterized: evaluated geometry (bevel, modifiers), meshes, tilted planes, sizes."""
+
+from __future__ import annotations
+
+import math
+
+SCENARIO = """
+import math
+from mathutils import Vector
+load_addon()
+from emm_src.emm_addon import transition
+from emm_src.emm_addon.settings import Settings
+out = {}
+new_file()
+def plan(a, b, **kw):
+    s = Settings.from_pg(settings(**kw))
+    return transition.plan(bpy.context, a, b, s)
+
+# A 1 x 1 mesh square and a 2 x 0.5 mesh strip (meshes with faces).
+sq = bpy.data.meshes.new("Sq")
+sq.from_pydata([(0, 0, 0), (1, 0, 0), (1, 1, 0), (0, 1, 0)], [], [(0, 1, 2, 3)])
+square = bpy.data.objects.new("Square", sq); bpy.context.scene.collection.objects.link(square)
+st = bpy.data.meshes.new("St")
+st.from_pydata([(0, 0, 0), (2, 0, 0), (2, 0.5, 0), (0, 0.5, 0)], [], [(0, 1, 2, 3)])
+strip = bpy.data.objects.new("Strip", st); bpy.context.scene.collection.objects.link(strip)
+strip.location = (0.5, 2, 0)
+p = plan(square, strip, resolution=200)
+px = p.canvas.pixel
+out["mesh"] = [int(p.job.source.sum()), int(p.job.target.sum()), px, p.canvas.width,
+               p.canvas.height]
+
+# Evaluated geometry: a bevel widens the letters, a modifier on a mesh changes its outline.
+word = text("Word", "HI")
+plain = plan(word, square, resolution=200).job.source.sum()
+word.data.bevel_depth = 0.03
+word.data.extrude = 0.1
+bevelled = plan(word, square, resolution=200).job.source.sum()
+word.data.bevel_depth = 0.0
+word.data.extrude = 0.0
+solid = square.modifiers.new("Array", "ARRAY")
+solid.count = 2
+arrayed = plan(square, strip, resolution=200)
+out["eval"] = [int(plain), int(bevelled), int(arrayed.job.source.sum()) * arrayed.canvas.pixel**2]
+square.modifiers.remove(solid)
+
+# Titles in a tilted plane: the result lies in that plane, over them.
+rot = (math.radians(60), 0, math.radians(30))
+a = text("TiltA", "AB", location=(1, 2, 3)); a.rotation_euler = rot
+b = text("TiltB", "C", location=(1.5, 2, 3)); b.rotation_euler = rot
+bpy.context.view_layer.update()
+bpy.ops.emm.bake(source="TiltA", target="TiltB")
+plane = bpy.data.objects["TiltA_to_TiltB"]
+n_text = a.matrix_world.to_3x3().col[2].normalized()
+n_plane = plane.matrix_world.to_3x3().col[2].normalized()
+out["tilt"] = [abs(n_text.dot(n_plane)), (plane.matrix_world.translation - a.location).dot(n_text)]
+
+# Resolution from the render settings: the canvas's long side.
+r = bpy.context.scene.render
+r.resolution_x, r.resolution_y, r.resolution_percentage = 300, 200, 50
+rp = plan(square, strip, resolution_mode="RENDER")
+out["render_res"] = max(rp.canvas.width, rp.canvas.height)
+emit(out)
+"""
+
+
+def test_shapes(blender):
+    r = blender(SCENARIO, name="shapes")
+    src, tgt, px, w, h = r["mesh"]
+    assert abs(src * px * px - 1.0) < 0.03  # the unit square's area
+    assert abs(tgt * px * px - 1.0) < 0.03  # 2 x 0.5
+    assert max(w, h) == 200
+    plain, bevelled, arrayed_area = r["eval"]
+    assert bevelled > plain * 1.15  # the evaluated (bevelled) outline is rasterized
+    assert abs(arrayed_area - 2.0) < 0.08  # the Array modifier doubled the square
+    parallel, offset = r["tilt"]
+    assert math.isclose(parallel, 1.0, abs_tol=1e-6) and abs(offset) < 1e-5
+    assert r["render_res"] == 150

@@ -1,0 +1,79 @@
+"""The sidebar panels draw only settings and operators that exist (with a recording layout)."""
+
+from __future__ import annotations
+
+SCENARIO = """
+load_addon()
+from emm_src.emm_addon import ui
+
+class Layout:
+    # Records what a panel draws; stands in for the UILayout Blender passes to draw().
+    use_property_split = use_property_decorate = False
+    def __init__(self, log):
+        self.log = log
+    def column(self, **kw):
+        return Layout(self.log)
+    row = column
+    def prop(self, data, name, **kw):
+        self.log.append(("prop", name, name in data.bl_rna.properties))
+    def operator(self, idname, **kw):
+        group, op = idname.split(".")
+        self.log.append(("operator", idname, hasattr(getattr(bpy.ops, group), op)))
+    def label(self, **kw):
+        self.log.append(("label", kw.get("text", ""), True))
+
+class Panel:
+    # Stands in for the panel instance: draw() only reads self.layout.
+    def __init__(self, log):
+        self.layout = Layout(log)
+
+new_file()
+a = text("A", "A"); b = text("B", "B")
+settings()
+out = {}
+for label, pg_mode in (("fixed", "FIXED"), ("render", "RENDER")):
+    log = []
+    bpy.context.scene.emm_settings.resolution_mode = pg_mode
+    bpy.context.scene.emm_settings.use_object_colors = label == "render"
+    ui.EMM_PT_bake.draw(Panel(log), bpy.context)
+    out[label] = log
+bpy.ops.emm.bake(source="A", target="B")
+log = []
+ui.EMM_PT_result.draw(Panel(log), bpy.context)
+out["result"] = log
+out["poll"] = [ui.EMM_PT_result.poll(bpy.context)]
+bpy.context.view_layer.objects.active = a
+out["poll"].append(ui.EMM_PT_result.poll(bpy.context))
+emit(out)
+"""
+
+
+def test_panels_draw_real_settings(blender):
+    r = blender(SCENARIO, name="ui")
+    for case in ("fixed", "render", "result"):
+        assert r[case] and all(ok for _kind, _name, ok in r[case]), r[case]
+    names = {name for _k, name, _ok in r["fixed"]}
+    assert {
+        "source",
+        "target",
+        "start",
+        "length",
+        "easing",
+        "resolution",
+        "clusters",
+        "nor_weight",
+        "smoothness",
+        "dither",
+        "seed",
+        "shader",
+        "output_dir",
+        "source_color",
+        "target_color",
+    } <= names
+    assert "resolution" not in {name for _k, name, _ok in r["render"]}
+    assert "source" not in {name for _k, name, _ok in r["result"]}
+    ops = [name for kind, name, _ok in r["result"] if kind == "operator"]
+    assert ops == ["emm.rebake", "emm.remove"]
+    assert ["operator", "emm.bake", True] in r["fixed"]
+    assert ("label", "A \u2192 B", True) in [tuple(x) for x in r["result"]]
+    assert r["poll"] == [True, False]
