@@ -13,6 +13,19 @@ from .runner import CancelledError, MorphTask
 from .settings import Settings
 
 NO_VALUE = -(2**31)
+# Events a modal bake passes on, so the view can be navigated while it runs.
+NAVIGATION_EVENTS = {
+    "MOUSEMOVE",
+    "INBETWEEN_MOUSEMOVE",
+    "MIDDLEMOUSE",
+    "WHEELUPMOUSE",
+    "WHEELDOWNMOUSE",
+    "TRACKPADPAN",
+    "TRACKPADZOOM",
+    "MOUSEROTATE",
+    "MOUSESMARTZOOM",
+    "WINDOW_DEACTIVATE",
+}
 
 
 def user_error(exc: BaseException) -> str | None:
@@ -46,7 +59,14 @@ class _BakeModal:
         return {"CANCELLED"}
 
     def _finish(self, context) -> set[str]:
-        plane = transition.apply(context, self._plan, self.target_plane(context))
+        try:
+            plane = transition.apply(context, self._plan, self.target_plane(context))
+        except (ReferenceError, KeyError):
+            self.report(
+                {"ERROR"},
+                "The source, the target or the result was deleted during the bake; bake again",
+            )
+            return {"CANCELLED"}
         context.view_layer.objects.active = plane
         if self._plan.warning:
             self.report({"WARNING"}, self._plan.warning[:1].upper() + self._plan.warning[1:])
@@ -99,8 +119,9 @@ class _BakeModal:
     def modal(self, context, event) -> set[str]:
         if event.type == "ESC" and event.value == "PRESS":
             self._task.cancel()
-        if event.type != "TIMER" and not self._task._cancelled:
-            return {"PASS_THROUGH"}
+        if event.type != "TIMER" and not self._task.cancelled:
+            # Let the view be navigated; swallow edits, which could delete the inputs mid-bake.
+            return {"PASS_THROUGH"} if event.type in NAVIGATION_EVENTS else {"RUNNING_MODAL"}
         finished = self._task.poll(budget=0.05)
         context.window_manager.progress_update(int(self._task.progress * 100))
         self._status(context, self._task.status)
@@ -184,11 +205,15 @@ class EMM_OT_rebake(_BakeModal, bpy.types.Operator):
         name="Result", default="", description="The result plane (empty: the active object)"
     )
 
+    _plane_name = ""
+
     def target_plane(self, context):
-        return transition.result_of(context, self.result)
+        return bpy.data.objects[self._plane_name]
 
     def make_plan(self, context):
-        return transition.plan_rebake(context, transition.result_of(context, self.result))
+        plane = transition.result_of(context, self.result)
+        self._plane_name = plane.name
+        return transition.plan_rebake(context, plane)
 
 
 class EMM_OT_remove(bpy.types.Operator):

@@ -132,6 +132,11 @@ class MorphTask:
         self._cancelled = True
 
     @property
+    def cancelled(self) -> bool:
+        """True once cancel() was called."""
+        return self._cancelled
+
+    @property
     def result(self):
         """The core.MorphResult once finished without error."""
         return self._result if self.done and self.error is None else None
