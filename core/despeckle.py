@@ -70,3 +70,30 @@ def despeckle(binary: np.ndarray, fixed: np.ndarray, min_size: float) -> np.ndar
     pin = _flip_short_lived(holes, small, FOUR)
     out[pin] = True
     return out
+
+
+def remove_popups(
+    binary: np.ndarray, fixed: np.ndarray, radius: int, max_size: float
+) -> np.ndarray:
+    """Remove pieces (up to max_size pixels) born away from the previous frame's shape.
+
+    A piece counts as born away when it does not touch the previous frame dilated by
+    `radius` pixels. Frames are visited in order, so a removed piece is judged again,
+    in the next frame, against the frame as it now is.
+    """
+    out = binary.copy()
+    disk = ndimage.iterate_structure(FOUR, max(1, radius))
+    for t in range(1, len(out)):
+        if fixed[t] or not out[t - 1].any():
+            continue
+        labels, n = ndimage.label(out[t], EIGHT)
+        if n < 2:
+            continue
+        near = ndimage.binary_dilation(out[t - 1], disk)
+        touching = np.zeros(n + 1, bool)
+        touching[np.unique(labels[near])] = True
+        small = np.bincount(labels.ravel(), minlength=n + 1) <= max_size
+        drop = ~touching & small
+        drop[0] = False
+        out[t][drop[labels]] = False
+    return out

@@ -10,7 +10,7 @@ from scipy import ndimage
 
 from . import dither as dither_step
 from .denoise import graph_cut, thresholds_for_area
-from .despeckle import despeckle
+from .despeckle import despeckle, remove_popups
 from .fcm import histogram
 from .flows import emd_flows, enclosed_nor
 from .inputs import as_alphas, as_mask, check_count, check_pair, check_real
@@ -25,6 +25,10 @@ WORK_SPACING = 6.0
 # Flows of one cluster whose displacements differ by less than this many cluster
 # spacings move together (one branch); beyond it the cluster splits.
 BRANCH_RADIUS = 2.0
+# A piece born farther than this (a fraction of the canvas's long side) from the
+# previous frame is a pop-up, removed up to POPUP_LIMIT times the smallest feature.
+POPUP_REACH = 1 / 128
+POPUP_LIMIT = 10.0
 # How far past its frame's threshold the cut moves a voxel it overrules (see below).
 EDGE_MARGIN = np.float32(0.05)
 # Frames whose area after the cut is off the linear interpolation by more than this
@@ -211,6 +215,8 @@ def morph(
     if min_feature > 0:
         smallest = min_feature * 0.5 * (s.sum() + d.sum()) / factor**2
         labels = despeckle(labels, fixed, smallest)
+        radius = int(np.ceil(POPUP_REACH * length / factor))
+        labels = remove_popups(labels, fixed, radius, POPUP_LIMIT * smallest)
     # Where the cut overruled the threshold, move the blend just across it, so that the
     # edge refined from the blend is the labelling's edge.
     tau = thresholds[:, None, None].astype(np.float32)
