@@ -1,7 +1,19 @@
 """Earth Mover's Morphing inside Blender: two titles in, a keyed image-sequence plane out.
 
-Modules register in the order below and unregister in reverse; a new feature adds its
-module (with register()/unregister()) to MODULES.
+Modules, and what a new feature (e.g. a sequencer transition) can reuse:
+
+- ``compat``: Blender 4.2 / 5.0 differences (actions, materials, EEVEE id, strips).
+- ``raster``: triangles -> boolean masks on one canvas in a plane (numpy only).
+- ``geometry``: evaluated triangles, plane and colour of an object (bpy).
+- ``runner``: MorphTask, core.morph in a thread with progress and cancel, frames
+  written on the main thread, folder swapped in atomically at the end.
+- ``pngio``, ``folders``: RGBA PNG frames via bpy images; output folders and the swap.
+- ``easing``, ``settings``: frame alphas; the bake settings as plain values.
+- ``transition``: the 3D-viewport transition (inputs, plan, result plane, Remove).
+- ``props``, ``operators``, ``ui``, ``cli``: the Blender-facing parts.
+
+Modules register in the order of MODULES and unregister in reverse; a new feature adds
+its module (with register()/unregister()) to the list.
 """
 
 from __future__ import annotations
