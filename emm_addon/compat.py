@@ -83,3 +83,36 @@ def path_options() -> set[str]:
     """Options of a path property that may hold '//' paths (5.0 warns without the flag)."""
     known = "is_path_supports_blend_relative" in bpy.types.Property.bl_rna.properties
     return {"PATH_SUPPORTS_BLEND_RELATIVE"} if known else set()
+
+
+# -- Video Sequencer ----------------------------------------------------------------------
+
+
+def sequencer_scene(context) -> bpy.types.Scene:
+    """The scene the Sequencer edits: 5.0's `context.sequencer_scene`, else the scene."""
+    return getattr(context, "sequencer_scene", None) or context.scene
+
+
+def strip_rna_type() -> type:
+    """The RNA base type of sequencer strips: `Strip` in 5.0, `Sequence` in 4.2."""
+    return bpy.types.Strip if hasattr(bpy.types, "Strip") else bpy.types.Sequence
+
+
+def all_strips(scene: bpy.types.Scene):
+    """Every strip, inside meta strips too (`strips_all` in 5.0, `sequences_all` in 4.2)."""
+    ed = scene.sequence_editor
+    if ed is None:
+        return []
+    return ed.strips_all if hasattr(ed, "strips_all") else ed.sequences_all
+
+
+def new_effect_strip(
+    strips, name: str, type_: str, channel: int, start: int, length: int, **inputs
+):
+    """Add an effect strip of `length` frames (5.0: length/input1/input2; 4.2: frame_end/seq1/2)."""
+    params = strips.bl_rna.functions["new_effect"].parameters
+    kw = {"length": length} if "length" in params else {"frame_end": start + length}
+    for i, key in enumerate(("input1", "input2"), start=1):
+        if key in inputs:
+            kw[key if key in params else f"seq{i}"] = inputs[key]
+    return strips.new_effect(name=name, type=type_, channel=channel, frame_start=start, **kw)
