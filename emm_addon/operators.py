@@ -88,6 +88,13 @@ class _BakeModal:
         # Timers never fire without a window: run in place, as the command line does.
         if bpy.app.background or context.window is None:
             return self.execute(context)
+        result = self.start_modal(context)
+        if result == {"RUNNING_MODAL"}:
+            context.window_manager.modal_handler_add(self)
+        return result
+
+    def start_modal(self, context) -> set[str]:
+        """Check the input, start the computation thread, the timer and the progress bar."""
         try:
             self._plan = self.make_plan(context)
             self._task = MorphTask(self._plan.job)
@@ -95,9 +102,9 @@ class _BakeModal:
         except Exception as exc:
             return self._fail(exc)
         wm = context.window_manager
-        self._timer = wm.event_timer_add(0.1, window=context.window)
+        if context.window is not None:
+            self._timer = wm.event_timer_add(0.1, window=context.window)
         wm.progress_begin(0, 100)
-        wm.modal_handler_add(self)
         self._status(context, "Computing the morph")
         return {"RUNNING_MODAL"}
 

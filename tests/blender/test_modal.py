@@ -1,0 +1,91 @@
+"""The modal bake's state machine (timer steps, Esc) with a real context.
+
+Blender's event loop does not run in the bpy module, so the test drives the operator's
+own start_modal() and modal() with timer and Esc events, as the window manager would.
+"""
+
+from __future__ import annotations
+
+SCENARIO = """
+import os
+from pathlib import Path
+load_addon()
+from emm_src.emm_addon import operators
+tmp = Path(os.environ["EMM_TMP"])
+
+class Event:
+    # The two fields modal() reads from Blender's event.
+    def __init__(self, type, value="NOTHING"):
+        self.type, self.value = type, value
+
+class Bake(operators._BakeModal):
+    # The operator's code on a plain object (Blender creates operator instances itself).
+    settings = operators.EMM_OT_bake.settings
+    make_plan = operators.EMM_OT_bake.make_plan
+    def __init__(self, source, target):
+        self.source, self.target = source, target
+        self.start = self.length = operators.NO_VALUE
+        self.transition_name = ""
+        self.reports = []
+    def report(self, kind, message):
+        self.reports.append([sorted(kind)[0], message])
+
+new_file()
+text("Title1", "EMM"); text("Title2", "OK")
+bpy.ops.wm.save_as_mainfile(filepath=str(tmp / "modal.blend"))
+settings()
+out = {}
+ctx = bpy.context
+
+# Esc while computing: cancelled, nothing in the scene, no folder left.
+op = Bake("Title1", "Title2")
+out["esc_start"] = sorted(op.start_modal(ctx))
+out["esc_passes_navigation"] = sorted(op.modal(ctx, Event("WHEELUPMOUSE")))
+out["esc_swallows_edits"] = sorted(op.modal(ctx, Event("X", "PRESS")))
+out["esc"] = sorted(op.modal(ctx, Event("ESC", "PRESS")))
+out["esc_reports"] = op.reports
+out["esc_objects"] = sorted(o.name for o in bpy.data.objects)
+out["esc_files"] = sorted(p.name for p in (tmp / "emm").iterdir()) if (tmp / "emm").exists() else []
+out["esc_timer_removed"] = op._timer is None
+
+# Timer steps until done: the result is built, progress went up to 100 %.
+op = Bake("Title1", "Title2")
+op.start_modal(ctx)
+steps, progress, result = 0, [], {"RUNNING_MODAL"}
+while result == {"RUNNING_MODAL"} and steps < 10000:
+    result = op.modal(ctx, Event("TIMER"))
+    progress.append(op._task.progress)
+    steps += 1
+    op._task._thread.join(0.01)
+out["done"] = sorted(result)
+out["progress"] = [min(progress), max(progress), progress == sorted(progress)]
+out["done_reports"] = op.reports
+out["done_objects"] = sorted(o.name for o in bpy.data.objects)
+out["active"] = ctx.view_layer.objects.active.name
+
+# Bad input never starts the modal part.
+op = Bake("Title1", "Nope")
+out["bad"] = sorted(op.start_modal(ctx))
+out["bad_reports"] = op.reports
+emit(out)
+"""
+
+
+def test_modal_bake(blender):
+    r = blender(SCENARIO, name="modal")
+    assert r["esc_start"] == ["RUNNING_MODAL"]
+    assert r["esc_passes_navigation"] == ["PASS_THROUGH"]
+    assert r["esc_swallows_edits"] == ["RUNNING_MODAL"]
+    assert r["esc"] == ["CANCELLED"]
+    assert r["esc_reports"] == [["WARNING", "The bake was cancelled; nothing was changed"]]
+    assert r["esc_objects"] == ["Title1", "Title2"]
+    assert r["esc_files"] == []
+    assert r["esc_timer_removed"]
+    assert r["done"] == ["FINISHED"]
+    low, high, rising = r["progress"]
+    assert low < 0.8 and high == 1.0 and rising
+    assert r["done_reports"][-1][0] == "INFO" and "Baked 10 frames" in r["done_reports"][-1][1]
+    assert r["done_objects"] == ["Title1", "Title1_to_Title2", "Title2"]
+    assert r["active"] == "Title1_to_Title2"
+    assert r["bad"] == ["CANCELLED"]
+    assert r["bad_reports"] == [["ERROR", "There is no object named 'Nope' to use as the target"]]
