@@ -65,8 +65,12 @@ def _upsample(img: np.ndarray, factor: int, shape: tuple[int, int]) -> np.ndarra
 
 
 def _ramp(alpha: float) -> float:
-    """How much of the full blend smoothing applies at alpha: 0 at the ends, 1 mid-way."""
-    return float(np.sqrt(min(1.0, 4.0 * alpha * (1.0 - alpha))))
+    """How much of the full blend smoothing applies at alpha: 0 at the ends, 1 mid-way.
+
+    Linear near the ends, so the first and last steps away from the exact end shapes
+    are as small as the others.
+    """
+    return float(min(1.0, 4.0 * alpha * (1.0 - alpha)))
 
 
 def _points(coverage: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
