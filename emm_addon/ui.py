@@ -85,7 +85,36 @@ class EMM_PT_result(bpy.types.Panel):
         row.operator("emm.remove", icon="TRASH")
 
 
-CLASSES = (EMM_PT_bake, EMM_PT_result)
+class EMM_MT_morph(bpy.types.Menu):
+    """Object > Morph: the operators, so that F3 menu search finds them."""
 
-# Blender registers them in order and unregisters them in reverse.
-register, unregister = bpy.utils.register_classes_factory(CLASSES)
+    bl_label = "Morph"
+    bl_idname = "EMM_MT_morph"
+
+    def draw(self, context) -> None:
+        layout = self.layout
+        layout.operator("emm.bake", icon="RENDER_ANIMATION")
+        layout.operator("emm.rebake", icon="FILE_REFRESH")
+        layout.operator("emm.remove", icon="TRASH")
+
+
+def draw_object_menu(self, context) -> None:
+    """Append the Morph submenu to the 3D viewport's Object menu."""
+    self.layout.separator()
+    self.layout.menu(EMM_MT_morph.bl_idname)
+
+
+CLASSES = (EMM_PT_bake, EMM_PT_result, EMM_MT_morph)
+_register_classes, _unregister_classes = bpy.utils.register_classes_factory(CLASSES)
+
+
+def register() -> None:
+    """Register the panels and the menu (in order), and hook the menu into Object."""
+    _register_classes()
+    bpy.types.VIEW3D_MT_object.append(draw_object_menu)
+
+
+def unregister() -> None:
+    """Undo register()."""
+    bpy.types.VIEW3D_MT_object.remove(draw_object_menu)
+    _unregister_classes()

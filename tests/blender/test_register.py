@@ -7,7 +7,7 @@ mod = load_addon()
 def state():
     return {
         "ops": [hasattr(bpy.types, c) for c in ("EMM_OT_bake", "EMM_OT_rebake", "EMM_OT_remove")],
-        "panels": [hasattr(bpy.types, c) for c in ("EMM_PT_bake", "EMM_PT_result")],
+        "panels": [hasattr(bpy.types, c) for c in ("EMM_PT_bake", "EMM_PT_result", "EMM_MT_morph")],
         "props": [hasattr(bpy.types.Scene, "emm_settings"), hasattr(bpy.types.Object, "emm")],
     }
 out = {"registered": state()}
@@ -33,9 +33,9 @@ emit(out)
 
 def test_register_unregister(blender):
     r = blender(SCENARIO, name="register")
-    everything = {"ops": [True] * 3, "panels": [True] * 2, "props": [True] * 2}
+    everything = {"ops": [True] * 3, "panels": [True] * 3, "props": [True] * 2}
     assert r["registered"] == everything
-    assert r["unregistered"] == {"ops": [False] * 3, "panels": [False] * 2, "props": [False] * 2}
+    assert r["unregistered"] == {"ops": [False] * 3, "panels": [False] * 3, "props": [False] * 2}
     assert r["again"] == everything
     assert r["category"] == ["Morph", "VIEW_3D", "UI"]
     assert r["idnames"] == ["emm.bake", "emm.rebake", "emm.remove"]

@@ -19,6 +19,10 @@ class Layout:
     def operator(self, idname, **kw):
         group, op = idname.split(".")
         self.log.append(("operator", idname, hasattr(getattr(bpy.ops, group), op)))
+    def menu(self, idname, **kw):
+        self.log.append(("menu", idname, hasattr(bpy.types, idname)))
+    def separator(self, **kw):
+        pass
     def label(self, **kw):
         self.log.append(("label", kw.get("text", ""), True))
 
@@ -41,6 +45,10 @@ bpy.ops.emm.bake(source="A", target="B")
 log = []
 ui.EMM_PT_result.draw(Panel(log), bpy.context)
 out["result"] = log
+log = []
+ui.EMM_MT_morph.draw(Panel(log), bpy.context)
+out["menu"] = log
+out["menu_hooked"] = ui.draw_object_menu in bpy.types.VIEW3D_MT_object._dyn_ui_initialize()
 out["poll"] = [ui.EMM_PT_result.poll(bpy.context)]
 bpy.context.view_layer.objects.active = a
 out["poll"].append(ui.EMM_PT_result.poll(bpy.context))
@@ -77,3 +85,5 @@ def test_panels_draw_real_settings(blender):
     assert ["operator", "emm.bake", True] in r["fixed"]
     assert ("label", "A \u2192 B", True) in [tuple(x) for x in r["result"]]
     assert r["poll"] == [True, False]
+    assert [name for _k, name, ok in r["menu"] if ok] == ["emm.bake", "emm.rebake", "emm.remove"]
+    assert r["menu_hooked"]
