@@ -59,6 +59,12 @@ r = bpy.context.scene.render
 r.resolution_x, r.resolution_y, r.resolution_percentage = 300, 200, 50
 rp = plan(square, strip, resolution_mode="RENDER")
 out["render_res"] = max(rp.canvas.width, rp.canvas.height)
+
+# The default Principled material: texture colour into Base Color, its alpha into Alpha.
+bpy.ops.emm.bake(source="Square", target="Strip", transition_name="Lit")
+tree = bpy.data.objects["Lit"].active_material.node_tree
+out["links"] = sorted([l.from_node.type, l.from_socket.name, l.to_node.type, l.to_socket.name]
+                      for l in tree.links)
 emit(out)
 """
 
@@ -75,3 +81,8 @@ def test_shapes(blender):
     parallel, offset = r["tilt"]
     assert math.isclose(parallel, 1.0, abs_tol=1e-6) and abs(offset) < 1e-5
     assert r["render_res"] == 150
+    assert r["links"] == [
+        ["BSDF_PRINCIPLED", "BSDF", "OUTPUT_MATERIAL", "Surface"],
+        ["TEX_IMAGE", "Alpha", "BSDF_PRINCIPLED", "Alpha"],
+        ["TEX_IMAGE", "Color", "BSDF_PRINCIPLED", "Base Color"],
+    ]
