@@ -97,6 +97,15 @@ def check_timing(settings: Settings) -> None:
         )
 
 
+def _depsgraph(context) -> bpy.types.Depsgraph:
+    """The evaluated depsgraph, also where the context has no view layer (command line)."""
+    if getattr(context, "view_layer", None) is not None:
+        return context.evaluated_depsgraph_get()
+    depsgraph = context.scene.view_layers[0].depsgraph
+    depsgraph.update()
+    return depsgraph
+
+
 def _shape_triangles(obj: bpy.types.Object, role: str, context) -> np.ndarray:
     if obj.type == "FONT" and not obj.data.body.strip():
         raise InputError(f"the {role} text {obj.name!r} is empty; type some text into it")
@@ -105,7 +114,7 @@ def _shape_triangles(obj: bpy.types.Object, role: str, context) -> np.ndarray:
     if hidden:
         obj.hide_viewport = False
     try:
-        tris = geometry.world_triangles(obj, context.evaluated_depsgraph_get())
+        tris = geometry.world_triangles(obj, _depsgraph(context))
     finally:
         if hidden:
             obj.hide_viewport = True
