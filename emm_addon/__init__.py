@@ -11,6 +11,7 @@ Modules, and what a new feature (e.g. a sequencer transition) can reuse:
 - ``easing``, ``settings``: frame alphas; the bake settings as plain values.
 - ``transition``: the 3D-viewport transition (inputs, plan, result plane, Remove).
 - ``props``, ``operators``, ``ui``, ``cli``: the Blender-facing parts.
+- ``sequencer`` (with ``strips``, ``overlap``): the Video Sequencer transition.
 
 Modules register in the order of MODULES and unregister in reverse; a new feature adds
 its module (with register()/unregister()) to the list.
@@ -18,9 +19,9 @@ its module (with register()/unregister()) to the list.
 
 from __future__ import annotations
 
-from . import cli, operators, props, ui
+from . import cli, operators, props, sequencer, ui
 
-MODULES = [props, operators, ui, cli]
+MODULES = [props, operators, ui, sequencer, cli]
 
 
 def register() -> None:

@@ -1,0 +1,671 @@
+"""The Video Sequencer transition: morph one strip into another as an image strip above both.
+
+Everything is checked and both inputs are read in ``plan()`` before anything changes;
+``apply()`` then adds (or updates) the result strip and hides the inputs over the
+transition with constant keys on their opacity (blend_alpha), which Remove takes out
+again. The user's strips are never trimmed or deleted.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import bpy
+import numpy as np
+from bpy.props import (
+    BoolProperty,
+    EnumProperty,
+    FloatProperty,
+    IntProperty,
+    PointerProperty,
+    StringProperty,
+)
+
+from . import compat, easing, overlap, strips
+from .operators import NO_VALUE, _BakeModal, user_error
+from .pngio import frame_name
+from .runner import MorphJob, MorphTask
+from .settings import DEFAULT_OUTPUT, Settings
+from .transition import InputError, frames_folder
+
+MAX_CHANNEL = 128
+# Settings copied from the scene (next morph) to the result strip (re-bake).
+SETTING_NAMES = (
+    "length",
+    "easing",
+    "clusters",
+    "nor_weight",
+    "smoothness",
+    "dither",
+    "seed",
+    "output_dir",
+)
+
+
+class EMM_PG_sequencer(bpy.types.PropertyGroup):
+    """Settings of one sequencer morph: on the scene (next morph) and on each result strip."""
+
+    length: IntProperty(
+        name="Length",
+        default=24,
+        min=overlap.MIN_LENGTH,
+        max=overlap.MAX_LENGTH,
+        description="Frames of the transition when the strips only touch (an overlap decides "
+        "its own length)",
+    )
+    easing: EnumProperty(
+        name="Easing",
+        default="LINEAR",
+        items=[(e, e.replace("_", " ").title(), "") for e in easing.EASINGS],
+    )
+    clusters: IntProperty(
+        name="Clusters",
+        default=200,
+        min=1,
+        max=5000,
+        description="Fuzzy clusters per shape: more follow finer detail",
+    )
+    nor_weight: FloatProperty(
+        name="Outside Cost",
+        default=0.2,
+        min=0.0,
+        soft_max=2.0,
+        description="Cost of moving through empty space (lambda_NOR)",
+    )
+    smoothness: FloatProperty(
+        name="Smoothness",
+        default=1.0,
+        min=0.0,
+        soft_max=5.0,
+        description="Graph-cut smoothness: higher removes more specks",
+    )
+    dither: BoolProperty(
+        name="Soft Edges", default=True, description="Anti-alias the boundary with the blend"
+    )
+    seed: IntProperty(name="Seed", default=0, min=0, description="Fixes the clustering")
+    output_dir: StringProperty(
+        name="Folder",
+        default=DEFAULT_OUTPUT,
+        subtype="DIR_PATH",
+        options=compat.path_options(),
+        description="Frames go to <folder>/<name>/ ('//': beside the .blend)",
+    )
+    # Set on results only.
+    is_result: BoolProperty(default=False, options={"HIDDEN"})
+    first: StringProperty(name="From", default="", description="The strip shown before")
+    second: StringProperty(name="To", default="", description="The strip shown after")
+    folder: StringProperty(name="Frames", default="", options=compat.path_options())
+    start: IntProperty(default=0, options={"HIDDEN"})  # frames keyed at the last bake
+    end: IntProperty(default=0, options={"HIDDEN"})
+    first_alpha: FloatProperty(default=1.0, options={"HIDDEN"})  # opacity before the keys
+    second_alpha: FloatProperty(default=1.0, options={"HIDDEN"})
+
+
+@dataclass
+class Plan:
+    """A checked sequencer morph: where it goes and the job that computes it."""
+
+    scene: bpy.types.Scene
+    first: str
+    second: str
+    values: dict
+    name: str
+    span: overlap.Span
+    channel: int
+    job: MorphJob
+    folder_path: str
+    warning: str = ""
+
+
+def _values(pg) -> dict:
+    return {k: getattr(pg, k) for k in SETTING_NAMES}
+
+
+def _strip(scene, name: str, role: str):
+    strip = compat.all_strips(scene).get(name) if name else None
+    if strip is None:
+        raise InputError(f"there is no strip named {name!r} to use as the {role}")
+    return strip
+
+
+def find_strips(scene, first: str = "", second: str = "") -> tuple:
+    """The two input strips, named or selected, ordered by start (the later one is the target)."""
+    if scene.sequence_editor is None:
+        raise InputError("the scene has no sequencer strips; add two strips first")
+    if first or second:
+        if not (first and second):
+            raise InputError("give both a first and a second strip")
+        pair = [_strip(scene, first, "first strip"), _strip(scene, second, "second strip")]
+        if pair[0] == pair[1]:
+            raise InputError("the first and the second strip must be two different strips")
+    else:
+        # Sound strips come along when movies are selected; they never take part.
+        pair = [s for s in compat.sequencer_strips(scene) if s.select and s.type != "SOUND"]
+        if len(pair) != 2:
+            raise InputError(
+                f"select exactly two overlapping or touching strips (sound strips aside); "
+                f"{len(pair)} {'is' if len(pair) == 1 else 'are'} selected"
+            )
+    pair.sort(key=lambda s: (s.frame_final_start, s.channel))
+    return pair[0], pair[1]
+
+
+def _free_channel(scene, span: overlap.Span, above: int, ignore=None) -> int:
+    """The lowest channel above `above` with no strip over the span's frames."""
+    busy = {
+        s.channel
+        for s in compat.sequencer_strips(scene)
+        if s != ignore and s.frame_final_start < span.end and s.frame_final_end > span.start
+    }
+    for ch in range(above + 1, MAX_CHANNEL + 1):
+        if ch not in busy:
+            return ch
+    raise InputError(f"there is no free channel above channel {above} for the morph strip")
+
+
+def _alpha_fcurve(scene, strip):
+    path = strip.path_from_id("blend_alpha")
+    return next((fc for fc in compat.action_fcurves(scene) if fc.data_path == path), None)
+
+
+def _check_opacity_free(scene, strip, span: overlap.Span, own: set[float]) -> None:
+    """Refuse a strip whose opacity the user animated where the morph keys it."""
+    fc = _alpha_fcurve(scene, strip)
+    if fc is None:
+        return
+    lo, hi = span.start - 1, span.end
+    theirs = [k.co[0] for k in fc.keyframe_points if lo <= k.co[0] <= hi and k.co[0] not in own]
+    if theirs:
+        raise InputError(
+            f"the opacity of {strip.name!r} is keyed at frame {int(theirs[0])}, where the morph "
+            f"hides it (frames {lo} to {hi}); remove those keys (a fade?) first"
+        )
+
+
+def unique_name(scene, base: str) -> str:
+    """A strip name not used in the scene (it also names the frames' folder)."""
+    base = bpy.path.clean_name(base)
+    taken = compat.all_strips(scene)
+    name, i = base, 1
+    while taken.get(name) is not None:
+        i += 1
+        name = f"{base}_{i}"
+    return name
+
+
+def plan(context, first, second, values: dict, name: str = "", result=None) -> Plan:
+    """Check the two strips, read both silhouettes, and prepare the job; change nothing."""
+    scene = compat.sequencer_scene(context)
+    for role, strip in (("first", first), ("second", second)):
+        if strip.emm.is_result:
+            raise InputError(f"the {role} strip {strip.name!r} is itself a morph result")
+        strips.check_input(strip, role)
+    try:
+        span = overlap.span(
+            (first.frame_final_start, first.frame_final_end),
+            (second.frame_final_start, second.frame_final_end),
+            values["length"],
+            (first.name, second.name),
+        )
+    except overlap.SpanError as exc:
+        raise InputError(str(exc)) from None
+    own: set[float] = set()
+    if result is not None:
+        own = {result.emm.start - 1.0, float(result.emm.start), float(result.emm.end)}
+    for strip in (first, second):
+        _check_opacity_free(scene, strip, span, own)
+    channel = _free_channel(scene, span, max(first.channel, second.channel), ignore=result)
+    a = strips.silhouette(scene, first, span.first_frame, "first")
+    b = strips.silhouette(scene, second, span.second_frame, "second")
+    for role, strip, sil in (("first", first, a), ("second", second, b)):
+        count = int(sil.mask.sum())
+        if count < values["clusters"]:
+            raise InputError(
+                f"the {role} strip {strip.name!r} covers only {count} pixels, fewer than the "
+                f"{values['clusters']} clusters: raise the render resolution or lower the clusters"
+            )
+    alphas = easing.alphas(span.length, values["easing"])
+    colors = (1 - alphas)[:, None] * a.color + alphas[:, None] * b.color
+    if not name:
+        name = unique_name(scene, f"{first.name}_to_{second.name}")
+    folder, folder_path, warning = frames_folder(Settings(output_dir=values["output_dir"]), name)
+    options = Settings(
+        **{k: values[k] for k in ("clusters", "nor_weight", "smoothness", "dither", "seed")}
+    ).morph_options()
+    job = MorphJob(
+        source=a.mask,
+        target=b.mask,
+        alphas=alphas,
+        colors=colors.astype(np.float64),
+        folder=folder,
+        morph_options=options,
+    )
+    return Plan(
+        scene=scene,
+        first=first.name,
+        second=second.name,
+        values=values,
+        name=name,
+        span=span,
+        channel=channel,
+        job=job,
+        folder_path=folder_path,
+        warning=warning,
+    )
+
+
+# -- the result in the sequencer ----------------------------------------------------------
+
+
+def _hide(scene, strip, span: overlap.Span) -> None:
+    """Key the strip's opacity to 0 over the span, and back to what it was after."""
+    fc = _alpha_fcurve(scene, strip)
+    static = strip.blend_alpha
+    before = fc.evaluate(span.start - 1) if fc is not None else static
+    after = fc.evaluate(span.end) if fc is not None else static
+    keys = ((span.start - 1, before), (span.start, 0.0), (span.end, after))
+    for frame, value in keys:
+        strip.blend_alpha = value
+        strip.keyframe_insert("blend_alpha", frame=frame)
+    fc = _alpha_fcurve(scene, strip)
+    frames = {float(f) for f, _ in keys}
+    for kp in fc.keyframe_points:
+        if kp.co[0] in frames:
+            kp.interpolation = "CONSTANT"
+    strip.blend_alpha = static
+
+
+def _unhide(scene, strip, start: int, end: int, static: float) -> None:
+    """Take out the keys _hide() added (and the curve if nothing else is keyed on it)."""
+    fc = _alpha_fcurve(scene, strip)
+    if fc is not None:
+        frames = {start - 1.0, float(start), float(end)}
+        for kp in reversed(list(fc.keyframe_points)):
+            if kp.co[0] in frames:
+                fc.keyframe_points.remove(kp)
+        if len(fc.keyframe_points) == 0:
+            compat.remove_fcurves(scene, {fc.data_path})
+    strip.blend_alpha = static
+
+
+def _release_inputs(scene, result) -> None:
+    """Undo the hiding of the inputs of `result` (those still in the scene)."""
+    pg = result.emm
+    everything = compat.all_strips(scene)
+    for name, static in ((pg.first, pg.first_alpha), (pg.second, pg.second_alpha)):
+        strip = everything.get(name)
+        if strip is not None:
+            _unhide(scene, strip, pg.start, pg.end, static)
+
+
+def _set_frames(strip, plan_: Plan) -> None:
+    """Point the image strip at the plan's frames, one element per frame."""
+    n = plan_.span.length
+    strip.directory = plan_.folder_path.rstrip("/\\") + "/"
+    while len(strip.elements) > n:
+        strip.elements.pop(len(strip.elements) - 1)
+    for i, element in enumerate(strip.elements):
+        element.filename = frame_name(i)
+    for i in range(len(strip.elements), n):
+        strip.elements.append(frame_name(i))
+    strip.frame_offset_start = 0
+    strip.frame_offset_end = 0
+    strip.frame_start = plan_.span.start
+    strip.channel = plan_.channel
+
+
+def apply(context, plan_: Plan, result=None):
+    """Add the result strip (or update `result` after a re-bake) and hide the inputs."""
+    scene = plan_.scene
+    everything = compat.all_strips(scene)
+    first, second = everything[plan_.first], everything[plan_.second]
+    if result is not None:
+        _release_inputs(scene, result)
+        _set_frames(result, plan_)
+        result.invalidate_cache("RAW")
+        strip = result
+    else:
+        strip = compat.sequencer_strips(scene).new_image(
+            name=plan_.name,
+            filepath=str(plan_.job.folder / frame_name(0)),
+            channel=plan_.channel,
+            frame_start=plan_.span.start,
+            fit_method="FIT",
+        )
+        _set_frames(strip, plan_)
+    strip.blend_type = "ALPHA_OVER"
+    strip.blend_alpha = 1.0
+    pg = strip.emm
+    for k, v in plan_.values.items():
+        setattr(pg, k, v)
+    pg.is_result = True
+    pg.first, pg.second = first.name, second.name
+    pg.folder = plan_.folder_path
+    pg.start, pg.end = plan_.span.start, plan_.span.end
+    pg.first_alpha, pg.second_alpha = first.blend_alpha, second.blend_alpha
+    _hide(scene, first, plan_.span)
+    _hide(scene, second, plan_.span)
+    for s in (first, second, strip):
+        s.invalidate_cache("COMPOSITE")
+    scene.frame_set(scene.frame_current)
+    return strip
+
+
+def result_of(context, name: str = ""):
+    """The named result strip, else the active strip if it is one."""
+    scene = compat.sequencer_scene(context)
+    ed = scene.sequence_editor
+    if name:
+        strip = compat.all_strips(scene).get(name)
+    else:
+        strip = ed.active_strip if ed is not None else None
+    if strip is None or not strip.emm.is_result:
+        what = f"{name!r} is not" if name else "the active strip is not"
+        raise InputError(f"{what} a sequencer morph; select the morph's image strip")
+    return strip
+
+
+def plan_rebake(context, result) -> Plan:
+    """Plan a re-bake of a result strip from the settings and the strip names stored on it."""
+    scene = compat.sequencer_scene(context)
+    pg = result.emm
+    everything = compat.all_strips(scene)
+    first, second = everything.get(pg.first), everything.get(pg.second)
+    if first is None or second is None:
+        raise InputError(
+            f"the strip {pg.first if first is None else pg.second!r} that {result.name!r} "
+            f"morphs was deleted or renamed; remove this morph and make a new one"
+        )
+    first, second = sorted((first, second), key=lambda s: (s.frame_final_start, s.channel))
+    return plan(context, first, second, _values(pg), name=result.name, result=result)
+
+
+def remove(context, result) -> None:
+    """Delete a result strip and its keys on the inputs; the frames stay on disk."""
+    scene = compat.sequencer_scene(context)
+    _release_inputs(scene, result)
+    compat.sequencer_strips(scene).remove(result)
+    scene.frame_set(scene.frame_current)
+
+
+# -- operators ----------------------------------------------------------------------------
+
+
+def _has_sequencer(context) -> bool:
+    scene = compat.sequencer_scene(context)
+    return scene is not None and scene.sequence_editor is not None
+
+
+class _SeqBake(_BakeModal):
+    """The bake flow of the 3D transition (progress, Esc), ending in a result strip."""
+
+    _result_name = ""
+
+    def _finish(self, context) -> set[str]:
+        plan_ = self._plan
+        try:
+            result = (
+                compat.all_strips(plan_.scene)[self._result_name] if self._result_name else None
+            )
+            strip = apply(context, plan_, result)
+        except (ReferenceError, KeyError):
+            self.report({"ERROR"}, "A strip of the morph was deleted during the bake; bake again")
+            return {"CANCELLED"}
+        plan_.scene.sequence_editor.active_strip = strip
+        if plan_.warning:
+            self.report({"WARNING"}, plan_.warning[:1].upper() + plan_.warning[1:])
+        self.report(
+            {"INFO"},
+            f"Morphed {plan_.first!r} into {plan_.second!r} over frames {plan_.span.start} to "
+            f"{plan_.span.end - 1}: {plan_.span.length} frames in {plan_.folder_path}",
+        )
+        return {"FINISHED"}
+
+
+class EMM_OT_sequencer_morph(_SeqBake, bpy.types.Operator):
+    """Morph the earlier of two selected strips into the later one, across their overlap"""
+
+    bl_idname = "emm.sequencer_morph"
+    bl_label = "Morph Transition"
+    bl_options = {"REGISTER", "UNDO"}
+
+    first: StringProperty(
+        name="First", default="", options={"SKIP_SAVE"}, description="First strip (empty: selected)"
+    )
+    second: StringProperty(
+        name="Second",
+        default="",
+        options={"SKIP_SAVE"},
+        description="Second strip (empty: selected)",
+    )
+    length: IntProperty(
+        name="Length",
+        default=NO_VALUE,
+        options={"SKIP_SAVE"},
+        description="Frames of the transition when the strips only touch (default: the panel's)",
+    )
+    transition_name: StringProperty(
+        name="Name",
+        default="",
+        options={"SKIP_SAVE"},
+        description="Name of the morph strip (default: First_to_Second)",
+    )
+
+    @classmethod
+    def poll(cls, context) -> bool:
+        return _has_sequencer(context)
+
+    def make_plan(self, context) -> Plan:
+        scene = compat.sequencer_scene(context)
+        first, second = find_strips(scene, self.first, self.second)
+        values = _values(scene.emm_sequencer)
+        if self.length != NO_VALUE:
+            values["length"] = self.length
+        name = unique_name(scene, self.transition_name) if self.transition_name.strip() else ""
+        self._result_name = ""
+        return plan(context, first, second, values, name=name)
+
+
+class EMM_OT_sequencer_rebake(_SeqBake, bpy.types.Operator):
+    """Bake a sequencer morph again with its settings, after its strips were edited or moved"""
+
+    bl_idname = "emm.sequencer_rebake"
+    bl_label = "Re-bake Morph Transition"
+    bl_options = {"REGISTER", "UNDO"}
+
+    result: StringProperty(
+        name="Result", default="", description="The morph strip (empty: the active strip)"
+    )
+
+    @classmethod
+    def poll(cls, context) -> bool:
+        return _has_sequencer(context)
+
+    def make_plan(self, context) -> Plan:
+        result = result_of(context, self.result)
+        self._result_name = result.name
+        return plan_rebake(context, result)
+
+
+class EMM_OT_sequencer_remove(bpy.types.Operator):
+    """Delete a sequencer morph strip and show its two strips again over the transition"""
+
+    bl_idname = "emm.sequencer_remove"
+    bl_label = "Remove Morph Transition"
+    bl_options = {"REGISTER", "UNDO"}
+
+    result: StringProperty(
+        name="Result", default="", description="The morph strip (empty: the active strip)"
+    )
+
+    @classmethod
+    def poll(cls, context) -> bool:
+        return _has_sequencer(context)
+
+    def execute(self, context) -> set[str]:
+        try:
+            result = result_of(context, self.result)
+        except InputError as exc:
+            self.report({"ERROR"}, user_error(exc))
+            return {"CANCELLED"}
+        name = result.name
+        remove(context, result)
+        self.report({"INFO"}, f"Removed {name}; its frames stay on disk")
+        return {"FINISHED"}
+
+
+# -- UI -----------------------------------------------------------------------------------
+
+
+def draw_settings(layout, pg) -> None:
+    """The settings of an EMM_PG_sequencer."""
+    col = layout.column(align=True)
+    col.prop(pg, "length")
+    col.prop(pg, "easing")
+    col = layout.column(align=True)
+    col.prop(pg, "clusters")
+    col.prop(pg, "nor_weight")
+    col.prop(pg, "smoothness")
+    col.prop(pg, "dither")
+    col.prop(pg, "seed")
+    layout.prop(pg, "output_dir")
+
+
+class EMM_PT_sequencer(bpy.types.Panel):
+    """Morph two selected strips; re-bake or remove the active morph strip."""
+
+    bl_label = "Earth Mover's Morph"
+    bl_idname = "EMM_PT_sequencer"
+    bl_space_type = "SEQUENCE_EDITOR"
+    bl_region_type = "UI"
+    bl_category = "Morph"
+
+    @classmethod
+    def poll(cls, context) -> bool:
+        return compat.sequencer_scene(context) is not None
+
+    def draw(self, context) -> None:
+        layout = self.layout
+        layout.use_property_split = True
+        layout.use_property_decorate = False
+        scene = compat.sequencer_scene(context)
+        ed = scene.sequence_editor
+        active = ed.active_strip if ed is not None else None
+        if active is not None and active.emm.is_result:
+            pg = active.emm
+            col = layout.column(align=True)
+            col.label(text=f"{pg.first} \u2192 {pg.second}")
+            col.label(text=pg.folder, icon="FILE_FOLDER")
+            draw_settings(layout, pg)
+            row = layout.row(align=True)
+            row.operator("emm.sequencer_rebake", icon="FILE_REFRESH")
+            row.operator("emm.sequencer_remove", icon="TRASH")
+            layout.separator()
+        layout.label(text="Select two strips (the later one is the target)", icon="INFO")
+        draw_settings(layout, scene.emm_sequencer)
+        layout.operator("emm.sequencer_morph", icon="SEQ_STRIP_DUPLICATE")
+
+
+def draw_menu(self, context) -> None:
+    """Menu entry: Add > Transition and Strip."""
+    self.layout.separator()
+    self.layout.operator("emm.sequencer_morph", icon="SEQ_STRIP_DUPLICATE")
+
+
+MENUS = ("SEQUENCER_MT_add_transitions", "SEQUENCER_MT_strip")
+
+
+# -- command line ---------------------------------------------------------------------------
+
+
+def add_cli_parser(sub) -> None:
+    """Add the ``sequencer`` action to the ``emm`` command's subparsers."""
+    p = sub.add_parser("sequencer", help="morph one sequencer strip into another, then save")
+    p.add_argument("--first", help="strip shown before (default: the selection)")
+    p.add_argument("--second", help="strip shown after (default: the selection)")
+    p.add_argument("--length", type=int, help="frames of the transition when the strips touch")
+    p.add_argument("--name", help="name of the morph strip (default First_to_Second)")
+    p.add_argument("--rebake", metavar="STRIP", help="bake this morph strip again instead")
+    p.add_argument("--clusters", type=int)
+    p.add_argument("--nor-weight", type=float)
+    p.add_argument("--smoothness", type=float)
+    p.add_argument("--seed", type=int)
+    p.add_argument("--easing", choices=list(easing.EASINGS))
+    p.add_argument("--output", help="folder for the frames (default //emm/)")
+    p.add_argument("--no-save", action="store_true", help="do not save the .blend after")
+
+
+def run_cli(args, progress=None) -> int:
+    """Run ``-c emm sequencer ...`` (parsed `args`); return the exit code."""
+    context = bpy.context
+    scene = compat.sequencer_scene(context)
+    try:
+        if args.rebake:
+            result = result_of(context, args.rebake)
+            plan_ = plan_rebake(context, result)
+        else:
+            result = None
+            first, second = find_strips(scene, args.first or "", args.second or "")
+            values = _values(scene.emm_sequencer)
+            over = {
+                "length": args.length,
+                "clusters": args.clusters,
+                "nor_weight": args.nor_weight,
+                "smoothness": args.smoothness,
+                "seed": args.seed,
+                "easing": args.easing,
+                "output_dir": args.output,
+            }
+            values.update({k: v for k, v in over.items() if v is not None})
+            name = unique_name(scene, args.name) if args.name else ""
+            plan_ = plan(context, first, second, values, name=name)
+        MorphTask(plan_.job).run(progress=progress)
+        strip = apply(context, plan_, result)
+    except Exception as exc:
+        msg = user_error(exc)
+        if msg is None:
+            raise
+        print(f"emm: error: {msg}", flush=True)
+        return 1
+    if plan_.warning:
+        print(f"emm: warning: {plan_.warning}", flush=True)
+    print(
+        f"emm: morphed {plan_.first!r} into {plan_.second!r}: strip {strip.name!r} on channel "
+        f"{strip.channel}, frames {plan_.span.start}-{plan_.span.end - 1}, in {plan_.folder_path}",
+        flush=True,
+    )
+    if not args.no_save:
+        bpy.ops.wm.save_mainfile()
+        print(f"emm: saved {bpy.data.filepath}", flush=True)
+    return 0
+
+
+# -- registration ---------------------------------------------------------------------------
+
+CLASSES = (
+    EMM_PG_sequencer,
+    EMM_OT_sequencer_morph,
+    EMM_OT_sequencer_rebake,
+    EMM_OT_sequencer_remove,
+    EMM_PT_sequencer,
+)
+
+
+def register() -> None:
+    """Register the settings (scene and strips), operators, panel and menu entries."""
+    for cls in CLASSES:
+        bpy.utils.register_class(cls)
+    bpy.types.Scene.emm_sequencer = PointerProperty(type=EMM_PG_sequencer)
+    compat.strip_rna_type().emm = PointerProperty(type=EMM_PG_sequencer)
+    for menu in MENUS:
+        getattr(bpy.types, menu).append(draw_menu)
+
+
+def unregister() -> None:
+    """Undo register()."""
+    for menu in MENUS:
+        getattr(bpy.types, menu).remove(draw_menu)
+    del compat.strip_rna_type().emm
+    del bpy.types.Scene.emm_sequencer
+    for cls in reversed(CLASSES):
+        bpy.utils.unregister_class(cls)
