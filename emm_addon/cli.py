@@ -7,7 +7,7 @@ from dataclasses import replace
 
 import bpy
 
-from . import transition
+from . import sequencer, transition
 from .operators import user_error
 from .runner import MorphTask
 from .settings import Settings
@@ -42,6 +42,7 @@ def _parser() -> argparse.ArgumentParser:
     rebake.add_argument("--result", required=True, help="name of the result plane")
     for q in (bake, rebake):
         q.add_argument("--no-save", action="store_true", help="do not save the .blend after")
+    sequencer.add_cli_parser(sub)
     return p
 
 
@@ -93,6 +94,8 @@ def execute(argv: list[str]) -> int:
             flush=True,
         )
         return 1
+    if args.action == "sequencer":
+        return sequencer.run_cli(args, progress=_Progress())
     try:
         if args.action == "bake":
             src, tgt = transition.find_inputs(context, args.source, args.target)
