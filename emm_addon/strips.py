@@ -42,8 +42,9 @@ def check_input(strip, role: str) -> None:
     """Raise InputError for a strip that cannot be morphed, before anything is rendered."""
     kind = strip.type
     if kind not in SUPPORTED:
+        article = "an" if kind[0] in "AEIOU" else "a"
         raise InputError(
-            f"the {role} strip {strip.name!r} is a {kind.lower()} strip; the morph takes "
+            f"the {role} strip {strip.name!r} is {article} {kind.lower()} strip; the morph takes "
             f"text, image, movie, scene and color strips"
         )
     if kind == "TEXT" and not strip.text.strip():

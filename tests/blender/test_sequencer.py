@@ -180,3 +180,189 @@ def test_text_morph_renders_first_morph_second(texts):
     # After: the second text alone, blue.
     assert r[31]["iou"]["b"] > 0.98 and r[31]["iou"]["a"] < 0.5
     assert r[31]["color"] == pytest.approx([0, 0, 1], abs=0.02)
+
+
+def write_pngs(folder: Path) -> None:
+    """A green disk on transparency (RGBA) and the same picture without alpha (RGB)."""
+    yy, xx = np.mgrid[0:72, 0:128]
+    disk = (yy - 36) ** 2 + (xx - 64) ** 2 < 26**2
+    rgba = np.zeros((72, 128, 4), np.uint8)
+    rgba[..., :3] = (51, 204, 77)
+    rgba[..., 3] = np.where(disk, 255, 0)
+    Image.fromarray(rgba).save(folder / "disk.png")
+    Image.fromarray(np.ascontiguousarray(rgba[..., :3])).save(folder / "opaque.png")
+
+
+IMAGE = (
+    HELPERS
+    + """
+scene = edit("image")
+strips = compat.sequencer_strips(scene)
+d = strips.new_image("Disk", str(tmp / "disk.png"), 1, 1, fit_method="FIT")
+d.frame_final_duration = 20
+t = text_strip("Word", "OK", 1, 21, 20, (1.0, 0.5, 0.0))
+solo = {"a": mask_of(strip_io.render_alone(scene, d, 10)),
+        "b": mask_of(strip_io.render_alone(scene, t, 30))}
+# They only touch (same channel, Disk ends where Word starts): the length decides.
+ret = bpy.ops.emm.sequencer_morph(first="Disk", second="Word", length=10)
+m = compat.all_strips(scene)["Disk_to_Word"]
+folder = Path(bpy.path.abspath(m.directory))
+emit({
+    "ret": sorted(ret),
+    "strip": strip_facts(m),
+    "files": sorted(p.name for p in folder.iterdir()),
+    "folder": str(folder),
+    "keys": {"a": keys(scene, d), "b": keys(scene, t)},
+    "inputs": [[d.frame_final_start, d.frame_final_end, d.channel],
+               [t.frame_final_start, t.frame_final_end, t.channel]],
+    "renders": renders(scene, (15, 16, 21, 25, 26), "image", solo),
+})
+"""
+)
+
+
+@pytest.fixture(scope="module")
+def image(blender_module):
+    """Morph a green disk image strip (frames 1-20) into an orange text (frames 21-40)."""
+    write_pngs(blender_module.tmp)
+    facts = blender_module(IMAGE, name="image")
+    facts["tmp"] = blender_module.tmp
+    return facts
+
+
+def test_touching_strips_morph_over_the_length_centred_on_the_cut(image):
+    assert image["ret"] == ["FINISHED"]
+    s = image["strip"]
+    assert s["type"] == "IMAGE" and s["channel"] == 2 and s["blend"] == "ALPHA_OVER"
+    assert s["range"] == [16, 26]  # 10 frames: 5 of Disk's end, 5 of Word's start
+    assert len(s["elements"]) == 10 and len(image["files"]) == 10
+    # Nothing was trimmed: the strips keep their ranges and channel.
+    assert image["inputs"] == [[1, 21, 1], [21, 41, 1]]
+    hide = [[15.0, 1.0, "CONSTANT"], [16.0, 0.0, "CONSTANT"], [26.0, 1.0, "CONSTANT"]]
+    assert image["keys"] == {"a": hide, "b": hide}
+
+
+def test_image_morph_samples_the_image_colour(image):
+    first = np.asarray(Image.open(Path(image["folder"]) / "emm_0001.png").convert("RGBA"))
+    assert np.abs(first[0, 0, :3].astype(int) - (51, 204, 77)).max() <= 2
+    disk = first[..., 3] > 127
+    assert abs(int(disk.sum()) - int(np.pi * 26**2)) < 60
+
+
+def test_image_morph_renders_disk_morph_text(image):
+    r = {int(k): v for k, v in image["renders"].items()}
+    assert r[15]["iou"]["a"] > 0.98
+    assert r[15]["color"] == pytest.approx([0.2, 0.8, 0.3], abs=0.02)
+    assert r[16]["iou"]["a"] > 0.95 and r[25]["iou"]["b"] > 0.95
+    mid = r[21]
+    assert mid["iou"]["a"] < 0.8 and mid["iou"]["b"] < 0.8 and mid["area"] > 0
+    # Between green (0.2, 0.8, 0.3) and orange (1.0, 0.5, 0.0), mixed in linear light.
+    red, green, blue = mid["color"]
+    assert 0.4 < red < 0.95 and 0.5 < green < 0.8 and 0.0 < blue < 0.3
+    assert r[26]["iou"]["b"] > 0.98
+    assert r[26]["color"] == pytest.approx([1.0, 0.5, 0.0], abs=0.02)
+
+
+BAD = (
+    HELPERS
+    + """
+def state(scene):
+    # What a refused morph must not change: strips, their keys, files, data blocks.
+    ed = scene.sequence_editor
+    return {
+        "strips": sorted([s.name, s.type, s.channel, s.frame_final_start, s.frame_final_end,
+                          s.mute, round(s.blend_alpha, 4), s.select]
+                         for s in compat.all_strips(scene)),
+        "fcurves": sorted([fc.data_path, [list(k.co) for k in fc.keyframe_points]]
+                          for fc in compat.action_fcurves(scene)),
+        "files": sorted(str(p.relative_to(tmp)) for p in tmp.rglob("*")
+                        if p.suffix == ".png" and "emm" in p.parts),
+        "images": sorted(i.name for i in bpy.data.images if i.type != "RENDER_RESULT"),
+        "frame": scene.frame_current,
+        "render": [scene.render.filepath, scene.view_settings.view_transform,
+                   scene.render.resolution_percentage],
+    }
+
+def attempt(label, select=(), **kw):
+    scene = bpy.context.scene
+    for s in compat.sequencer_strips(scene):
+        s.select = s.name in select
+    before = state(scene)
+    try:
+        ret = sorted(bpy.ops.emm.sequencer_morph(**kw))
+        msg = ""
+    except RuntimeError as exc:
+        ret, msg = ["CANCELLED"], str(exc)
+    out[label] = {"ret": ret, "msg": msg, "unchanged": state(scene) == before}
+
+out = {}
+scene = edit("bad")
+strips = compat.sequencer_strips(scene)
+a = text_strip("A", "EMM", 1, 1, 20, (1.0, 0.0, 0.0))
+b = text_strip("B", "OK", 2, 11, 20, (0.0, 0.0, 1.0))
+c = text_strip("C", "HI", 3, 15, 20, (0.0, 1.0, 0.0))
+attempt("one", select=["A"])
+attempt("three", select=["A", "B", "C"])
+far = text_strip("Far", "GO", 1, 40, 10, (1.0, 1.0, 0.0))  # 19 frames after A, channel 1
+attempt("gap", first="A", second="Far", length=10)
+adj = compat.new_effect_strip(strips, "Adjust", "ADJUSTMENT", 4, 5, 20)
+attempt("unsupported", select=["A", "Adjust"])
+opaque = strips.new_image("Opaque", str(tmp / "opaque.png"), 5, 5, fit_method="FIT")
+opaque.frame_final_duration = 20
+attempt("no_alpha", first="Opaque", second="B")
+empty = text_strip("Empty", "  ", 6, 12, 20, (1.0, 1.0, 1.0))
+attempt("empty_text", first="A", second="Empty")
+short = text_strip("Short", "X", 7, 50, 4, (1.0, 1.0, 1.0))  # frames 50-53
+after = text_strip("After", "Y", 7, 54, 30, (1.0, 1.0, 1.0))
+attempt("too_long", first="Short", second="After", length=12)
+attempt("missing", first="A", second="Nope")
+# The same refusals from the command line.
+from emm_src.emm_addon import cli
+bpy.ops.wm.save_mainfile()
+before = state(scene)
+out["cli"] = {
+    "gap": cli.execute(["sequencer", "--first", "A", "--second", "Far", "--length", "10"]),
+    "no_alpha": cli.execute(["sequencer", "--first", "Opaque", "--second", "B"]),
+    "selection": cli.execute(["sequencer"]),
+}
+out["cli_unchanged"] = state(scene) == before
+emit(out)
+"""
+)
+
+
+@pytest.fixture(scope="module")
+def bad(blender_module):
+    """Every refused morph, with its message and whether anything changed."""
+    write_pngs(blender_module.tmp)
+    facts = blender_module(BAD, name="bad")
+    facts["stdout"] = blender_module.stdout
+    return facts
+
+
+@pytest.mark.parametrize(
+    "case, words",
+    [
+        ("one", "select exactly two overlapping or touching strips (sound strips aside); 1 is"),
+        ("three", "select exactly two overlapping or touching strips (sound strips aside); 3 are"),
+        ("gap", "19 empty frames between 'A' and 'Far', more than the 10-frame transition"),
+        ("unsupported", "'Adjust' is an adjustment strip; the morph takes text, image, movie"),
+        ("no_alpha", "'Opaque' has no alpha channel"),
+        ("empty_text", "text strip 'Empty' is empty"),
+        ("too_long", "needs 6 frames of 'Short' but it is only 4 frames long"),
+        ("missing", "no strip named 'Nope'"),
+    ],
+)
+def test_bad_input_is_refused_and_changes_nothing(bad, case, words):
+    r = bad[case]
+    assert r["ret"] == ["CANCELLED"]
+    assert words.lower() in r["msg"].lower(), r["msg"]
+    assert r["unchanged"]
+
+
+def test_bad_input_on_the_command_line(bad):
+    assert bad["cli"] == {"gap": 1, "no_alpha": 1, "selection": 1}
+    assert bad["cli_unchanged"]
+    assert "emm: error: There are 19 empty frames between 'A' and 'Far'" in bad["stdout"]
+    assert "emm: error: The first image strip 'Opaque' has no alpha channel" in bad["stdout"]
+    assert "emm: error: Select exactly two" in bad["stdout"]
