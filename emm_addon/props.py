@@ -139,6 +139,9 @@ class EMM_PG_settings(bpy.types.PropertyGroup):
         options=path_options(),
         description="Where the baked frames are",
     )
+    # The frames the visibility keys were put at (start and length may be edited since).
+    keyed_start: IntProperty(default=1, options={"HIDDEN"})
+    keyed_length: IntProperty(default=24, options={"HIDDEN"})
     source_hidden: BoolProperty(default=False, options={"HIDDEN"})
     source_render_hidden: BoolProperty(default=False, options={"HIDDEN"})
     target_hidden: BoolProperty(default=False, options={"HIDDEN"})

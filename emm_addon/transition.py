@@ -6,6 +6,7 @@ so bad input leaves the file untouched.
 
 from __future__ import annotations
 
+import os
 import tempfile
 from dataclasses import dataclass, replace
 from pathlib import Path
@@ -156,7 +157,8 @@ def frames_folder(settings: Settings, name: str) -> tuple[Path, str, str]:
     """(absolute folder, Blender path of it, warning) for the frames of transition `name`."""
     out = settings.output_dir or "//"
     if out.startswith("//") and not bpy.data.filepath:
-        folder = Path(tempfile.gettempdir()) / "emm-unsaved" / name
+        # Per process: two unsaved sessions may both have a "Title1_to_Title2".
+        folder = Path(tempfile.gettempdir()) / f"emm-unsaved-{os.getpid()}" / name
         return (
             folder,
             str(folder),
@@ -317,24 +319,56 @@ def _set_sequence(plane: bpy.types.Object, plan_: Plan) -> None:
     user.use_auto_refresh = True
 
 
+def key_frames(start: int, length: int) -> dict[str, list[tuple[int, bool]]]:
+    """(frame, hidden) keys of a transition: source before, plane during, target after."""
+    s, e = start, start + length
+    return {
+        "source": [(s - 1, False), (s, True)],
+        "plane": [(s - 1, True), (s, False), (e, True)],
+        "target": [(e - 1, True), (e, False)],
+    }
+
+
 def _key_visibility(obj: bpy.types.Object, keys: list[tuple[int, bool]]) -> None:
-    """Constant keyframes on both visibility toggles at the given (frame, hidden) pairs."""
-    compat.remove_fcurves(obj, set(VIS_PATHS))
+    """Constant keyframes on both visibility toggles at the given (frame, hidden) pairs.
+
+    Other keys stay, so one title can be the target of one transition and the source of
+    the next.
+    """
     for path in VIS_PATHS:
         for frame, hidden in keys:
             setattr(obj, path, hidden)
             obj.keyframe_insert(path, frame=frame)
+    frames = {frame for frame, _ in keys}
     for fc in compat.action_fcurves(obj):
         if fc.data_path in VIS_PATHS:
             for kp in fc.keyframe_points:
-                kp.interpolation = "CONSTANT"
+                if round(kp.co[0]) in frames:
+                    kp.interpolation = "CONSTANT"
+
+
+def _unkey_visibility(obj: bpy.types.Object, keys: list[tuple[int, bool]]) -> None:
+    """Delete the keys one transition put on the object's visibility; drop emptied curves."""
+    frames = {frame for frame, _ in keys}
+    for fc in compat.action_fcurves(obj):
+        if fc.data_path in VIS_PATHS:
+            for kp in [kp for kp in fc.keyframe_points if round(kp.co[0]) in frames][::-1]:
+                fc.keyframe_points.remove(kp)
+    empty = {
+        fc.data_path
+        for fc in compat.action_fcurves(obj)
+        if fc.data_path in VIS_PATHS and not len(fc.keyframe_points)
+    }
+    compat.remove_fcurves(obj, empty)
 
 
 def _key_all(plane, src, tgt, settings: Settings) -> None:
-    s, e = settings.start, settings.start + settings.length
-    _key_visibility(src, [(s - 1, False), (s, True)])
-    _key_visibility(plane, [(s - 1, True), (s, False), (e, True)])
-    _key_visibility(tgt, [(e - 1, True), (e, False)])
+    keys = key_frames(settings.start, settings.length)
+    _key_visibility(src, keys["source"])
+    compat.remove_fcurves(plane, set(VIS_PATHS))
+    _key_visibility(plane, keys["plane"])
+    _key_visibility(tgt, keys["target"])
+    plane.emm.keyed_start, plane.emm.keyed_length = settings.start, settings.length
 
 
 def apply(context, plan_: Plan, plane: bpy.types.Object | None = None) -> bpy.types.Object:
@@ -357,6 +391,9 @@ def apply(context, plan_: Plan, plane: bpy.types.Object | None = None) -> bpy.ty
         pg.source_hidden, pg.source_render_hidden = src.hide_viewport, src.hide_render
         pg.target_hidden, pg.target_render_hidden = tgt.hide_viewport, tgt.hide_render
     else:
+        old_keys = key_frames(plane.emm.keyed_start, plane.emm.keyed_length)
+        _unkey_visibility(src, old_keys["source"])
+        _unkey_visibility(tgt, old_keys["target"])
         old = plane.data
         plane.data = _plane_mesh(plan_.name, plan_.canvas)
         plane.data.materials.append(old.materials[0])
@@ -398,13 +435,15 @@ def plan_rebake(context, plane: bpy.types.Object) -> Plan:
 def remove(plane: bpy.types.Object) -> None:
     """Delete a result: its keys on source and target, its plane, material, image, collection."""
     pg = plane.emm
-    for obj, hidden, render_hidden in (
-        (pg.source, pg.source_hidden, pg.source_render_hidden),
-        (pg.target, pg.target_hidden, pg.target_render_hidden),
+    keys = key_frames(pg.keyed_start, pg.keyed_length)
+    for obj, role, hidden, render_hidden in (
+        (pg.source, "source", pg.source_hidden, pg.source_render_hidden),
+        (pg.target, "target", pg.target_hidden, pg.target_render_hidden),
     ):
         if obj is None:
             continue
-        compat.remove_fcurves(obj, set(VIS_PATHS))
+        _unkey_visibility(obj, keys[role])
+        still_keyed = any(fc.data_path in VIS_PATHS for fc in compat.action_fcurves(obj))
         anim = obj.animation_data
         if anim is not None and anim.action is not None and compat.action_is_empty(anim.action):
             action = anim.action
@@ -413,7 +452,8 @@ def remove(plane: bpy.types.Object) -> None:
                 bpy.data.actions.remove(action)
         if anim is not None and anim.action is None and not anim.drivers and not anim.nla_tracks:
             obj.animation_data_clear()
-        obj.hide_viewport, obj.hide_render = hidden, render_hidden
+        if not still_keyed:
+            obj.hide_viewport, obj.hide_render = hidden, render_hidden
     mat = plane.active_material
     tex = texture_node(plane)
     image = tex.image if tex is not None else None
