@@ -99,6 +99,9 @@ class EMM_PG_sequencer(bpy.types.PropertyGroup):
     end: IntProperty(default=0, options={"HIDDEN"})
     first_alpha: FloatProperty(default=1.0, options={"HIDDEN"})  # opacity before the keys
     second_alpha: FloatProperty(default=1.0, options={"HIDDEN"})
+    # Where the inputs started when keyed: moving a strip moves its keys along with it.
+    first_origin: FloatProperty(default=0.0, options={"HIDDEN"})
+    second_origin: FloatProperty(default=0.0, options={"HIDDEN"})
 
 
 @dataclass
@@ -168,6 +171,21 @@ def _alpha_fcurve(scene, strip):
     return next((fc for fc in compat.action_fcurves(scene) if fc.data_path == path), None)
 
 
+def own_key_frames(result, strip) -> set[float]:
+    """The frames of the opacity keys that `result` put on its input `strip` (none if not)."""
+    if result is None:
+        return set()
+    pg = result.emm
+    if strip.name == pg.first:
+        origin = pg.first_origin
+    elif strip.name == pg.second:
+        origin = pg.second_origin
+    else:
+        return set()
+    shift = strip.frame_start - origin
+    return {pg.start - 1 + shift, pg.start + shift, pg.end + shift}
+
+
 def _check_opacity_free(scene, strip, span: overlap.Span, own: set[float]) -> None:
     """Refuse a strip whose opacity the user animated where the morph keys it."""
     fc = _alpha_fcurve(scene, strip)
@@ -209,11 +227,8 @@ def plan(context, first, second, values: dict, name: str = "", result=None) -> P
         )
     except overlap.SpanError as exc:
         raise InputError(str(exc)) from None
-    own: set[float] = set()
-    if result is not None:
-        own = {result.emm.start - 1.0, float(result.emm.start), float(result.emm.end)}
     for strip in (first, second):
-        _check_opacity_free(scene, strip, span, own)
+        _check_opacity_free(scene, strip, span, own_key_frames(result, strip))
     channel = _free_channel(scene, span, max(first.channel, second.channel), ignore=result)
     a = strips.silhouette(scene, first, span.first_frame, "first")
     b = strips.silhouette(scene, second, span.second_frame, "second")
@@ -275,11 +290,10 @@ def _hide(scene, strip, span: overlap.Span) -> None:
     strip.blend_alpha = static
 
 
-def _unhide(scene, strip, start: int, end: int, static: float) -> None:
+def _unhide(scene, strip, frames: set[float], static: float) -> None:
     """Take out the keys _hide() added (and the curve if nothing else is keyed on it)."""
     fc = _alpha_fcurve(scene, strip)
     if fc is not None:
-        frames = {start - 1.0, float(start), float(end)}
         for kp in reversed(list(fc.keyframe_points)):
             if kp.co[0] in frames:
                 fc.keyframe_points.remove(kp)
@@ -295,7 +309,7 @@ def _release_inputs(scene, result) -> None:
     for name, static in ((pg.first, pg.first_alpha), (pg.second, pg.second_alpha)):
         strip = everything.get(name)
         if strip is not None:
-            _unhide(scene, strip, pg.start, pg.end, static)
+            _unhide(scene, strip, own_key_frames(result, strip), static)
 
 
 def _set_frames(strip, plan_: Plan) -> None:
@@ -343,6 +357,7 @@ def apply(context, plan_: Plan, result=None):
     pg.folder = plan_.folder_path
     pg.start, pg.end = plan_.span.start, plan_.span.end
     pg.first_alpha, pg.second_alpha = first.blend_alpha, second.blend_alpha
+    pg.first_origin, pg.second_origin = first.frame_start, second.frame_start
     _hide(scene, first, plan_.span)
     _hide(scene, second, plan_.span)
     for s in (first, second, strip):

@@ -366,3 +366,168 @@ def test_bad_input_on_the_command_line(bad):
     assert "emm: error: There are 19 empty frames between 'A' and 'Far'" in bad["stdout"]
     assert "emm: error: The first image strip 'Opaque' has no alpha channel" in bad["stdout"]
     assert "emm: error: Select exactly two" in bad["stdout"]
+
+
+LIFE = (
+    HELPERS
+    + """
+class Layout:
+    # Records what a panel draws; stands in for the UILayout Blender passes to draw().
+    use_property_split = use_property_decorate = False
+    def __init__(self, log):
+        self.log = log
+    def column(self, **kw):
+        return Layout(self.log)
+    row = column
+    def prop(self, data, name, **kw):
+        self.log.append(["prop", name, name in data.bl_rna.properties])
+    def operator(self, idname, **kw):
+        group, op = idname.split(".")
+        self.log.append(["operator", idname, hasattr(getattr(bpy.ops, group), op)])
+    def separator(self, **kw):
+        pass
+    def label(self, **kw):
+        self.log.append(["label", kw.get("text", ""), True])
+
+class Panel:
+    def __init__(self, log):
+        self.layout = Layout(log)
+
+def draw_panel():
+    log = []
+    sequencer.EMM_PT_sequencer.draw(Panel(log), bpy.context)
+    return log
+
+out = {}
+scene = edit("life")
+a = text_strip("Title1", "EMM", 1, 1, 30, (1.0, 0.0, 0.0))
+b = text_strip("Title2", "OK", 2, 21, 30, (0.0, 0.0, 1.0))
+# A fade-in the user keyed on the first strip, away from the transition: it must survive.
+for frame, value in ((1, 0.0), (5, 1.0)):
+    a.blend_alpha = value
+    a.keyframe_insert("blend_alpha", frame=frame)
+out["panel_new"] = draw_panel()
+out["menus"] = [sequencer.draw_menu in getattr(bpy.types, m)._dyn_ui_initialize()
+                for m in sequencer.MENUS]
+out["flags"] = sorted(bpy.types.EMM_OT_sequencer_morph.bl_options)
+
+# Undo after a morph restores the edit (push the steps the UI pushes around an operator).
+bpy.ops.ed.undo_push(message="before morph")
+bpy.ops.emm.sequencer_morph(first="Title1", second="Title2")
+bpy.ops.ed.undo_push(message="Morph Transition")
+out["before_undo"] = sorted(s.name for s in compat.sequencer_strips(bpy.context.scene))
+bpy.ops.ed.undo()
+scene = bpy.context.scene
+a, b = compat.all_strips(scene)["Title1"], compat.all_strips(scene)["Title2"]
+out["after_undo"] = {"strips": sorted(s.name for s in compat.sequencer_strips(scene)),
+                     "keys": [keys(scene, a), keys(scene, b)]}
+
+bpy.ops.emm.sequencer_morph(first="Title1", second="Title2")
+m = compat.all_strips(scene)["Title1_to_Title2"]
+scene.sequence_editor.active_strip = m
+out["panel_result"] = draw_panel()
+folder = Path(bpy.path.abspath(m.directory))
+out["first_bake"] = {"strip": strip_facts(m), "keys": [keys(scene, a), keys(scene, b)]}
+
+# The user edits the second text and slides it earlier: re-bake follows.
+b.text = "GO"
+b.frame_start = 16  # now frames 16-45: the overlap is 15 frames
+solo_go = mask_of(strip_io.render_alone(scene, b, 40))
+ret = bpy.ops.emm.sequencer_rebake()
+out["rebake"] = {"ret": sorted(ret), "strip": strip_facts(m),
+                 "keys": [keys(scene, a), keys(scene, b)],
+                 "files": sorted(p.name for p in folder.iterdir()),
+                 "iou_last": iou(mask_of(seq_render(30, "rebake")), solo_go),
+                 "iou_after": iou(mask_of(seq_render(31, "rebake")), solo_go)}
+
+# A key of the user's inside the transition is refused, and nothing changes.
+b.blend_alpha = 0.5
+b.keyframe_insert("blend_alpha", frame=25)
+b.blend_alpha = 1.0
+try:
+    bpy.ops.emm.sequencer_rebake(result="Title1_to_Title2")
+    out["conflict"] = ""
+except RuntimeError as exc:
+    out["conflict"] = str(exc)
+out["conflict_keys"] = keys(scene, b)
+path = b.path_from_id("blend_alpha")
+fc = next(fc for fc in compat.action_fcurves(scene) if fc.data_path == path)
+fc.keyframe_points.remove(next(k for k in fc.keyframe_points if k.co[0] == 25.0))
+
+# Remove: the morph strip goes, the inputs' keys go, the user's fade stays, files stay.
+b.frame_start = 18  # moving a strip moves its keys: Remove finds them there
+bpy.ops.emm.sequencer_remove(result="Title1_to_Title2")
+out["removed"] = {"strips": sorted(s.name for s in compat.sequencer_strips(scene)),
+                  "keys": [keys(scene, a), keys(scene, b)],
+                  "alpha": [a.blend_alpha, b.blend_alpha],
+                  "files": len(list(folder.iterdir()))}
+try:
+    bpy.ops.emm.sequencer_rebake(result="Title1")
+    out["not_result"] = ""
+except RuntimeError as exc:
+    out["not_result"] = str(exc)
+emit(out)
+"""
+)
+
+
+@pytest.fixture(scope="module")
+def life(blender_module):
+    """Morph, Undo, morph again, edit and re-bake, a refused re-bake, Remove."""
+    facts = blender_module(LIFE, name="life")
+    facts["stdout"] = blender_module.stdout
+    return facts
+
+
+def test_operators_flags_menus_and_panels(life):
+    assert life["flags"] == ["REGISTER", "UNDO"]
+    assert life["menus"] == [True, True]
+    for case in ("panel_new", "panel_result"):
+        assert life[case] and all(ok for _kind, _name, ok in life[case]), life[case]
+    ops = [name for kind, name, _ok in life["panel_result"] if kind == "operator"]
+    assert ops == ["emm.sequencer_rebake", "emm.sequencer_remove", "emm.sequencer_morph"]
+    assert ["label", "Title1 \u2192 Title2", True] in life["panel_result"]
+
+
+def test_undo_after_morph_restores_the_edit(life):
+    assert "Title1_to_Title2" in life["before_undo"]
+    fade = [[1.0, 0.0, "BEZIER"], [5.0, 1.0, "BEZIER"]]
+    assert life["after_undo"] == {"strips": ["Title1", "Title2"], "keys": [fade, []]}
+
+
+def test_morph_keeps_the_users_fade(life):
+    keys_a = life["first_bake"]["keys"][0]
+    assert keys_a == [
+        [1.0, 0.0, "BEZIER"],
+        [5.0, 1.0, "BEZIER"],
+        [20.0, 1.0, "CONSTANT"],
+        [21.0, 0.0, "CONSTANT"],
+        [31.0, 1.0, "CONSTANT"],
+    ]
+
+
+def test_rebake_follows_edited_and_moved_strips(life):
+    r = life["rebake"]
+    assert r["ret"] == ["FINISHED"]
+    s = r["strip"]
+    assert s["range"] == [16, 31] and s["channel"] == 3 and len(s["elements"]) == 15
+    assert s["settings"][2:] == [16, 31]
+    assert r["files"] == [f"emm_{i:04d}.png" for i in range(1, 16)]
+    hide_b = [[15.0, 1.0, "CONSTANT"], [16.0, 0.0, "CONSTANT"], [31.0, 1.0, "CONSTANT"]]
+    assert r["keys"][1] == hide_b
+    assert [k[0] for k in r["keys"][0]] == [1.0, 5.0, 15.0, 16.0, 31.0]  # old keys gone
+    # The morph now ends on "GO" (the renders use the re-baked frames, not a cache).
+    assert r["iou_last"] > 0.95 and r["iou_after"] > 0.98
+
+
+def test_rebake_refuses_a_users_key_inside_the_transition(life):
+    assert "opacity of 'Title2' is keyed at frame 25" in life["conflict"]
+    assert [k[0] for k in life["conflict_keys"]] == [15.0, 16.0, 25.0, 31.0]
+
+
+def test_remove_shows_the_inputs_again(life):
+    r = life["removed"]
+    assert r["strips"] == ["Title1", "Title2"]
+    assert r["keys"] == [[[1.0, 0.0, "BEZIER"], [5.0, 1.0, "BEZIER"]], []]
+    assert r["alpha"] == [1.0, 1.0] and r["files"] == 15
+    assert "'Title1' is not a sequencer morph" in life["not_result"]
