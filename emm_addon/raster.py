@@ -103,6 +103,22 @@ def fit_canvas(
     )
 
 
+# Triangles whose pixel box fits in SMALL x SMALL are filled in batches (text has thousands).
+SMALL = 8
+BATCH = 4096
+
+
+def _inside(tri: np.ndarray, sign: np.ndarray, xs: np.ndarray, ys: np.ndarray) -> np.ndarray:
+    """Pixel centres (xs, ys) inside the triangles tri (..., 3, 2), for either winding."""
+    inside = np.ones(np.broadcast_shapes(xs.shape, ys.shape), bool)
+    for i in range(3):
+        ax, ay = tri[..., i, 0], tri[..., i, 1]
+        bx, by = tri[..., (i + 1) % 3, 0], tri[..., (i + 1) % 3, 1]
+        # Edge function, >= 0 on the inner side.
+        inside &= sign * ((bx - ax) * (ys - ay) - (by - ay) * (xs - ax)) >= -1e-9
+    return inside
+
+
 def rasterize(tris2d: np.ndarray, canvas: Canvas) -> np.ndarray:
     """Boolean mask (H, W): pixels whose centre lies in at least one triangle."""
     mask = np.zeros((canvas.height, canvas.width), bool)
@@ -114,21 +130,25 @@ def rasterize(tris2d: np.ndarray, canvas: Canvas) -> np.ndarray:
     e2 = pts[:, 2] - pts[:, 0]
     area2 = e1[:, 0] * e2[:, 1] - e1[:, 1] * e2[:, 0]
     keep = np.abs(area2) > 1e-12
-    for tri, a2 in zip(pts[keep], area2[keep], strict=True):
-        x0 = max(int(np.floor(tri[:, 0].min() - 0.5)), 0)
-        x1 = min(int(np.ceil(tri[:, 0].max() - 0.5)), canvas.width - 1)
-        y0 = max(int(np.floor(tri[:, 1].min() - 0.5)), 0)
-        y1 = min(int(np.ceil(tri[:, 1].max() - 0.5)), canvas.height - 1)
-        if x1 < x0 or y1 < y0:
-            continue
-        xs = np.arange(x0, x1 + 1) + 0.5
-        ys = (np.arange(y0, y1 + 1) + 0.5)[:, None]
-        inside = np.ones((y1 - y0 + 1, x1 - x0 + 1), bool)
-        sign = 1.0 if a2 > 0 else -1.0
-        for i in range(3):
-            ax, ay = tri[i]
-            bx, by = tri[(i + 1) % 3]
-            # Edge function; >= 0 on the inner side for either winding.
-            inside &= sign * ((bx - ax) * (ys - ay) - (by - ay) * (xs - ax)) >= -1e-9
-        mask[y0 : y1 + 1, x0 : x1 + 1] |= inside
+    pts, sign = pts[keep], np.sign(area2[keep])
+    # Pixel boxes: centres (i + 0.5) that may lie inside, clipped to the canvas.
+    x0 = np.maximum(np.floor(pts[..., 0].min(axis=1) - 0.5).astype(np.int64), 0)
+    x1 = np.minimum(np.ceil(pts[..., 0].max(axis=1) - 0.5).astype(np.int64), canvas.width - 1)
+    y0 = np.maximum(np.floor(pts[..., 1].min(axis=1) - 0.5).astype(np.int64), 0)
+    y1 = np.minimum(np.ceil(pts[..., 1].max(axis=1) - 0.5).astype(np.int64), canvas.height - 1)
+    valid = (x1 >= x0) & (y1 >= y0)
+    small = valid & (x1 - x0 < SMALL) & (y1 - y0 < SMALL)
+    grid = np.arange(SMALL)
+    for start in range(0, int(small.sum()), BATCH):
+        idx = np.flatnonzero(small)[start : start + BATCH]
+        xs = x0[idx, None, None] + grid[None, None, :]
+        ys = y0[idx, None, None] + grid[None, :, None]
+        inside = _inside(pts[idx, None, None], sign[idx, None, None], xs + 0.5, ys + 0.5)
+        inside &= (xs <= x1[idx, None, None]) & (ys <= y1[idx, None, None])
+        shape = inside.shape
+        mask[np.broadcast_to(ys, shape)[inside], np.broadcast_to(xs, shape)[inside]] = True
+    for i in np.flatnonzero(valid & ~small):
+        xs = np.arange(x0[i], x1[i] + 1) + 0.5
+        ys = (np.arange(y0[i], y1[i] + 1) + 0.5)[:, None]
+        mask[y0[i] : y1[i] + 1, x0[i] : x1[i] + 1] |= _inside(pts[i], sign[i], xs, ys)
     return mask

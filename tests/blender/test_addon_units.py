@@ -87,3 +87,21 @@ def test_swap_in_replaces_atomically(tmp_path):
     assert sorted(p.name for p in final.parent.iterdir()) == ["T"]
     with pytest.raises(folders.FolderError, match="does not exist"):
         folders.staging_dir(tmp_path / "no" / "such" / "x")
+
+
+def test_raster_many_small_triangles_fill_like_one_square():
+    # A unit square cut into 2 x 40 x 40 small triangles (the batched path) ...
+    n = 40
+    g = np.linspace(0.0, 1.0, n + 1)
+    tris = []
+    for i in range(n):
+        for j in range(n):
+            a, b, c, d = (g[i], g[j]), (g[i + 1], g[j]), (g[i + 1], g[j + 1]), (g[i], g[j + 1])
+            tris += [[a, b, c], [a, c, d]]
+    small = np.array(tris, float)
+    big = np.array([[[0, 0], [1, 0], [1, 1]], [[0, 0], [1, 1], [0, 1]]], float)
+    u, v = np.array([1.0, 0, 0]), np.array([0, 1.0, 0])
+    canvas = raster.fit_canvas([big], np.zeros(3), u, v, long_side=97, margin=0.1)
+    # ... covers exactly the pixels the two big triangles (the per-triangle path) cover.
+    assert (x1 := raster.rasterize(small, canvas)).sum() > 0.6 * canvas.width * canvas.height
+    assert (x1 == raster.rasterize(big, canvas)).all()
