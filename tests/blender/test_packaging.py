@@ -62,5 +62,9 @@ def test_stage_lists_the_wheels_in_the_manifest(tmp_path):
         "pot-0.9.6.post1-cp311-cp311-win_amd64.whl",
         "scipy-1.15.3-cp311-cp311-win_amd64.whl",
     ]
-    assert (staged / "core" / "morph.py").exists() and not (staged / "core" / "cli.py").exists()
+    # Every module of core ships except the developer ones (Pillow, benchmarks).
+    shipped = {p.name for p in (staged / "core").glob("*.py")}
+    expected = {p.name for p in (REPO / "core").glob("*.py")}
+    assert shipped == expected - set(build_extension.CORE_DEV_MODULES)
+    assert "__init__.py" in shipped and "cli.py" not in shipped
     assert not (staged / "tests").exists() and not (staged / "scripts").exists()
