@@ -87,7 +87,11 @@ def renders(scene, frames, name, solo):
     return out
 """
 
-RED, BLUE = (1.0, 0.0, 0.0), (0.0, 0.0, 1.0)
+
+def srgb(c: float) -> float:
+    """The sRGB encoding of a linear value."""
+    return 12.92 * c if c <= 0.0031308 else 1.055 * c ** (1 / 2.4) - 0.055
+
 
 TEXTS = (
     HELPERS
@@ -531,3 +535,179 @@ def test_remove_shows_the_inputs_again(life):
     assert r["keys"] == [[[1.0, 0.0, "BEZIER"], [5.0, 1.0, "BEZIER"]], []]
     assert r["alpha"] == [1.0, 1.0] and r["files"] == 15
     assert "'Title1' is not a sequencer morph" in life["not_result"]
+
+
+MORE = (
+    HELPERS
+    + """
+def movie(path, body, alpha):
+    # Render a text strip to a QuickTime RLE movie, with or without alpha, in its own scene.
+    sc = bpy.data.scenes.new("Movie maker")
+    sc.sequence_editor_create()
+    r = sc.render
+    r.resolution_x, r.resolution_y, r.resolution_percentage = W, H, 100
+    sc.view_settings.view_transform = "Standard"
+    sc.frame_start, sc.frame_end = 1, 16
+    s = compat.new_effect_strip(sc.sequence_editor.strips if hasattr(
+        sc.sequence_editor, "strips") else sc.sequence_editor.sequences, "T", "TEXT", 1, 1, 16)
+    s.text, s.font_size, s.use_bold, s.color = body, 44, True, (0.9, 0.2, 0.6, 1.0)
+    if hasattr(r.image_settings, "media_type"):
+        r.image_settings.media_type = "VIDEO"
+    r.image_settings.file_format = "FFMPEG"
+    r.ffmpeg.format, r.ffmpeg.codec = "QUICKTIME", "QTRLE"
+    r.image_settings.color_mode = "RGBA" if alpha else "RGB"
+    r.filepath, r.use_file_extension = str(path), False
+    bpy.ops.render.render(animation=True, scene=sc.name)
+    bpy.data.scenes.remove(sc)
+
+def shapes_scene():
+    # A scene strip's source: a blue disk seen by an orthographic camera, film transparent.
+    sc = bpy.data.scenes.new("Shapes")
+    sc.render.engine = "BLENDER_WORKBENCH"
+    sc.render.film_transparent = True
+    sc.display.shading.light = "FLAT"
+    sc.display.shading.color_type = "OBJECT"
+    sc.display.render_aa = "OFF"
+    sc.view_settings.view_transform = "Standard"
+    sc.render.resolution_x, sc.render.resolution_y = W, H
+    bpy.ops.mesh.primitive_circle_add(vertices=48, radius=0.3, fill_type="NGON")
+    disk = bpy.context.active_object
+    bpy.context.scene.collection.objects.unlink(disk)
+    sc.collection.objects.link(disk)
+    disk.color = (0.1, 0.3, 1.0, 1.0)
+    cam = bpy.data.objects.new("Cam", bpy.data.cameras.new("Cam"))
+    cam.data.type, cam.data.ortho_scale = "ORTHO", 2.0
+    cam.location = (0.0, 0.0, 5.0)
+    sc.collection.objects.link(cam)
+    sc.camera = cam
+    return sc
+
+out = {}
+scene = edit("more")
+movie(tmp / "hi.mov", "HI", alpha=True)
+movie(tmp / "opaque.mov", "NO", alpha=False)
+strips = compat.sequencer_strips(scene)
+mv = strips.new_movie("Movie", str(tmp / "hi.mov"), 1, 1, fit_method="FIT")
+sc = strips.new_scene("Disk", shapes_scene(), 2, 9)
+sc.frame_final_duration = 12  # frames 9-20; the movie is 1-16: overlap 9-16
+solo = {"a": mask_of(strip_io.render_alone(scene, mv, 9)),
+        "b": mask_of(strip_io.render_alone(scene, sc, 16))}
+out["movie_range"] = [mv.frame_final_start, mv.frame_final_end]
+out["ret"] = sorted(bpy.ops.emm.sequencer_morph(first="Movie", second="Disk"))
+m = compat.all_strips(scene)["Movie_to_Disk"]
+out["strip"] = strip_facts(m)
+out["renders"] = renders(scene, (8, 9, 12, 16, 17), "more", solo)
+out["solo_area"] = {k: int(v.sum()) for k, v in solo.items()}
+
+# A colour strip (the whole frame) into a text: the frame closes in on the letters.
+col = compat.new_effect_strip(strips, "Fill", "COLOR", 3, 40, 16)
+col.color = (1.0, 1.0, 0.0)
+txt = text_strip("Word", "OK", 4, 50, 16, (0.0, 0.6, 0.0))
+out["color_ret"] = sorted(bpy.ops.emm.sequencer_morph(first="Fill", second="Word"))
+c = compat.all_strips(scene)["Fill_to_Word"]
+out["color_strip"] = strip_facts(c)
+folder = Path(bpy.path.abspath(c.directory))
+out["color_files"] = [str(folder / "emm_0001.png"), str(folder / f"emm_{len(c.elements):04d}.png")]
+
+# An opaque movie has no shape.
+op = strips.new_movie("Opaque", str(tmp / "opaque.mov"), 5, 70, fit_method="FIT")
+after = text_strip("After", "Y", 6, 80, 20, (1.0, 1.0, 1.0))
+try:
+    bpy.ops.emm.sequencer_morph(first="Opaque", second="After")
+    out["opaque"] = ""
+except RuntimeError as exc:
+    out["opaque"] = str(exc)
+out["opaque_strips"] = sorted(s.name for s in compat.sequencer_strips(scene))
+emit(out)
+"""
+)
+
+
+@pytest.fixture(scope="module")
+def more(blender_module):
+    """A movie with alpha into a scene strip, a colour strip into a text, an opaque movie."""
+    facts = blender_module(MORE, name="more")
+    facts["stdout"] = blender_module.stdout
+    return facts
+
+
+def test_movie_with_alpha_into_scene_strip(more):
+    assert more["movie_range"] == [1, 17] and more["ret"] == ["FINISHED"]
+    s = more["strip"]
+    assert s["type"] == "IMAGE" and s["channel"] == 3 and s["range"] == [9, 17]
+    r = {int(k): v for k, v in more["renders"].items()}
+    assert r[8]["iou"]["a"] > 0.98 and r[8]["color"] == pytest.approx([0.9, 0.2, 0.6], abs=0.03)
+    assert r[9]["iou"]["a"] > 0.95 and r[16]["iou"]["b"] > 0.95
+    assert r[12]["iou"]["a"] < 0.8 and r[12]["iou"]["b"] < 0.8 and r[12]["area"] > 0
+    # Workbench's object colour is linear; the sequencer shows it sRGB-encoded.
+    disk = [float(srgb(c)) for c in (0.1, 0.3, 1.0)]
+    assert r[17]["iou"]["b"] > 0.98 and r[17]["color"] == pytest.approx(disk, abs=0.02)
+
+
+def test_color_strip_into_text(more):
+    assert more["color_ret"] == ["FINISHED"]
+    s = more["color_strip"]
+    assert s["range"] == [50, 56] and s["channel"] == 5
+    first, last = (np.asarray(Image.open(p).convert("RGBA")) for p in more["color_files"])
+    assert (first[..., 3] > 127).mean() > 0.99  # the whole frame
+    assert tuple(first[0, 0, :3]) == (255, 255, 0)
+    assert 0.02 < (last[..., 3] > 127).mean() < 0.3  # the word
+    assert np.abs(last[0, 0, :3].astype(int) - (0, 153, 0)).max() <= 1
+
+
+def test_opaque_movie_is_refused(more):
+    assert "'Opaque' renders as a solid rectangle" in more["opaque"]
+    assert "alpha channel" in more["opaque"]
+    assert "Opaque_to_After" not in more["opaque_strips"]
+
+
+HEADLESS = (
+    HELPERS
+    + """
+from emm_src.emm_addon import cli
+scene = edit("farm")
+text_strip("Title1", "EMM", 1, 1, 20, (1.0, 0.0, 0.0))
+text_strip("Title2", "OK", 1, 21, 20, (0.0, 0.0, 1.0))  # touching, same channel
+bpy.ops.wm.save_mainfile()
+rc = cli.execute(["sequencer", "--first", "Title1", "--second", "Title2", "--length", "8",
+                  "--name", "Cut"])
+emit({"rc": rc})
+"""
+)
+
+# A fresh Blender without the add-on opens the saved edit and renders it, as a farm would.
+FARM_RENDER = """
+import os
+from pathlib import Path
+tmp = Path(os.environ["EMM_TMP"])
+bpy.ops.wm.open_mainfile(filepath=str(tmp / "farm.blend"))
+scene = bpy.context.scene
+ed = scene.sequence_editor
+strips = ed.strips if hasattr(ed, "strips") else ed.sequences
+cut = strips["Cut"]
+out = {"addon": hasattr(bpy.types, "EMM_OT_sequencer_morph"),
+       "cut": [cut.type, cut.channel, cut.frame_final_start, cut.frame_final_end, cut.directory]}
+for f in (16, 17, 20, 24, 25):
+    scene.frame_set(f)
+    scene.render.filepath = str(tmp / f"farm_{f}.png")
+    bpy.ops.render.render(write_still=True)
+    px = load_png(Path(scene.render.filepath))
+    m = px[..., 3] > 0.5
+    out[f] = [int(m.sum()), [round(float(x), 2) for x in px[m][:, :3].mean(axis=0)]]
+emit(out)
+"""
+
+
+def test_command_line_morph_then_a_plain_blender_renders_it(blender):
+    assert blender(HEADLESS, name="headless") == {"rc": 0}
+    assert "emm: morphed 'Title1' into 'Title2': strip 'Cut' on channel 2, frames 17-24" in (
+        blender.stdout
+    )
+    assert "emm: saved" in blender.stdout
+    r = blender(FARM_RENDER, name="farm_render")
+    assert r["addon"] is False
+    assert r["cut"] == ["IMAGE", 2, 17, 25, "//emm/Cut/"]
+    assert r["16"][1] == [1.0, 0.0, 0.0] and r["25"][1] == [0.0, 0.0, 1.0]
+    assert r["17"][0] > 0 and r["24"][0] > 0  # the morph's end frames
+    red, green, blue = r["20"][1]  # alpha 3/7: mostly red, some blue
+    assert 0.7 < red < 0.95 and green < 0.05 and 0.5 < blue < 0.8

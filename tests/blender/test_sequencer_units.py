@@ -1,0 +1,60 @@
+"""Where a sequencer morph lies in time (emm_addon/overlap.py), loaded without bpy."""
+
+from __future__ import annotations
+
+import importlib.util
+import sys
+from pathlib import Path
+
+import pytest
+
+_path = Path(__file__).resolve().parents[2] / "emm_addon" / "overlap.py"
+_spec = importlib.util.spec_from_file_location("emm_unit_overlap", _path)
+overlap = importlib.util.module_from_spec(_spec)
+sys.modules[_spec.name] = overlap
+_spec.loader.exec_module(overlap)
+
+
+def test_overlap_decides_the_span_and_ignores_the_length():
+    s = overlap.span((1, 31), (21, 51), length=99)
+    assert (s.start, s.end, s.length, s.overlapping) == (21, 31, 10, True)
+    assert (s.first_frame, s.second_frame) == (21, 30)
+
+
+def test_contained_second_strip_morphs_over_itself():
+    s = overlap.span((1, 100), (20, 40), length=5)
+    assert (s.start, s.end) == (20, 40)
+
+
+@pytest.mark.parametrize(
+    "first, second, length, expect",
+    [
+        ((1, 21), (21, 41), 10, (16, 26, 16, 25)),  # touching: centred on the cut
+        ((1, 21), (21, 41), 9, (17, 26, 17, 25)),  # odd: the extra frame goes after
+        ((1, 21), (25, 45), 10, (18, 28, 18, 27)),  # a 4-frame gap inside the transition
+        ((1, 21), (31, 51), 10, (21, 31, 20, 31)),  # the gap fills it: edges of the strips
+        ((1, 21), (22, 41), 2, (21, 23, 20, 22)),  # extra 1: nothing taken from the first
+    ],
+)
+def test_touching_or_gapped_strips_use_the_length(first, second, length, expect):
+    s = overlap.span(first, second, length)
+    assert (s.start, s.end, s.first_frame, s.second_frame) == expect
+    assert s.length == length and not s.overlapping
+    assert first[0] <= s.first_frame < first[1] and second[0] <= s.second_frame < second[1]
+
+
+@pytest.mark.parametrize(
+    "first, second, length, words",
+    [
+        ((1, 21), (32, 51), 10, "11 empty frames between 'first' and 'second'"),
+        ((1, 5), (5, 40), 12, "needs 6 frames of 'first' but it is only 4 frames long"),
+        ((1, 40), (40, 43), 12, "needs 6 frames of 'second' but it is only 3 frames long"),
+        ((1, 21), (20, 41), 10, "overlap by only 1 frame"),
+        ((1, 21), (21, 41), 1, "length must be between 2 and 1000"),
+        ((5, 21), (1, 41), 10, "must start after"),
+    ],
+)
+def test_impossible_spans_say_why(first, second, length, words):
+    with pytest.raises(overlap.SpanError) as exc:
+        overlap.span(first, second, length)
+    assert words in str(exc.value)
