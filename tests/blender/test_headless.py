@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import shutil
+
 import numpy as np
 from PIL import Image
 
@@ -72,7 +74,7 @@ FARM_RENDER = """
 import os
 from pathlib import Path
 tmp = Path(os.environ["EMM_TMP"])
-bpy.ops.wm.open_mainfile(filepath=str(tmp / "farm.blend"))
+bpy.ops.wm.open_mainfile(filepath=str(tmp / "farm" / "farm.blend"))
 assert "emm_src" not in sys.modules
 scene = bpy.context.scene
 plane = bpy.data.objects["Title1_to_Title2"]
@@ -82,13 +84,20 @@ scene.cycles.samples = 4
 scene.cycles.device = "CPU"
 scene.frame_start, scene.frame_end = 1, 8
 scene.render.filepath = str(tmp / "render" / "f_")
+emit({"image": plane.active_material.node_tree.nodes["Image Texture"].image.filepath})
 bpy.ops.render.render(animation=True)
 """
 
 
 def test_scripted_bake_then_render_without_addon(blender):
     blender(SCRIPTED_BAKE, name="scripted_bake")
-    blender(FARM_RENDER, name="farm_render")
+    # A farm gets the .blend with its emm/ folder somewhere else: the '//' paths still hold.
+    farm = blender.tmp / "farm"
+    farm.mkdir()
+    shutil.move(blender.tmp / "farm.blend", farm / "farm.blend")
+    shutil.move(blender.tmp / "emm", farm / "emm")
+    r = blender(FARM_RENDER, name="farm_render")
+    assert r["image"] == "//emm/Title1_to_Title2/emm_0001.png"
     files = sorted((blender.tmp / "render").glob("f_*.png"))
     assert [f.name for f in files] == [f"f_{i:04d}.png" for i in range(1, 9)]
     frames = [np.asarray(Image.open(f).convert("RGBA"), np.float64) / 255 for f in files]
