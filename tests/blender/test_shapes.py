@@ -43,6 +43,16 @@ arrayed = plan(square, strip, resolution=200)
 out["eval"] = [int(plain), int(bevelled), int(arrayed.job.source.sum()) * arrayed.canvas.pixel**2]
 square.modifiers.remove(solid)
 
+# Text on a curve: the letters follow a circle, so the canvas is no longer a long strip.
+line = text("Line", "ABCDEFGHIJ")
+straight = plan(line, square, resolution=200).canvas
+ring = circle("Ring", radius=1.0)
+line.data.follow_curve = ring
+bpy.context.view_layer.update()
+curved = plan(line, square, resolution=200).canvas
+out["on_curve"] = [straight.width / straight.height, curved.width / curved.height]
+line.data.follow_curve = None
+
 # Titles in a tilted plane: the result lies in that plane, over them.
 rot = (math.radians(60), 0, math.radians(30))
 a = text("TiltA", "AB", location=(1, 2, 3)); a.rotation_euler = rot
@@ -81,6 +91,8 @@ def test_shapes(blender):
     parallel, offset = r["tilt"]
     assert math.isclose(parallel, 1.0, abs_tol=1e-6) and abs(offset) < 1e-5
     assert r["render_res"] == 150
+    straight, curved = r["on_curve"]
+    assert straight > 2.0 and curved < 0.7 * straight
     assert r["links"] == [
         ["BSDF_PRINCIPLED", "BSDF", "OUTPUT_MATERIAL", "Surface"],
         ["TEX_IMAGE", "Alpha", "BSDF_PRINCIPLED", "Alpha"],
