@@ -64,5 +64,9 @@ def swap_in(staging: Path, final: Path) -> None:
 
 def discard(staging: Path | None) -> None:
     """Delete an unfinished staging folder (cancelled or failed bake)."""
-    if staging is not None:
+    if staging is None:
+        return
+    if staging.is_dir():
         shutil.rmtree(staging, ignore_errors=True)
+    elif staging.exists():
+        staging.unlink(missing_ok=True)

@@ -35,6 +35,10 @@ def user_error(exc: BaseException) -> str | None:
     if isinstance(exc, ValueError | TypeError):
         # core's checks name the bad value and what to do.
         return f"The morph failed: {exc}"
+    if isinstance(exc, MemoryError):
+        return "Not enough memory for this morph: lower the resolution or the length"
+    if isinstance(exc, OSError):
+        return f"Writing the frames failed: {exc}"
     return None
 
 
@@ -67,7 +71,8 @@ class _BakeModal:
                 "The source, the target or the result was deleted during the bake; bake again",
             )
             return {"CANCELLED"}
-        context.view_layer.objects.active = plane
+        if context.view_layer is not None:
+            context.view_layer.objects.active = plane
         if self._plan.warning:
             self.report({"WARNING"}, self._plan.warning[:1].upper() + self._plan.warning[1:])
         self.report(

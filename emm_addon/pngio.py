@@ -37,7 +37,10 @@ class FrameWriter:
         self.buffer[..., 3] = coverage[::-1]
         self.image.pixels.foreach_set(self.buffer.ravel())
         self.image.filepath_raw = str(path)
-        self.image.save()
+        try:
+            self.image.save()
+        except RuntimeError as exc:  # bpy reports I/O failures as RuntimeError
+            raise OSError(f"cannot write {path}: {exc}") from None
 
     def close(self) -> None:
         """Remove the scratch image from the file's data."""

@@ -63,6 +63,23 @@ out["done_reports"] = op.reports
 out["done_objects"] = sorted(o.name for o in bpy.data.objects)
 out["active"] = ctx.view_layer.objects.active.name
 
+# The folder turns unwritable while frames are written (a lost disk): an error, no result.
+import shutil
+op = Bake("Title1", "Title2")
+op.transition_name = "Lost"
+op.start_modal(ctx)
+op._task._thread.join()
+shutil.rmtree(op._task._staging)
+op._task._staging.write_bytes(b"")  # a file where the folder was: nothing can be written
+result = {"RUNNING_MODAL"}
+while result == {"RUNNING_MODAL"}:
+    result = op.modal(ctx, Event("TIMER"))
+out["lost"] = sorted(result)
+out["lost_reports"] = op.reports
+out["lost_objects"] = sorted(o.name for o in bpy.data.objects)
+out["lost_images"] = len(bpy.data.images)
+out["lost_left"] = sorted(p.name for p in (tmp / "emm").iterdir())
+
 # Bad input never starts the modal part.
 op = Bake("Title1", "Nope")
 out["bad"] = sorted(op.start_modal(ctx))
@@ -87,5 +104,11 @@ def test_modal_bake(blender):
     assert r["done_reports"][-1][0] == "INFO" and "Baked 10 frames" in r["done_reports"][-1][1]
     assert r["done_objects"] == ["Title1", "Title1_to_Title2", "Title2"]
     assert r["active"] == "Title1_to_Title2"
+    assert r["lost"] == ["CANCELLED"]
+    assert r["lost_reports"][0][0] == "ERROR"
+    assert r["lost_reports"][0][1].startswith("Writing the frames failed: cannot write")
+    assert r["lost_objects"] == ["Title1", "Title1_to_Title2", "Title2"]
+    assert r["lost_images"] == 1  # the first result's; the scratch image is gone too
+    assert r["lost_left"] == ["Title1_to_Title2"]  # nothing of the failed bake stays
     assert r["bad"] == ["CANCELLED"]
     assert r["bad_reports"] == [["ERROR", "There is no object named 'Nope' to use as the target"]]
