@@ -5,7 +5,7 @@ Makihara & Yagi, "Earth Mover's Morphing" (ACCV 2010); ``sdf_morph`` is the
 signed-distance baseline it is compared with.
 """
 
-from .morph import morph
+from .pipeline import morph
 from .result import Flows, MorphResult
 from .sdf import sdf_morph
 

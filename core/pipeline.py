@@ -29,11 +29,17 @@ BRANCH_RADIUS = 2.0
 # previous frame is a pop-up, removed up to POPUP_LIMIT times the smallest feature.
 POPUP_REACH = 1 / 128
 POPUP_LIMIT = 10.0
+# Width, in cluster spacings, over which the coherent displacement field is averaged.
+MOTION_SMOOTHING = 1.0
+# The Potts weight between frames, relative to within a frame. Frames next to an end
+# shape are close to it; a full weight would snap them onto it (a held frame).
+TEMPORAL_WEIGHT = 0.3
 # How far past its frame's threshold the cut moves a voxel it overrules (see below).
 EDGE_MARGIN = np.float32(0.05)
-# Frames whose area after the cut is off the linear interpolation by more than this
-# fraction trigger the area-correcting second cut.
+# Cuts are repeated, at most AREA_PASSES times, until every frame's area is within
+# this fraction of the linear interpolation.
 AREA_TOLERANCE = 0.01
+AREA_PASSES = 3
 
 
 def _downsample(mask: np.ndarray, factor: int) -> np.ndarray:
@@ -165,11 +171,24 @@ def morph(
     timings["flows"] = t3 - t2
 
     radius = BRANCH_RADIUS * spacing / factor if coherent else 0.0
+    smooth = MOTION_SMOOTHING * spacing / factor
     fwd = deposits(
-        pts_s, wts_s, hist_s, branches(flows.matrix, hist_s.means, hist_d.means, radius), coherent
+        pts_s,
+        wts_s,
+        hist_s,
+        branches(flows.matrix, hist_s.means, hist_d.means, radius),
+        coherent,
+        smooth,
+        work,
     )
     bwd = deposits(
-        pts_d, wts_d, hist_d, branches(flows.matrix.T, hist_d.means, hist_s.means, radius), coherent
+        pts_d,
+        wts_d,
+        hist_d,
+        branches(flows.matrix.T, hist_d.means, hist_s.means, radius),
+        coherent,
+        smooth,
+        work,
     )
     blend_w = np.empty((len(alphas), *work), np.float32)
     for i, a in enumerate(alphas):
@@ -204,18 +223,26 @@ def morph(
             fixed,
             fixed_labels,
             weight_xy=smoothness,
-            weight_t=smoothness,
+            weight_t=smoothness * TEMPORAL_WEIGHT,
             band_radius=1,
         )
 
-    thresholds = thresholds_for_area(vol, areas)
-    labels = cut(thresholds)
-    # The Potts term trims what the threshold alone would keep (thin parts, corners),
-    # so the area falls short of the target; one more cut aims higher by the shortfall.
-    got = labels.sum(axis=(1, 2))
-    if np.any(np.abs(got - areas)[~fixed] > AREA_TOLERANCE * areas[~fixed]):
-        thresholds = thresholds_for_area(vol, np.maximum(areas + (areas - got), 1))
+    # The Potts term trims or fills what the threshold alone would decide (thin parts,
+    # corners, gaps), so the area after the cut misses the target; further cuts aim
+    # past it by the miss, and the cut whose worst frame is closest is kept.
+    aim = areas.copy()
+    best = None
+    for _ in range(AREA_PASSES):
+        thresholds = thresholds_for_area(vol, np.maximum(aim, 1))
         labels = cut(thresholds)
+        miss = (areas - labels.sum(axis=(1, 2)))[~fixed]
+        worst = float(np.max(np.abs(miss) / areas[~fixed], initial=0.0))
+        if best is None or worst < best[0]:
+            best = (worst, thresholds, labels)
+        if worst <= AREA_TOLERANCE:
+            break
+        aim[~fixed] += miss
+    _, thresholds, labels = best
     if min_feature > 0:
         smallest = min_feature * 0.5 * (s.sum() + d.sum()) / factor**2
         labels = despeckle(labels, fixed, smallest)

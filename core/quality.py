@@ -25,7 +25,7 @@ import numpy as np
 from scipy import ndimage
 
 from .imaging import contact_sheet, save_png
-from .morph import morph
+from .pipeline import morph
 from .samples import pairs
 from .sdf import sdf_morph
 

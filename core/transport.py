@@ -5,6 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from scipy import ndimage
 
 from .fcm import Histogram
 
@@ -70,12 +71,32 @@ def branches(
     )
 
 
+def _smoothed(
+    pix: np.ndarray, move: np.ndarray, weight: np.ndarray, sigma: float, shape: tuple[int, int]
+) -> np.ndarray:
+    """Displacements averaged over a Gaussian neighbourhood, weighted by the moving mass."""
+    mass = np.zeros(shape)
+    mass[pix[:, 0], pix[:, 1]] = weight
+    wide = ndimage.gaussian_filter(mass, sigma, mode="constant")
+    out = np.empty_like(move)
+    for axis in range(2):
+        field = np.zeros(shape)
+        field[pix[:, 0], pix[:, 1]] = weight * move[:, axis]
+        out[:, axis] = (
+            ndimage.gaussian_filter(field, sigma, mode="constant")[pix[:, 0], pix[:, 1]]
+            / wide[pix[:, 0], pix[:, 1]]
+        )
+    return out
+
+
 def deposits(
     points: np.ndarray,
     coverage: np.ndarray,
     hist: Histogram,
     split: Branches,
     coherent: bool = True,
+    smooth: float = 0.0,
+    shape: tuple[int, int] | None = None,
 ) -> Deposits:
     """The shares of every point: its membership of cluster j split among j's branches.
 
@@ -84,6 +105,8 @@ def deposits(
     so that shapes that only translate, scale or bend stay solid. Clusters whose mass
     splits (different branches) are still scattered, which is what opens holes and
     splits pieces.
+    smooth: Gaussian width (pixels of the grid `shape` that the points lie on) over which
+    the coherent displacement is averaged, so edges do not wobble at the cluster scale.
     """
     n, k = hist.index.shape
     c = len(hist.means)
@@ -100,6 +123,8 @@ def deposits(
         has = mass > 0
         move1 = split.move[first[hist.index]]  # (n, k, 2) the single branch's move
         mean = (m1[:, :, None] * move1).sum(axis=1)[has] / mass[has, None]
+        if smooth > 0 and shape is not None:
+            mean = _smoothed(points[has].astype(np.intp), mean, (cov * mass)[has], smooth, shape)
         parts.append((np.flatnonzero(has), mean, (cov * mass)[has]))
         scatter = ~one
     # Scattered (point, slot) entries, repeated once per branch of their cluster.

@@ -65,16 +65,15 @@ def test_emm_beats_sdf_on_pop_ups_and_area_for_a_split(split):
 
 @pytest.mark.parametrize("name", ["A-B", "B-C"])
 def test_nor_term_leaves_fewer_isolated_pieces_than_plain_flows(name):
-    s, d = pairs()[name].masks(N)
+    # At 256 px, as in the paper's Fig. 9: the bar of the A (the middle bar of the B)
+    # no longer dives through the counter and leaves a detached blob.
+    s, d = pairs()[name].masks(256)
 
     def isolated(nor_weight):
         counts = q.piece_counts(_morph(s, d, nor_weight=nor_weight).binary)
         return int(np.maximum(counts - 1, 0).sum())
 
-    with_nor, plain = isolated(20.0), isolated(0.0)
-    assert with_nor <= plain
-    if name == "A-B":  # the paper's example: the bar of the A no longer dives down
-        assert with_nor < plain
+    assert isolated(20.0) < isolated(0.0)
 
 
 @pytest.mark.parametrize(

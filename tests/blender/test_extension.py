@@ -96,7 +96,7 @@ def bpy_only_python() -> str:
 def test_zip_contents(linux_zip):
     names = zipfile.ZipFile(linux_zip).namelist()
     assert "blender_manifest.toml" in names and "__init__.py" in names
-    assert "emm_addon/transition.py" in names and "core/morph.py" in names
+    assert "emm_addon/transition.py" in names and "core/pipeline.py" in names
     wheels = sorted(n.split("/")[1].split("-")[0].lower() for n in names if n.startswith("wheels/"))
     assert wheels == ["pot", "pymaxflow", "scipy"]
     assert all("manylinux" in n for n in names if n.startswith("wheels/"))
