@@ -29,6 +29,7 @@ from .settings import DEFAULT_OUTPUT, Settings
 from .transition import InputError, frames_folder
 
 MAX_CHANNEL = 128
+MAX_NAME = 61  # bytes of a strip name (a char[64] that starts with a 2-letter code)
 # Settings copied from the scene (next morph) to the result strip (re-bake).
 SETTING_NAMES = (
     "length",
@@ -202,21 +203,29 @@ def _check_opacity_free(scene, strip, span: overlap.Span, own: set[float]) -> No
 
 def unique_name(scene, base: str) -> str:
     """A strip name not used in the scene (it also names the frames' folder)."""
-    base = bpy.path.clean_name(base)
+    # Blender cuts strip names at 61 bytes; cut first so the folder keeps the same name.
+    base = bpy.path.clean_name(base).encode()[:MAX_NAME].decode(errors="ignore")
     taken = compat.all_strips(scene)
     name, i = base, 1
     while taken.get(name) is not None:
         i += 1
-        name = f"{base}_{i}"
+        suffix = f"_{i}"
+        name = base.encode()[: MAX_NAME - len(suffix)].decode(errors="ignore") + suffix
     return name
 
 
 def plan(context, first, second, values: dict, name: str = "", result=None) -> Plan:
     """Check the two strips, read both silhouettes, and prepare the job; change nothing."""
     scene = compat.sequencer_scene(context)
+    top = compat.sequencer_strips(scene)
     for role, strip in (("first", first), ("second", second)):
         if strip.emm.is_result:
             raise InputError(f"the {role} strip {strip.name!r} is itself a morph result")
+        if strip.name not in top:
+            raise InputError(
+                f"the {role} strip {strip.name!r} is inside a meta strip; morph strips at "
+                f"the top level of the sequencer (ungroup the meta strip first)"
+            )
         strips.check_input(strip, role)
     try:
         span = overlap.span(

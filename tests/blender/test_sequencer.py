@@ -320,6 +320,11 @@ short = text_strip("Short", "X", 7, 50, 4, (1.0, 1.0, 1.0))  # frames 50-53
 after = text_strip("After", "Y", 7, 54, 30, (1.0, 1.0, 1.0))
 attempt("too_long", first="Short", second="After", length=12)
 attempt("missing", first="A", second="Nope")
+meta = strips.new_meta("Group", 8, 60)
+inner = compat.new_effect_strip(meta.strips if hasattr(meta, "strips") else meta.sequences,
+                                "Inner", "TEXT", 1, 60, 20)
+inner.text = "IN"
+attempt("meta", first="After", second="Inner")
 # The same refusals from the command line.
 from emm_src.emm_addon import cli
 bpy.ops.wm.save_mainfile()
@@ -355,6 +360,7 @@ def bad(blender_module):
         ("empty_text", "text strip 'Empty' is empty"),
         ("too_long", "needs 6 frames of 'Short' but it is only 4 frames long"),
         ("missing", "no strip named 'Nope'"),
+        ("meta", "'Inner' is inside a meta strip"),
     ],
 )
 def test_bad_input_is_refused_and_changes_nothing(bad, case, words):
@@ -711,3 +717,34 @@ def test_command_line_morph_then_a_plain_blender_renders_it(blender):
     assert r["17"][0] > 0 and r["24"][0] > 0  # the morph's end frames
     red, green, blue = r["20"][1]  # alpha 3/7: mostly red, some blue
     assert 0.7 < red < 0.95 and green < 0.05 and 0.5 < blue < 0.8
+
+
+UNSAVED = (
+    HELPERS
+    + """
+import tempfile
+new_file()
+scene = bpy.context.scene
+scene.render.resolution_x, scene.render.resolution_y = W, H
+scene.sequence_editor_create()
+scene.emm_sequencer.clusters = 60
+long = "A" * 40
+text_strip(long, "EMM", 1, 1, 20, (1.0, 0.0, 0.0))
+text_strip("B" * 40, "OK", 2, 11, 20, (0.0, 0.0, 1.0))
+ret = bpy.ops.emm.sequencer_morph(first=long, second="B" * 40)
+m = next(s for s in compat.sequencer_strips(scene) if s.emm.is_result)
+folder = Path(m.directory)
+emit({"ret": sorted(ret), "name": m.name, "dir": m.directory, "folder_name": folder.name,
+      "temp": str(Path(tempfile.gettempdir())), "files": len(list(folder.iterdir()))})
+"""
+)
+
+
+def test_unsaved_file_uses_a_temporary_folder_and_long_names_fit(blender):
+    r = blender(UNSAVED, name="unsaved")
+    assert r["ret"] == ["FINISHED"]
+    assert len(r["name"].encode()) == 61 and r["name"].startswith("A" * 40 + "_to_B")
+    assert r["folder_name"] == r["name"]  # the folder keeps the strip's name
+    assert Path(r["dir"]).is_absolute() and r["dir"].startswith(r["temp"])
+    assert r["files"] == 10
+    assert "not saved" in blender.stdout
