@@ -48,6 +48,18 @@ def _flip_short_lived(
     return ~keep[labels]
 
 
+def enclosed(mask: np.ndarray) -> np.ndarray:
+    """The holes of a mask: background not 4-connected to the canvas border."""
+    labels, n = ndimage.label(~mask, FOUR)
+    if n == 0:
+        return np.zeros_like(mask)
+    border = np.zeros(n + 1, bool)
+    for edge in (labels[0], labels[-1], labels[:, 0], labels[:, -1]):
+        border[edge] = True
+    border[0] = True
+    return ~border[labels]
+
+
 def despeckle(binary: np.ndarray, fixed: np.ndarray, min_size: float) -> np.ndarray:
     """Remove pieces and enclosed holes that stay below min_size pixels for their whole life.
 
@@ -62,7 +74,7 @@ def despeckle(binary: np.ndarray, fixed: np.ndarray, min_size: float) -> np.ndar
     out[specks] = False
     holes = np.zeros_like(out)
     for t in np.flatnonzero(free):
-        holes[t] = ndimage.binary_fill_holes(out[t]) & ~out[t]
+        holes[t] = enclosed(out[t])
     # Holes are 4-connected (the dual of 8-connected pieces) and followed through hole
     # pixels only: a notch that pinches off into a small hole that then closes is a
     # pinhole for as long as it is enclosed.
