@@ -7,6 +7,7 @@ scene strip's camera all come out exactly as the editor shows them.
 
 from __future__ import annotations
 
+import contextlib
 import os
 import shutil
 import tempfile
@@ -88,10 +89,23 @@ class _Solo:
     def __enter__(self) -> _Solo:
         scene, strip = self.scene, self.strip
         r = scene.render
+        im = r.image_settings
+        # The output may be a movie; 5.0 only offers PNG once the media type is an image.
+        self.format = (getattr(im, "media_type", None), im.file_format)
+        # Switching the format away and back resets the movie codec (4.2): keep them all.
+        self.movie = {
+            p.identifier: getattr(r.ffmpeg, p.identifier)
+            for p in r.ffmpeg.bl_rna.properties
+            if not p.is_readonly and p.type in {"BOOLEAN", "INT", "FLOAT", "ENUM", "STRING"}
+        }
+        if self.format[0] is not None:
+            im.media_type = "IMAGE"
+        im.file_format = "PNG"
         self.set(r, "use_sequencer", True)
         self.set(r, "resolution_percentage", 100)
+        self.set(r, "use_border", False)
+        self.set(r, "use_stamp", False)  # burnt-in metadata would become part of the shape
         self.set(r, "dither_intensity", 0.0)
-        self.set(r.image_settings, "file_format", "PNG")
         self.set(r.image_settings, "color_mode", "RGBA")
         self.set(r.image_settings, "color_depth", "8")
         self.set(r, "filepath", r.filepath)
@@ -117,6 +131,16 @@ class _Solo:
         return self
 
     def __exit__(self, *exc) -> None:
+        im = self.scene.render.image_settings
+        media_type, file_format = self.format
+        # The format first: colour mode and depth are only valid for their own format.
+        if media_type is not None:
+            im.media_type = media_type
+        im.file_format = file_format
+        for key, value in self.movie.items():
+            # An option the restored codec does not offer is left as Blender set it.
+            with contextlib.suppress(TypeError, ValueError):
+                setattr(self.scene.render.ffmpeg, key, value)
         for owner, attr, value in reversed(self.saved):
             setattr(owner, attr, value)
 

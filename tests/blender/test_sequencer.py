@@ -599,7 +599,19 @@ sc.frame_final_duration = 12  # frames 9-20; the movie is 1-16: overlap 9-16
 solo = {"a": mask_of(strip_io.render_alone(scene, mv, 9)),
         "b": mask_of(strip_io.render_alone(scene, sc, 16))}
 out["movie_range"] = [mv.frame_final_start, mv.frame_final_end]
+# The edit's own output is a movie: the morph's still renders must leave it so.
+im = scene.render.image_settings
+if hasattr(im, "media_type"):
+    im.media_type = "VIDEO"
+im.file_format = "FFMPEG"
+scene.render.ffmpeg.codec = "QTRLE"
+scene.render.use_stamp = True
 out["ret"] = sorted(bpy.ops.emm.sequencer_morph(first="Movie", second="Disk"))
+out["output_after"] = [im.file_format, scene.render.ffmpeg.codec, scene.render.use_stamp]
+if hasattr(im, "media_type"):
+    im.media_type = "IMAGE"
+im.file_format, im.color_mode = "PNG", "RGBA"
+scene.render.use_stamp = False
 m = compat.all_strips(scene)["Movie_to_Disk"]
 out["strip"] = strip_facts(m)
 out["renders"] = renders(scene, (8, 9, 12, 16, 17), "more", solo)
@@ -639,6 +651,7 @@ def more(blender_module):
 
 def test_movie_with_alpha_into_scene_strip(more):
     assert more["movie_range"] == [1, 17] and more["ret"] == ["FINISHED"]
+    assert more["output_after"] == ["FFMPEG", "QTRLE", True]
     s = more["strip"]
     assert s["type"] == "IMAGE" and s["channel"] == 3 and s["range"] == [9, 17]
     r = {int(k): v for k, v in more["renders"].items()}
