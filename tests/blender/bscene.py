@@ -47,11 +47,15 @@ def text(name: str, body: str, location=(0.0, 0.0, 0.0), color=None) -> bpy.type
     """A text object in the XY plane, with an emission material of `color` if given."""
     curve = bpy.data.curves.new(name, "FONT")
     curve.body = body
-    obj = bpy.data.objects.new(name, curve)
+    return _link(bpy.data.objects.new(name, curve), location, color)
+
+
+def _link(obj: bpy.types.Object, location, color) -> bpy.types.Object:
+    """Place `obj`, link it to the scene and give it an emission material of `color` if set."""
     obj.location = location
     bpy.context.scene.collection.objects.link(obj)
     if color is not None:
-        obj.data.materials.append(emission_material(name, color))
+        obj.data.materials.append(emission_material(obj.name, color))
     return obj
 
 
@@ -74,12 +78,7 @@ def circle(name: str, radius=0.6, location=(0.0, 0.0, 0.0), color=None) -> bpy.t
         bp.handle_left = (x + hx1, y + hy1, 0)
         bp.handle_right = (x + hx2, y + hy2, 0)
     spline.use_cyclic_u = True
-    obj = bpy.data.objects.new(name, curve)
-    obj.location = location
-    bpy.context.scene.collection.objects.link(obj)
-    if color is not None:
-        obj.data.materials.append(emission_material(name, color))
-    return obj
+    return _link(bpy.data.objects.new(name, curve), location, color)
 
 
 def emission_material(name: str, color) -> bpy.types.Material:
