@@ -590,13 +590,35 @@ class EMM_PT_sequencer(bpy.types.Panel):
         layout.operator("emm.sequencer_morph", icon="SEQ_STRIP_DUPLICATE")
 
 
-def draw_menu(self, context) -> None:
-    """Menu entry: Add > Transition and Strip."""
+class EMM_MT_sequencer(bpy.types.Menu):
+    """Strip > Morph: the operators, so that F3 menu search finds them."""
+
+    bl_label = "Morph"
+    bl_idname = "EMM_MT_sequencer"
+
+    def draw(self, context) -> None:
+        layout = self.layout
+        layout.operator("emm.sequencer_morph", icon="SEQ_STRIP_DUPLICATE")
+        layout.operator("emm.sequencer_rebake", icon="FILE_REFRESH")
+        layout.operator("emm.sequencer_remove", icon="TRASH")
+
+
+def draw_add_menu(self, context) -> None:
+    """Add > Transition > Morph Transition."""
     self.layout.separator()
     self.layout.operator("emm.sequencer_morph", icon="SEQ_STRIP_DUPLICATE")
 
 
-MENUS = ("SEQUENCER_MT_add_transitions", "SEQUENCER_MT_strip")
+def draw_strip_menu(self, context) -> None:
+    """Strip > Morph submenu."""
+    self.layout.separator()
+    self.layout.menu(EMM_MT_sequencer.bl_idname)
+
+
+MENUS = (
+    ("SEQUENCER_MT_add_transitions", draw_add_menu),
+    ("SEQUENCER_MT_strip", draw_strip_menu),
+)
 
 
 # -- command line ---------------------------------------------------------------------------
@@ -672,6 +694,7 @@ CLASSES = (
     EMM_OT_sequencer_rebake,
     EMM_OT_sequencer_remove,
     EMM_PT_sequencer,
+    EMM_MT_sequencer,
 )
 
 
@@ -681,14 +704,14 @@ def register() -> None:
         bpy.utils.register_class(cls)
     bpy.types.Scene.emm_sequencer = PointerProperty(type=EMM_PG_sequencer)
     compat.strip_rna_type().emm = PointerProperty(type=EMM_PG_sequencer)
-    for menu in MENUS:
-        getattr(bpy.types, menu).append(draw_menu)
+    for menu, draw in MENUS:
+        getattr(bpy.types, menu).append(draw)
 
 
 def unregister() -> None:
     """Undo register()."""
-    for menu in MENUS:
-        getattr(bpy.types, menu).remove(draw_menu)
+    for menu, draw in MENUS:
+        getattr(bpy.types, menu).remove(draw)
     del compat.strip_rna_type().emm
     del bpy.types.Scene.emm_sequencer
     for cls in reversed(CLASSES):

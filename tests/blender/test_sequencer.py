@@ -417,8 +417,19 @@ for frame, value in ((1, 0.0), (5, 1.0)):
     a.blend_alpha = value
     a.keyframe_insert("blend_alpha", frame=frame)
 out["panel_new"] = draw_panel()
-out["menus"] = [sequencer.draw_menu in getattr(bpy.types, m)._dyn_ui_initialize()
-                for m in sequencer.MENUS]
+out["menus"] = [draw in getattr(bpy.types, m)._dyn_ui_initialize() for m, draw in sequencer.MENUS]
+log = []
+sequencer.EMM_MT_sequencer.draw(Panel(log), bpy.context)
+out["strip_menu"] = log
+# 5.0 edits the workspace's sequencer scene, which need not be the window's scene.
+class Ctx:
+    scene = bpy.context.scene
+    sequencer_scene = None
+other = bpy.data.scenes.new("Other")
+out["sequencer_scene"] = [compat.sequencer_scene(Ctx).name]
+Ctx.sequencer_scene = other
+out["sequencer_scene"].append(compat.sequencer_scene(Ctx).name)
+bpy.data.scenes.remove(other)
 out["flags"] = sorted(bpy.types.EMM_OT_sequencer_morph.bl_options)
 
 # Undo after a morph restores the edit (push the steps the UI pushes around an operator).
@@ -492,6 +503,12 @@ def life(blender_module):
 def test_operators_flags_menus_and_panels(life):
     assert life["flags"] == ["REGISTER", "UNDO"]
     assert life["menus"] == [True, True]
+    assert [name for _k, name, ok in life["strip_menu"] if ok] == [
+        "emm.sequencer_morph",
+        "emm.sequencer_rebake",
+        "emm.sequencer_remove",
+    ]
+    assert life["sequencer_scene"] == ["Scene", "Other"]
     for case in ("panel_new", "panel_result"):
         assert life[case] and all(ok for _kind, _name, ok in life[case]), life[case]
     ops = [name for kind, name, _ok in life["panel_result"] if kind == "operator"]
