@@ -11,12 +11,12 @@ FRAMES = 24
 PAIRS = pairs()
 
 # Bounds we knowingly do not meet, each with the bound we do meet instead (see README,
-# "Title-grade frames"). A disk splitting in two must grow new edge: two half-disks have
+# "Quality"). A disk splitting in two must grow new edge: two half-disks have
 # ~1.6x the interpolated perimeter however clean they are. The walker's crossed legs
-# close their gap in a single step, 1.6x sdf_morph's largest step.
+# close their gap in a single step, 1.3x sdf_morph's largest step.
 RELAXED = {
-    ("disk-split", "perimeter_ratio"): 1.7,
-    ("walker", "stability"): 1.7,  # times sdf_morph's stability
+    ("disk-split", "perimeter_ratio"): 1.6,
+    ("walker", "stability"): 1.4,  # times sdf_morph's stability
 }
 
 
