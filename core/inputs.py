@@ -6,10 +6,10 @@ from collections.abc import Sequence
 
 import numpy as np
 
-# The largest canvas (pixels per frame times frames) the morph accepts: the graph cut
-# and the stored stages grow with it, and beyond this the default memory budget of
-# about 1.5 GiB no longer holds.
-MAX_VOXELS = 64 * 1024 * 1024
+# The largest canvas (pixels per frame times frames) the morph accepts. The frames and
+# the labelling take 5 bytes a voxel (the rest of the work runs on the coarser working
+# grid), so this keeps a morph near 1 GiB at most: 1920 x 1080 x 64 frames fits.
+MAX_VOXELS = 128 * 1024 * 1024
 MAX_SIDE = 8192
 
 
@@ -77,7 +77,7 @@ def check_pair(source: np.ndarray, target: np.ndarray, alphas: np.ndarray) -> No
         h, w = source.shape
         raise ValueError(
             f"{w}x{h} pixels x {len(alphas)} frames = {voxels / 2**20:.0f} M voxels is more "
-            f"than the {MAX_VOXELS // 2**20} M allowed (e.g. 1024x1024 x 64 frames): "
+            f"than the {MAX_VOXELS // 2**20} M allowed (e.g. 1920x1080 x 64 frames): "
             f"use fewer frames or a smaller canvas"
         )
 
