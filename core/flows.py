@@ -15,19 +15,15 @@ NOR_SAMPLES = 48
 def nor_lengths(a: np.ndarray, b: np.ndarray, nor: np.ndarray) -> np.ndarray:
     """Return, for every pair (j, k), the length of segment a_j-b_k inside the NOR region."""
     h, w = nor.shape
-    t = ((np.arange(NOR_SAMPLES) + 0.5) / NOR_SAMPLES).astype(np.float32)
-    a32, b32 = a.astype(np.float32), b.astype(np.float32)
-    d = np.sqrt(((a[:, None, :] - b[None, :, :]) ** 2).sum(-1))
-    flat = nor.ravel()
+    t = (np.arange(NOR_SAMPLES) + 0.5) / NOR_SAMPLES
     out = np.empty((len(a), len(b)))
-    # A block of source clusters at a time bounds the sample array (block x Nt x samples).
-    step = max(1, 2_000_000 // max(1, len(b) * NOR_SAMPLES))
-    for lo in range(0, len(a), step):
-        p0 = a32[lo : lo + step, None, None, :]
-        p = p0 + (b32[None, :, None, :] - p0) * t[None, None, :, None]
+    d = np.sqrt(((a[:, None, :] - b[None, :, :]) ** 2).sum(-1))
+    # One source cluster at a time keeps the sample array small (Nt x samples).
+    for j in range(len(a)):
+        p = a[j][None, None, :] + (b[:, None, :] - a[j][None, None, :]) * t[None, :, None]
         y = np.clip(np.rint(p[..., 0]).astype(np.intp), 0, h - 1)
         x = np.clip(np.rint(p[..., 1]).astype(np.intp), 0, w - 1)
-        out[lo : lo + step] = flat[y * w + x].mean(axis=2) * d[lo : lo + step]
+        out[j] = nor[y, x].mean(axis=1) * d[j]
     return out
 
 
