@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import time
 from collections.abc import Sequence
+from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 from scipy import ndimage
@@ -158,8 +159,13 @@ def morph(
     pts_s, wts_s = _points(cov_s)
     pts_d, wts_d = _points(cov_d)
     t1 = time.perf_counter()
-    hist_s = histogram(pts_s, wts_s, clusters, fuzziness, neighbours, seed)
-    hist_d = histogram(pts_d, wts_d, clusters, fuzziness, neighbours, seed)
+    # The two histograms are independent and their k-d tree queries release the GIL.
+    with ThreadPoolExecutor(max_workers=2) as pool:
+        jobs = [
+            pool.submit(histogram, p, wt, clusters, fuzziness, neighbours, seed)
+            for p, wt in ((pts_s, wts_s), (pts_d, wts_d))
+        ]
+        hist_s, hist_d = (j.result() for j in jobs)
     t2 = time.perf_counter()
     timings["fcm"] = t2 - t1
 
