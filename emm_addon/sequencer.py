@@ -21,7 +21,7 @@ from bpy.props import (
     StringProperty,
 )
 
-from . import compat, easing, overlap, strips
+from . import compat, crop, easing, overlap, strips
 from .operators import NO_VALUE, _BakeModal, user_error
 from .pngio import frame_name
 from .runner import MorphJob, MorphTask
@@ -116,6 +116,7 @@ class Plan:
     name: str
     span: overlap.Span
     channel: int
+    box: crop.Box  # the part of the frame the morph's images cover
     job: MorphJob
     folder_path: str
     warning: str = ""
@@ -256,9 +257,10 @@ def plan(context, first, second, values: dict, name: str = "", result=None) -> P
     options = Settings(
         **{k: values[k] for k in ("clusters", "nor_weight", "smoothness", "dither", "seed")}
     ).morph_options()
+    box = crop.frame_box(a.mask, b.mask)
     job = MorphJob(
-        source=a.mask,
-        target=b.mask,
+        source=box.take(a.mask),
+        target=box.take(b.mask),
         alphas=alphas,
         colors=colors.astype(np.float64),
         folder=folder,
@@ -272,6 +274,7 @@ def plan(context, first, second, values: dict, name: str = "", result=None) -> P
         name=name,
         span=span,
         channel=channel,
+        box=box,
         job=job,
         folder_path=folder_path,
         warning=warning,
@@ -335,6 +338,16 @@ def _set_frames(strip, plan_: Plan) -> None:
     strip.frame_offset_end = 0
     strip.frame_start = plan_.span.start
     strip.channel = plan_.channel
+    # The images cover only the box: place them 1:1 where it lies in the frame.
+    t = strip.transform
+    t.scale_x = t.scale_y = 1.0
+    t.rotation = 0.0
+    t.origin = (0.5, 0.5)
+    t.offset_x, t.offset_y = plan_.box.offset()
+    # Whole-pixel offsets keep 100 % exact; bilinear keeps reduced render sizes smooth.
+    t.filter = "BILINEAR"
+    c = strip.crop
+    c.min_x = c.max_x = c.min_y = c.max_y = 0
 
 
 def apply(context, plan_: Plan, result=None):
@@ -353,7 +366,7 @@ def apply(context, plan_: Plan, result=None):
             filepath=str(plan_.job.folder / frame_name(0)),
             channel=plan_.channel,
             frame_start=plan_.span.start,
-            fit_method="FIT",
+            fit_method="ORIGINAL",
         )
         _set_frames(strip, plan_)
     strip.blend_type = "ALPHA_OVER"

@@ -69,6 +69,18 @@ def keys(scene, strip):
             return [[k.co[0], round(k.co[1], 3), k.interpolation] for k in fc.keyframe_points]
     return []
 
+def centroid(mask):
+    ys, xs = np.nonzero(mask)
+    return np.array([ys.mean(), xs.mean()])
+
+def half_size_shift(scene, frame):
+    # Where the strip lands in a 50 % render against the 100 % one, in full-size pixels.
+    full = centroid(mask_of(seq_render(frame, "full")))
+    scene.render.resolution_percentage = 50
+    half = centroid(mask_of(seq_render(frame, "half")))
+    scene.render.resolution_percentage = 100
+    return [round(float(x), 2) for x in (half + 0.5) * 2 - 0.5 - full]
+
 def strip_facts(s):
     return {"type": s.type, "channel": s.channel, "range": [s.frame_final_start,
             s.frame_final_end], "blend": s.blend_type, "alpha": s.blend_alpha,
@@ -83,7 +95,8 @@ def renders(scene, frames, name, solo):
         px = seq_render(f, name)
         m = mask_of(px)
         out[f] = {"area": int(m.sum()), "color": mean_color(px),
-                  "iou": {k: iou(m, v) for k, v in solo.items()}}
+                  "iou": {k: iou(m, v) for k, v in solo.items()},
+                  "diff": {k: int((m != v).sum()) for k, v in solo.items()}}
     return out
 """
 
@@ -99,6 +112,7 @@ TEXTS = (
 scene = edit("texts")
 a = text_strip("Title1", "EMM", 1, 1, 30, (1.0, 0.0, 0.0))
 b = text_strip("Title2", "OK", 2, 21, 30, (0.0, 0.0, 1.0), location=(0.55, 0.45))
+a.location = (0.4, 0.6)  # off-centre, so the morph's box is too
 solo = {"a": mask_of(strip_io.render_alone(scene, a, 25)),
         "b": mask_of(strip_io.render_alone(scene, b, 25))}
 before = [s.name for s in compat.sequencer_strips(scene)]
@@ -121,6 +135,8 @@ emit({
     "solo_area": {k: int(v.sum()) for k, v in solo.items()},
     "renders": renders(scene, (20, 21, 25, 30, 31), "texts", solo),
     "active": scene.sequence_editor.active_strip.name,
+    "transform": [m.transform.offset_x, m.transform.offset_y, m.transform.scale_x],
+    "half": half_size_shift(scene, 21),
 })
 """
 )
@@ -146,6 +162,10 @@ def test_text_morph_adds_one_image_strip_above(texts):
     assert s["is_result"] and s["inputs"] == ["Title1", "Title2"]
     assert s["settings"] == [10, 60, 21, 31]
     assert texts["active"] == "Title1_to_Title2"
+    dx, dy, scale = texts["transform"]
+    assert scale == 1.0 and dx == int(dx) and dy == int(dy) and (dx, dy) != (0, 0)
+    # A reduced render size scales the morph strip with the rest of the frame.
+    assert np.abs(texts["half"]).max() < 1.5, texts["half"]
 
 
 def test_text_morph_leaves_the_inputs_intact_and_keys_their_opacity(texts):
@@ -160,7 +180,9 @@ def test_text_morph_frames_on_disk(texts):
     assert texts["files"] == [f"emm_{i:04d}.png" for i in range(1, 11)]
     first = np.asarray(Image.open(folder / "emm_0001.png").convert("RGBA"))
     last = np.asarray(Image.open(folder / "emm_0010.png").convert("RGBA"))
-    assert first.shape == (72, 128, 4)
+    # Only the box around both titles (plus a margin), with the frame's parity.
+    h, w = first.shape[:2]
+    assert first.shape == last.shape and h < 72 and w < 128 and h % 2 == 0 and w % 2 == 0
     # Straight alpha: the colour is the same everywhere, the alpha is the shape.
     assert tuple(first[0, 0, :3]) == (255, 0, 0) and tuple(last[0, 0, :3]) == (0, 0, 255)
     assert (first[..., 3] > 127).sum() == texts["solo_area"]["a"]
@@ -172,8 +194,8 @@ def test_text_morph_renders_first_morph_second(texts):
     # Before: the first text alone, red.
     assert r[20]["iou"]["a"] > 0.98 and r[20]["iou"]["b"] < 0.5
     assert r[20]["color"] == pytest.approx([1, 0, 0], abs=0.02)
-    # The morph's end frames are the inputs' silhouettes.
-    assert r[21]["iou"]["a"] > 0.95 and r[30]["iou"]["b"] > 0.95
+    # The morph's end frames are the inputs' silhouettes, to the pixel (no jump at the cut).
+    assert r[21]["diff"]["a"] == 0 and r[30]["diff"]["b"] == 0
     # Inside: a shape that is neither, in a colour between red and blue (alpha 4/9).
     mid = r[25]
     assert mid["iou"]["a"] < 0.8 and mid["iou"]["b"] < 0.8

@@ -6,6 +6,7 @@ import importlib.util
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 _path = Path(__file__).resolve().parents[2] / "emm_addon" / "overlap.py"
@@ -58,3 +59,49 @@ def test_impossible_spans_say_why(first, second, length, words):
     with pytest.raises(overlap.SpanError) as exc:
         overlap.span(first, second, length)
     assert words in str(exc.value)
+
+
+_cpath = _path.parent / "crop.py"
+_cspec = importlib.util.spec_from_file_location("emm_unit_crop", _cpath)
+crop = importlib.util.module_from_spec(_cspec)
+sys.modules[_cspec.name] = crop
+_cspec.loader.exec_module(crop)
+
+
+def _masks(H, W, boxes):
+    out = []
+    for y0, y1, x0, x1 in boxes:
+        m = np.zeros((H, W), bool)
+        m[y0:y1, x0:x1] = True
+        out.append(m)
+    return out
+
+
+@pytest.mark.parametrize("H, W", [(72, 128), (1080, 1920), (73, 127)])
+def test_box_holds_both_shapes_with_margin_and_the_frames_parity(H, W):
+    a, b = _masks(H, W, [(H // 3, H // 2, W // 5, W // 3), (H // 2, H // 2 + 5, W // 2, W - 20)])
+    box = crop.frame_box(a, b)
+    assert box.take(a).sum() == a.sum() and box.take(b).sum() == b.sum()
+    assert box.h % 2 == H % 2 and box.w % 2 == W % 2
+    assert box.h < H and box.w <= W
+    assert box.y0 >= 0 and box.y0 + box.h <= H and box.x0 >= 0 and box.x0 + box.w <= W
+    m = max(crop.MIN_MARGIN, round(crop.MARGIN * max(H, W)))
+    assert box.y0 <= H // 3 - min(m, H // 3) and box.y0 + box.h >= H // 2 + 5 + m
+
+
+def test_offset_puts_the_centred_box_back_in_place():
+    # A w x h image centred in a W x H frame, moved by (dx right, dy up), covers the box.
+    a, b = _masks(72, 128, [(5, 20, 10, 30), (8, 12, 40, 50)])
+    box = crop.frame_box(a, b)
+    dx, dy = box.offset()
+    left = (box.W - box.w) // 2 + dx
+    top = (box.H - box.h) // 2 - dy
+    assert (left, top) == (box.x0, box.y0)
+    assert dx < 0 and dy > 0  # up and to the left of the centre
+
+
+def test_full_frame_shapes_and_empty_masks_keep_the_frame():
+    full = np.ones((36, 64), bool)
+    assert crop.frame_box(full, full) == crop.Box(0, 0, 36, 64, 36, 64)
+    empty = np.zeros((36, 64), bool)
+    assert crop.frame_box(empty, empty) == crop.Box(0, 0, 36, 64, 36, 64)
