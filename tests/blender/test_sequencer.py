@@ -115,10 +115,18 @@ b = text_strip("Title2", "OK", 2, 21, 30, (0.0, 0.0, 1.0), location=(0.55, 0.45)
 a.location = (0.4, 0.6)  # off-centre, so the morph's box is too
 solo = {"a": mask_of(strip_io.render_alone(scene, a, 25)),
         "b": mask_of(strip_io.render_alone(scene, b, 25))}
+# A sound strip comes along in the selection, as it does with movies; it takes no part.
+import wave
+with wave.open(str(tmp / "hum.wav"), "wb") as w:
+    w.setnchannels(1); w.setsampwidth(2); w.setframerate(8000)
+    w.writeframes(bytes(2 * 8000))
+try:
+    sound = compat.sequencer_strips(scene).new_sound("Hum", str(tmp / "hum.wav"), 4, 1)
+except RuntimeError:  # bpy 4.2 from PyPI is built without audio
+    sound = None
 before = [s.name for s in compat.sequencer_strips(scene)]
 for s in compat.sequencer_strips(scene):
-    s.select = False
-a.select = b.select = True
+    s.select = s in (a, b, sound)
 ret = bpy.ops.emm.sequencer_morph()
 m = compat.all_strips(scene)["Title1_to_Title2"]
 folder = Path(bpy.path.abspath(m.directory))
@@ -135,6 +143,8 @@ emit({
     "solo_area": {k: int(v.sum()) for k, v in solo.items()},
     "renders": renders(scene, (20, 21, 25, 30, 31), "texts", solo),
     "active": scene.sequence_editor.active_strip.name,
+    "sound": None if sound is None else [sound.type, sound.channel, sound.select],
+    "audio": bpy.app.build_options.audaspace,
     "transform": [m.transform.offset_x, m.transform.offset_y, m.transform.scale_x],
     "half": half_size_shift(scene, 21),
 })
@@ -154,7 +164,7 @@ def test_text_morph_adds_one_image_strip_above(texts):
     assert texts["ret"] == ["FINISHED"]
     assert texts["after"] == sorted([*texts["before"], "Title1_to_Title2"])
     s = texts["strip"]
-    assert s["type"] == "IMAGE" and s["channel"] == 3
+    assert s["type"] == "IMAGE" and s["channel"] == 3  # the first free one above both
     assert s["range"] == [21, 31]  # the overlap of frames 1-30 and 21-50
     assert s["blend"] == "ALPHA_OVER" and s["alpha"] == 1.0
     assert s["dir"] == "//emm/Title1_to_Title2/"
@@ -162,6 +172,8 @@ def test_text_morph_adds_one_image_strip_above(texts):
     assert s["is_result"] and s["inputs"] == ["Title1", "Title2"]
     assert s["settings"] == [10, 60, 21, 31]
     assert texts["active"] == "Title1_to_Title2"
+    if texts["audio"]:  # bpy 4.2 from PyPI has no audio, so no sound strips
+        assert texts["sound"] == ["SOUND", 4, True]  # selected, yet no part of the morph
     dx, dy, scale = texts["transform"]
     assert scale == 1.0 and dx == int(dx) and dy == int(dy) and (dx, dy) != (0, 0)
     # A reduced render size scales the morph strip with the rest of the frame.
@@ -483,6 +495,19 @@ out["rebake"] = {"ret": sorted(ret), "strip": strip_facts(m),
                  "iou_last": iou(mask_of(seq_render(30, "rebake")), solo_go),
                  "iou_after": iou(mask_of(seq_render(31, "rebake")), solo_go)}
 
+# A re-bake that cannot work (the text was emptied) is refused and changes nothing.
+b.text = ""
+facts = lambda: [strip_facts(m), keys(scene, a), keys(scene, b),
+                 sorted(p.name for p in folder.iterdir())]
+before_bad = facts()
+try:
+    bpy.ops.emm.sequencer_rebake()
+    out["empty_rebake"] = ""
+except RuntimeError as exc:
+    out["empty_rebake"] = str(exc)
+out["empty_rebake_unchanged"] = facts() == before_bad
+b.text = "GO"
+
 # A key of the user's inside the transition is refused, and nothing changes.
 b.blend_alpha = 0.5
 b.keyframe_insert("blend_alpha", frame=25)
@@ -567,6 +592,11 @@ def test_rebake_follows_edited_and_moved_strips(life):
     assert [k[0] for k in r["keys"][0]] == [1.0, 5.0, 15.0, 16.0, 31.0]  # old keys gone
     # The morph now ends on "GO" (the renders use the re-baked frames, not a cache).
     assert r["iou_last"] > 0.95 and r["iou_after"] > 0.98
+
+
+def test_rebake_refuses_an_emptied_text_and_changes_nothing(life):
+    assert "text strip 'Title2' is empty" in life["empty_rebake"]
+    assert life["empty_rebake_unchanged"]
 
 
 def test_rebake_refuses_a_users_key_inside_the_transition(life):
