@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import time
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
@@ -71,6 +71,25 @@ def _upsample(img: np.ndarray, factor: int, shape: tuple[int, int]) -> np.ndarra
     return out
 
 
+class CancelledError(Exception):
+    """The morph was stopped by its progress callback."""
+
+
+# Fraction of the work done at the end of each stage, for progress reports.
+STAGES = {"fcm": 0.1, "flows": 0.15, "transport": 0.5, "denoise": 0.75}
+
+
+class _Progress:
+    """Calls the user's progress callback and turns a False answer into CancelledError."""
+
+    def __init__(self, callback: Callable[[float], bool | None] | None) -> None:
+        self.callback = callback
+
+    def __call__(self, fraction: float) -> None:
+        if self.callback is not None and self.callback(min(1.0, fraction)) is False:
+            raise CancelledError("the morph was cancelled")
+
+
 def _ramp(alpha: float) -> float:
     """How much of the full blend smoothing applies at alpha: 0 at the ends, 1 mid-way.
 
@@ -101,6 +120,7 @@ def morph(
     dither: bool = True,
     seed: int = 0,
     neighbours: int = 4,
+    progress: Callable[[float], bool | None] | None = None,
 ) -> MorphResult:
     """Morph silhouette `source` into `target` by Earth Mover's Morphing.
 
@@ -128,7 +148,11 @@ def morph(
     dither: soften the boundary pixels with the blend (eq. 12).
     seed: fixes the FCM initialisation, so equal inputs give bit-identical output.
     neighbours: K, each pixel's nearest clusters kept in its fuzzy membership.
+    progress: called now and then with the fraction of the work done (0 to 1); if it
+        returns False the morph stops by raising `CancelledError`. It runs in the calling
+        thread, so a UI can run the morph in a worker thread and poll a flag here.
     """
+    report = _Progress(progress)
     timings: dict[str, float] = {}
     t0 = time.perf_counter()
     s = as_mask(source, "source")
@@ -168,6 +192,7 @@ def morph(
         hist_s, hist_d = (j.result() for j in jobs)
     t2 = time.perf_counter()
     timings["fcm"] = t2 - t1
+    report(STAGES["fcm"])
 
     nor = enclosed_nor(cov_s >= 0.5, cov_d >= 0.5)
     flows = emd_flows(
@@ -175,6 +200,7 @@ def morph(
     )
     t3 = time.perf_counter()
     timings["flows"] = t3 - t2
+    report(STAGES["flows"])
 
     radius = BRANCH_RADIUS * spacing / factor if coherent else 0.0
     smooth = MOTION_SMOOTHING * spacing / factor
@@ -208,6 +234,7 @@ def morph(
             if sigma > 0:
                 frame = ndimage.gaussian_filter(frame, sigma, mode="constant")
             blend_w[i] = frame
+        report(STAGES["flows"] + (STAGES["transport"] - STAGES["flows"]) * (i + 1) / len(alphas))
     t4 = time.perf_counter()
     timings["transport"] = t4 - t3
 
@@ -260,6 +287,7 @@ def morph(
     field = np.where(labels, np.maximum(vol, tau + EDGE_MARGIN), np.minimum(vol, tau - EDGE_MARGIN))
     t5 = time.perf_counter()
     timings["denoise"] = t5 - t4
+    report(STAGES["denoise"])
 
     out = np.empty((len(alphas), h, w), np.float32)
     for j, i in enumerate(order):
@@ -269,10 +297,12 @@ def morph(
         up = _upsample(field[j], factor, (h, w))
         inside = up > thresholds[j]
         out[i] = dither_step.dither_frame(inside, up, thresholds[j]) if dither else inside
+        report(STAGES["denoise"] + (1.0 - STAGES["denoise"]) * (j + 1) / len(order))
     binary = out >= 0.5
     t6 = time.perf_counter()
     timings["dither"] = t6 - t5
     timings["total"] = t6 - t0
+    report(1.0)
 
     def full_blend() -> np.ndarray:
         full = np.empty((len(alphas), h, w), np.float32)

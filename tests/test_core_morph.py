@@ -165,3 +165,16 @@ def test_banded_cut_equals_the_full_volume_cut():
     band = denoise.graph_cut(m.blend, thr, fixed, ends, band_radius=1, **kwargs)
     full = denoise.graph_cut(m.blend, thr, fixed, ends, band_radius=64, **kwargs)
     assert np.array_equal(band, full)
+
+
+def test_progress_is_reported_and_can_cancel():
+    s, d = pairs()["A-B"].masks(64)
+    seen = []
+    core.morph(s, d, 8, clusters=40, progress=seen.append)
+    assert seen == sorted(seen) and seen[-1] == 1.0 and len(seen) > 8
+
+    def stop_half_way(fraction):
+        return fraction < 0.5
+
+    with pytest.raises(core.CancelledError):
+        core.morph(s, d, 8, clusters=40, progress=stop_half_way)
