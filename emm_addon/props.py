@@ -14,7 +14,7 @@ from bpy.props import (
 )
 
 from .compat import path_options
-from .settings import DEFAULT_OUTPUT
+from .settings import DEFAULT_OUTPUT, Settings
 
 SHAPE_TYPES = {"FONT", "CURVE", "MESH"}
 
@@ -79,23 +79,23 @@ class EMM_PG_settings(bpy.types.PropertyGroup):
     )
     clusters: IntProperty(
         name="Clusters",
-        default=200,
+        default=Settings.clusters,
         min=1,
         max=5000,
         description="Fuzzy clusters per shape: more follow finer detail",
     )
     nor_weight: FloatProperty(
         name="Outside Cost",
-        default=0.2,
+        default=Settings.nor_weight,
         min=0.0,
-        soft_max=2.0,
-        description="Cost of moving through empty space (lambda_NOR)",
+        soft_max=100.0,
+        description="Cost of flows crossing space the two titles enclose (lambda_NOR)",
     )
     smoothness: FloatProperty(
         name="Smoothness",
-        default=1.0,
+        default=Settings.smoothness,
         min=0.0,
-        soft_max=5.0,
+        soft_max=2.0,
         description="Graph-cut smoothness: higher removes more specks",
     )
     dither: BoolProperty(

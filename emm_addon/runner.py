@@ -54,14 +54,11 @@ class MorphTask:
         self._writer: FrameWriter | None = None
         self._next = 0
         self._cancelled = False
-        self._t0 = 0.0
-        # A rough guess of compute time, only for a moving progress bar.
-        self._expected = 1.0 + job.source.size * len(job.alphas) / 4e6
+        self._computed = 0.0  # fraction of core.morph done, set by its progress callback
 
     def start(self) -> None:
         """Check the folder (may raise FolderError), then start the computation thread."""
         self._staging = folders.staging_dir(self.job.folder)
-        self._t0 = time.monotonic()
         self.status = "Computing the morph"
         self._thread = threading.Thread(target=self._compute, name="emm-morph", daemon=True)
         self._thread.start()
@@ -69,10 +66,21 @@ class MorphTask:
     def _compute(self) -> None:
         try:
             self._result = core.morph(
-                self.job.source, self.job.target, self.job.alphas, **self.job.morph_options
+                self.job.source,
+                self.job.target,
+                self.job.alphas,
+                progress=self._on_progress,
+                **self.job.morph_options,
             )
+        except core.CancelledError:
+            pass  # poll() reports the cancel
         except BaseException as exc:  # reported on the main thread by poll()
             self.error = exc
+
+    def _on_progress(self, fraction: float) -> bool:
+        # Runs in the worker thread: only plain attributes are touched, never bpy.
+        self._computed = fraction
+        return not self._cancelled
 
     def poll(self, budget: float = 0.1) -> bool:
         """Advance the bake for about `budget` seconds; True when finished (see .error)."""
@@ -82,8 +90,7 @@ class MorphTask:
             self._finish_failed(CancelledError("the bake was cancelled; nothing was changed"))
             return True
         if self._thread is not None and self._thread.is_alive():
-            elapsed = time.monotonic() - self._t0
-            self.progress = self.COMPUTE_SHARE * (1 - np.exp(-elapsed / self._expected))
+            self.progress = self.COMPUTE_SHARE * self._computed
             return False
         if self.error is not None:
             self._finish_failed(self.error)
@@ -128,7 +135,8 @@ class MorphTask:
         self.done = True
 
     def cancel(self) -> None:
-        """Ask to stop; the next poll() discards everything written (the thread ends on its own)."""
+        """Ask to stop: the computation stops at its next progress report, and the next
+        poll() discards everything written."""
         self._cancelled = True
 
     @property

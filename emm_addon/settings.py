@@ -2,9 +2,14 @@
 
 from __future__ import annotations
 
+import inspect
 from dataclasses import dataclass, fields
 
+from .. import core
+
 DEFAULT_OUTPUT = "//emm/"
+# The morph's own defaults, so the add-on follows the library when it is retuned.
+_MORPH = inspect.signature(core.morph).parameters
 
 
 @dataclass
@@ -16,11 +21,11 @@ class Settings:
     easing: str = "LINEAR"
     resolution_mode: str = "FIXED"  # or 'RENDER': the render resolution's long side
     resolution: int = 1024
-    clusters: int = 200
-    nor_weight: float = 0.2
-    smoothness: float = 1.0
-    dither: bool = True
-    seed: int = 0
+    clusters: int = _MORPH["clusters"].default
+    nor_weight: float = _MORPH["nor_weight"].default
+    smoothness: float = _MORPH["smoothness"].default
+    dither: bool = _MORPH["dither"].default
+    seed: int = _MORPH["seed"].default
     use_object_colors: bool = True
     source_color: tuple[float, float, float] = (1.0, 1.0, 1.0)
     target_color: tuple[float, float, float] = (1.0, 1.0, 1.0)

@@ -80,6 +80,20 @@ out["lost_objects"] = sorted(o.name for o in bpy.data.objects)
 out["lost_images"] = len(bpy.data.images)
 out["lost_left"] = sorted(p.name for p in (tmp / "emm").iterdir())
 
+# Cancel stops the computation itself (core.morph's progress callback), not only the bake.
+import numpy as np
+from emm_src.emm_addon.runner import MorphJob, MorphTask
+square = np.zeros((256, 256), bool)
+square[64:192, 64:192] = True
+task = MorphTask(MorphJob(square, square.T.copy(), np.linspace(0, 1, 12), np.ones((12, 3)),
+                          tmp / "emm" / "stopped"))
+task.cancel()
+task.start()
+task._thread.join(60)
+out["stopped"] = [task._thread.is_alive(), task._result is None, task._computed < 1.0]
+task.poll()
+out["stopped_error"] = type(task.error).__name__
+
 # Bad input never starts the modal part.
 op = Bake("Title1", "Nope")
 out["bad"] = sorted(op.start_modal(ctx))
@@ -110,5 +124,7 @@ def test_modal_bake(blender):
     assert r["lost_objects"] == ["Title1", "Title1_to_Title2", "Title2"]
     assert r["lost_images"] == 1  # the first result's; the scratch image is gone too
     assert r["lost_left"] == ["Title1_to_Title2"]  # nothing of the failed bake stays
+    assert r["stopped"] == [False, True, True]  # the thread ended without a result
+    assert r["stopped_error"] == "CancelledError"
     assert r["bad"] == ["CANCELLED"]
     assert r["bad_reports"] == [["ERROR", "There is no object named 'Nope' to use as the target"]]
