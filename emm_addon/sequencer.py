@@ -8,12 +8,14 @@ again. The user's strips are never trimmed or deleted.
 
 from __future__ import annotations
 
+import uuid
 from dataclasses import dataclass
 
 import bpy
 import numpy as np
 from bpy.props import (
     BoolProperty,
+    CollectionProperty,
     EnumProperty,
     FloatProperty,
     IntProperty,
@@ -41,6 +43,17 @@ SETTING_NAMES = (
     "seed",
     "output_dir",
 )
+
+
+class EMM_PG_hidden(bpy.types.PropertyGroup):
+    """On an input strip: one morph that keyed its opacity to hide it, and how to undo that."""
+
+    morph: StringProperty(default="")  # the id of the morph strip (EMM_PG_sequencer.uid)
+    role: StringProperty(default="")  # 'first' or 'second'
+    start: IntProperty(default=0)  # the transition's frames when keyed
+    end: IntProperty(default=0)
+    origin: FloatProperty(default=0.0)  # the strip's start then: moving it moves its keys
+    static: FloatProperty(default=1.0)  # its opacity before the keys
 
 
 class EMM_PG_sequencer(bpy.types.PropertyGroup):
@@ -98,11 +111,10 @@ class EMM_PG_sequencer(bpy.types.PropertyGroup):
     folder: StringProperty(name="Frames", default="", options=compat.path_options())
     start: IntProperty(default=0, options={"HIDDEN"})  # frames keyed at the last bake
     end: IntProperty(default=0, options={"HIDDEN"})
-    first_alpha: FloatProperty(default=1.0, options={"HIDDEN"})  # opacity before the keys
-    second_alpha: FloatProperty(default=1.0, options={"HIDDEN"})
-    # Where the inputs started when keyed: moving a strip moves its keys along with it.
-    first_origin: FloatProperty(default=0.0, options={"HIDDEN"})
-    second_origin: FloatProperty(default=0.0, options={"HIDDEN"})
+    # Ties the morph strip to the records on its inputs, whatever either is renamed to.
+    uid: StringProperty(default="", options={"HIDDEN"})
+    # Set on input strips: the morphs that hide them.
+    hidden: CollectionProperty(type=EMM_PG_hidden, options={"HIDDEN"})
 
 
 @dataclass
@@ -173,19 +185,37 @@ def _alpha_fcurve(scene, strip):
     return next((fc for fc in compat.action_fcurves(scene) if fc.data_path == path), None)
 
 
+def _record(strip, uid: str):
+    """The record on `strip` of the morph with id `uid`, or None."""
+    return next((r for r in strip.emm.hidden if uid and r.morph == uid), None)
+
+
+def _key_frames(strip, record) -> set[float]:
+    """Where the keys of `record` are now (they moved along if the strip was moved)."""
+    shift = strip.frame_start - record.origin
+    return {record.start - 1 + shift, record.start + shift, record.end + shift}
+
+
 def own_key_frames(result, strip) -> set[float]:
     """The frames of the opacity keys that `result` put on its input `strip` (none if not)."""
-    if result is None:
-        return set()
-    pg = result.emm
-    if strip.name == pg.first:
-        origin = pg.first_origin
-    elif strip.name == pg.second:
-        origin = pg.second_origin
-    else:
-        return set()
-    shift = strip.frame_start - origin
-    return {pg.start - 1 + shift, pg.start + shift, pg.end + shift}
+    record = _record(strip, result.emm.uid) if result is not None else None
+    return set() if record is None else _key_frames(strip, record)
+
+
+def inputs_of(scene, result) -> dict:
+    """{'first': strip, 'second': strip} hidden by `result` (found by id, so renames are fine)."""
+    found = {}
+    for strip in compat.all_strips(scene):
+        record = _record(strip, result.emm.uid)
+        if record is not None:
+            found[record.role] = strip
+    return found
+
+
+def orphans(scene, strip) -> list:
+    """Records on `strip` of morphs whose strip is gone (deleted by hand)."""
+    alive = {s.emm.uid for s in compat.all_strips(scene) if s.emm.is_result}
+    return [r for r in strip.emm.hidden if r.morph not in alive]
 
 
 def _check_opacity_free(scene, strip, span: overlap.Span, own: set[float]) -> None:
@@ -284,10 +314,14 @@ def plan(context, first, second, values: dict, name: str = "", result=None) -> P
 # -- the result in the sequencer ----------------------------------------------------------
 
 
-def _hide(scene, strip, span: overlap.Span) -> None:
+def _hide(scene, strip, span: overlap.Span, uid: str, role: str) -> None:
     """Key the strip's opacity to 0 over the span, and back to what it was after."""
     fc = _alpha_fcurve(scene, strip)
     static = strip.blend_alpha
+    record = strip.emm.hidden.add()
+    record.morph, record.role = uid, role
+    record.start, record.end = span.start, span.end
+    record.origin, record.static = strip.frame_start, static
     before = fc.evaluate(span.start - 1) if fc is not None else static
     after = fc.evaluate(span.end) if fc is not None else static
     keys = ((span.start - 1, before), (span.start, 0.0), (span.end, after))
@@ -302,8 +336,10 @@ def _hide(scene, strip, span: overlap.Span) -> None:
     strip.blend_alpha = static
 
 
-def _unhide(scene, strip, frames: set[float], static: float) -> None:
-    """Take out the keys _hide() added (and the curve if nothing else is keyed on it)."""
+def unhide(scene, strip, record) -> None:
+    """Take out the keys of `record` (and the curve if nothing else is keyed on it)."""
+    frames = _key_frames(strip, record)
+    static = record.static
     fc = _alpha_fcurve(scene, strip)
     if fc is not None:
         for kp in reversed(list(fc.keyframe_points)):
@@ -311,17 +347,15 @@ def _unhide(scene, strip, frames: set[float], static: float) -> None:
                 fc.keyframe_points.remove(kp)
         if len(fc.keyframe_points) == 0:
             compat.remove_fcurves(scene, {fc.data_path})
+    hidden = strip.emm.hidden
+    hidden.remove(next(i for i, r in enumerate(hidden) if r == record))
     strip.blend_alpha = static
 
 
 def _release_inputs(scene, result) -> None:
     """Undo the hiding of the inputs of `result` (those still in the scene)."""
-    pg = result.emm
-    everything = compat.all_strips(scene)
-    for name, static in ((pg.first, pg.first_alpha), (pg.second, pg.second_alpha)):
-        strip = everything.get(name)
-        if strip is not None:
-            _unhide(scene, strip, own_key_frames(result, strip), static)
+    for strip in inputs_of(scene, result).values():
+        unhide(scene, strip, _record(strip, result.emm.uid))
 
 
 def _set_frames(strip, plan_: Plan) -> None:
@@ -378,10 +412,10 @@ def apply(context, plan_: Plan, result=None):
     pg.first, pg.second = first.name, second.name
     pg.folder = plan_.folder_path
     pg.start, pg.end = plan_.span.start, plan_.span.end
-    pg.first_alpha, pg.second_alpha = first.blend_alpha, second.blend_alpha
-    pg.first_origin, pg.second_origin = first.frame_start, second.frame_start
-    _hide(scene, first, plan_.span)
-    _hide(scene, second, plan_.span)
+    if not pg.uid:
+        pg.uid = uuid.uuid4().hex
+    _hide(scene, first, plan_.span, pg.uid, "first")
+    _hide(scene, second, plan_.span, pg.uid, "second")
     for s in (first, second, strip):
         s.invalidate_cache("COMPOSITE")
     scene.frame_set(scene.frame_current)
@@ -403,15 +437,16 @@ def result_of(context, name: str = ""):
 
 
 def plan_rebake(context, result) -> Plan:
-    """Plan a re-bake of a result strip from the settings and the strip names stored on it."""
+    """Plan a re-bake of a result strip from its settings and the inputs it hides."""
     scene = compat.sequencer_scene(context)
     pg = result.emm
-    everything = compat.all_strips(scene)
-    first, second = everything.get(pg.first), everything.get(pg.second)
+    found = inputs_of(scene, result)
+    first, second = found.get("first"), found.get("second")
     if first is None or second is None:
+        gone = pg.first if first is None else pg.second
         raise InputError(
-            f"the strip {pg.first if first is None else pg.second!r} that {result.name!r} "
-            f"morphs was deleted or renamed; remove this morph and make a new one"
+            f"the strip {gone!r} that {result.name!r} morphs was deleted; remove this "
+            f"morph and make a new one"
         )
     first, second = sorted((first, second), key=lambda s: (s.frame_final_start, s.channel))
     return plan(context, first, second, _values(pg), name=result.name, result=result)
@@ -551,6 +586,38 @@ class EMM_OT_sequencer_remove(bpy.types.Operator):
         return {"FINISHED"}
 
 
+class EMM_OT_sequencer_release(bpy.types.Operator):
+    """Show a strip again whose morph strip was deleted by hand (take out that morph's keys)"""
+
+    bl_idname = "emm.sequencer_release"
+    bl_label = "Show Strip Again"
+    bl_options = {"REGISTER", "UNDO"}
+
+    strip: StringProperty(
+        name="Strip", default="", description="The hidden strip (empty: the active strip)"
+    )
+
+    @classmethod
+    def poll(cls, context) -> bool:
+        return _has_sequencer(context)
+
+    def execute(self, context) -> set[str]:
+        scene = compat.sequencer_scene(context)
+        ed = scene.sequence_editor
+        strip = compat.all_strips(scene).get(self.strip) if self.strip else ed.active_strip
+        records = orphans(scene, strip) if strip is not None else []
+        if not records:
+            what = repr(self.strip) if self.strip else "the active strip"
+            self.report({"ERROR"}, f"No deleted morph hides {what}; nothing to show again")
+            return {"CANCELLED"}
+        for record in records:
+            unhide(scene, strip, record)
+        strip.invalidate_cache("COMPOSITE")
+        scene.frame_set(scene.frame_current)
+        self.report({"INFO"}, f"Took out the keys of {len(records)} deleted morph(s)")
+        return {"FINISHED"}
+
+
 # -- UI -----------------------------------------------------------------------------------
 
 
@@ -588,6 +655,13 @@ class EMM_PT_sequencer(bpy.types.Panel):
         scene = compat.sequencer_scene(context)
         ed = scene.sequence_editor
         active = ed.active_strip if ed is not None else None
+        lost = orphans(scene, active) if active is not None else []
+        if lost:
+            box = layout.box()
+            shift = round(active.frame_start - lost[0].origin)  # keys move with the strip
+            frames = ", ".join(f"{r.start + shift}-{r.end - 1 + shift}" for r in lost)
+            box.label(text=f"Hidden by a deleted morph (frames {frames})", icon="ERROR")
+            box.operator("emm.sequencer_release", icon="HIDE_OFF")
         if active is not None and active.emm.is_result:
             pg = active.emm
             col = layout.column(align=True)
@@ -614,6 +688,7 @@ class EMM_MT_sequencer(bpy.types.Menu):
         layout.operator("emm.sequencer_morph", icon="SEQ_STRIP_DUPLICATE")
         layout.operator("emm.sequencer_rebake", icon="FILE_REFRESH")
         layout.operator("emm.sequencer_remove", icon="TRASH")
+        layout.operator("emm.sequencer_release", icon="HIDE_OFF")
 
 
 def draw_add_menu(self, context) -> None:
@@ -702,10 +777,12 @@ def run_cli(args, progress=None) -> int:
 # -- registration ---------------------------------------------------------------------------
 
 CLASSES = (
+    EMM_PG_hidden,
     EMM_PG_sequencer,
     EMM_OT_sequencer_morph,
     EMM_OT_sequencer_rebake,
     EMM_OT_sequencer_remove,
+    EMM_OT_sequencer_release,
     EMM_PT_sequencer,
     EMM_MT_sequencer,
 )

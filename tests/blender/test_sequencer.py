@@ -422,7 +422,7 @@ class Layout:
         self.log = log
     def column(self, **kw):
         return Layout(self.log)
-    row = column
+    row = box = column
     def prop(self, data, name, **kw):
         self.log.append(["prop", name, name in data.bl_rna.properties])
     def operator(self, idname, **kw):
@@ -534,6 +534,27 @@ try:
     out["not_result"] = ""
 except RuntimeError as exc:
     out["not_result"] = str(exc)
+
+# Morph again, rename both inputs: the morph still finds them (by its id, not by name).
+bpy.ops.emm.sequencer_morph(first="Title1", second="Title2")
+m = compat.all_strips(scene)["Title1_to_Title2"]
+a.name, b.name = "Intro", "Outro"
+out["renamed_rebake"] = sorted(bpy.ops.emm.sequencer_rebake(result="Title1_to_Title2"))
+out["renamed_inputs"] = [m.emm.first, m.emm.second]
+# Deleting the morph strip by hand leaves its keys: the panel offers to show the strips again.
+compat.sequencer_strips(scene).remove(m)
+scene.sequence_editor.active_strip = b
+out["orphan_panel"] = draw_panel()
+out["orphan_keys"] = [len(keys(scene, a)), len(keys(scene, b))]
+for name in ("Intro", "Outro"):
+    bpy.ops.emm.sequencer_release(strip=name)
+out["released"] = {"keys": [keys(scene, a), keys(scene, b)],
+                   "records": [len(a.emm.hidden), len(b.emm.hidden)]}
+try:
+    bpy.ops.emm.sequencer_release(strip="Outro")
+    out["release_again"] = ""
+except RuntimeError as exc:
+    out["release_again"] = str(exc)
 emit(out)
 """
 )
@@ -554,6 +575,7 @@ def test_operators_flags_menus_and_panels(life):
         "emm.sequencer_morph",
         "emm.sequencer_rebake",
         "emm.sequencer_remove",
+        "emm.sequencer_release",
     ]
     assert life["sequencer_scene"] == ["Scene", "Other"]
     for case in ("panel_new", "panel_result"):
@@ -830,3 +852,18 @@ def test_unsaved_file_uses_a_temporary_folder_and_long_names_fit(blender):
     assert Path(r["dir"]).is_absolute() and r["dir"].startswith(r["temp"])
     assert r["files"] == 10
     assert "not saved" in blender.stdout
+
+
+def test_renamed_inputs_still_rebake(life):
+    assert life["renamed_rebake"] == ["FINISHED"]
+    assert life["renamed_inputs"] == ["Intro", "Outro"]
+
+
+def test_strips_hidden_by_a_deleted_morph_can_be_shown_again(life):
+    panel = life["orphan_panel"]
+    assert any(k == "label" and "deleted morph (frames 18-30)" in n for k, n, _ in panel), panel
+    assert ["operator", "emm.sequencer_release", True] in panel
+    assert life["orphan_keys"] == [5, 3]  # Intro: its fade (2) and the morph (3); Outro: 3
+    fade = [[1.0, 0.0, "BEZIER"], [5.0, 1.0, "BEZIER"]]
+    assert life["released"] == {"keys": [fade, []], "records": [0, 0]}
+    assert "No deleted morph hides 'Outro'" in life["release_again"]
