@@ -781,7 +781,9 @@ text_strip("Title2", "OK", 1, 21, 20, (0.0, 0.0, 1.0))  # touching, same channel
 bpy.ops.wm.save_mainfile()
 rc = cli.execute(["sequencer", "--first", "Title1", "--second", "Title2", "--length", "8",
                   "--name", "Cut"])
-emit({"rc": rc})
+# Re-bake from the command line too (the saved file keeps the first bake).
+rebake = cli.execute(["sequencer", "--rebake", "Cut", "--easing", "EASE_IN", "--no-save"])
+emit({"rc": rc, "rebake": rebake})
 """
 )
 
@@ -809,7 +811,7 @@ emit(out)
 
 
 def test_command_line_morph_then_a_plain_blender_renders_it(blender):
-    assert blender(HEADLESS, name="headless") == {"rc": 0}
+    assert blender(HEADLESS, name="headless") == {"rc": 0, "rebake": 0}
     assert "emm: morphed 'Title1' into 'Title2': strip 'Cut' on channel 2, frames 17-24" in (
         blender.stdout
     )
@@ -867,3 +869,53 @@ def test_strips_hidden_by_a_deleted_morph_can_be_shown_again(life):
     fade = [[1.0, 0.0, "BEZIER"], [5.0, 1.0, "BEZIER"]]
     assert life["released"] == {"keys": [fade, []], "records": [0, 0]}
     assert "No deleted morph hides 'Outro'" in life["release_again"]
+
+
+CHAIN = (
+    HELPERS
+    + """
+out = {}
+scene = edit("chain")
+a = text_strip("A", "EMM", 1, 1, 20, (1.0, 0.0, 0.0))
+b = text_strip("B", "OK", 2, 11, 30, (0.0, 0.0, 1.0))  # 11-40
+c = text_strip("C", "HI", 3, 31, 20, (0.0, 1.0, 0.0))  # 31-50
+# 'INVOKE_DEFAULT' (menus, F3) runs in place without a window, as the command line does.
+for s in compat.sequencer_strips(scene):
+    s.select = s in (a, b)
+out["ab"] = sorted(bpy.ops.emm.sequencer_morph("INVOKE_DEFAULT"))
+out["bc"] = sorted(bpy.ops.emm.sequencer_morph(first="B", second="C"))
+ab, bc = compat.all_strips(scene)["A_to_B"], compat.all_strips(scene)["B_to_C"]
+out["channels"] = [ab.channel, bc.channel]
+out["b_keys"] = [k[0] for k in keys(scene, b)]
+out["b_records"] = sorted(r.role for r in b.emm.hidden)
+# Settings edited on the result strip are what a re-bake uses.
+from PIL import Image
+folder = Path(bpy.path.abspath(ab.directory))
+mid = lambda: (np.asarray(Image.open(folder / "emm_0005.png"))[..., 3] > 127).sum()
+before = int(mid())
+ab.emm.easing = "EASE_IN"
+out["rebake"] = sorted(bpy.ops.emm.sequencer_rebake(result="A_to_B"))
+out["mid_area"] = [before, int(mid())]
+out["easing"] = ab.emm.easing
+# Removing one morph leaves the other's keys on the shared strip.
+bpy.ops.emm.sequencer_remove(result="A_to_B")
+out["b_keys_after"] = [k[0] for k in keys(scene, b)]
+out["b_records_after"] = [r.role for r in b.emm.hidden]
+out["bc_still"] = compat.all_strips(scene).get("B_to_C") is not None
+emit(out)
+"""
+)
+
+
+def test_a_strip_between_two_morphs(blender):
+    r = blender(CHAIN, name="chain")
+    assert r["ab"] == ["FINISHED"] and r["bc"] == ["FINISHED"]
+    # A_to_B (frames 11-20) lies above A and B on channel 3; B_to_C above C's channel 3.
+    assert r["channels"] == [3, 4]
+    assert r["b_keys"] == [10.0, 11.0, 21.0, 30.0, 31.0, 41.0]
+    assert r["b_records"] == ["first", "second"]
+    assert r["rebake"] == ["FINISHED"] and r["easing"] == "EASE_IN"
+    # Ease in: the middle frame is still close to "EMM", so its area changes.
+    assert r["mid_area"][0] != r["mid_area"][1]
+    assert r["b_keys_after"] == [30.0, 31.0, 41.0] and r["b_records_after"] == ["first"]
+    assert r["bc_still"]
