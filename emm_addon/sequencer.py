@@ -436,8 +436,8 @@ def result_of(context, name: str = ""):
     return strip
 
 
-def plan_rebake(context, result) -> Plan:
-    """Plan a re-bake of a result strip from its settings and the inputs it hides."""
+def plan_rebake(context, result, overrides: dict | None = None) -> Plan:
+    """Plan a re-bake of a result strip from its settings (with `overrides`) and its inputs."""
     scene = compat.sequencer_scene(context)
     pg = result.emm
     found = inputs_of(scene, result)
@@ -449,7 +449,8 @@ def plan_rebake(context, result) -> Plan:
             f"morph and make a new one"
         )
     first, second = sorted((first, second), key=lambda s: (s.frame_final_start, s.channel))
-    return plan(context, first, second, _values(pg), name=result.name, result=result)
+    values = {**_values(pg), **(overrides or {})}
+    return plan(context, first, second, values, name=result.name, result=result)
 
 
 def remove(context, result) -> None:
@@ -719,7 +720,9 @@ def add_cli_parser(sub) -> None:
     p.add_argument("--second", help="strip shown after (default: the selection)")
     p.add_argument("--length", type=int, help="frames of the transition when the strips touch")
     p.add_argument("--name", help="name of the morph strip (default First_to_Second)")
-    p.add_argument("--rebake", metavar="STRIP", help="bake this morph strip again instead")
+    p.add_argument(
+        "--rebake", metavar="STRIP", help="bake this morph strip again (with the options given)"
+    )
     p.add_argument("--clusters", type=int)
     p.add_argument("--nor-weight", type=float)
     p.add_argument("--smoothness", type=float)
@@ -733,24 +736,24 @@ def run_cli(args, progress=None) -> int:
     """Run ``-c emm sequencer ...`` (parsed `args`); return the exit code."""
     context = bpy.context
     scene = compat.sequencer_scene(context)
+    over = {
+        "length": args.length,
+        "clusters": args.clusters,
+        "nor_weight": args.nor_weight,
+        "smoothness": args.smoothness,
+        "seed": args.seed,
+        "easing": args.easing,
+        "output_dir": args.output,
+    }
+    over = {k: v for k, v in over.items() if v is not None}
     try:
         if args.rebake:
             result = result_of(context, args.rebake)
-            plan_ = plan_rebake(context, result)
+            plan_ = plan_rebake(context, result, over)
         else:
             result = None
             first, second = find_strips(scene, args.first or "", args.second or "")
-            values = _values(scene.emm_sequencer)
-            over = {
-                "length": args.length,
-                "clusters": args.clusters,
-                "nor_weight": args.nor_weight,
-                "smoothness": args.smoothness,
-                "seed": args.seed,
-                "easing": args.easing,
-                "output_dir": args.output,
-            }
-            values.update({k: v for k, v in over.items() if v is not None})
+            values = {**_values(scene.emm_sequencer), **over}
             name = unique_name(scene, args.name) if args.name else ""
             plan_ = plan(context, first, second, values, name=name)
         MorphTask(plan_.job).run(progress=progress)

@@ -781,9 +781,21 @@ text_strip("Title2", "OK", 1, 21, 20, (0.0, 0.0, 1.0))  # touching, same channel
 bpy.ops.wm.save_mainfile()
 rc = cli.execute(["sequencer", "--first", "Title1", "--second", "Title2", "--length", "8",
                   "--name", "Cut"])
-# Re-bake from the command line too (the saved file keeps the first bake).
-rebake = cli.execute(["sequencer", "--rebake", "Cut", "--easing", "EASE_IN", "--no-save"])
-emit({"rc": rc, "rebake": rebake})
+emit({"rc": rc})
+"""
+)
+
+REBAKE = (
+    HELPERS
+    + """
+from emm_src.emm_addon import cli
+bpy.ops.wm.open_mainfile(filepath=str(tmp / "farm.blend"))
+cut = compat.all_strips(bpy.context.scene)["Cut"]
+before = cut.emm.easing
+rc = cli.execute(["sequencer", "--rebake", "Cut", "--easing", "EASE_IN"])
+cut = compat.all_strips(bpy.context.scene)["Cut"]
+emit({"rc": rc, "easing": [before, cut.emm.easing],
+      "files": len(list(Path(bpy.path.abspath(cut.directory)).iterdir()))})
 """
 )
 
@@ -811,7 +823,7 @@ emit(out)
 
 
 def test_command_line_morph_then_a_plain_blender_renders_it(blender):
-    assert blender(HEADLESS, name="headless") == {"rc": 0, "rebake": 0}
+    assert blender(HEADLESS, name="headless") == {"rc": 0}
     assert "emm: morphed 'Title1' into 'Title2': strip 'Cut' on channel 2, frames 17-24" in (
         blender.stdout
     )
@@ -823,6 +835,10 @@ def test_command_line_morph_then_a_plain_blender_renders_it(blender):
     assert r["17"][0] > 0 and r["24"][0] > 0  # the morph's end frames
     red, green, blue = r["20"][1]  # alpha 3/7: mostly red, some blue
     assert 0.7 < red < 0.95 and green < 0.05 and 0.5 < blue < 0.8
+    # Re-bake the saved edit from the command line, with an option.
+    r = blender(REBAKE, name="rebake_cli")
+    assert r == {"rc": 0, "easing": ["LINEAR", "EASE_IN"], "files": 8}
+    assert "emm: saved" in blender.stdout
 
 
 UNSAVED = (
