@@ -19,6 +19,7 @@ from bpy.props import (
     EnumProperty,
     FloatProperty,
     IntProperty,
+    IntVectorProperty,
     PointerProperty,
     StringProperty,
 )
@@ -111,6 +112,8 @@ class EMM_PG_sequencer(bpy.types.PropertyGroup):
     folder: StringProperty(name="Frames", default="", options=compat.path_options())
     start: IntProperty(default=0, options={"HIDDEN"})  # frames keyed at the last bake
     end: IntProperty(default=0, options={"HIDDEN"})
+    # The render size the frames were placed for (the strip's offset is in its pixels).
+    size: IntVectorProperty(size=2, default=(0, 0), options={"HIDDEN"})
     # Ties the morph strip to the records on its inputs, whatever either is renamed to.
     uid: StringProperty(default="", options={"HIDDEN"})
     # Set on input strips: the morphs that hide them.
@@ -412,6 +415,7 @@ def apply(context, plan_: Plan, result=None):
     pg.first, pg.second = first.name, second.name
     pg.folder = plan_.folder_path
     pg.start, pg.end = plan_.span.start, plan_.span.end
+    pg.size = (plan_.box.W, plan_.box.H)
     if not pg.uid:
         pg.uid = uuid.uuid4().hex
     _hide(scene, first, plan_.span, pg.uid, "first")
@@ -622,6 +626,11 @@ class EMM_OT_sequencer_release(bpy.types.Operator):
 # -- UI -----------------------------------------------------------------------------------
 
 
+def render_size(scene) -> tuple[int, int]:
+    """(width, height) of the scene's render at 100 %, the size morphs are baked at."""
+    return scene.render.resolution_x, scene.render.resolution_y
+
+
 def draw_settings(layout, pg) -> None:
     """The settings of an EMM_PG_sequencer."""
     col = layout.column(align=True)
@@ -668,6 +677,8 @@ class EMM_PT_sequencer(bpy.types.Panel):
             col = layout.column(align=True)
             col.label(text=f"{pg.first} \u2192 {pg.second}")
             col.label(text=pg.folder, icon="FILE_FOLDER")
+            if tuple(pg.size) != render_size(scene):
+                col.label(text="The render size changed: re-bake", icon="ERROR")
             draw_settings(layout, pg)
             row = layout.row(align=True)
             row.operator("emm.sequencer_rebake", icon="FILE_REFRESH")

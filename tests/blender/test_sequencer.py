@@ -481,6 +481,10 @@ bpy.ops.emm.sequencer_morph(first="Title1", second="Title2")
 m = compat.all_strips(scene)["Title1_to_Title2"]
 scene.sequence_editor.active_strip = m
 out["panel_result"] = draw_panel()
+out["size"] = list(m.emm.size)
+scene.render.resolution_x = 200
+out["panel_resized"] = [n for k, n, _ in draw_panel() if k == "label"]
+scene.render.resolution_x = W
 folder = Path(bpy.path.abspath(m.directory))
 out["first_bake"] = {"strip": strip_facts(m), "keys": [keys(scene, a), keys(scene, b)]}
 
@@ -583,6 +587,9 @@ def test_operators_flags_menus_and_panels(life):
     ops = [name for kind, name, _ok in life["panel_result"] if kind == "operator"]
     assert ops == ["emm.sequencer_rebake", "emm.sequencer_remove", "emm.sequencer_morph"]
     assert ["label", "Title1 \u2192 Title2", True] in life["panel_result"]
+    assert life["size"] == [128, 72]
+    assert "The render size changed: re-bake" in life["panel_resized"]
+    assert not any("render size" in n for _k, n, _ok in life["panel_result"])
 
 
 def test_undo_after_morph_restores_the_edit(life):
