@@ -120,6 +120,10 @@ class _Solo:
             if other != strip and not other.mute:
                 self.set(other, "mute", True)
         self.set(strip, "mute", False)
+        # A muted channel hides its strips as muting them does (channels exist from 3.3 on).
+        channels = getattr(scene.sequence_editor, "channels", None)
+        if channels is not None and channels[strip.channel].mute:
+            self.set(channels[strip.channel], "mute", False)
         # Animated opacity (the morph's own keys on a re-bake, or the user's fades) is
         # switched off for the read: the silhouette is the strip at full strength.
         path = strip.path_from_id("blend_alpha")

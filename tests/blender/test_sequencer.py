@@ -696,6 +696,11 @@ sc = strips.new_scene("Disk", shapes_scene(), 2, 9)
 sc.frame_final_duration = 12  # frames 9-20; the movie is 1-16: overlap 9-16
 solo = {"a": mask_of(strip_io.render_alone(scene, mv, 9)),
         "b": mask_of(strip_io.render_alone(scene, sc, 16))}
+# A strip on a muted channel is read all the same, and the channel stays muted.
+scene.sequence_editor.channels[1].mute = True
+out["muted_channel"] = [iou(mask_of(strip_io.render_alone(scene, mv, 9)), solo["a"]),
+                        scene.sequence_editor.channels[1].mute]
+scene.sequence_editor.channels[1].mute = False
 out["movie_range"] = [mv.frame_final_start, mv.frame_final_end]
 # The edit's own output is a movie: the morph's still renders must leave it so.
 im = scene.render.image_settings
@@ -750,6 +755,7 @@ def more(blender_module):
 def test_movie_with_alpha_into_scene_strip(more):
     assert more["movie_range"] == [1, 17] and more["ret"] == ["FINISHED"]
     assert more["output_after"] == ["FFMPEG", "QTRLE", True]
+    assert more["muted_channel"] == [1.0, True]
     s = more["strip"]
     assert s["type"] == "IMAGE" and s["channel"] == 3 and s["range"] == [9, 17]
     r = {int(k): v for k, v in more["renders"].items()}
