@@ -359,6 +359,9 @@ inner = compat.new_effect_strip(meta.strips if hasattr(meta, "strips") else meta
                                 "Inner", "TEXT", 1, 60, 20)
 inner.text = "IN"
 attempt("meta", first="After", second="Inner")
+scene.emm_sequencer.output_dir = "/proc/emm-frames/"  # cannot be created, even by root
+attempt("folder", first="A", second="B")
+scene.emm_sequencer.output_dir = "//emm/"
 # The same refusals from the command line.
 from emm_src.emm_addon import cli
 bpy.ops.wm.save_mainfile()
@@ -395,6 +398,7 @@ def bad(blender_module):
         ("too_long", "needs 6 frames of 'Short' but it is only 4 frames long"),
         ("missing", "no strip named 'Nope'"),
         ("meta", "'Inner' is inside a meta strip"),
+        ("folder", "cannot create the output folder '/proc/emm-frames'"),
     ],
 )
 def test_bad_input_is_refused_and_changes_nothing(bad, case, words):
