@@ -81,13 +81,6 @@ class _Solo:
         self.scene = scene
         self.strip = strip
         self.saved: list[tuple[object, str, object]] = []
-
-    def set(self, owner, attr: str, value) -> None:
-        self.saved.append((owner, attr, getattr(owner, attr)))
-        setattr(owner, attr, value)
-
-    def __enter__(self) -> _Solo:
-        scene, strip = self.scene, self.strip
         r = scene.render
         im = r.image_settings
         # The output may be a movie; 5.0 only offers PNG once the media type is an image.
@@ -98,6 +91,23 @@ class _Solo:
             for p in r.ffmpeg.bl_rna.properties
             if not p.is_readonly and p.type in {"BOOLEAN", "INT", "FLOAT", "ENUM", "STRING"}
         }
+
+    def set(self, owner, attr: str, value) -> None:
+        self.saved.append((owner, attr, getattr(owner, attr)))
+        setattr(owner, attr, value)
+
+    def __enter__(self) -> _Solo:
+        try:
+            self._solo()
+        except BaseException:
+            self.__exit__()  # put back what was changed before the failure
+            raise
+        return self
+
+    def _solo(self) -> None:
+        scene, strip = self.scene, self.strip
+        r = scene.render
+        im = r.image_settings
         if self.format[0] is not None:
             im.media_type = "IMAGE"
         im.file_format = "PNG"
@@ -132,7 +142,6 @@ class _Solo:
                 self.set(fc, "mute", True)
         self.set(strip, "blend_alpha", 1.0)
         self.set(strip, "blend_type", "ALPHA_OVER")
-        return self
 
     def __exit__(self, *exc) -> None:
         im = self.scene.render.image_settings
