@@ -188,9 +188,14 @@ def silhouette(scene, strip, frame: int, role: str) -> Silhouette:
     mask = rgba[..., 3] > 0.5
     h, w = mask.shape
     if not mask.any():
+        hint = (
+            "give its scene a camera that sees something"
+            if strip.type == "SCENE"
+            else "move it into the frame or make it larger"
+        )
         raise InputError(
             f"the {role} strip {strip.name!r} shows nothing opaque at frame {frame} at "
-            f"{w}x{h}; move it into the frame or make it larger"
+            f"{w}x{h}; {hint}"
         )
     if strip.type in NEEDS_ALPHA and _is_box(mask):
         hint = (

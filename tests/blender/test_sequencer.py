@@ -359,6 +359,11 @@ inner = compat.new_effect_strip(meta.strips if hasattr(meta, "strips") else meta
                                 "Inner", "TEXT", 1, 60, 20)
 inner.text = "IN"
 attempt("meta", first="After", second="Inner")
+empty_scene = bpy.data.scenes.new("No camera")
+blind = strips.new_scene("Blind", empty_scene, 9, 90)
+blind.frame_final_duration = 20
+late = text_strip("Late", "Z", 10, 100, 20, (1.0, 1.0, 1.0))
+attempt("no_camera", first="Blind", second="Late")
 scene.emm_sequencer.output_dir = "/proc/emm-frames/"  # cannot be created, even by root
 attempt("folder", first="A", second="B")
 scene.emm_sequencer.output_dir = "//emm/"
@@ -398,6 +403,7 @@ def bad(blender_module):
         ("too_long", "needs 6 frames of 'Short' but it is only 4 frames long"),
         ("missing", "no strip named 'Nope'"),
         ("meta", "'Inner' is inside a meta strip"),
+        ("no_camera", "'Blind' shows nothing opaque at frame 100 at 128x72; give its scene a"),
         ("folder", "cannot create the output folder '/proc/emm-frames'"),
     ],
 )
