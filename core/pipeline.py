@@ -5,6 +5,7 @@ from __future__ import annotations
 import time
 from collections.abc import Callable, Sequence
 from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass, replace
 
 import numpy as np
 from scipy import ndimage
@@ -15,8 +16,8 @@ from .despeckle import despeckle, remove_popups
 from .fcm import histogram
 from .flows import emd_flows, enclosed_nor
 from .inputs import as_alphas, as_mask, check_count, check_pair, check_real
-from .result import MorphResult
-from .transport import blend_frame, branches, deposits
+from .result import Flows, MorphResult
+from .transport import Deposits, blend_frame, branches, deposits
 
 # Transport runs on a grid coarse enough that clusters are about this many working
 # pixels apart; the blend is then resampled to the canvas. Structure finer than the
@@ -43,32 +44,53 @@ AREA_TOLERANCE = 0.01
 AREA_PASSES = 3
 
 
-def _downsample(mask: np.ndarray, factor: int) -> np.ndarray:
-    """Coverage of each factor x factor block (the area-weighted silhouette)."""
-    if factor == 1:
-        return mask.astype(np.float32)
-    h, w = mask.shape
-    hh, ww = -(-h // factor), -(-w // factor)
-    pad = np.zeros((hh * factor, ww * factor), np.float32)
-    pad[:h, :w] = mask
-    return pad.reshape(hh, factor, ww, factor).mean(axis=(1, 3))
+@dataclass(frozen=True)
+class _Grid:
+    """The working grid: the canvas in blocks of factor x factor pixels."""
 
+    factor: int
+    shape: tuple[int, int]  # the canvas (H, W)
+    spacing: float  # cluster spacing on the canvas, pixels
 
-def _upsample(img: np.ndarray, factor: int, shape: tuple[int, int]) -> np.ndarray:
-    """Bilinear resampling of a working-grid frame to the canvas (pixel centres aligned)."""
-    if factor == 1:
-        return img
-    out = img
-    for axis, n in enumerate(shape):
-        src = (np.arange(n) + 0.5) / factor - 0.5
-        src = np.clip(src, 0, img.shape[axis] - 1)
-        i0 = np.floor(src).astype(np.intp)
-        i1 = np.minimum(i0 + 1, img.shape[axis] - 1)
-        f = (src - i0).astype(np.float32)
-        a, b = np.take(out, i0, axis=axis), np.take(out, i1, axis=axis)
-        f = f[:, None] if axis == 0 else f[None, :]
-        out = a + (b - a) * f
-    return out
+    @property
+    def work_spacing(self) -> float:
+        """The cluster spacing in working pixels."""
+        return self.spacing / self.factor
+
+    def down(self, mask: np.ndarray) -> np.ndarray:
+        """Coverage of each block (the area-weighted silhouette)."""
+        f = self.factor
+        if f == 1:
+            return mask.astype(np.float32)
+        h, w = mask.shape
+        hh, ww = -(-h // f), -(-w // f)
+        pad = np.zeros((hh * f, ww * f), np.float32)
+        pad[:h, :w] = mask
+        return pad.reshape(hh, f, ww, f).mean(axis=(1, 3))
+
+    def up(self, img: np.ndarray) -> np.ndarray:
+        """Bilinear resampling of a working frame to the canvas (pixel centres aligned)."""
+        if self.factor == 1:
+            return img
+        out = img
+        for axis, n in enumerate(self.shape):
+            src = np.clip((np.arange(n) + 0.5) / self.factor - 0.5, 0, img.shape[axis] - 1)
+            i0 = np.floor(src).astype(np.intp)
+            i1 = np.minimum(i0 + 1, img.shape[axis] - 1)
+            f = (src - i0).astype(np.float32)
+            a, b = np.take(out, i0, axis=axis), np.take(out, i1, axis=axis)
+            f = f[:, None] if axis == 0 else f[None, :]
+            out = a + (b - a) * f
+        return out
+
+    def flows_to_canvas(self, flows: Flows) -> Flows:
+        """The flows with cluster means in canvas pixels instead of working pixels."""
+        shift = (self.factor - 1) / 2
+        return replace(
+            flows,
+            source_means=flows.source_means * self.factor + shift,
+            target_means=flows.target_means * self.factor + shift,
+        )
 
 
 class CancelledError(Exception):
@@ -105,6 +127,63 @@ def _points(coverage: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return np.stack([ys, xs], axis=1).astype(np.float64), coverage[ys, xs].astype(np.float64)
 
 
+def _blend_volume(
+    fwd: Deposits,
+    bwd: Deposits,
+    alphas: np.ndarray,
+    cov_s: np.ndarray,
+    cov_d: np.ndarray,
+    sigma: float,
+    report: _Progress,
+) -> np.ndarray:
+    """I_blend of every frame on the working grid, smoothed by sigma ramped over alpha."""
+    blend = np.empty((len(alphas), *cov_s.shape), np.float32)
+    for i, a in enumerate(alphas):
+        if a == 0.0:
+            blend[i] = cov_s
+        elif a == 1.0:
+            blend[i] = cov_d
+        else:
+            frame = blend_frame(fwd, bwd, float(a), cov_s.shape)
+            if sigma * _ramp(float(a)) > 0:
+                frame = ndimage.gaussian_filter(frame, sigma * _ramp(float(a)), mode="constant")
+            blend[i] = frame
+        report(STAGES["flows"] + (STAGES["transport"] - STAGES["flows"]) * (i + 1) / len(alphas))
+    return blend
+
+
+def _labelling(
+    vol: np.ndarray, areas: np.ndarray, fixed: np.ndarray, ends: np.ndarray, smoothness: float
+) -> tuple[np.ndarray, np.ndarray]:
+    """The area-keeping graph-cut labelling of the volume, and each frame's threshold.
+
+    The Potts term trims or fills what the threshold alone would decide (thin parts,
+    corners, gaps), so the area after a cut misses the target; further cuts aim past it
+    by the miss, and the cut whose worst frame is closest is kept.
+    """
+    aim = areas.copy()
+    best = None
+    for _ in range(AREA_PASSES):
+        thresholds = thresholds_for_area(vol, np.maximum(aim, 1))
+        labels = graph_cut(
+            vol,
+            thresholds,
+            fixed,
+            ends,
+            weight_xy=smoothness,
+            weight_t=smoothness * TEMPORAL_WEIGHT,
+            band_radius=1,
+        )
+        miss = (areas - labels.sum(axis=(1, 2)))[~fixed]
+        worst = float(np.max(np.abs(miss) / areas[~fixed], initial=0.0))
+        if best is None or worst < best[0]:
+            best = (worst, labels, thresholds)
+        if worst <= AREA_TOLERANCE:
+            break
+        aim[~fixed] += miss
+    return best[1], best[2]
+
+
 def morph(
     source: np.ndarray,
     target: np.ndarray,
@@ -128,9 +207,10 @@ def morph(
     frames: number of evenly spaced transition values alpha in [0, 1], or the values.
     clusters: N_c, fuzzy clusters per shape (the floating-bin histogram's bins).
     fuzziness: the FCM fuzzifier m > 1 (2 is the textbook value; smaller is more local).
-    nor_weight: lambda_NOR of eq. (5), the cost of crossing the region outside both
-        shapes. Lengths are divided by the canvas's long side, so the value means the
-        same motion at every resolution.
+    nor_weight: lambda_NOR of eq. (5), the cost of crossing the NOR region. Only the NOR
+        space that the two shapes enclose together (counters) is charged, so that
+        translations and splits, which must cross open space, are not. Lengths are
+        divided by the canvas's long side, so the value means the same at every size.
     smoothness: the Potts weight of eq. (11) between 6-neighbour voxels of the graph cut,
         against a data term of at most 1 per voxel; it removes pixel-scale noise.
     blur: Gaussian smoothing of the blend before the cut, in units of the cluster
@@ -177,9 +257,8 @@ def morph(
     h, w = s.shape
     length = float(max(h, w))
     spacing = float(np.sqrt(min(s.sum(), d.sum()) / clusters))
-    factor = max(1, int(spacing // WORK_SPACING))
-    cov_s, cov_d = _downsample(s, factor), _downsample(d, factor)
-    work = cov_s.shape
+    grid = _Grid(factor=max(1, int(spacing // WORK_SPACING)), shape=(h, w), spacing=spacing)
+    cov_s, cov_d = grid.down(s), grid.down(d)
     pts_s, wts_s = _points(cov_s)
     pts_d, wts_d = _points(cov_d)
     t1 = time.perf_counter()
@@ -196,14 +275,20 @@ def morph(
 
     nor = enclosed_nor(cov_s >= 0.5, cov_d >= 0.5)
     flows = emd_flows(
-        hist_s.means, hist_s.weights, hist_d.means, hist_d.weights, nor, nor_weight, length / factor
+        hist_s.means,
+        hist_s.weights,
+        hist_d.means,
+        hist_d.weights,
+        nor,
+        nor_weight,
+        length / grid.factor,
     )
     t3 = time.perf_counter()
     timings["flows"] = t3 - t2
     report(STAGES["flows"])
 
-    radius = BRANCH_RADIUS * spacing / factor if coherent else 0.0
-    smooth = MOTION_SMOOTHING * spacing / factor
+    radius = BRANCH_RADIUS * grid.work_spacing if coherent else 0.0
+    smooth = MOTION_SMOOTHING * grid.work_spacing
     fwd = deposits(
         pts_s,
         wts_s,
@@ -211,7 +296,7 @@ def morph(
         branches(flows.matrix, hist_s.means, hist_d.means, radius),
         coherent,
         smooth,
-        work,
+        cov_s.shape,
     )
     bwd = deposits(
         pts_d,
@@ -220,67 +305,25 @@ def morph(
         branches(flows.matrix.T, hist_d.means, hist_s.means, radius),
         coherent,
         smooth,
-        work,
+        cov_d.shape,
     )
-    blend_w = np.empty((len(alphas), *work), np.float32)
-    for i, a in enumerate(alphas):
-        if a == 0.0:
-            blend_w[i] = cov_s
-        elif a == 1.0:
-            blend_w[i] = cov_d
-        else:
-            frame = blend_frame(fwd, bwd, float(a), work)
-            sigma = blur * spacing / factor * _ramp(float(a))
-            if sigma > 0:
-                frame = ndimage.gaussian_filter(frame, sigma, mode="constant")
-            blend_w[i] = frame
-        report(STAGES["flows"] + (STAGES["transport"] - STAGES["flows"]) * (i + 1) / len(alphas))
+    blend_w = _blend_volume(fwd, bwd, alphas, cov_s, cov_d, blur * grid.work_spacing, report)
     t4 = time.perf_counter()
     timings["transport"] = t4 - t3
 
-    # The cut runs on the working grid, where one voxel is a fraction of the cluster
-    # spacing: the labelling decides cluster-scale shape, and its edges are refined
-    # to canvas pixels afterwards. Frames are cut in order of alpha, so that temporal
-    # neighbours are alpha neighbours.
+    # Frames are cut in order of alpha, so that temporal neighbours are alpha neighbours.
     order = np.argsort(alphas, kind="stable")
-    vol = blend_w[order]
     a_sorted = alphas[order]
-    areas = ((1.0 - a_sorted) * s.sum() + a_sorted * d.sum()) / factor**2
     fixed = (a_sorted == 0.0) | (a_sorted == 1.0)
-    fixed_labels = np.where((a_sorted[fixed] == 0.0)[:, None, None], cov_s >= 0.5, cov_d >= 0.5)
-
-    def cut(thresholds: np.ndarray) -> np.ndarray:
-        return graph_cut(
-            vol,
-            thresholds,
-            fixed,
-            fixed_labels,
-            weight_xy=smoothness,
-            weight_t=smoothness * TEMPORAL_WEIGHT,
-            band_radius=1,
-        )
-
-    # The Potts term trims or fills what the threshold alone would decide (thin parts,
-    # corners, gaps), so the area after the cut misses the target; further cuts aim
-    # past it by the miss, and the cut whose worst frame is closest is kept.
-    aim = areas.copy()
-    best = None
-    for _ in range(AREA_PASSES):
-        thresholds = thresholds_for_area(vol, np.maximum(aim, 1))
-        labels = cut(thresholds)
-        miss = (areas - labels.sum(axis=(1, 2)))[~fixed]
-        worst = float(np.max(np.abs(miss) / areas[~fixed], initial=0.0))
-        if best is None or worst < best[0]:
-            best = (worst, thresholds, labels)
-        if worst <= AREA_TOLERANCE:
-            break
-        aim[~fixed] += miss
-    _, thresholds, labels = best
+    ends = np.where((a_sorted[fixed] == 0.0)[:, None, None], cov_s >= 0.5, cov_d >= 0.5)
+    areas = ((1.0 - a_sorted) * s.sum() + a_sorted * d.sum()) / grid.factor**2
+    vol = blend_w[order]
+    labels, thresholds = _labelling(vol, areas, fixed, ends, smoothness)
     if min_feature > 0:
-        smallest = min_feature * 0.5 * (s.sum() + d.sum()) / factor**2
+        smallest = min_feature * 0.5 * (s.sum() + d.sum()) / grid.factor**2
         labels = despeckle(labels, fixed, smallest)
-        radius = int(np.ceil(POPUP_REACH * length / factor))
-        labels = remove_popups(labels, fixed, radius, POPUP_LIMIT * smallest)
+        reach = int(np.ceil(POPUP_REACH * length / grid.factor))
+        labels = remove_popups(labels, fixed, reach, POPUP_LIMIT * smallest)
     # Where the cut overruled the threshold, move the blend just across it, so that the
     # edge refined from the blend is the labelling's edge.
     tau = thresholds[:, None, None].astype(np.float32)
@@ -294,7 +337,9 @@ def morph(
         if fixed[j]:
             out[i] = s if a_sorted[j] == 0.0 else d
             continue
-        up = _upsample(field[j], factor, (h, w))
+        # The labelling decided cluster-scale shape on the working grid; its edges are
+        # refined to canvas pixels from the (moved) blend.
+        up = grid.up(field[j])
         inside = up > thresholds[j]
         out[i] = dither_step.dither_frame(inside, up, thresholds[j]) if dither else inside
         report(STAGES["denoise"] + (1.0 - STAGES["denoise"]) * (j + 1) / len(order))
@@ -307,17 +352,10 @@ def morph(
     def full_blend() -> np.ndarray:
         full = np.empty((len(alphas), h, w), np.float32)
         for i, a in enumerate(alphas):
-            full[i] = s if a == 0.0 else d if a == 1.0 else _upsample(blend_w[i], factor, (h, w))
+            full[i] = s if a == 0.0 else d if a == 1.0 else grid.up(blend_w[i])
         return full
 
-    flows_px = type(flows)(
-        source_means=flows.source_means * factor + (factor - 1) / 2,
-        target_means=flows.target_means * factor + (factor - 1) / 2,
-        source_weights=flows.source_weights,
-        target_weights=flows.target_weights,
-        matrix=flows.matrix,
-        cost=flows.cost,
-    )
+    flows_px = grid.flows_to_canvas(flows)
     return MorphResult(
         frames=out, binary=binary, blend=full_blend, alphas=alphas, flows=flows_px, timings=timings
     )
