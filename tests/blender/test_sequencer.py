@@ -958,3 +958,66 @@ def test_a_strip_between_two_morphs(blender):
     assert r["mid_area"][0] != r["mid_area"][1]
     assert r["b_keys_after"] == [30.0, 31.0, 41.0] and r["b_records_after"] == ["first"]
     assert r["bc_still"]
+
+
+MODAL = (
+    HELPERS
+    + """
+from emm_src.emm_addon import operators
+
+class Event:
+    # The two fields modal() reads from Blender's event.
+    def __init__(self, type, value="NOTHING"):
+        self.type, self.value = type, value
+
+class Morph(sequencer._SeqBake):
+    # The operator's code on a plain object (Blender creates operator instances itself).
+    make_plan = sequencer.EMM_OT_sequencer_morph.make_plan
+    def __init__(self):
+        self.first, self.second, self.transition_name = "Title1", "Title2", ""
+        self.length = operators.NO_VALUE
+        self.reports = []
+    def report(self, kind, message):
+        self.reports.append([sorted(kind)[0], message])
+
+scene = edit("modal")
+a = text_strip("Title1", "EMM", 1, 1, 30, (1.0, 0.0, 0.0))
+b = text_strip("Title2", "OK", 2, 21, 30, (0.0, 0.0, 1.0))
+ctx = bpy.context
+out = {}
+# Esc while computing: cancelled, no strip, no keys, no frames.
+op = Morph()
+out["esc_start"] = sorted(op.start_modal(ctx))
+out["esc"] = sorted(op.modal(ctx, Event("ESC", "PRESS")))
+out["esc_reports"] = op.reports
+out["esc_strips"] = sorted(s.name for s in compat.sequencer_strips(scene))
+out["esc_keys"] = [keys(scene, a), keys(scene, b)]
+out["esc_files"] = sorted(p.name for p in (tmp / "emm").iterdir()) if (tmp / "emm").exists() else []
+# Timer steps until done: the morph strip is there and active.
+op = Morph()
+op.start_modal(ctx)
+result, steps = {"RUNNING_MODAL"}, 0
+while result == {"RUNNING_MODAL"} and steps < 10000:
+    result = op.modal(ctx, Event("TIMER"))
+    steps += 1
+    op._task._thread.join(0.01)
+out["done"] = sorted(result)
+out["done_reports"] = op.reports
+out["done_strips"] = sorted(s.name for s in compat.sequencer_strips(scene))
+out["active"] = scene.sequence_editor.active_strip.name
+emit(out)
+"""
+)
+
+
+def test_modal_morph_cancels_with_esc_and_finishes_on_timer_steps(blender):
+    r = blender(MODAL, name="modal_seq")
+    assert r["esc_start"] == ["RUNNING_MODAL"] and r["esc"] == ["CANCELLED"]
+    assert r["esc_reports"] == [["WARNING", "The bake was cancelled; nothing was changed"]]
+    assert r["esc_strips"] == ["Title1", "Title2"]
+    assert r["esc_keys"] == [[], []] and r["esc_files"] == []
+    assert r["done"] == ["FINISHED"]
+    assert r["done_reports"][-1][0] == "INFO"
+    assert "Morphed 'Title1' into 'Title2' over frames 21 to 30" in r["done_reports"][-1][1]
+    assert r["done_strips"] == ["Title1", "Title1_to_Title2", "Title2"]
+    assert r["active"] == "Title1_to_Title2"
