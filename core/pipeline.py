@@ -257,7 +257,7 @@ def morph(
     h, w = s.shape
     length = float(max(h, w))
     spacing = float(np.sqrt(min(s.sum(), d.sum()) / clusters))
-    grid = _Grid(factor=max(1, int(spacing // WORK_SPACING)), shape=(h, w), spacing=spacing)
+    grid = _Grid(factor=max(1, round(spacing / WORK_SPACING)), shape=(h, w), spacing=spacing)
     cov_s, cov_d = grid.down(s), grid.down(d)
     pts_s, wts_s = _points(cov_s)
     pts_d, wts_d = _points(cov_d)
