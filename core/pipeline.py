@@ -38,6 +38,8 @@ MOTION_SMOOTHING = 1.0
 TEMPORAL_WEIGHT = 0.3
 # How far past its frame's threshold the cut moves a voxel it overrules (see below).
 EDGE_MARGIN = np.float32(0.05)
+# Gaussian width (working pixels) that rounds the edges the cut decided (see below).
+EDGE_SMOOTHING = 0.6
 # Cuts are repeated, at most AREA_PASSES times, until every frame's area is within
 # this fraction of the linear interpolation.
 AREA_TOLERANCE = 0.01
@@ -328,6 +330,10 @@ def morph(
     # edge refined from the blend is the labelling's edge.
     tau = thresholds[:, None, None].astype(np.float32)
     field = np.where(labels, np.maximum(vol, tau + EDGE_MARGIN), np.minimum(vol, tau - EDGE_MARGIN))
+    if grid.factor > 1 and EDGE_SMOOTHING > 0:
+        # Where the cut overruled the blend, its edge is only known to a working pixel;
+        # a little smoothing within each frame rounds that staircase off.
+        field = ndimage.gaussian_filter(field, (0, EDGE_SMOOTHING, EDGE_SMOOTHING))
     t5 = time.perf_counter()
     timings["denoise"] = t5 - t4
     report(STAGES["denoise"])
