@@ -23,6 +23,83 @@ def _is_shape(_self, obj: bpy.types.Object) -> bool:
     return obj.type in SHAPE_TYPES
 
 
+# The morph settings, shared by the object transition and the sequencer transition, with
+# the library's defaults (Settings takes them from core.morph).
+def easing_property() -> EnumProperty:
+    """The easing of the transition."""
+    return EnumProperty(
+        name="Easing",
+        default="LINEAR",
+        items=[
+            ("LINEAR", "Linear", "Constant speed"),
+            ("EASE_IN", "Ease In", "Start slowly"),
+            ("EASE_OUT", "Ease Out", "End slowly"),
+            ("EASE_IN_OUT", "Ease In-Out", "Start and end slowly"),
+            ("BEZIER", "Bezier", "A quick start and a long soft landing (CSS 'ease')"),
+        ],
+    )
+
+
+def clusters_property() -> IntProperty:
+    """N_c, fuzzy clusters per shape."""
+    return IntProperty(
+        name="Clusters",
+        default=Settings.clusters,
+        min=1,
+        max=5000,
+        description="Fuzzy clusters per shape: more follow finer detail",
+    )
+
+
+def nor_weight_property() -> FloatProperty:
+    """lambda_NOR."""
+    return FloatProperty(
+        name="Outside Cost",
+        default=Settings.nor_weight,
+        min=0.0,
+        soft_max=100.0,
+        description="Cost of flows crossing space the two titles enclose (lambda_NOR)",
+    )
+
+
+def smoothness_property() -> FloatProperty:
+    """The graph cut's Potts weight."""
+    return FloatProperty(
+        name="Smoothness",
+        default=Settings.smoothness,
+        min=0.0,
+        soft_max=2.0,
+        description="Graph-cut smoothness: higher removes more pixel noise",
+    )
+
+
+def dither_property() -> BoolProperty:
+    """Soft edges."""
+    return BoolProperty(
+        name="Soft Edges",
+        default=Settings.dither,
+        description="Anti-alias the boundary with the blend (dithering)",
+    )
+
+
+def seed_property() -> IntProperty:
+    """The clustering's seed."""
+    return IntProperty(
+        name="Seed", default=Settings.seed, min=0, description="Fixes the clustering"
+    )
+
+
+def output_dir_property() -> StringProperty:
+    """Where the frame folders go."""
+    return StringProperty(
+        name="Folder",
+        default=DEFAULT_OUTPUT,
+        subtype="DIR_PATH",
+        options=path_options(),
+        description="Frames go to <folder>/<name>/ ('//': beside the .blend)",
+    )
+
+
 class EMM_PG_settings(bpy.types.PropertyGroup):
     """Settings of one Earth Mover's Morphing transition."""
 
@@ -51,17 +128,7 @@ class EMM_PG_settings(bpy.types.PropertyGroup):
     length: IntProperty(
         name="Length", default=24, min=2, max=1000, description="Number of frames of the transition"
     )
-    easing: EnumProperty(
-        name="Easing",
-        default="LINEAR",
-        items=[
-            ("LINEAR", "Linear", "Constant speed"),
-            ("EASE_IN", "Ease In", "Start slowly"),
-            ("EASE_OUT", "Ease Out", "End slowly"),
-            ("EASE_IN_OUT", "Ease In-Out", "Start and end slowly"),
-            ("BEZIER", "Bezier", "A quick start and a long soft landing (CSS 'ease')"),
-        ],
-    )
+    easing: easing_property()
     resolution_mode: EnumProperty(
         name="Resolution",
         default="FIXED",
@@ -77,33 +144,11 @@ class EMM_PG_settings(bpy.types.PropertyGroup):
         max=8192,
         description="Long side of the frames in pixels",
     )
-    clusters: IntProperty(
-        name="Clusters",
-        default=Settings.clusters,
-        min=1,
-        max=5000,
-        description="Fuzzy clusters per shape: more follow finer detail",
-    )
-    nor_weight: FloatProperty(
-        name="Outside Cost",
-        default=Settings.nor_weight,
-        min=0.0,
-        soft_max=100.0,
-        description="Cost of flows crossing space the two titles enclose (lambda_NOR)",
-    )
-    smoothness: FloatProperty(
-        name="Smoothness",
-        default=Settings.smoothness,
-        min=0.0,
-        soft_max=2.0,
-        description="Graph-cut smoothness: higher removes more specks",
-    )
-    dither: BoolProperty(
-        name="Soft Edges",
-        default=True,
-        description="Anti-alias the boundary with the blend (dithering)",
-    )
-    seed: IntProperty(name="Seed", default=0, min=0, description="Fixes the clustering")
+    clusters: clusters_property()
+    nor_weight: nor_weight_property()
+    smoothness: smoothness_property()
+    dither: dither_property()
+    seed: seed_property()
     use_object_colors: BoolProperty(
         name="Object Colours",
         default=True,
@@ -123,13 +168,7 @@ class EMM_PG_settings(bpy.types.PropertyGroup):
             ("EMISSION", "Flat", "Emits its colour, unaffected by lights"),
         ],
     )
-    output_dir: StringProperty(
-        name="Folder",
-        default=DEFAULT_OUTPUT,
-        subtype="DIR_PATH",
-        options=path_options(),
-        description="Frames go to <folder>/<name>/ ('//': beside the .blend)",
-    )
+    output_dir: output_dir_property()
     # Set on results only.
     is_result: BoolProperty(default=False, options={"HIDDEN"})
     folder: StringProperty(

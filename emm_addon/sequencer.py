@@ -16,7 +16,6 @@ import numpy as np
 from bpy.props import (
     BoolProperty,
     CollectionProperty,
-    EnumProperty,
     FloatProperty,
     IntProperty,
     IntVectorProperty,
@@ -27,8 +26,17 @@ from bpy.props import (
 from . import compat, crop, easing, overlap, strips
 from .operators import NO_VALUE, _BakeModal, user_error
 from .pngio import frame_name
+from .props import (
+    clusters_property,
+    dither_property,
+    easing_property,
+    nor_weight_property,
+    output_dir_property,
+    seed_property,
+    smoothness_property,
+)
 from .runner import MorphJob, MorphTask
-from .settings import DEFAULT_OUTPUT, Settings
+from .settings import Settings
 from .transition import InputError, frames_folder
 
 MAX_CHANNEL = 128
@@ -68,43 +76,13 @@ class EMM_PG_sequencer(bpy.types.PropertyGroup):
         description="Frames of the transition when the strips only touch (an overlap decides "
         "its own length)",
     )
-    easing: EnumProperty(
-        name="Easing",
-        default="LINEAR",
-        items=[(e, e.replace("_", " ").title(), "") for e in easing.EASINGS],
-    )
-    clusters: IntProperty(
-        name="Clusters",
-        default=200,
-        min=1,
-        max=5000,
-        description="Fuzzy clusters per shape: more follow finer detail",
-    )
-    nor_weight: FloatProperty(
-        name="Outside Cost",
-        default=0.2,
-        min=0.0,
-        soft_max=2.0,
-        description="Cost of moving through empty space (lambda_NOR)",
-    )
-    smoothness: FloatProperty(
-        name="Smoothness",
-        default=1.0,
-        min=0.0,
-        soft_max=5.0,
-        description="Graph-cut smoothness: higher removes more specks",
-    )
-    dither: BoolProperty(
-        name="Soft Edges", default=True, description="Anti-alias the boundary with the blend"
-    )
-    seed: IntProperty(name="Seed", default=0, min=0, description="Fixes the clustering")
-    output_dir: StringProperty(
-        name="Folder",
-        default=DEFAULT_OUTPUT,
-        subtype="DIR_PATH",
-        options=compat.path_options(),
-        description="Frames go to <folder>/<name>/ ('//': beside the .blend)",
-    )
+    easing: easing_property()
+    clusters: clusters_property()
+    nor_weight: nor_weight_property()
+    smoothness: smoothness_property()
+    dither: dither_property()
+    seed: seed_property()
+    output_dir: output_dir_property()
     # Set on results only.
     is_result: BoolProperty(default=False, options={"HIDDEN"})
     first: StringProperty(name="From", default="", description="The strip shown before")

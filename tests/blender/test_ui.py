@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import pytest
+
 SCENARIO = """
 load_addon()
 from emm_src.emm_addon import ui
@@ -87,3 +89,25 @@ def test_panels_draw_real_settings(blender):
     assert r["poll"] == [True, False]
     assert [name for _k, name, ok in r["menu"] if ok] == ["emm.bake", "emm.rebake", "emm.remove"]
     assert r["menu_hooked"]
+
+
+DEFAULTS = """
+load_addon()
+import inspect
+from emm_src import core
+morph = inspect.signature(core.morph).parameters
+keys = ("clusters", "nor_weight", "smoothness", "dither", "seed")
+out = {"core": {k: morph[k].default for k in keys}}
+scene = bpy.context.scene
+for pg in ("emm_settings", "emm_sequencer"):
+    props = getattr(scene, pg).bl_rna.properties
+    out[pg] = {k: props[k].default for k in keys}
+emit(out)
+"""
+
+
+def test_both_transitions_default_to_the_librarys_settings(blender):
+    r = blender(DEFAULTS, name="defaults")
+    for pg in ("emm_settings", "emm_sequencer"):
+        for key, value in r["core"].items():
+            assert r[pg][key] == pytest.approx(value), (pg, key)
