@@ -19,9 +19,9 @@ its module (with register()/unregister()) to the list.
 
 from __future__ import annotations
 
-from . import cli, operators, props, sequencer, ui
+from . import checks, cli, operators, props, sequencer, ui
 
-MODULES = [props, operators, ui, sequencer, cli]
+MODULES = [props, operators, ui, sequencer, cli, checks]
 
 
 def register() -> None:

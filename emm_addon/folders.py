@@ -70,3 +70,13 @@ def discard(staging: Path | None) -> None:
         shutil.rmtree(staging, ignore_errors=True)
     elif staging.exists():
         staging.unlink(missing_ok=True)
+
+
+def missing_frames(folder: Path, names: list[str]) -> str | None:
+    """What is missing of a baked sequence in `folder` (None when every frame is there)."""
+    if not folder.is_dir():
+        return f"its frame folder {str(folder)!r} is missing"
+    gone = [n for n in names if not (folder / n).is_file()]
+    if not gone:
+        return None
+    return f"{len(gone)} of its {len(names)} frames are missing from {str(folder)!r} ({gone[0]}…)"

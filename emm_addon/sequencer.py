@@ -23,7 +23,7 @@ from bpy.props import (
     StringProperty,
 )
 
-from . import compat, crop, easing, overlap, strips
+from . import checks, compat, crop, easing, overlap, strips
 from .operators import NO_VALUE, _BakeModal, user_error
 from .pngio import frame_name
 from .props import (
@@ -655,6 +655,8 @@ class EMM_PT_sequencer(bpy.types.Panel):
             col = layout.column(align=True)
             col.label(text=f"{pg.first} \u2192 {pg.second}")
             col.label(text=pg.folder, icon="FILE_FOLDER")
+            if checks.strip_problem(active):
+                col.label(text="Frames missing on disk: copy them back or re-bake", icon="ERROR")
             if tuple(pg.size) != render_size(scene):
                 col.label(text="The render size changed: re-bake", icon="ERROR")
             draw_settings(layout, pg)

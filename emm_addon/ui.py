@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import bpy
 
+from . import checks
+
 
 def draw_settings(layout, pg, with_objects: bool) -> None:
     """Draw the settings of an EMM_PG_settings (shared by the new-bake and the result panels)."""
@@ -79,6 +81,8 @@ class EMM_PT_result(bpy.types.Panel):
         names = (getattr(pg.source, "name", "?"), getattr(pg.target, "name", "?"))
         col.label(text=" \u2192 ".join(names))
         col.label(text=pg.folder, icon="FILE_FOLDER")
+        if checks.object_problem(context.active_object):
+            col.label(text="Frames missing on disk: copy them back or re-bake", icon="ERROR")
         draw_settings(layout, pg, with_objects=False)
         row = layout.row(align=True)
         row.operator("emm.rebake", icon="FILE_REFRESH")

@@ -1,0 +1,85 @@
+"""A saved morph whose frames went missing (a .blend copied without its emm/ folder) says so."""
+
+from __future__ import annotations
+
+SCENARIO = """
+import io, os, shutil, sys
+from pathlib import Path
+load_addon()
+from emm_src.emm_addon import checks, ui
+tmp = Path(os.environ["EMM_TMP"])
+
+class Layout:
+    # Records the labels a panel draws (stands in for Blender's UILayout).
+    use_property_split = use_property_decorate = False
+    def __init__(self, log):
+        self.log = log
+    def column(self, **kw):
+        return Layout(self.log)
+    row = column
+    def prop(self, *a, **kw):
+        pass
+    def operator(self, *a, **kw):
+        pass
+    def separator(self, **kw):
+        pass
+    def label(self, **kw):
+        self.log.append([kw.get("text", ""), kw.get("icon", "")])
+
+class Panel:
+    def __init__(self, log):
+        self.layout = Layout(log)
+
+def panel_errors():
+    log = []
+    ui.EMM_PT_result.draw(Panel(log), bpy.context)
+    return [text for text, icon in log if icon == "ERROR"]
+
+def render_log():
+    # The pre-render check writes to stderr; catch it around one small render.
+    scene = bpy.context.scene
+    scene.render.engine = "BLENDER_WORKBENCH"
+    scene.render.resolution_x = scene.render.resolution_y = 16
+    scene.frame_set(3)
+    caught, sys.stderr = sys.stderr, io.StringIO()
+    try:
+        bpy.ops.render.render()
+        return sys.stderr.getvalue()
+    finally:
+        sys.stderr = caught
+
+new_file()
+text("Title1", "EMM"); text("Title2", "OK")
+cam = bpy.data.objects.new("Cam", bpy.data.cameras.new("Cam"))
+bpy.context.scene.collection.objects.link(cam)
+bpy.context.scene.camera = cam
+bpy.ops.wm.save_as_mainfile(filepath=str(tmp / "farm.blend"))
+settings()
+bpy.ops.emm.bake(source="Title1", target="Title2")
+result = bpy.context.view_layer.objects.active
+folder = Path(bpy.path.abspath(result.emm.folder))
+out = {"name": result.name, "count": len(list(folder.glob("*.png")))}
+out["intact"] = [checks.scene_problems(bpy.context.scene), panel_errors(), render_log()]
+
+(folder / "emm_0004.png").unlink()
+out["one_gone"] = checks.scene_problems(bpy.context.scene)
+
+shutil.move(str(folder), str(tmp / "elsewhere"))
+out["gone"] = [checks.scene_problems(bpy.context.scene), panel_errors(), render_log()]
+emit(out)
+"""
+
+
+def test_missing_frames_are_reported_before_rendering(blender):
+    r = blender(SCENARIO, name="checks")
+    name = r["name"]
+    assert r["count"] == 10
+    problems, errors, log = r["intact"]
+    assert problems == [] and errors == [] and "Earth Mover" not in log
+    (one,) = r["one_gone"]
+    assert name in one and "1 of its 10 frames are missing" in one and "emm_0004.png" in one
+    problems, errors, log = r["gone"]
+    assert len(problems) == 1 and "frame folder" in problems[0] and "is missing" in problems[0]
+    assert f"-c emm rebake --result {name}" in problems[0]
+    assert errors == ["Frames missing on disk: copy them back or re-bake"]
+    assert f"Earth Mover's Morphing: the morph {name!r}" in log
