@@ -188,3 +188,47 @@ def fcurve_keys(obj, path: str) -> list:
         if fc.data_path == path:
             return [(kp.co[0], kp.co[1], kp.interpolation) for kp in fc.keyframe_points]
     return []
+
+
+class Layout:
+    """Records what a panel draws; stands in for the UILayout Blender passes to draw().
+
+    Each call is logged as [kind, name, exists]: whether the property, operator or menu
+    it names exists. Labels drawn with the ERROR icon are also collected in `errors`.
+    """
+
+    use_property_split = use_property_decorate = False
+
+    def __init__(self, log: list, errors: list | None = None) -> None:
+        self.log = log
+        self.errors = [] if errors is None else errors
+
+    def column(self, **kw) -> Layout:
+        return Layout(self.log, self.errors)
+
+    row = box = column
+
+    def prop(self, data, name, **kw) -> None:
+        self.log.append(["prop", name, name in data.bl_rna.properties])
+
+    def operator(self, idname, **kw) -> None:
+        group, op = idname.split(".")
+        self.log.append(["operator", idname, hasattr(getattr(bpy.ops, group), op)])
+
+    def menu(self, idname, **kw) -> None:
+        self.log.append(["menu", idname, hasattr(bpy.types, idname)])
+
+    def separator(self, **kw) -> None:
+        pass
+
+    def label(self, **kw) -> None:
+        self.log.append(["label", kw.get("text", ""), True])
+        if kw.get("icon") == "ERROR":
+            self.errors.append(kw.get("text", ""))
+
+
+class Panel:
+    """Stands in for a panel instance: draw() only reads self.layout."""
+
+    def __init__(self, log: list, errors: list | None = None) -> None:
+        self.layout = Layout(log, errors)

@@ -9,31 +9,10 @@ load_addon()
 from emm_src.emm_addon import checks, ui
 tmp = Path(os.environ["EMM_TMP"])
 
-class Layout:
-    # Records the labels a panel draws (stands in for Blender's UILayout).
-    use_property_split = use_property_decorate = False
-    def __init__(self, log):
-        self.log = log
-    def column(self, **kw):
-        return Layout(self.log)
-    row = column
-    def prop(self, *a, **kw):
-        pass
-    def operator(self, *a, **kw):
-        pass
-    def separator(self, **kw):
-        pass
-    def label(self, **kw):
-        self.log.append([kw.get("text", ""), kw.get("icon", "")])
-
-class Panel:
-    def __init__(self, log):
-        self.layout = Layout(log)
-
 def panel_errors():
-    log = []
-    ui.EMM_PT_result.draw(Panel(log), bpy.context)
-    return [text for text, icon in log if icon == "ERROR"]
+    errors = []
+    ui.EMM_PT_result.draw(Panel([], errors), bpy.context)
+    return errors
 
 def render_log():
     # The pre-render check writes to stderr; catch it around one small render.

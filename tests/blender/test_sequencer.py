@@ -425,28 +425,6 @@ def test_bad_input_on_the_command_line(bad):
 LIFE = (
     HELPERS
     + """
-class Layout:
-    # Records what a panel draws; stands in for the UILayout Blender passes to draw().
-    use_property_split = use_property_decorate = False
-    def __init__(self, log):
-        self.log = log
-    def column(self, **kw):
-        return Layout(self.log)
-    row = box = column
-    def prop(self, data, name, **kw):
-        self.log.append(["prop", name, name in data.bl_rna.properties])
-    def operator(self, idname, **kw):
-        group, op = idname.split(".")
-        self.log.append(["operator", idname, hasattr(getattr(bpy.ops, group), op)])
-    def separator(self, **kw):
-        pass
-    def label(self, **kw):
-        self.log.append(["label", kw.get("text", ""), True])
-
-class Panel:
-    def __init__(self, log):
-        self.layout = Layout(log)
-
 def draw_panel():
     log = []
     sequencer.EMM_PT_sequencer.draw(Panel(log), bpy.context)

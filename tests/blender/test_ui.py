@@ -8,31 +8,6 @@ SCENARIO = """
 load_addon()
 from emm_src.emm_addon import ui
 
-class Layout:
-    # Records what a panel draws; stands in for the UILayout Blender passes to draw().
-    use_property_split = use_property_decorate = False
-    def __init__(self, log):
-        self.log = log
-    def column(self, **kw):
-        return Layout(self.log)
-    row = column
-    def prop(self, data, name, **kw):
-        self.log.append(("prop", name, name in data.bl_rna.properties))
-    def operator(self, idname, **kw):
-        group, op = idname.split(".")
-        self.log.append(("operator", idname, hasattr(getattr(bpy.ops, group), op)))
-    def menu(self, idname, **kw):
-        self.log.append(("menu", idname, hasattr(bpy.types, idname)))
-    def separator(self, **kw):
-        pass
-    def label(self, **kw):
-        self.log.append(("label", kw.get("text", ""), True))
-
-class Panel:
-    # Stands in for the panel instance: draw() only reads self.layout.
-    def __init__(self, log):
-        self.layout = Layout(log)
-
 new_file()
 a = text("A", "A"); b = text("B", "B")
 settings()
