@@ -44,6 +44,11 @@ EDGE_SMOOTHING = 0.6
 # this fraction of the linear interpolation.
 AREA_TOLERANCE = 0.01
 AREA_PASSES = 3
+# Even pacing changes the speed along the flows by at most PACING_RANGE either way, and
+# keeps the first cut where no frame would move by more than PACING_MIN_SHIFT.
+PACING_RANGE = 4.0
+PACING_MIN_SHIFT = 0.002
+PACINGS = ("even", "linear")
 
 
 @dataclass(frozen=True)
@@ -132,15 +137,15 @@ def _points(coverage: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 def _blend_volume(
     fwd: Deposits,
     bwd: Deposits,
-    alphas: np.ndarray,
+    times: np.ndarray,
     cov_s: np.ndarray,
     cov_d: np.ndarray,
     sigma: float,
-    report: _Progress,
+    report: _Progress | None = None,
 ) -> np.ndarray:
-    """I_blend of every frame on the working grid, smoothed by sigma ramped over alpha."""
-    blend = np.empty((len(alphas), *cov_s.shape), np.float32)
-    for i, a in enumerate(alphas):
+    """I_blend at every transport time on the working grid, smoothed by sigma ramped over it."""
+    blend = np.empty((len(times), *cov_s.shape), np.float32)
+    for i, a in enumerate(times):
         if a == 0.0:
             blend[i] = cov_s
         elif a == 1.0:
@@ -150,12 +155,56 @@ def _blend_volume(
             if sigma * _ramp(float(a)) > 0:
                 frame = ndimage.gaussian_filter(frame, sigma * _ramp(float(a)), mode="constant")
             blend[i] = frame
-        report(STAGES["flows"] + (STAGES["transport"] - STAGES["flows"]) * (i + 1) / len(alphas))
+        if report is not None:
+            done = (i + 1) / len(times)
+            report(STAGES["flows"] + (STAGES["transport"] - STAGES["flows"]) * done)
     return blend
 
 
+def _boundary(masks: np.ndarray) -> np.ndarray:
+    """Length of each frame's outline, counted in pixel edges between inside and outside."""
+    return (masks[:, 1:] != masks[:, :-1]).sum(axis=(1, 2)) + (
+        masks[:, :, 1:] != masks[:, :, :-1]
+    ).sum(axis=(1, 2))
+
+
+def _even_times(labels: np.ndarray, times: np.ndarray) -> np.ndarray:
+    """Transport times at which the outline of a first cut moves at an even speed.
+
+    Transport moves mass at constant speed, but the outline does not follow at one:
+    where a neck thins and breaks or a hole opens, much changes at once, and the frame
+    step across it jumps. How far the outline moves between two frames is the area it
+    sweeps over its length; the frames are re-spaced to equal steps of that distance
+    between the first and last time, so an event shares its step with less motion.
+    A shape that only moves or scales sweeps evenly and keeps its constant speed.
+    labels: the first cut, frames in order of `times` (non-decreasing).
+    """
+    if len(times) < 3 or times[-1] <= times[0]:
+        return times
+    swept = np.count_nonzero(labels[1:] ^ labels[:-1], axis=(1, 2))
+    outline = _boundary(labels)
+    moved = swept / np.maximum(0.5 * (outline[1:] + outline[:-1]), 1)
+    span = np.diff(times)
+    if not moved.any():
+        return times
+    # Speeds are kept within PACING_RANGE of the mean, so that a still stretch is not
+    # skipped and one event does not take every frame.
+    mean = moved.sum() / span.sum()
+    moved = np.clip(moved, span * mean / PACING_RANGE, span * mean * PACING_RANGE)
+    distance = np.r_[0.0, np.cumsum(moved)]
+    even = (times - times[0]) / (times[-1] - times[0]) * distance[-1]
+    paced = np.interp(even, distance, times)
+    paced[[0, -1]] = times[[0, -1]]
+    return paced
+
+
 def _labelling(
-    vol: np.ndarray, areas: np.ndarray, fixed: np.ndarray, ends: np.ndarray, smoothness: float
+    vol: np.ndarray,
+    areas: np.ndarray,
+    fixed: np.ndarray,
+    ends: np.ndarray,
+    smoothness: float,
+    passes: int = AREA_PASSES,
 ) -> tuple[np.ndarray, np.ndarray]:
     """The area-keeping graph-cut labelling of the volume, and each frame's threshold.
 
@@ -165,7 +214,7 @@ def _labelling(
     """
     aim = areas.copy()
     best = None
-    for _ in range(AREA_PASSES):
+    for _ in range(passes):
         thresholds = thresholds_for_area(vol, np.maximum(aim, 1))
         labels = graph_cut(
             vol,
@@ -201,6 +250,7 @@ def morph(
     dither: bool = True,
     seed: int = 0,
     neighbours: int = 4,
+    pacing: str = "even",
     progress: Callable[[float], bool | None] | None = None,
 ) -> MorphResult:
     """Morph silhouette `source` into `target` by Earth Mover's Morphing.
@@ -230,6 +280,10 @@ def morph(
     dither: soften the boundary pixels with the blend (eq. 12).
     seed: fixes the FCM initialisation, so equal inputs give bit-identical output.
     neighbours: K, each pixel's nearest clusters kept in its fuzzy membership.
+    pacing: "even" moves the clusters along their flows at the pace that changes the
+        silhouette by about equal steps from frame to frame (a neck breaking or a hole
+        opening no longer jumps); "linear" moves them at constant speed, alpha being the
+        transport time, as in the paper. Either way a frame's area follows its alpha.
     progress: called now and then with the fraction of the work done (0 to 1); if it
         returns False the morph stops by raising `CancelledError`. It runs in the calling
         thread, so a UI can run the morph in a worker thread and poll a flag here.
@@ -249,6 +303,8 @@ def morph(
     min_feature = check_real(min_feature, "min_feature", 0.0, 1.0)
     neighbours = check_count(neighbours, "neighbours", 1)
     seed = check_count(seed, "seed", 0)
+    if pacing not in PACINGS:
+        raise ValueError(f"pacing must be one of {', '.join(map(repr, PACINGS))}, got {pacing!r}")
     fewest = min(int(s.sum()), int(d.sum()))
     if clusters > fewest:
         raise ValueError(
@@ -309,17 +365,27 @@ def morph(
         smooth,
         cov_d.shape,
     )
-    blend_w = _blend_volume(fwd, bwd, alphas, cov_s, cov_d, blur * grid.work_spacing, report)
-    t4 = time.perf_counter()
-    timings["transport"] = t4 - t3
-
+    sigma = blur * grid.work_spacing
     # Frames are cut in order of alpha, so that temporal neighbours are alpha neighbours.
     order = np.argsort(alphas, kind="stable")
     a_sorted = alphas[order]
     fixed = (a_sorted == 0.0) | (a_sorted == 1.0)
     ends = np.where((a_sorted[fixed] == 0.0)[:, None, None], cov_s >= 0.5, cov_d >= 0.5)
     areas = ((1.0 - a_sorted) * s.sum() + a_sorted * d.sum()) / grid.factor**2
-    vol = blend_w[order]
+    vol = _blend_volume(fwd, bwd, a_sorted, cov_s, cov_d, sigma, report)
+    times = a_sorted
+    if pacing == "even":
+        # A first, rough cut shows where the outline jumps; the frames are then moved
+        # along the flows to even it out, keeping the areas of their alphas.
+        first, _ = _labelling(vol, areas, fixed, ends, smoothness, passes=1)
+        times = _even_times(first, a_sorted)
+        if np.max(np.abs(times - a_sorted), initial=0.0) > PACING_MIN_SHIFT:
+            vol = _blend_volume(fwd, bwd, times, cov_s, cov_d, sigma)
+        else:
+            times = a_sorted
+    t4 = time.perf_counter()
+    timings["transport"] = t4 - t3
+
     labels, thresholds = _labelling(vol, areas, fixed, ends, smoothness)
     if min_feature > 0:
         smallest = min_feature * 0.5 * (s.sum() + d.sum()) / grid.factor**2
@@ -357,11 +423,18 @@ def morph(
 
     def full_blend() -> np.ndarray:
         full = np.empty((len(alphas), h, w), np.float32)
-        for i, a in enumerate(alphas):
-            full[i] = s if a == 0.0 else d if a == 1.0 else grid.up(blend_w[i])
+        for j, i in enumerate(order):
+            a = a_sorted[j]
+            full[i] = s if a == 0.0 else d if a == 1.0 else grid.up(vol[j])
         return full
 
     flows_px = grid.flows_to_canvas(flows)
     return MorphResult(
-        frames=out, binary=binary, blend=full_blend, alphas=alphas, flows=flows_px, timings=timings
+        frames=out,
+        binary=binary,
+        blend=full_blend,
+        alphas=alphas,
+        flows=flows_px,
+        timings=timings,
+        times=times[np.argsort(order)],
     )

@@ -31,7 +31,9 @@ class MorphResult:
     frames: float32 (T, H, W) in [0, 1], the final dithered frames.
     binary: bool (T, H, W), the denoised labelling (equal to frames >= 0.5).
     blend: float32 (T, H, W), I_blend before the graph cut (made on first access).
-    alphas: float64 (T,), the transition value of each frame.
+    alphas: float64 (T,), the transition value of each frame (its area follows it).
+    times: float64 (T,), how far along the flows each frame's clusters are (= alphas
+        with pacing="linear").
     flows: the EMD result. timings: seconds per stage.
     """
 
@@ -43,6 +45,7 @@ class MorphResult:
         alphas: np.ndarray,
         flows: Flows | None = None,
         timings: dict[str, float] | None = None,
+        times: np.ndarray | None = None,
     ) -> None:
         self.frames = frames
         self.binary = binary
@@ -50,6 +53,7 @@ class MorphResult:
         self.alphas = alphas
         self.flows = flows
         self.timings = timings or {}
+        self.times = alphas if times is None else times
 
     @property
     def blend(self) -> np.ndarray:

@@ -178,3 +178,43 @@ def test_progress_is_reported_and_can_cancel():
 
     with pytest.raises(core.CancelledError):
         core.morph(s, d, 8, clusters=40, progress=stop_half_way)
+
+
+def test_linear_pacing_moves_the_clusters_at_constant_speed(ring):
+    s, d, _ = ring
+    m = _morph(s, d, pacing="linear")
+    assert np.array_equal(m.times, m.alphas)
+
+
+def test_even_pacing_keeps_the_ends_the_order_and_the_areas():
+    s, d = pairs()["3-8"].masks(N)
+    m = _morph(s, d)
+    assert m.times[0] == 0.0 and m.times[-1] == 1.0
+    assert np.all(np.diff(m.times) > 0)
+    assert not np.allclose(m.times, m.alphas)  # this pair has events to spread
+    assert np.abs(m.times - m.alphas).max() < 0.15  # re-timed, not re-ordered
+    assert q.area_error(m.binary, m.alphas, s, d) <= q.BOUNDS["area_error"]
+    assert q.ends_exact(m.binary, m.alphas, s, d)
+
+
+def test_even_pacing_evens_out_the_largest_step_where_a_neck_breaks():
+    # The walker's back foot parts from the front shin; with constant-speed transport
+    # that frame step jumps.
+    s, d = pairs()["walker"].masks(512)
+    linear = q.stability(core.morph(s, d, 24, pacing="linear").binary)
+    even = q.stability(core.morph(s, d, 24).binary)
+    assert even < 0.9 * linear
+
+
+def test_even_pacing_leaves_rigid_motion_at_constant_speed():
+    p = pairs()["slide-grow"]
+    s, d = p.masks(N)
+    m = _morph(s, d)
+    assert np.abs(m.times - m.alphas).max() < 0.01
+    assert q.rigid_iou(m.binary, m.alphas, lambda a: p.ideal(N, a)) >= 0.95
+
+
+def test_unknown_pacing_is_a_clear_error(ring):
+    s, d, _ = ring
+    with pytest.raises(ValueError, match="pacing must be one of 'even', 'linear'"):
+        _morph(s, d, pacing="fast")

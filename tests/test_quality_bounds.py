@@ -12,11 +12,9 @@ PAIRS = pairs()
 
 # Bounds we knowingly do not meet, each with the bound we do meet instead (see README,
 # "Quality"). A disk splitting in two must grow new edge: two half-disks have
-# ~1.6x the interpolated perimeter however clean they are. The walker's legs are
-# carried to their new pose, not blended in place: its largest step is 1.3x sdf_morph's.
+# ~1.6x the interpolated perimeter however clean they are.
 RELAXED = {
     ("disk-split", "perimeter_ratio"): 1.6,
-    ("walker", "stability"): 1.4,  # times sdf_morph's stability
 }
 
 
