@@ -16,7 +16,7 @@ import tempfile
 import time
 from pathlib import Path
 
-STAGES = ("fcm", "flows", "transport", "denoise", "dither")
+STAGES = ("fcm", "flows", "transport", "pacing", "denoise", "dither")
 SIZES = ((256, 24), (512, 24), (1024, 48))
 SHAPES = ("Hi-OK", "disk-split", "disk-annulus")
 # The targets of the core engine issue, checked and printed with each run.

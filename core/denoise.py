@@ -75,14 +75,16 @@ def graph_cut(
     strides = (h * w, w, 1)
     graph = maxflow.Graph[float](len(nodes), 3 * len(nodes))
     graph.add_nodes(len(nodes))
+    # Graph node of every voxel (-1: not in the band), for looking up neighbours.
+    node_of = np.full(t * h * w, -1, np.int32)
+    node_of[nodes] = np.arange(len(nodes), dtype=np.int32)
     for axis, weight in ((0, weight_t), (1, weight_xy), (2, weight_xy)):
         for step in (1, -1):
             ok = (coord[axis] + step >= 0) & (coord[axis] + step < size[axis])
             src = np.flatnonzero(ok)
             nb = nodes[src] + step * strides[axis]
-            pos = np.searchsorted(nodes, nb)
-            pos_c = np.minimum(pos, len(nodes) - 1)
-            inside = nodes[pos_c] == nb
+            pos_c = node_of[nb]
+            inside = pos_c >= 0
             if step == 1:
                 graph.add_edges(
                     src[inside].astype(np.int32),

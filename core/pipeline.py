@@ -56,8 +56,9 @@ class _Grid:
     """The working grid: the canvas in blocks of factor x factor pixels."""
 
     factor: int
-    shape: tuple[int, int]  # the canvas (H, W)
+    shape: tuple[int, int]  # the part of the canvas worked on (H, W)
     spacing: float  # cluster spacing on the canvas, pixels
+    origin: tuple[int, int] = (0, 0)  # where that part starts on the canvas
 
     @property
     def work_spacing(self) -> float:
@@ -92,12 +93,30 @@ class _Grid:
 
     def flows_to_canvas(self, flows: Flows) -> Flows:
         """The flows with cluster means in canvas pixels instead of working pixels."""
-        shift = (self.factor - 1) / 2
+        shift = (self.factor - 1) / 2 + np.asarray(self.origin, np.float64)
         return replace(
             flows,
             source_means=flows.source_means * self.factor + shift,
             target_means=flows.target_means * self.factor + shift,
         )
+
+
+class _Stopwatch:
+    """Seconds per stage: each `lap(name)` books the time since the previous lap."""
+
+    def __init__(self) -> None:
+        self.start = self.last = time.perf_counter()
+        self.timings: dict[str, float] = {}
+
+    def lap(self, stage: str) -> None:
+        now = time.perf_counter()
+        self.timings[stage] = now - self.last
+        self.last = now
+
+    def total(self) -> dict[str, float]:
+        """The laps and their sum (from the start)."""
+        self.timings["total"] = time.perf_counter() - self.start
+        return self.timings
 
 
 class CancelledError(Exception):
@@ -134,6 +153,23 @@ def _points(coverage: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return np.stack([ys, xs], axis=1).astype(np.float64), coverage[ys, xs].astype(np.float64)
 
 
+def _work_box(s: np.ndarray, d: np.ndarray, margin: float, factor: int) -> tuple[slice, slice]:
+    """The part of the canvas a morph can touch: both shapes' box plus `margin` pixels.
+
+    Mass moves along straight lines between the shapes, so it stays in their joint box;
+    only the blend's blur and the edge smoothing reach further. The box starts on a
+    multiple of the working grid's factor, so its blocks are the whole canvas's blocks.
+    """
+    both = s | d
+    out = []
+    for axis, n in enumerate(both.shape):
+        used = np.flatnonzero(both.any(axis=1 - axis))
+        lo = max(0, int(used[0] - margin)) // factor * factor
+        hi = min(n, int(np.ceil(used[-1] + 1 + margin)))
+        out.append(slice(lo, hi))
+    return out[0], out[1]
+
+
 def _blend_volume(
     fwd: Deposits,
     bwd: Deposits,
@@ -153,7 +189,10 @@ def _blend_volume(
         else:
             frame = blend_frame(fwd, bwd, float(a), cov_s.shape)
             if sigma * _ramp(float(a)) > 0:
-                frame = ndimage.gaussian_filter(frame, sigma * _ramp(float(a)), mode="constant")
+                # Three sigmas hold all but 0.3 % of the kernel, at 3/4 of the cost of four.
+                frame = ndimage.gaussian_filter(
+                    frame, sigma * _ramp(float(a)), mode="constant", truncate=3.0
+                )
             blend[i] = frame
         if report is not None:
             done = (i + 1) / len(times)
@@ -205,14 +244,17 @@ def _labelling(
     ends: np.ndarray,
     smoothness: float,
     passes: int = AREA_PASSES,
-) -> tuple[np.ndarray, np.ndarray]:
-    """The area-keeping graph-cut labelling of the volume, and each frame's threshold.
+    aim: np.ndarray | None = None,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The area-keeping graph-cut labelling of the volume, each frame's threshold, next aim.
 
     The Potts term trims or fills what the threshold alone would decide (thin parts,
     corners, gaps), so the area after a cut misses the target; further cuts aim past it
-    by the miss, and the cut whose worst frame is closest is kept.
+    by the miss, and the cut whose worst frame is closest is kept. aim: the areas the
+    first cut's thresholds aim at (default: the targets); the aim a further cut would
+    use is returned, so a later labelling of a similar volume can start from it.
     """
-    aim = areas.copy()
+    aim = areas.copy() if aim is None else aim.copy()
     best = None
     for _ in range(passes):
         thresholds = thresholds_for_area(vol, np.maximum(aim, 1))
@@ -229,10 +271,10 @@ def _labelling(
         worst = float(np.max(np.abs(miss) / areas[~fixed], initial=0.0))
         if best is None or worst < best[0]:
             best = (worst, labels, thresholds)
+        aim[~fixed] += miss
         if worst <= AREA_TOLERANCE:
             break
-        aim[~fixed] += miss
-    return best[1], best[2]
+    return best[1], best[2], aim
 
 
 def morph(
@@ -289,8 +331,7 @@ def morph(
         thread, so a UI can run the morph in a worker thread and poll a flag here.
     """
     report = _Progress(progress)
-    timings: dict[str, float] = {}
-    t0 = time.perf_counter()
+    clock = _Stopwatch()
     s = as_mask(source, "source")
     d = as_mask(target, "target")
     alphas = as_alphas(frames)
@@ -312,14 +353,20 @@ def morph(
             f"shape: use at most {fewest} clusters or a larger canvas"
         )
 
-    h, w = s.shape
-    length = float(max(h, w))
+    length = float(max(s.shape))
     spacing = float(np.sqrt(min(s.sum(), d.sum()) / clusters))
-    grid = _Grid(factor=max(1, round(spacing / WORK_SPACING)), shape=(h, w), spacing=spacing)
+    factor = max(1, round(spacing / WORK_SPACING))
+    # Everything is computed on the shapes' box: a title is often a small part of its
+    # canvas. The margin covers the blend's blur (4 sigma) and the edge smoothing.
+    rows, cols = _work_box(s, d, 4 * blur * spacing + 3 * factor + 2, factor)
+    full_s, full_d = s, d
+    s, d = s[rows, cols], d[rows, cols]
+    h, w = s.shape
+    grid = _Grid(factor, (h, w), spacing, (rows.start, cols.start))
     cov_s, cov_d = grid.down(s), grid.down(d)
     pts_s, wts_s = _points(cov_s)
     pts_d, wts_d = _points(cov_d)
-    t1 = time.perf_counter()
+    clock.lap("setup")
     # The two histograms are independent and their k-d tree queries release the GIL.
     with ThreadPoolExecutor(max_workers=2) as pool:
         jobs = [
@@ -327,8 +374,7 @@ def morph(
             for p, wt in ((pts_s, wts_s), (pts_d, wts_d))
         ]
         hist_s, hist_d = (j.result() for j in jobs)
-    t2 = time.perf_counter()
-    timings["fcm"] = t2 - t1
+    clock.lap("fcm")
     report(STAGES["fcm"])
 
     nor = enclosed_nor(cov_s >= 0.5, cov_d >= 0.5)
@@ -341,8 +387,7 @@ def morph(
         nor_weight,
         length / grid.factor,
     )
-    t3 = time.perf_counter()
-    timings["flows"] = t3 - t2
+    clock.lap("flows")
     report(STAGES["flows"])
 
     radius = BRANCH_RADIUS * grid.work_spacing if coherent else 0.0
@@ -374,19 +419,21 @@ def morph(
     areas = ((1.0 - a_sorted) * s.sum() + a_sorted * d.sum()) / grid.factor**2
     vol = _blend_volume(fwd, bwd, a_sorted, cov_s, cov_d, sigma, report)
     times = a_sorted
+    clock.lap("transport")
+    aim = None
     if pacing == "even":
         # A first, rough cut shows where the outline jumps; the frames are then moved
-        # along the flows to even it out, keeping the areas of their alphas.
-        first, _ = _labelling(vol, areas, fixed, ends, smoothness, passes=1)
+        # along the flows to even it out, keeping the areas of their alphas. The first
+        # cut's area misses tell the final cut where to aim.
+        first, _, aim = _labelling(vol, areas, fixed, ends, smoothness, passes=1)
         times = _even_times(first, a_sorted)
         if np.max(np.abs(times - a_sorted), initial=0.0) > PACING_MIN_SHIFT:
             vol = _blend_volume(fwd, bwd, times, cov_s, cov_d, sigma)
         else:
             times = a_sorted
-    t4 = time.perf_counter()
-    timings["transport"] = t4 - t3
+    clock.lap("pacing")
 
-    labels, thresholds = _labelling(vol, areas, fixed, ends, smoothness)
+    labels, thresholds, _ = _labelling(vol, areas, fixed, ends, smoothness, aim=aim)
     if min_feature > 0:
         smallest = min_feature * 0.5 * (s.sum() + d.sum()) / grid.factor**2
         labels = despeckle(labels, fixed, smallest)
@@ -400,32 +447,34 @@ def morph(
         # Where the cut overruled the blend, its edge is only known to a working pixel;
         # a little smoothing within each frame rounds that staircase off.
         field = ndimage.gaussian_filter(field, (0, EDGE_SMOOTHING, EDGE_SMOOTHING))
-    t5 = time.perf_counter()
-    timings["denoise"] = t5 - t4
+    clock.lap("denoise")
     report(STAGES["denoise"])
 
-    out = np.empty((len(alphas), h, w), np.float32)
+    out = np.zeros((len(alphas), *full_s.shape), np.float32)
     for j, i in enumerate(order):
         if fixed[j]:
-            out[i] = s if a_sorted[j] == 0.0 else d
+            out[i] = full_s if a_sorted[j] == 0.0 else full_d
             continue
         # The labelling decided cluster-scale shape on the working grid; its edges are
         # refined to canvas pixels from the (moved) blend.
         up = grid.up(field[j])
         inside = up > thresholds[j]
-        out[i] = dither_step.dither_frame(inside, up, thresholds[j]) if dither else inside
+        frame = dither_step.dither_frame(inside, up, thresholds[j]) if dither else inside
+        out[i, rows, cols] = frame
         report(STAGES["denoise"] + (1.0 - STAGES["denoise"]) * (j + 1) / len(order))
     binary = out >= 0.5
-    t6 = time.perf_counter()
-    timings["dither"] = t6 - t5
-    timings["total"] = t6 - t0
+    clock.lap("dither")
+    timings = clock.total()
     report(1.0)
 
     def full_blend() -> np.ndarray:
-        full = np.empty((len(alphas), h, w), np.float32)
+        full = np.zeros((len(alphas), *full_s.shape), np.float32)
         for j, i in enumerate(order):
             a = a_sorted[j]
-            full[i] = s if a == 0.0 else d if a == 1.0 else grid.up(vol[j])
+            if a == 0.0 or a == 1.0:
+                full[i] = full_s if a == 0.0 else full_d
+            else:
+                full[i, rows, cols] = grid.up(vol[j])
         return full
 
     flows_px = grid.flows_to_canvas(flows)
