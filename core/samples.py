@@ -112,6 +112,14 @@ def two_disks(size: Size, r: float = 0.106, gap: float = 0.72) -> np.ndarray:
     return _in_disk(y, x, (0.5, 0.5 - gap / 2), r) | _in_disk(y, x, (0.5, 0.5 + gap / 2), r)
 
 
+def pinched_disks(size: Size) -> np.ndarray:
+    """Two disks close together, each overlapping the centred split source: the near split.
+
+    The disk can pinch in two where it stands, so the morph needs no long move.
+    """
+    return two_disks(size, gap=0.24)
+
+
 def split_disk(size: Size) -> np.ndarray:
     """The centred source disk of the split pair: the area of `two_disks`, touching neither."""
     return disk(size, 0.15)
@@ -273,6 +281,11 @@ def pairs() -> dict[str, Pair]:
             "disk-split",
             "disk -> two distant disks (1 piece -> 2)",
             lambda s: (split_disk(s), two_disks(s)),
+        ),
+        Pair(
+            "disk-pinch",
+            "disk -> two touching-close disks (1 piece -> 2, pinching in place)",
+            lambda s: (split_disk(s), pinched_disks(s)),
         ),
         Pair(
             "slide",
