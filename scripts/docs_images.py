@@ -20,8 +20,15 @@ from core.imaging import contact_sheet, require_pillow, save_png  # noqa: E402
 from core.samples import pairs  # noqa: E402
 
 DOCS = ROOT / "docs"
-# The paper's steps alone: no coherent motion, blur, despeckle or enclosed-NOR cost.
-LITERAL = {"coherent": False, "blur": 0.0, "min_feature": 0.0, "smoothness": 1.0, "nor_weight": 0.0}
+# The paper's steps alone: no coherent motion, blur, despeckle, enclosed-NOR cost or pacing.
+LITERAL = {
+    "coherent": False,
+    "blur": 0.0,
+    "min_feature": 0.0,
+    "smoothness": 1.0,
+    "nor_weight": 0.0,
+    "pacing": "linear",
+}
 CASES = (
     ("disk-annulus", "disk > annulus"),
     ("disk-3holes", "disk > 3 holes"),
