@@ -10,7 +10,7 @@ import bpy
 from . import sequencer, transition
 from .operators import user_error
 from .runner import MorphTask
-from .settings import Settings
+from .settings import PACING_HELP, PACINGS, Settings, pacing_id
 
 COMMAND = "emm"
 _handle = None
@@ -33,6 +33,7 @@ def _parser() -> argparse.ArgumentParser:
     bake.add_argument("--nor-weight", type=float)
     bake.add_argument("--smoothness", type=float)
     bake.add_argument("--seed", type=int)
+    bake.add_argument("--pacing", choices=PACINGS, help=PACING_HELP)
     bake.add_argument(
         "--easing", choices=["LINEAR", "EASE_IN", "EASE_OUT", "EASE_IN_OUT", "BEZIER"]
     )
@@ -57,6 +58,7 @@ def _bake_settings(args) -> Settings:
         "nor_weight": args.nor_weight,
         "smoothness": args.smoothness,
         "seed": args.seed,
+        "pacing": pacing_id(args.pacing) if args.pacing else None,
         "easing": args.easing,
         "shader": args.shader,
         "output_dir": args.output,

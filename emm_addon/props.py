@@ -89,6 +89,23 @@ def seed_property() -> IntProperty:
     )
 
 
+def pacing_property() -> EnumProperty:
+    """How the frames are timed along the flows."""
+    return EnumProperty(
+        name="Pacing",
+        default=Settings.pacing,
+        items=[
+            (
+                "EVEN",
+                "Even",
+                "Even steps: the shape changes by about as much every frame (a letter's hole "
+                "opening does not jump)",
+            ),
+            ("LINEAR", "Linear", "Constant speed along the flows, as in the paper"),
+        ],
+    )
+
+
 def output_dir_property() -> StringProperty:
     """Where the frame folders go."""
     return StringProperty(
@@ -149,6 +166,7 @@ class EMM_PG_settings(bpy.types.PropertyGroup):
     smoothness: smoothness_property()
     dither: dither_property()
     seed: seed_property()
+    pacing: pacing_property()
     use_object_colors: BoolProperty(
         name="Object Colours",
         default=True,

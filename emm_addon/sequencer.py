@@ -32,11 +32,12 @@ from .props import (
     easing_property,
     nor_weight_property,
     output_dir_property,
+    pacing_property,
     seed_property,
     smoothness_property,
 )
 from .runner import MorphJob, MorphTask
-from .settings import Settings
+from .settings import PACING_HELP, PACINGS, Settings, pacing_id
 from .transition import InputError, frames_folder
 
 MAX_CHANNEL = 128
@@ -50,8 +51,11 @@ SETTING_NAMES = (
     "smoothness",
     "dither",
     "seed",
+    "pacing",
     "output_dir",
 )
+# Those of them that core.morph takes (through Settings.morph_options).
+MORPH_NAMES = ("clusters", "nor_weight", "smoothness", "dither", "seed", "pacing")
 
 
 class EMM_PG_hidden(bpy.types.PropertyGroup):
@@ -82,6 +86,7 @@ class EMM_PG_sequencer(bpy.types.PropertyGroup):
     smoothness: smoothness_property()
     dither: dither_property()
     seed: seed_property()
+    pacing: pacing_property()
     output_dir: output_dir_property()
     # Set on results only.
     is_result: BoolProperty(default=False, options={"HIDDEN"})
@@ -265,9 +270,7 @@ def plan(context, first, second, values: dict, name: str = "", result=None) -> P
     if not name:
         name = unique_name(scene, f"{first.name}_to_{second.name}")
     folder, folder_path, warning = frames_folder(Settings(output_dir=values["output_dir"]), name)
-    options = Settings(
-        **{k: values[k] for k in ("clusters", "nor_weight", "smoothness", "dither", "seed")}
-    ).morph_options()
+    options = Settings(**{k: values[k] for k in MORPH_NAMES}).morph_options()
     box = crop.frame_box(a.mask, b.mask)
     job = MorphJob(
         source=box.take(a.mask),
@@ -619,6 +622,7 @@ def draw_settings(layout, pg) -> None:
     col.prop(pg, "nor_weight")
     col.prop(pg, "smoothness")
     col.prop(pg, "dither")
+    col.prop(pg, "pacing")
     col.prop(pg, "seed")
     layout.prop(pg, "output_dir")
 
@@ -718,6 +722,7 @@ def add_cli_parser(sub) -> None:
     p.add_argument("--nor-weight", type=float)
     p.add_argument("--smoothness", type=float)
     p.add_argument("--seed", type=int)
+    p.add_argument("--pacing", choices=PACINGS, help=PACING_HELP)
     p.add_argument("--easing", choices=list(easing.EASINGS))
     p.add_argument("--output", help="folder for the frames (default //emm/)")
     p.add_argument("--no-save", action="store_true", help="do not save the .blend after")
@@ -733,6 +738,7 @@ def run_cli(args, progress=None) -> int:
         "nor_weight": args.nor_weight,
         "smoothness": args.smoothness,
         "seed": args.seed,
+        "pacing": pacing_id(args.pacing) if args.pacing else None,
         "easing": args.easing,
         "output_dir": args.output,
     }

@@ -6,10 +6,23 @@ import inspect
 from dataclasses import dataclass, fields
 
 from .. import core
+from ..core import pipeline
 
 DEFAULT_OUTPUT = "//emm/"
 # The morph's own defaults, so the add-on follows the library when it is retuned.
 _MORPH = inspect.signature(core.morph).parameters
+PACINGS = pipeline.PACINGS  # core's names ('even', 'linear'), as the command line takes them
+PACING_HELP = (
+    "even: the shape changes by about as much every frame (default); linear: constant "
+    "speed along the flows, as in the paper"
+)
+
+
+def pacing_id(pacing: str) -> str:
+    """The enum identifier of core.morph's `pacing` ('even' -> 'EVEN')."""
+    # core names its pacings in lower case, Blender enum identifiers are upper case; the
+    # add-on keeps identifiers and morph_options() turns them back into core's names.
+    return pacing.upper()
 
 
 @dataclass
@@ -26,6 +39,7 @@ class Settings:
     smoothness: float = _MORPH["smoothness"].default
     dither: bool = _MORPH["dither"].default
     seed: int = _MORPH["seed"].default
+    pacing: str = pacing_id(_MORPH["pacing"].default)  # or 'LINEAR'
     use_object_colors: bool = True
     source_color: tuple[float, float, float] = (1.0, 1.0, 1.0)
     target_color: tuple[float, float, float] = (1.0, 1.0, 1.0)
@@ -55,4 +69,5 @@ class Settings:
             smoothness=self.smoothness,
             dither=self.dither,
             seed=self.seed,
+            pacing=self.pacing.lower(),
         )

@@ -27,6 +27,7 @@ def draw_settings(layout, pg, with_objects: bool) -> None:
     col.prop(pg, "nor_weight")
     col.prop(pg, "smoothness")
     col.prop(pg, "dither")
+    col.prop(pg, "pacing")
     col.prop(pg, "seed")
     col = layout.column(align=True)
     col.prop(pg, "shader")

@@ -21,17 +21,20 @@ out["unsaved_objects"] = len(bpy.data.objects)
 bpy.ops.wm.save_as_mainfile(filepath=str(tmp / "cli.blend"))
 fast = ["--resolution", "128", "--clusters", "60"]
 out["bake"] = cli.execute(["bake", "--source", "Title1", "--target", "Title2", "--start", "3",
-                           "--length", "8", *fast])
+                           "--length", "8", "--pacing", "linear", *fast])
 out["missing"] = cli.execute(["bake", "--source", "Nope", "--target", "Title2", *fast])
 out["bad_length"] = cli.execute(["bake", "--source", "Title1", "--target", "Title2",
                                  "--length", "1", *fast])
 out["usage"] = cli.execute(["bake", "--source", "Title1"])
+out["bad_pacing"] = cli.execute(["bake", "--source", "Title1", "--target", "Title2",
+                                 "--pacing", "EVEN", *fast])
 out["help"] = cli.execute(["--help"])
 # What was saved is what a render farm opens.
 bpy.ops.wm.open_mainfile(filepath=str(tmp / "cli.blend"))
 plane = bpy.data.objects.get("Title1_to_Title2")
 out["saved_result"] = None if plane is None else [plane.emm.start, plane.emm.length,
-                                                   plane.emm.resolution, plane.emm.clusters]
+                                                   plane.emm.resolution, plane.emm.clusters,
+                                                   plane.emm.pacing]
 out["rebake"] = cli.execute(["rebake", "--result", "Title1_to_Title2", "--no-save"])
 out["rebake_missing"] = cli.execute(["rebake", "--result", "Title1", "--no-save"])
 out["files"] = len(list((tmp / "emm" / "Title1_to_Title2").iterdir()))
@@ -49,7 +52,8 @@ def test_command_handler(blender):
     assert r["missing"] == 1 and "no object named 'Nope'" in out
     assert r["bad_length"] == 1 and "length must be between 2 and 1000" in out
     assert r["usage"] == 2 and r["help"] == 0
-    assert r["saved_result"] == [3, 8, 128, 60]
+    assert r["bad_pacing"] == 2 and "invalid choice: 'EVEN'" in blender.stderr
+    assert r["saved_result"] == [3, 8, 128, 60, "LINEAR"]
     assert r["rebake"] == 0 and r["rebake_missing"] == 1
     assert r["files"] == 8
 

@@ -572,6 +572,7 @@ def test_operators_flags_menus_and_panels(life):
     assert life["sequencer_scene"] == ["Scene", "Other"]
     for case in ("panel_new", "panel_result"):
         assert life[case] and all(ok for _kind, _name, ok in life[case]), life[case]
+        assert "pacing" in {name for _kind, name, _ok in life[case]}
     ops = [name for kind, name, _ok in life["panel_result"] if kind == "operator"]
     assert ops == ["emm.sequencer_rebake", "emm.sequencer_remove", "emm.sequencer_morph"]
     assert ["label", "Title1 \u2192 Title2", True] in life["panel_result"]
@@ -792,10 +793,15 @@ REBAKE = (
 from emm_src.emm_addon import cli
 bpy.ops.wm.open_mainfile(filepath=str(tmp / "farm.blend"))
 cut = compat.all_strips(bpy.context.scene)["Cut"]
-before = cut.emm.easing
-rc = cli.execute(["sequencer", "--rebake", "Cut", "--easing", "EASE_IN"])
+before = [cut.emm.easing, cut.emm.pacing]
+rc = cli.execute(["sequencer", "--rebake", "Cut", "--easing", "EASE_IN", "--pacing", "linear"])
 cut = compat.all_strips(bpy.context.scene)["Cut"]
-emit({"rc": rc, "easing": [before, cut.emm.easing],
+options = sequencer.plan_rebake(bpy.context, cut).job.morph_options
+# A morph strip made before pacing existed holds no value for it: it re-bakes even.
+cut.emm.property_unset("pacing")
+old = sequencer.plan_rebake(bpy.context, cut).job.morph_options
+emit({"rc": rc, "easing": [before[0], cut.emm.easing], "pacing": [before[1], options["pacing"]],
+      "old_pacing": [cut.emm.pacing, old["pacing"]],
       "files": len(list(Path(bpy.path.abspath(cut.directory)).iterdir()))})
 """
 )
@@ -838,7 +844,13 @@ def test_command_line_morph_then_a_plain_blender_renders_it(blender):
     assert 0.7 < red < 0.95 and green < 0.05 and 0.5 < blue < 0.8
     # Re-bake the saved edit from the command line, with an option.
     r = blender(REBAKE, name="rebake_cli")
-    assert r == {"rc": 0, "easing": ["LINEAR", "EASE_IN"], "files": 8}
+    assert r == {
+        "rc": 0,
+        "easing": ["LINEAR", "EASE_IN"],
+        "pacing": ["EVEN", "linear"],
+        "old_pacing": ["EVEN", "even"],
+        "files": 8,
+    }
     assert "emm: saved" in blender.stdout
 
 

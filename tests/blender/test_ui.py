@@ -49,6 +49,7 @@ def test_panels_draw_real_settings(blender):
         "nor_weight",
         "smoothness",
         "dither",
+        "pacing",
         "seed",
         "shader",
         "output_dir",
@@ -71,12 +72,13 @@ load_addon()
 import inspect
 from emm_src import core
 morph = inspect.signature(core.morph).parameters
-keys = ("clusters", "nor_weight", "smoothness", "dither", "seed")
-out = {"core": {k: morph[k].default for k in keys}}
+keys = ("clusters", "nor_weight", "smoothness", "dither", "seed", "pacing")
+out = {"core": {k: morph[k].default for k in keys}, "pacings": list(core.pipeline.PACINGS)}
 scene = bpy.context.scene
 for pg in ("emm_settings", "emm_sequencer"):
     props = getattr(scene, pg).bl_rna.properties
     out[pg] = {k: props[k].default for k in keys}
+    out[pg]["pacing_items"] = [i.identifier for i in props["pacing"].enum_items]
 emit(out)
 """
 
@@ -85,4 +87,8 @@ def test_both_transitions_default_to_the_librarys_settings(blender):
     r = blender(DEFAULTS, name="defaults")
     for pg in ("emm_settings", "emm_sequencer"):
         for key, value in r["core"].items():
+            if key == "pacing":  # core's 'even' is the enum item 'EVEN'
+                value = value.upper()
             assert r[pg][key] == pytest.approx(value), (pg, key)
+        # Every pacing of the library, and no other, is offered.
+        assert r[pg]["pacing_items"] == [p.upper() for p in r["pacings"]]
