@@ -45,8 +45,11 @@ test-blender42: setup42
 bench: setup
 	$(PY) -m core.bench
 
+# Every title-grade metric, EMM next to sdf_morph, at 256 px (with sheets) and 1024 px;
+# fails if a bound breaks beyond the known miss (core.quality.KNOWN_MISSES).
 quality: setup
 	$(PY) -m core.quality --out out/quality
+	$(PY) -m core.quality --size 1024 --no-sheets --out out/quality-1024
 
 lint: setup
 	$(VENV)/bin/ruff check .

@@ -20,6 +20,7 @@ from pathlib import Path
 import numpy as np
 
 from .imaging import contact_sheet, require_pillow, save_png, to_uint8
+from .pipeline import PACINGS
 
 
 class CliError(Exception):
@@ -123,6 +124,11 @@ def parser() -> argparse.ArgumentParser:
         help="lambda_NOR, the cost of crossing the space outside both shapes",
     )
     morph.add_argument("--smoothness", type=float, help="Potts weight of the graph cut")
+    morph.add_argument(
+        "--pacing",
+        choices=PACINGS,
+        help="even: re-time frames so the outline moves evenly (default); linear: the paper's",
+    )
     morph.add_argument("--seed", type=int, help="FCM seed (same seed, same frames)")
     return ap
 
@@ -131,7 +137,8 @@ def run(args: argparse.Namespace) -> str:
     """Do what the parsed arguments say; return the summary line. Raises CliError."""
     from . import morph, sdf_morph
 
-    settings = {k: getattr(args, k) for k in ("clusters", "nor_weight", "smoothness", "seed")}
+    names = ("clusters", "nor_weight", "smoothness", "pacing", "seed")
+    settings = {k: getattr(args, k) for k in names}
     settings = {k: v for k, v in settings.items() if v is not None}
     if args.sdf and settings:
         names = ", ".join("--" + k.replace("_", "-") for k in settings)

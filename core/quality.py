@@ -50,6 +50,13 @@ BOUNDS = {
 }
 
 
+# The one bound EMM does not meet, and the figure it is held to instead. A disk torn in
+# two distant halves: the halves move apart at constant speed from the first frame, and
+# two pieces of half the area have at least sqrt(2) times the disk's perimeter, which
+# the bound allows only from alpha 0.55 (see `isoperimetric_floor` and the README).
+KNOWN_MISSES = {("disk-split", "perimeter_ratio"): 1.6}
+
+
 def as_masks(frames: np.ndarray) -> np.ndarray:
     """Frames as a bool (T, H, W) stack: bool kept, numbers inside where > 0.5."""
     f = np.asarray(frames)
@@ -288,6 +295,11 @@ def perimeter_ratio(
     lin = (1 - a) * perimeter(source) + a * perimeter(target)
     per = np.array([perimeter(m) for m in as_masks(frames)])
     return float(np.max(per / lin))
+
+
+def isoperimetric_floor(mask: np.ndarray) -> float:
+    """The least perimeter any shape with this mask's piece areas can have: sum 2 sqrt(pi a)."""
+    return float(2.0 * np.sqrt(np.pi * piece_sizes(mask)).sum())
 
 
 def iou(a: np.ndarray, b: np.ndarray) -> float:
@@ -594,14 +606,34 @@ def main(argv: list[str] | None = None) -> int:
         "repeats collapsed."
     )
     print(format_table(rows))
+    unexpected = []
     for method in ("emm", "sdf"):
         base = {n: r["sdf"] for n, r in everything.items()} if method == "emm" else {}
         broken = {n: failures(r[method], base.get(n)) for n, r in everything.items()}
         total = sum(len(b) for b in broken.values())
         clean = sum(not b for b in broken.values())
         print(f"{method}: {clean}/{len(broken)} pairs within every bound, {total} bounds broken")
+        if method == "emm" and not args.set:
+            unexpected = unexpected_failures(everything, broken)
     (out / "metrics.json").write_text(json.dumps(everything, indent=1))
-    return 0
+    for line in unexpected:
+        print(f"FAILED: {line}")
+    return 1 if unexpected else 0
+
+
+def unexpected_failures(everything: dict, broken: dict[str, dict[str, str]]) -> list[str]:
+    """EMM's broken bounds beyond KNOWN_MISSES, and known misses beyond their held figure."""
+    out = []
+    for name, bad in broken.items():
+        for key, message in bad.items():
+            held = KNOWN_MISSES.get((name, key))
+            if held is None:
+                out.append(f"{name}: {message}")
+            elif everything[name]["emm"][key] > held:
+                out.append(f"{name}: {key} beyond even the held {held:g}")
+            else:
+                print(f"known miss: {name}: {message} (held to {held:g}; see README, Quality)")
+    return out
 
 
 if __name__ == "__main__":

@@ -147,6 +147,19 @@ def test_core_value_errors_are_one_line(tmp_path, pngs):
     assert not (tmp_path / "o").exists()
 
 
+def test_pacing_is_passed_to_the_morph(tmp_path, pngs):
+    runs = {}
+    for pacing in ("even", "linear"):
+        r = cli(*pngs, "-o", tmp_path / pacing, "--frames", "6", "--pacing", pacing)
+        assert r.returncode == 0, r.stderr
+        runs[pacing] = np.stack([read(p) for p in sorted((tmp_path / pacing).glob("*.png"))])
+    assert np.array_equal(runs["even"][[0, -1]], runs["linear"][[0, -1]])
+    assert not np.array_equal(runs["even"], runs["linear"])
+    bad = cli(*pngs, "-o", tmp_path / "o", "--pacing", "fast")
+    assert bad.returncode == 2 and "Traceback" not in bad.stderr
+    assert "--pacing: invalid choice: 'fast'" in bad.stderr and not (tmp_path / "o").exists()
+
+
 def test_bad_arguments_exit_2(tmp_path, pngs):
     r = cli(*pngs)  # no -o
     assert r.returncode == 2 and "Traceback" not in r.stderr and "-o" in r.stderr

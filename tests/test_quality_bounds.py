@@ -10,13 +10,6 @@ SIZE = 256
 FRAMES = 24
 PAIRS = pairs()
 
-# Bounds we knowingly do not meet, each with the bound we do meet instead (see README,
-# "Quality"). A disk splitting in two must grow new edge: two half-disks have
-# ~1.6x the interpolated perimeter however clean they are.
-RELAXED = {
-    ("disk-split", "perimeter_ratio"): 1.6,
-}
-
 
 @pytest.fixture(scope="module", params=list(PAIRS))
 def measured(request):
@@ -32,7 +25,7 @@ def measured(request):
 def test_title_grade_bounds(measured):
     name, emm, sdf = measured
     broken = q.failures(emm, sdf)
-    for (pair, key), limit in RELAXED.items():
+    for (pair, key), limit in q.KNOWN_MISSES.items():
         if pair == name and key in broken:
             value = emm[key] / (sdf[key] if key == "stability" else 1.0)
             assert value <= limit, f"{name}: {key} {value:.3f} beyond even the relaxed {limit}"
@@ -51,3 +44,20 @@ def test_rigid_motion_pairs_are_judged():
     # The rigid-motion bound only means something if the set has rigid pairs.
     assert sum(p.ideal is not None for p in PAIRS.values()) >= 2
     assert len(PAIRS) >= 14
+
+
+def test_the_distant_split_cannot_meet_the_perimeter_bound_once_torn():
+    # Why its perimeter is a known miss: every frame of ours in two pieces has pieces
+    # whose areas alone need more edge than the bound allows (isoperimetric inequality).
+    s, d = PAIRS["disk-split"].masks(SIZE)
+    m = core.morph(s, d, FRAMES)
+    lin = (1 - m.alphas) * q.perimeter(s) + m.alphas * q.perimeter(d)
+    torn = [i for i in range(1, FRAMES - 1) if len(q.piece_sizes(m.binary[i])) == 2]
+    assert torn and torn[0] <= 2  # the halves part at once: their mass moves from frame 1
+    first = torn[0]
+    assert q.isoperimetric_floor(m.binary[first]) > q.BOUNDS["perimeter_ratio"] * lin[first]
+
+
+def test_isoperimetric_floor_of_a_disk_is_its_perimeter():
+    disk = PAIRS["disk-pinch"].masks(512)[0]
+    assert q.isoperimetric_floor(disk) == pytest.approx(q.perimeter(disk), rel=0.02)
