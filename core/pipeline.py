@@ -124,7 +124,7 @@ class CancelledError(Exception):
 
 
 # Fraction of the work done at the end of each stage, for progress reports.
-STAGES = {"fcm": 0.1, "flows": 0.15, "transport": 0.5, "denoise": 0.75}
+STAGES = {"fcm": 0.1, "flows": 0.15, "transport": 0.35, "pacing": 0.55, "denoise": 0.75}
 
 
 class _Progress:
@@ -177,9 +177,13 @@ def _blend_volume(
     cov_s: np.ndarray,
     cov_d: np.ndarray,
     sigma: float,
-    report: _Progress | None = None,
+    report: _Progress,
+    stages: tuple[str, str] = ("flows", "transport"),
 ) -> np.ndarray:
-    """I_blend at every transport time on the working grid, smoothed by sigma ramped over it."""
+    """I_blend at every transport time on the working grid, smoothed by sigma ramped over it.
+
+    Progress is reported from the end of the first of `stages` to the end of the second.
+    """
     blend = np.empty((len(times), *cov_s.shape), np.float32)
     for i, a in enumerate(times):
         if a == 0.0:
@@ -194,9 +198,8 @@ def _blend_volume(
                     frame, sigma * _ramp(float(a)), mode="constant", truncate=3.0
                 )
             blend[i] = frame
-        if report is not None:
-            done = (i + 1) / len(times)
-            report(STAGES["flows"] + (STAGES["transport"] - STAGES["flows"]) * done)
+        lo, hi = STAGES[stages[0]], STAGES[stages[1]]
+        report(lo + (hi - lo) * (i + 1) / len(times))
     return blend
 
 
@@ -428,9 +431,12 @@ def morph(
         first, _, aim = _labelling(vol, areas, fixed, ends, smoothness, passes=1)
         times = _even_times(first, a_sorted)
         if np.max(np.abs(times - a_sorted), initial=0.0) > PACING_MIN_SHIFT:
-            vol = _blend_volume(fwd, bwd, times, cov_s, cov_d, sigma)
+            vol = _blend_volume(
+                fwd, bwd, times, cov_s, cov_d, sigma, report, ("transport", "pacing")
+            )
         else:
             times = a_sorted
+    report(STAGES["pacing"])
     clock.lap("pacing")
 
     labels, thresholds, _ = _labelling(vol, areas, fixed, ends, smoothness, aim=aim)
