@@ -5,9 +5,9 @@ Makihara & Yagi, "Earth Mover's Morphing" (ACCV 2010); ``sdf_morph`` is the
 signed-distance baseline it is compared with.
 """
 
-from .pipeline import CancelledError, morph
+from .pipeline import PACINGS, CancelledError, morph
 from .result import Flows, MorphResult
 from .sdf import sdf_morph
 
-__all__ = ["CancelledError", "Flows", "MorphResult", "morph", "sdf_morph"]
+__all__ = ["PACINGS", "CancelledError", "Flows", "MorphResult", "morph", "sdf_morph"]
 __version__ = "0.1.0"

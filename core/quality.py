@@ -606,7 +606,7 @@ def main(argv: list[str] | None = None) -> int:
         "repeats collapsed."
     )
     print(format_table(rows))
-    unexpected = []
+    unexpected, known = [], []
     for method in ("emm", "sdf"):
         base = {n: r["sdf"] for n, r in everything.items()} if method == "emm" else {}
         broken = {n: failures(r[method], base.get(n)) for n, r in everything.items()}
@@ -614,26 +614,30 @@ def main(argv: list[str] | None = None) -> int:
         clean = sum(not b for b in broken.values())
         print(f"{method}: {clean}/{len(broken)} pairs within every bound, {total} bounds broken")
         if method == "emm" and not args.set:
-            unexpected = unexpected_failures(everything, broken)
+            unexpected, known = unexpected_failures(everything, broken)
     (out / "metrics.json").write_text(json.dumps(everything, indent=1))
+    for line in known:
+        print(f"known miss: {line} (see README, Quality)")
     for line in unexpected:
         print(f"FAILED: {line}")
     return 1 if unexpected else 0
 
 
-def unexpected_failures(everything: dict, broken: dict[str, dict[str, str]]) -> list[str]:
-    """EMM's broken bounds beyond KNOWN_MISSES, and known misses beyond their held figure."""
-    out = []
+def unexpected_failures(
+    everything: dict, broken: dict[str, dict[str, str]]
+) -> tuple[list[str], list[str]]:
+    """EMM's broken bounds beyond KNOWN_MISSES (or beyond their held figure), and the rest."""
+    unexpected, known = [], []
     for name, bad in broken.items():
         for key, message in bad.items():
             held = KNOWN_MISSES.get((name, key))
             if held is None:
-                out.append(f"{name}: {message}")
+                unexpected.append(f"{name}: {message}")
             elif everything[name]["emm"][key] > held:
-                out.append(f"{name}: {key} beyond even the held {held:g}")
+                unexpected.append(f"{name}: {key} beyond even the held {held:g}")
             else:
-                print(f"known miss: {name}: {message} (held to {held:g}; see README, Quality)")
-    return out
+                known.append(f"{name}: {message}, held to {held:g}")
+    return unexpected, known
 
 
 if __name__ == "__main__":

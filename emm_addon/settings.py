@@ -6,12 +6,11 @@ import inspect
 from dataclasses import dataclass, fields
 
 from .. import core
-from ..core import pipeline
 
 DEFAULT_OUTPUT = "//emm/"
 # The morph's own defaults, so the add-on follows the library when it is retuned.
 _MORPH = inspect.signature(core.morph).parameters
-PACINGS = pipeline.PACINGS  # core's names ('even', 'linear'), as the command line takes them
+PACINGS = core.PACINGS  # core's names ('even', 'linear'), as the command line takes them
 PACING_HELP = (
     "even: the shape changes by about as much every frame (default); linear: constant "
     "speed along the flows, as in the paper"
