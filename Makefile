@@ -43,13 +43,13 @@ test-blender42: setup42
 	$(PY42) -m pytest -q -m blender
 
 bench: setup
-	$(PY) -m core.bench
+	$(PY) -m tools.bench
 
 # Every title-grade metric, EMM next to sdf_morph, at 256 px (with sheets) and 1024 px;
-# fails if a bound breaks beyond the known miss (core.quality.KNOWN_MISSES).
+# fails if a bound breaks beyond the known miss (tools.quality.KNOWN_MISSES).
 quality: setup
-	$(PY) -m core.quality --out out/quality
-	$(PY) -m core.quality --size 1024 --no-sheets --out out/quality-1024
+	$(PY) -m tools.quality --out out/quality
+	$(PY) -m tools.quality --size 1024 --no-sheets --out out/quality-1024
 
 lint: setup
 	$(VENV)/bin/ruff check .

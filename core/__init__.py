@@ -5,7 +5,8 @@ Makihara & Yagi, "Earth Mover's Morphing" (ACCV 2010); ``sdf_morph`` is the
 signed-distance baseline it is compared with.
 """
 
-from .pipeline import PACINGS, CancelledError, morph
+from .pipeline import PACINGS, morph
+from .progress import CancelledError
 from .result import Flows, MorphResult
 from .sdf import sdf_morph
 

@@ -5,16 +5,7 @@ from __future__ import annotations
 import numpy as np
 from scipy import ndimage
 
-EIGHT = np.ones((3, 3), bool)
-FOUR = ndimage.generate_binary_structure(2, 1)
-
-
-def _tube(structure: np.ndarray) -> np.ndarray:
-    """A (t, y, x) structure: `structure` within a frame, the same pixel across frames."""
-    out = np.zeros((3, 3, 3), bool)
-    out[1] = structure
-    out[0, 1, 1] = out[2, 1, 1] = True
-    return out
+from .topology import EIGHT, FOUR, holes, near, pieces, tube
 
 
 def _small_parts(
@@ -35,7 +26,7 @@ def _flip_short_lived(
     volume: np.ndarray, candidate: np.ndarray, structure: np.ndarray
 ) -> np.ndarray:
     """Space-time components of candidates that never touch a non-candidate of the same set."""
-    labels, n = ndimage.label(candidate, _tube(structure))
+    labels, n = ndimage.label(candidate, tube(structure))
     if n == 0:
         return np.zeros_like(candidate)
     keep = np.zeros(n + 1, bool)
@@ -46,18 +37,6 @@ def _flip_short_lived(
         keep[np.unique(labels[lo][joined])] = True
     keep[0] = True
     return ~keep[labels]
-
-
-def enclosed(mask: np.ndarray) -> np.ndarray:
-    """The holes of a mask: background not 4-connected to the canvas border."""
-    labels, n = ndimage.label(~mask, FOUR)
-    if n == 0:
-        return np.zeros_like(mask)
-    border = np.zeros(n + 1, bool)
-    for edge in (labels[0], labels[-1], labels[:, 0], labels[:, -1]):
-        border[edge] = True
-    border[0] = True
-    return ~border[labels]
 
 
 def despeckle(binary: np.ndarray, fixed: np.ndarray, min_size: float) -> np.ndarray:
@@ -72,14 +51,14 @@ def despeckle(binary: np.ndarray, fixed: np.ndarray, min_size: float) -> np.ndar
     free = ~fixed
     specks = _flip_short_lived(out, _small_parts(out, free, EIGHT, min_size), EIGHT)
     out[specks] = False
-    holes = np.zeros_like(out)
+    enclosed = np.zeros_like(out)
     for t in np.flatnonzero(free):
-        holes[t] = enclosed(out[t])
+        enclosed[t] = holes(out[t])
     # Holes are 4-connected (the dual of 8-connected pieces) and followed through hole
     # pixels only: a notch that pinches off into a small hole that then closes is a
     # pinhole for as long as it is enclosed.
-    small = _small_parts(holes, free, FOUR, min_size)
-    pin = _flip_short_lived(holes, small, FOUR)
+    small = _small_parts(enclosed, free, FOUR, min_size)
+    pin = _flip_short_lived(enclosed, small, FOUR)
     out[pin] = True
     return out
 
@@ -94,16 +73,14 @@ def remove_popups(
     in the next frame, against the frame as it now is.
     """
     out = binary.copy()
-    disk = ndimage.iterate_structure(FOUR, max(1, radius))
     for t in range(1, len(out)):
         if fixed[t] or not out[t - 1].any():
             continue
-        labels, n = ndimage.label(out[t], EIGHT)
+        labels, n = pieces(out[t])
         if n < 2:
             continue
-        near = ndimage.binary_dilation(out[t - 1], disk)
         touching = np.zeros(n + 1, bool)
-        touching[np.unique(labels[near])] = True
+        touching[np.unique(labels[near(out[t - 1], radius)])] = True
         small = np.bincount(labels.ravel(), minlength=n + 1) <= max_size
         drop = ~touching & small
         drop[0] = False

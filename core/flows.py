@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 import ot
-from scipy import ndimage
 
 from .result import Flows
+from .topology import holes
 
 # Points sampled along each segment to measure how much of it lies in the NOR region.
 NOR_SAMPLES = 48
@@ -35,8 +35,7 @@ def enclosed_nor(source: np.ndarray, target: np.ndarray) -> np.ndarray:
     that reaches the canvas border is the way between separate shapes: a translation
     or a split must cross it, so it is not charged.
     """
-    union = source | target
-    return ndimage.binary_fill_holes(union) & ~union
+    return holes(source | target)
 
 
 def emd_flows(

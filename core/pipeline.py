@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import time
 from collections.abc import Callable, Sequence
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, replace
@@ -11,12 +10,15 @@ import numpy as np
 from scipy import ndimage
 
 from . import dither as dither_step
+from .boxes import box_around
 from .denoise import graph_cut, thresholds_for_area
 from .despeckle import despeckle, remove_popups
 from .fcm import histogram
 from .flows import emd_flows, enclosed_nor
 from .inputs import as_alphas, as_mask, check_count, check_pair, check_real
+from .progress import STAGES, Progress, Stopwatch
 from .result import Flows, MorphResult
+from .topology import popup_radius, speck_size
 from .transport import Deposits, blend_frame, branches, deposits
 
 # Transport runs on a grid coarse enough that clusters are about this many working
@@ -27,9 +29,8 @@ WORK_SPACING = 6.0
 # Flows of one cluster whose displacements differ by less than this many cluster
 # spacings move together (one branch); beyond it the cluster splits.
 BRANCH_RADIUS = 2.0
-# A piece born farther than this (a fraction of the canvas's long side) from the
-# previous frame is a pop-up, removed up to POPUP_LIMIT times the smallest feature.
-POPUP_REACH = 1 / 128
+# A piece born beyond the pop-up reach (core.topology) of the previous frame is a
+# pop-up, removed up to POPUP_LIMIT times the smallest feature.
 POPUP_LIMIT = 10.0
 # Width, in cluster spacings, over which the coherent displacement field is averaged.
 MOTION_SMOOTHING = 1.0
@@ -101,43 +102,6 @@ class _Grid:
         )
 
 
-class _Stopwatch:
-    """Seconds per stage: each `lap(name)` books the time since the previous lap."""
-
-    def __init__(self) -> None:
-        self.start = self.last = time.perf_counter()
-        self.timings: dict[str, float] = {}
-
-    def lap(self, stage: str) -> None:
-        now = time.perf_counter()
-        self.timings[stage] = now - self.last
-        self.last = now
-
-    def total(self) -> dict[str, float]:
-        """The laps and their sum (from the start)."""
-        self.timings["total"] = time.perf_counter() - self.start
-        return self.timings
-
-
-class CancelledError(Exception):
-    """The morph was stopped by its progress callback."""
-
-
-# Fraction of the work done at the end of each stage, for progress reports.
-STAGES = {"fcm": 0.1, "flows": 0.15, "transport": 0.35, "pacing": 0.55, "denoise": 0.75}
-
-
-class _Progress:
-    """Calls the user's progress callback and turns a False answer into CancelledError."""
-
-    def __init__(self, callback: Callable[[float], bool | None] | None) -> None:
-        self.callback = callback
-
-    def __call__(self, fraction: float) -> None:
-        if self.callback is not None and self.callback(min(1.0, fraction)) is False:
-            raise CancelledError("the morph was cancelled")
-
-
 def _ramp(alpha: float) -> float:
     """How much of the full blend smoothing applies at alpha: 0 at the ends, 1 mid-way.
 
@@ -153,23 +117,6 @@ def _points(coverage: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return np.stack([ys, xs], axis=1).astype(np.float64), coverage[ys, xs].astype(np.float64)
 
 
-def _work_box(s: np.ndarray, d: np.ndarray, margin: float, factor: int) -> tuple[slice, slice]:
-    """The part of the canvas a morph can touch: both shapes' box plus `margin` pixels.
-
-    Mass moves along straight lines between the shapes, so it stays in their joint box;
-    only the blend's blur and the edge smoothing reach further. The box starts on a
-    multiple of the working grid's factor, so its blocks are the whole canvas's blocks.
-    """
-    both = s | d
-    out = []
-    for axis, n in enumerate(both.shape):
-        used = np.flatnonzero(both.any(axis=1 - axis))
-        lo = max(0, int(used[0] - margin)) // factor * factor
-        hi = min(n, int(np.ceil(used[-1] + 1 + margin)))
-        out.append(slice(lo, hi))
-    return out[0], out[1]
-
-
 def _blend_volume(
     fwd: Deposits,
     bwd: Deposits,
@@ -177,7 +124,7 @@ def _blend_volume(
     cov_s: np.ndarray,
     cov_d: np.ndarray,
     sigma: float,
-    report: _Progress,
+    report: Progress,
     stages: tuple[str, str] = ("flows", "transport"),
 ) -> np.ndarray:
     """I_blend at every transport time on the working grid, smoothed by sigma ramped over it.
@@ -333,8 +280,8 @@ def morph(
         returns False the morph stops by raising `CancelledError`. It runs in the calling
         thread, so a UI can run the morph in a worker thread and poll a flag here.
     """
-    report = _Progress(progress)
-    clock = _Stopwatch()
+    report = Progress(progress)
+    clock = Stopwatch()
     s = as_mask(source, "source")
     d = as_mask(target, "target")
     alphas = as_alphas(frames)
@@ -361,7 +308,7 @@ def morph(
     factor = max(1, round(spacing / WORK_SPACING))
     # Everything is computed on the shapes' box: a title is often a small part of its
     # canvas. The margin covers the blend's blur (4 sigma) and the edge smoothing.
-    rows, cols = _work_box(s, d, 4 * blur * spacing + 3 * factor + 2, factor)
+    rows, cols = box_around([s, d], 4 * blur * spacing + 3 * factor + 2, factor)
     full_s, full_d = s, d
     s, d = s[rows, cols], d[rows, cols]
     h, w = s.shape
@@ -441,9 +388,9 @@ def morph(
 
     labels, thresholds, _ = _labelling(vol, areas, fixed, ends, smoothness, aim=aim)
     if min_feature > 0:
-        smallest = min_feature * 0.5 * (s.sum() + d.sum()) / grid.factor**2
+        smallest = speck_size(s, d, min_feature) / grid.factor**2
         labels = despeckle(labels, fixed, smallest)
-        reach = int(np.ceil(POPUP_REACH * length / grid.factor))
+        reach = popup_radius(length, grid.factor)
         labels = remove_popups(labels, fixed, reach, POPUP_LIMIT * smallest)
     # Where the cut overruled the threshold, move the blend just across it, so that the
     # edge refined from the blend is the labelling's edge.

@@ -1,8 +1,9 @@
 """Build one extension zip per platform with Blender's own extension tool, and validate each.
 
-The extension is staged first (the add-on, `core` without its Pillow-only developer
-modules, and each platform's wheels), with a manifest that lists those wheels, so the
-repository's manifest stays free of version-specific file names.
+The extension is staged first: only SOURCES (the manifest, the root `__init__.py`, the
+add-on, `core` and the licence) and each platform's wheels, with a manifest that lists
+those wheels, so the repository's manifest stays free of version-specific file names
+and of an exclude list (the developer tools live in `tools/`, which is never staged).
 """
 
 from __future__ import annotations
@@ -18,17 +19,8 @@ from pathlib import Path
 from fetch_wheels import PACKAGES, PLATFORMS
 
 ROOT = Path(__file__).resolve().parent.parent
-# What the zip holds, relative to the repository.
+# What the zip holds, relative to the repository: nothing else is staged.
 SOURCES = ("__init__.py", "blender_manifest.toml", "emm_addon", "core", "LICENSE")
-# core's modules for developers (Pillow, benchmarks); Blender never imports them.
-CORE_DEV_MODULES = (
-    "cli.py",
-    "__main__.py",
-    "bench.py",
-    "quality.py",
-    "samples.py",
-    "imaging.py",
-)
 
 
 def blender_ext_tool() -> Path:
@@ -81,8 +73,6 @@ def stage(dest: Path, wheels: Path, platforms: list[str]) -> Path:
             shutil.copytree(src, dest / name, ignore=ignore)
         elif src.exists():
             shutil.copy2(src, dest / name)
-    for module in CORE_DEV_MODULES:
-        (dest / "core" / module).unlink(missing_ok=True)
     (dest / "wheels").mkdir()
     listed = []
     for platform in platforms:
@@ -138,13 +128,8 @@ def build(
     for z in zips:
         subprocess.run([python, str(tool), "validate", str(z)], check=True)
         names = zipfile.ZipFile(z).namelist()
-        stray = [
-            n
-            for n in names
-            if n.split("/")[0] in {"tests", "scripts", "docs", "out"}
-            or n.startswith("core/")
-            and n.split("/")[-1] in CORE_DEV_MODULES
-        ]
+        allowed = {*SOURCES, "wheels"}
+        stray = [n for n in names if n.split("/")[0] not in allowed]
         if stray:
             raise SystemExit(f"{z.name} holds files that must not ship: {stray[:5]}")
     return zips

@@ -17,7 +17,7 @@ sys.path.insert(0, str(ROOT))
 
 import core  # noqa: E402
 from core.imaging import contact_sheet, require_pillow, save_png  # noqa: E402
-from core.samples import pairs  # noqa: E402
+from tools.samples import pairs  # noqa: E402
 
 DOCS = ROOT / "docs"
 # The paper's steps alone: no coherent motion, blur, despeckle, enclosed-NOR cost or pacing.

@@ -1,6 +1,6 @@
 """The benchmark command runs, prints every stage and checks its targets."""
 
-from core import bench
+from tools import bench
 
 
 def test_bench_prints_stages_baselines_and_verdict(capsys):

@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from core import samples
+from tools import samples
 
 Image = pytest.importorskip("PIL.Image")
 

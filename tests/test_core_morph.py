@@ -5,8 +5,8 @@ import pytest
 
 import core
 from core import denoise, dither
-from core import quality as q
-from core.samples import annulus, disk, holed_disk, pairs
+from tools import metrics as q
+from tools.samples import annulus, disk, holed_disk, pairs
 
 N = 128
 FRAMES = 16

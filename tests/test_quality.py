@@ -7,8 +7,8 @@ from types import SimpleNamespace
 import numpy as np
 import pytest
 
-from core import quality as q
-from core import samples
+from tools import metrics as q
+from tools import quality, samples
 
 N = 64
 
@@ -371,7 +371,7 @@ def test_contact_sheet():
 def test_runner_prints_the_table_and_writes_sheets(tmp_path, capsys):
     pytest.importorskip("PIL")
     assert (
-        q.main(
+        quality.main(
             [
                 "--out",
                 str(tmp_path),

@@ -3,8 +3,9 @@
 import pytest
 
 import core
-from core import quality as q
-from core.samples import pairs
+from tools import metrics as q
+from tools.quality import KNOWN_MISSES
+from tools.samples import pairs
 
 SIZE = 256
 FRAMES = 24
@@ -25,7 +26,7 @@ def measured(request):
 def test_title_grade_bounds(measured):
     name, emm, sdf = measured
     broken = q.failures(emm, sdf)
-    for (pair, key), limit in q.KNOWN_MISSES.items():
+    for (pair, key), limit in KNOWN_MISSES.items():
         if pair == name and key in broken:
             value = emm[key] / (sdf[key] if key == "stability" else 1.0)
             assert value <= limit, f"{name}: {key} {value:.3f} beyond even the relaxed {limit}"

@@ -100,11 +100,19 @@ def test_zip_contents(linux_zip):
     wheels = sorted(n.split("/")[1].split("-")[0].lower() for n in names if n.startswith("wheels/"))
     assert wheels == ["pot", "pymaxflow", "scipy"]
     assert all("manylinux" in n for n in names if n.startswith("wheels/"))
-    for dev in build_extension.CORE_DEV_MODULES:
-        assert f"core/{dev}" not in names
-    for dev in ("core/cli.py", "core/quality.py", "core/imaging.py", "core/samples.py"):
-        assert dev not in names
-    assert not [n for n in names if n.startswith(("tests/", "scripts/", "docs/", ".venv"))]
+    # The developer tools never ship; core ships whole, its command line included.
+    assert not [n for n in names if n.startswith(("tools/", "tests/", "scripts/", "docs/"))]
+    assert not [n for n in names if n.startswith(".") or "/." in n or "__pycache__" in n]
+    assert {n.split("/")[0] for n in names} <= {
+        "__init__.py",
+        "blender_manifest.toml",
+        "LICENSE",
+        "emm_addon",
+        "core",
+        "wheels",
+    }
+    core_files = {f"core/{p.name}" for p in (REPO / "core").glob("*.py")}
+    assert core_files <= set(names) and "core/cli.py" in names
     manifest = zipfile.ZipFile(linux_zip).read("blender_manifest.toml").decode()
     assert 'platforms = ["linux-x64"]' in manifest and 'files = "' in manifest
 

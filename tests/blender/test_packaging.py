@@ -62,9 +62,9 @@ def test_stage_lists_the_wheels_in_the_manifest(tmp_path):
         "pot-0.9.6.post1-cp311-cp311-win_amd64.whl",
         "scipy-1.15.3-cp311-cp311-win_amd64.whl",
     ]
-    # Every module of core ships except the developer ones (Pillow, benchmarks).
+    # All of core ships (the engine, its API and command line); nothing else is staged.
     shipped = {p.name for p in (staged / "core").glob("*.py")}
-    expected = {p.name for p in (REPO / "core").glob("*.py")}
-    assert shipped == expected - set(build_extension.CORE_DEV_MODULES)
-    assert "__init__.py" in shipped and "cli.py" not in shipped
-    assert not (staged / "tests").exists() and not (staged / "scripts").exists()
+    assert shipped == {p.name for p in (REPO / "core").glob("*.py")}
+    assert "__init__.py" in shipped and "quality.py" not in shipped
+    top = {p.name for p in staged.iterdir()}
+    assert top == {"__init__.py", "blender_manifest.toml", "emm_addon", "core", "LICENSE", "wheels"}

@@ -18,7 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .imaging import PILLOW_HINT, require_pillow
+from core.imaging import PILLOW_HINT, require_pillow
 
 Size = int | tuple[int, int]
 Point = tuple[float, float]

@@ -1,6 +1,6 @@
 """Benchmark: time of each stage, peak memory, and the baselines, per canvas size and shape.
 
-Run ``python -m core.bench`` (or ``make bench``). Each case runs in a fresh process so
+Run ``python -m tools.bench`` (or ``make bench``). Each case runs in a fresh process so
 its peak resident memory is its own. Needs the dev tools (Pillow for the PNG timing
 and for text shapes).
 """
@@ -38,7 +38,7 @@ def _case(size: int, frames: int, shape: str, queue: mp.Queue) -> None:
 
     import core
     from core.imaging import save_png
-    from core.samples import pairs
+    from tools.samples import pairs
 
     source, target = pairs()[shape].masks(size)
     warm = np.zeros((32, 32), bool)
@@ -87,13 +87,13 @@ def run_case(size: int, frames: int, shape: str) -> dict:
 
 def main(argv: list[str] | None = None) -> int:
     """Print the benchmark table; exit 1 if a target of the engine issue is missed."""
-    ap = argparse.ArgumentParser(prog="python -m core.bench", description=__doc__.split("\n")[0])
+    ap = argparse.ArgumentParser(prog="python -m tools.bench", description=__doc__.split("\n")[0])
     ap.add_argument(
         "--sizes",
         default=",".join(f"{s}x{f}" for s, f in SIZES),
         help="comma-separated SIDExFRAMES, e.g. 256x24,1024x48",
     )
-    ap.add_argument("--shapes", default=",".join(SHAPES), help="names from core.samples.pairs()")
+    ap.add_argument("--shapes", default=",".join(SHAPES), help="names from tools.samples.pairs()")
     ap.add_argument("--json", type=Path, help="also write the rows as JSON here")
     args = ap.parse_args(argv)
     sizes = [tuple(int(v) for v in s.split("x")) for s in args.sizes.split(",")]

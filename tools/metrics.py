@@ -1,39 +1,28 @@
-"""Quality metrics of a morph sequence (the title-grade issue), and a side-by-side runner.
+"""Quality metrics of a morph sequence (the title-grade issue), and its bounds.
 
 Every metric takes the frames as a (T, H, W) stack in temporal (alpha) order: bool, or
 float in [0, 1] read as inside where > 0.5 (as core reads 0..1 inputs; what a viewer sees).
-Conventions: pieces are 8-connected, holes are 4-connected background regions that do
-not reach the canvas border (the dual connectivity, so a diagonal gap is not a hole).
-Lengths that must mean the same at every resolution are fractions of the canvas's long
-side L; sizes that must mean the same for every shape are fractions of its mean area.
+Pieces, holes, the pop-up reach and the speck size are `core.topology`'s, the very ones
+the pipeline removes specks and pop-ups by. Lengths that must mean the same at every
+resolution are fractions of the canvas's long side L; sizes that must mean the same for
+every shape are fractions of its mean area.
 
-Run `python -m core.quality --out out/quality` for a table of every metric, EMM next to
-`sdf_morph`, on the test set of `core.samples.pairs()`, and one contact sheet per pair.
+`python -m tools.quality` (see tools.quality) runs them on the test set of
+`tools.samples.pairs()`, EMM next to `sdf_morph`.
 """
 
 from __future__ import annotations
 
-import argparse
-import ast
-import json
-import sys
-import time
 from collections.abc import Callable
-from pathlib import Path
 
 import numpy as np
 from scipy import ndimage
 
-from .imaging import contact_sheet, save_png
-from .pipeline import morph
-from .samples import pairs
-from .sdf import sdf_morph
+from core import topology
+from core.topology import EIGHT, FOUR, hole_sizes, holes, piece_sizes, speck_size
 
-EIGHT = np.ones((3, 3), bool)
-# Frame-to-frame pop-up tolerance: a piece must touch the previous frame dilated by L/128.
-POPUP_FRACTION = 1 / 128
-# Pieces and holes below this fraction of the mean end area are specks and pinholes.
-SPECK_FRACTION = 0.005
+__all__ = ["hole_sizes", "piece_sizes", "speck_size"]  # re-exported: one definition
+
 # Gaussian pre-smoothing (pixels) of the perimeter estimate; see `perimeter`.
 PERIMETER_SIGMA = 0.7
 
@@ -50,13 +39,6 @@ BOUNDS = {
 }
 
 
-# The one bound EMM does not meet, and the figure it is held to instead. A disk torn in
-# two distant halves: the halves move apart at constant speed from the first frame, and
-# two pieces of half the area have at least sqrt(2) times the disk's perimeter, which
-# the bound allows only from alpha 0.55 (see `isoperimetric_floor` and the README).
-KNOWN_MISSES = {("disk-split", "perimeter_ratio"): 1.6}
-
-
 def as_masks(frames: np.ndarray) -> np.ndarray:
     """Frames as a bool (T, H, W) stack: bool kept, numbers inside where > 0.5."""
     f = np.asarray(frames)
@@ -67,16 +49,9 @@ def as_masks(frames: np.ndarray) -> np.ndarray:
     return f if f.dtype == bool else f > 0.5
 
 
-def speck_size(source: np.ndarray, target: np.ndarray) -> float:
-    """Pixel count below which a piece or hole is a speck/pinhole: 0.5 % of the mean end area."""
-    return (
-        SPECK_FRACTION * 0.5 * (float(np.count_nonzero(source)) + float(np.count_nonzero(target)))
-    )
-
-
 def popup_radius(shape: tuple[int, ...]) -> int:
-    """Dilation (pixels) of the previous frame within which a new piece must lie: ~L/128."""
-    return max(1, int(round(max(shape[-2:]) * POPUP_FRACTION)))
+    """The pop-up reach (pixels) of a canvas of this (.., H, W) shape: ~L/128."""
+    return topology.popup_radius(max(shape[-2:]))
 
 
 def areas(frames: np.ndarray) -> np.ndarray:
@@ -103,21 +78,6 @@ def empty_frames(frames: np.ndarray) -> int:
     return int(np.count_nonzero(areas(frames) == 0))
 
 
-def piece_sizes(mask: np.ndarray) -> np.ndarray:
-    """Pixel counts of the 8-connected pieces of one mask."""
-    labels, n = ndimage.label(mask, EIGHT)
-    return np.bincount(labels.ravel(), minlength=n + 1)[1:]
-
-
-def hole_sizes(mask: np.ndarray) -> np.ndarray:
-    """Pixel counts of the enclosed holes of one mask (4-connected, not touching the border)."""
-    # A one-pixel frame of background joins everything that reaches the border.
-    labels, n = ndimage.label(np.pad(~np.asarray(mask, bool), 1, constant_values=True))
-    sizes = np.bincount(labels.ravel(), minlength=n + 1)
-    sizes[labels[0, 0]] = 0
-    return sizes[1:][sizes[1:] > 0]
-
-
 def piece_counts(frames: np.ndarray, min_size: float = 0) -> np.ndarray:
     """Number of pieces of at least `min_size` pixels in every frame."""
     return np.array([np.count_nonzero(piece_sizes(m) >= min_size) for m in as_masks(frames)])
@@ -134,12 +94,10 @@ def popup_events(frames: np.ndarray, radius: int | None = None) -> list[tuple[in
     radius = popup_radius(masks.shape) if radius is None else radius
     events = []
     for t in range(1, len(masks)):
-        labels, n = ndimage.label(masks[t], EIGHT)
+        labels, n = topology.pieces(masks[t])
         if n == 0:
             continue
-        prev = masks[t - 1]
-        near = (ndimage.distance_transform_edt(~prev) <= radius) if prev.any() else prev
-        touching = np.unique(labels[near & masks[t]])
+        touching = np.unique(labels[topology.near(masks[t - 1], radius) & masks[t]])
         sizes = np.bincount(labels.ravel(), minlength=n + 1)
         events += [(t, int(sizes[k])) for k in np.setdiff1d(np.arange(1, n + 1), touching)]
     return events
@@ -171,17 +129,9 @@ def small_holes(frames: np.ndarray, min_size: float, alphas: np.ndarray | None =
     return sum(int(np.count_nonzero(hole_sizes(m) < min_size)) for m in masks)
 
 
-def hole_mask(mask: np.ndarray) -> np.ndarray:
-    """The enclosed holes of one mask: background not 4-connected to the canvas border."""
-    m = np.asarray(mask, bool)
-    return ndimage.binary_fill_holes(m) & ~m
-
-
 # (t, y, x) structures: 8- or 4-connected within a frame, the same pixel across frames.
-_TUBE_8 = np.zeros((3, 3, 3), bool)
-_TUBE_8[1] = True
-_TUBE_8[0, 1, 1] = _TUBE_8[2, 1, 1] = True
-_TUBE_4 = ndimage.generate_binary_structure(3, 1)
+_TUBE_8 = topology.tube(EIGHT)
+_TUBE_4 = topology.tube(FOUR)
 
 
 def _small_tubes(
@@ -218,8 +168,8 @@ def pinholes(frames: np.ndarray, min_size: float, alphas: np.ndarray | None = No
 
     A hole that opens from a point and grows, or closes by shrinking, is not a pinhole.
     """
-    holes = np.stack([hole_mask(m) for m in as_masks(frames)])
-    return _small_tubes(holes, _TUBE_4, min_size, _inner(frames, alphas))
+    enclosed = np.stack([holes(m) for m in as_masks(frames)])
+    return _small_tubes(enclosed, _TUBE_4, min_size, _inner(frames, alphas))
 
 
 def hole_changes(frames: np.ndarray, min_size: float) -> int:
@@ -355,12 +305,6 @@ def ends_exact(
     )
 
 
-def _runs(counts: np.ndarray) -> str:
-    """A count sequence with repeats collapsed, e.g. 1-2-1-2 (shows flicker at a glance)."""
-    keep = np.r_[True, counts[1:] != counts[:-1]] if len(counts) else []
-    return "-".join(str(int(c)) for c in np.asarray(counts)[keep])
-
-
 def _crop(stacks: list[np.ndarray], margin: int) -> list[np.ndarray]:
     """The (T, H, W) stacks cut to the rows and columns any of them covers, plus a margin."""
     rows = np.logical_or.reduce([m.any(axis=(0, 2)) for m in stacks])
@@ -445,200 +389,3 @@ def failures(metrics: dict, baseline: dict | None = None) -> dict[str, str]:
         if metrics["stability"] > limit:
             out["stability"] = f"stability {metrics['stability']:.3f} > {limit:.3f} (1.2 x sdf)"
     return out
-
-
-# ---------------------------------------------------------------------------- runner
-
-# Table columns: (header, metrics key, format).
-COLUMNS = (
-    ("area", "area_error", "{:.3f}"),
-    ("ends", "ends_exact", "{}"),
-    ("empty", "empty_frames", "{}"),
-    ("popup", "popups", "{}"),
-    ("speck", "specks", "{}"),
-    ("pinhl", "pinholes", "{}"),
-    ("small", "small_pieces", "{}"),
-    ("smhol", "small_holes", "{}"),
-    ("holeΔ", "hole_changes", "{}"),
-    ("perim", "perimeter_ratio", "{:.3f}"),
-    ("iou", "rigid_iou", "{:.3f}"),
-    ("stab", "stability", "{:.3f}"),
-)
-
-
-def _cell(metrics: dict, key: str, fmt: str) -> str:
-    value = metrics[key]
-    if value is None:
-        return "-"
-    if isinstance(value, bool):
-        return "ok" if value else "NO"
-    text = fmt.format(value)
-    if key == "hole_changes":
-        text += f"/{metrics['hole_change_bound']}"
-    return text
-
-
-def table_rows(name: str, runs: dict[str, dict]) -> list[list[str]]:
-    """Rows of the side-by-side table for one pair; a failed bound is marked with '!'."""
-    rows = []
-    base = runs.get("sdf")
-    for method, m in runs.items():
-        bad = failures(m, base if method != "sdf" else None)
-        cells = [name, method]
-        cells += [_cell(m, key, fmt) + ("!" if key in bad else "") for _, key, fmt in COLUMNS]
-        cells += [
-            f"{m['stability_floor']:.3f}",
-            _runs(np.array(m["pieces"])),
-            _runs(np.array(m["holes"])),
-            f"{m['seconds']:.2f}",
-        ]
-        rows.append(cells)
-    return rows
-
-
-HEADERS = ["pair", "method", *(c[0] for c in COLUMNS), "floor", "pieces", "holes", "sec"]
-
-
-def format_table(rows: list[list[str]]) -> str:
-    """Align rows under HEADERS as plain text."""
-    widths = [max(len(r[i]) for r in [HEADERS, *rows]) for i in range(len(HEADERS))]
-    lines = ["  ".join(h.ljust(w) for h, w in zip(HEADERS, widths, strict=True))]
-    lines += ["  ".join(c.ljust(w) for c, w in zip(r, widths, strict=True)) for r in rows]
-    return "\n".join(lines)
-
-
-def run_pair(pair, size: int, frames: int, morph_kwargs: dict | None = None, stage: str = "frames"):
-    """Morph one pair by EMM and by sdf_morph; return (metrics per method, results)."""
-    s, d = pair.masks(size)
-    ideal = None if pair.ideal is None else (lambda a: pair.ideal(size, a))
-    runs, results = {}, {}
-    for method, fn in (
-        ("emm", lambda: morph(s, d, frames, **(morph_kwargs or {}))),
-        ("sdf", lambda: sdf_morph(s, d, frames)),
-    ):
-        t0 = time.perf_counter()
-        result = fn()
-        seconds = time.perf_counter() - t0
-        m = evaluate(result, s, d, ideal, stage=stage)
-        m["seconds"] = seconds
-        runs[method], results[method] = m, result
-    return runs, results
-
-
-def pair_sheet(name: str, results: dict, columns: int = 8) -> np.ndarray:
-    """Contact sheet of one pair: EMM blend, EMM final frames, SDF frames."""
-    emm, sdf = results["emm"], results["sdf"]
-    alphas = [f"a={a:.2f}" for a in emm.alphas]
-    return contact_sheet(
-        [emm.blend, emm.frames, sdf.frames],
-        ["EMM blend", "EMM frames", "SDF frames"],
-        columns=columns,
-        column_labels=alphas,
-        title=name,
-    )
-
-
-def _setting(text: str) -> tuple[str, object]:
-    """NAME=VALUE from the command line, the value read as a Python literal if it is one."""
-    name, sep, value = text.partition("=")
-    if not sep or not name.isidentifier():
-        raise argparse.ArgumentTypeError(f"expected NAME=VALUE, got {text!r}")
-    try:
-        return name, ast.literal_eval(value)
-    except (ValueError, SyntaxError):
-        return name, value
-
-
-def main(argv: list[str] | None = None) -> int:
-    """The quality runner: a table of every metric per pair and method, and contact sheets."""
-    known = pairs()
-    ap = argparse.ArgumentParser(prog="python -m core.quality", description=main.__doc__)
-    ap.add_argument("--out", default="out/quality", help="folder for sheets and metrics.json")
-    ap.add_argument("--size", type=int, default=256, help="canvas side in pixels")
-    ap.add_argument("--frames", type=int, default=24, help="frames per morph")
-    ap.add_argument(
-        "--pairs",
-        nargs="+",
-        default=list(known),
-        metavar="NAME",
-        help=f"pairs to run (default all): {' '.join(known)}",
-    )
-    ap.add_argument("--no-sheets", action="store_true", help="print the table only")
-    ap.add_argument(
-        "--stage",
-        choices=("frames", "binary"),
-        default="frames",
-        help="judge the final frames (default) or the graph-cut labels",
-    )
-    ap.add_argument(
-        "--set",
-        nargs="+",
-        default=[],
-        metavar="NAME=VALUE",
-        type=_setting,
-        help="core.morph keyword arguments, e.g. --set nor_weight=0.2 clusters=300",
-    )
-    args = ap.parse_args(argv)
-    unknown = [p for p in args.pairs if p not in known]
-    if unknown:
-        ap.error(f"unknown pair(s) {', '.join(unknown)}; known: {' '.join(known)}")
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
-    rows, everything = [], {}
-    for name in args.pairs:
-        try:
-            runs, results = run_pair(
-                known[name], args.size, args.frames, dict(args.set), args.stage
-            )
-        except (TypeError, ValueError) as err:
-            ap.exit(2, f"error: {name}: {err}\n")
-        rows += table_rows(name, runs)
-        everything[name] = runs
-        if not args.no_sheets:
-            save_png(out / f"{name}.png", pair_sheet(name, results))
-        secs = ", ".join(f"{k} {v['seconds']:.2f} s" for k, v in runs.items())
-        print(f"{name}: {secs}", file=sys.stderr, flush=True)
-    extra = "".join(f", {k}={v!r}" for k, v in args.set)
-    print(
-        f"{args.size}x{args.size}, {args.frames} frames, {args.stage}{extra}. '!': breaks a "
-        "bound of the title-grade issue (stab: > 1.2 x sdf, where sdf has no empty frame or "
-        "pop-up). floor: the least stab any morph can have. pieces/holes: per-frame counts, "
-        "repeats collapsed."
-    )
-    print(format_table(rows))
-    unexpected, known = [], []
-    for method in ("emm", "sdf"):
-        base = {n: r["sdf"] for n, r in everything.items()} if method == "emm" else {}
-        broken = {n: failures(r[method], base.get(n)) for n, r in everything.items()}
-        total = sum(len(b) for b in broken.values())
-        clean = sum(not b for b in broken.values())
-        print(f"{method}: {clean}/{len(broken)} pairs within every bound, {total} bounds broken")
-        if method == "emm" and not args.set:
-            unexpected, known = unexpected_failures(everything, broken)
-    (out / "metrics.json").write_text(json.dumps(everything, indent=1))
-    for line in known:
-        print(f"known miss: {line} (see README, Quality)")
-    for line in unexpected:
-        print(f"FAILED: {line}")
-    return 1 if unexpected else 0
-
-
-def unexpected_failures(
-    everything: dict, broken: dict[str, dict[str, str]]
-) -> tuple[list[str], list[str]]:
-    """EMM's broken bounds beyond KNOWN_MISSES (or beyond their held figure), and the rest."""
-    unexpected, known = [], []
-    for name, bad in broken.items():
-        for key, message in bad.items():
-            held = KNOWN_MISSES.get((name, key))
-            if held is None:
-                unexpected.append(f"{name}: {message}")
-            elif everything[name]["emm"][key] > held:
-                unexpected.append(f"{name}: {key} beyond even the held {held:g}")
-            else:
-                known.append(f"{name}: {message}, held to {held:g}")
-    return unexpected, known
-
-
-if __name__ == "__main__":
-    raise SystemExit(main())

@@ -1,0 +1,43 @@
+"""Progress reports, cancellation and stage timings of a morph."""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+
+# Fraction of the work done at the end of each stage, for progress reports.
+STAGES = {"fcm": 0.1, "flows": 0.15, "transport": 0.35, "pacing": 0.55, "denoise": 0.75}
+
+
+class CancelledError(Exception):
+    """The morph was stopped by its progress callback (the one cancellation error of core)."""
+
+
+class Progress:
+    """Calls the user's progress callback and turns a False answer into CancelledError."""
+
+    def __init__(self, callback: Callable[[float], bool | None] | None) -> None:
+        self.callback = callback
+
+    def __call__(self, fraction: float) -> None:
+        if self.callback is not None and self.callback(min(1.0, fraction)) is False:
+            raise CancelledError("the morph was cancelled")
+
+
+class Stopwatch:
+    """Seconds per stage: each `lap(name)` books the time since the previous lap."""
+
+    def __init__(self) -> None:
+        self.start = self.last = time.perf_counter()
+        self.timings: dict[str, float] = {}
+
+    def lap(self, stage: str) -> None:
+        """Book the time since the previous lap under `stage`."""
+        now = time.perf_counter()
+        self.timings[stage] = now - self.last
+        self.last = now
+
+    def total(self) -> dict[str, float]:
+        """The laps and their sum (from the start)."""
+        self.timings["total"] = time.perf_counter() - self.start
+        return self.timings

@@ -1,0 +1,231 @@
+"""The quality runner: every metric of tools.metrics, EMM next to sdf_morph, per test pair.
+
+Run `python -m tools.quality --out out/quality` for a table of every metric on the test
+set of `tools.samples.pairs()` and one contact sheet per pair; it exits non-zero when
+EMM breaks a bound beyond KNOWN_MISSES.
+"""
+
+from __future__ import annotations
+
+import argparse
+import ast
+import json
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+from core import sdf_morph
+from core.imaging import contact_sheet, save_png
+from core.pipeline import morph
+
+from .metrics import evaluate, failures
+from .samples import pairs
+
+# The one bound EMM does not meet, and the figure it is held to instead. A disk torn in
+# two distant halves: the halves move apart at constant speed from the first frame, and
+# two pieces of half the area have at least sqrt(2) times the disk's perimeter, which
+# the bound allows only from alpha 0.55 (see `isoperimetric_floor` and the README).
+KNOWN_MISSES = {("disk-split", "perimeter_ratio"): 1.6}
+
+
+def _runs(counts: np.ndarray) -> str:
+    """A count sequence with repeats collapsed, e.g. 1-2-1-2 (shows flicker at a glance)."""
+    keep = np.r_[True, counts[1:] != counts[:-1]] if len(counts) else []
+    return "-".join(str(int(c)) for c in np.asarray(counts)[keep])
+
+
+# Table columns: (header, metrics key, format).
+COLUMNS = (
+    ("area", "area_error", "{:.3f}"),
+    ("ends", "ends_exact", "{}"),
+    ("empty", "empty_frames", "{}"),
+    ("popup", "popups", "{}"),
+    ("speck", "specks", "{}"),
+    ("pinhl", "pinholes", "{}"),
+    ("small", "small_pieces", "{}"),
+    ("smhol", "small_holes", "{}"),
+    ("holeΔ", "hole_changes", "{}"),
+    ("perim", "perimeter_ratio", "{:.3f}"),
+    ("iou", "rigid_iou", "{:.3f}"),
+    ("stab", "stability", "{:.3f}"),
+)
+
+
+def _cell(metrics: dict, key: str, fmt: str) -> str:
+    value = metrics[key]
+    if value is None:
+        return "-"
+    if isinstance(value, bool):
+        return "ok" if value else "NO"
+    text = fmt.format(value)
+    if key == "hole_changes":
+        text += f"/{metrics['hole_change_bound']}"
+    return text
+
+
+def table_rows(name: str, runs: dict[str, dict]) -> list[list[str]]:
+    """Rows of the side-by-side table for one pair; a failed bound is marked with '!'."""
+    rows = []
+    base = runs.get("sdf")
+    for method, m in runs.items():
+        bad = failures(m, base if method != "sdf" else None)
+        cells = [name, method]
+        cells += [_cell(m, key, fmt) + ("!" if key in bad else "") for _, key, fmt in COLUMNS]
+        cells += [
+            f"{m['stability_floor']:.3f}",
+            _runs(np.array(m["pieces"])),
+            _runs(np.array(m["holes"])),
+            f"{m['seconds']:.2f}",
+        ]
+        rows.append(cells)
+    return rows
+
+
+HEADERS = ["pair", "method", *(c[0] for c in COLUMNS), "floor", "pieces", "holes", "sec"]
+
+
+def format_table(rows: list[list[str]]) -> str:
+    """Align rows under HEADERS as plain text."""
+    widths = [max(len(r[i]) for r in [HEADERS, *rows]) for i in range(len(HEADERS))]
+    lines = ["  ".join(h.ljust(w) for h, w in zip(HEADERS, widths, strict=True))]
+    lines += ["  ".join(c.ljust(w) for c, w in zip(r, widths, strict=True)) for r in rows]
+    return "\n".join(lines)
+
+
+def run_pair(pair, size: int, frames: int, morph_kwargs: dict | None = None, stage: str = "frames"):
+    """Morph one pair by EMM and by sdf_morph; return (metrics per method, results)."""
+    s, d = pair.masks(size)
+    ideal = None if pair.ideal is None else (lambda a: pair.ideal(size, a))
+    runs, results = {}, {}
+    for method, fn in (
+        ("emm", lambda: morph(s, d, frames, **(morph_kwargs or {}))),
+        ("sdf", lambda: sdf_morph(s, d, frames)),
+    ):
+        t0 = time.perf_counter()
+        result = fn()
+        seconds = time.perf_counter() - t0
+        m = evaluate(result, s, d, ideal, stage=stage)
+        m["seconds"] = seconds
+        runs[method], results[method] = m, result
+    return runs, results
+
+
+def pair_sheet(name: str, results: dict, columns: int = 8) -> np.ndarray:
+    """Contact sheet of one pair: EMM blend, EMM final frames, SDF frames."""
+    emm, sdf = results["emm"], results["sdf"]
+    alphas = [f"a={a:.2f}" for a in emm.alphas]
+    return contact_sheet(
+        [emm.blend, emm.frames, sdf.frames],
+        ["EMM blend", "EMM frames", "SDF frames"],
+        columns=columns,
+        column_labels=alphas,
+        title=name,
+    )
+
+
+def _setting(text: str) -> tuple[str, object]:
+    """NAME=VALUE from the command line, the value read as a Python literal if it is one."""
+    name, sep, value = text.partition("=")
+    if not sep or not name.isidentifier():
+        raise argparse.ArgumentTypeError(f"expected NAME=VALUE, got {text!r}")
+    try:
+        return name, ast.literal_eval(value)
+    except (ValueError, SyntaxError):
+        return name, value
+
+
+def main(argv: list[str] | None = None) -> int:
+    """The quality runner: a table of every metric per pair and method, and contact sheets."""
+    known = pairs()
+    ap = argparse.ArgumentParser(prog="python -m tools.quality", description=main.__doc__)
+    ap.add_argument("--out", default="out/quality", help="folder for sheets and metrics.json")
+    ap.add_argument("--size", type=int, default=256, help="canvas side in pixels")
+    ap.add_argument("--frames", type=int, default=24, help="frames per morph")
+    ap.add_argument(
+        "--pairs",
+        nargs="+",
+        default=list(known),
+        metavar="NAME",
+        help=f"pairs to run (default all): {' '.join(known)}",
+    )
+    ap.add_argument("--no-sheets", action="store_true", help="print the table only")
+    ap.add_argument(
+        "--stage",
+        choices=("frames", "binary"),
+        default="frames",
+        help="judge the final frames (default) or the graph-cut labels",
+    )
+    ap.add_argument(
+        "--set",
+        nargs="+",
+        default=[],
+        metavar="NAME=VALUE",
+        type=_setting,
+        help="core.morph keyword arguments, e.g. --set nor_weight=0.2 clusters=300",
+    )
+    args = ap.parse_args(argv)
+    unknown = [p for p in args.pairs if p not in known]
+    if unknown:
+        ap.error(f"unknown pair(s) {', '.join(unknown)}; known: {' '.join(known)}")
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    rows, everything = [], {}
+    for name in args.pairs:
+        try:
+            runs, results = run_pair(
+                known[name], args.size, args.frames, dict(args.set), args.stage
+            )
+        except (TypeError, ValueError) as err:
+            ap.exit(2, f"error: {name}: {err}\n")
+        rows += table_rows(name, runs)
+        everything[name] = runs
+        if not args.no_sheets:
+            save_png(out / f"{name}.png", pair_sheet(name, results))
+        secs = ", ".join(f"{k} {v['seconds']:.2f} s" for k, v in runs.items())
+        print(f"{name}: {secs}", file=sys.stderr, flush=True)
+    extra = "".join(f", {k}={v!r}" for k, v in args.set)
+    print(
+        f"{args.size}x{args.size}, {args.frames} frames, {args.stage}{extra}. '!': breaks a "
+        "bound of the title-grade issue (stab: > 1.2 x sdf, where sdf has no empty frame or "
+        "pop-up). floor: the least stab any morph can have. pieces/holes: per-frame counts, "
+        "repeats collapsed."
+    )
+    print(format_table(rows))
+    unexpected, known = [], []
+    for method in ("emm", "sdf"):
+        base = {n: r["sdf"] for n, r in everything.items()} if method == "emm" else {}
+        broken = {n: failures(r[method], base.get(n)) for n, r in everything.items()}
+        total = sum(len(b) for b in broken.values())
+        clean = sum(not b for b in broken.values())
+        print(f"{method}: {clean}/{len(broken)} pairs within every bound, {total} bounds broken")
+        if method == "emm" and not args.set:
+            unexpected, known = unexpected_failures(everything, broken)
+    (out / "metrics.json").write_text(json.dumps(everything, indent=1))
+    for line in known:
+        print(f"known miss: {line} (see README, Quality)")
+    for line in unexpected:
+        print(f"FAILED: {line}")
+    return 1 if unexpected else 0
+
+
+def unexpected_failures(
+    everything: dict, broken: dict[str, dict[str, str]]
+) -> tuple[list[str], list[str]]:
+    """EMM's broken bounds beyond KNOWN_MISSES (or beyond their held figure), and the rest."""
+    unexpected, known = [], []
+    for name, bad in broken.items():
+        for key, message in bad.items():
+            held = KNOWN_MISSES.get((name, key))
+            if held is None:
+                unexpected.append(f"{name}: {message}")
+            elif everything[name]["emm"][key] > held:
+                unexpected.append(f"{name}: {key} beyond even the held {held:g}")
+            else:
+                known.append(f"{name}: {message}, held to {held:g}")
+    return unexpected, known
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
