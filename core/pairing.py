@@ -1,0 +1,218 @@
+"""Which parts of the source morph into which parts of the target.
+
+Parts of one shape (a letter both titles share) pair with each other in reading order and
+are carried as themselves. The rest pair by a monotone alignment of the two reading
+orders that lets counts differ between neighbours (one to one, one to two, two to one,
+...), so each letter's mass stays in its group and the middle of a word cannot melt.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+from .parts import reading_order
+from .similarity import Similarity, _iou_at, filled
+
+# Parts whose outlines overlap at least this much, once moved and scaled onto each
+# other, are the same shape.
+SAME_IOU = 0.9
+# Group sizes the alignment may use: (source parts, target parts).
+STEPS = ((1, 1), (1, 2), (2, 1), (1, 3), (3, 1))
+# The alignment's cost of a group: (shape difference + POSITION x place difference) per
+# part it holds, + MERGE per part beyond one to one.
+POSITION = 1.0
+MERGE = 0.25
+PAIRINGS = ("auto", "whole")
+
+
+@dataclass(frozen=True)
+class Group:
+    """Parts that morph into each other; `same` when they are one shape, moved and scaled."""
+
+    source: tuple[int, ...]
+    target: tuple[int, ...]
+    same: bool = False
+
+
+@dataclass
+class _Part:
+    """A part cut out of its label image: its pixels, place and size."""
+
+    ids: tuple[int, ...]
+    mask: np.ndarray  # bool crop
+    origin: tuple[int, int]  # canvas pixel of the crop's (0, 0)
+    centre: tuple[float, float]  # centre of the filled part, canvas pixels
+    area: float  # filled area
+
+    @classmethod
+    def of(cls, labels: np.ndarray, ids: Sequence[int]) -> _Part:
+        mask = np.isin(labels, ids)
+        ys, xs = np.nonzero(mask)
+        lo = (int(ys.min()), int(xs.min()))
+        crop = mask[lo[0] : ys.max() + 1, lo[1] : xs.max() + 1]
+        full = filled(np.pad(crop, 1))[1:-1, 1:-1]
+        fy, fx = np.nonzero(full)
+        centre = (float(fy.mean()) + lo[0], float(fx.mean()) + lo[1])
+        return cls(tuple(ids), crop, lo, centre, float(full.sum()))
+
+
+def shape_distance(a: _Part, b: _Part) -> float:
+    """1 - IoU of two parts laid on each other by their centres and sizes (no turn)."""
+    pad = 2
+    sa, sb = np.pad(a.mask, pad), np.pad(b.mask, pad)
+    sim = Similarity(
+        (a.centre[0] - a.origin[0] + pad, a.centre[1] - a.origin[1] + pad),
+        (b.centre[0] - b.origin[0] + pad, b.centre[1] - b.origin[1] + pad),
+        float(np.sqrt(b.area / a.area)),
+    )
+    side = max(*sa.shape, *sb.shape)
+    zoom = min(1.0, 64.0 / side)
+    return 1.0 - _iou_at(sa, sb, sim, zoom)
+
+
+def _places(parts: list[_Part]) -> np.ndarray:
+    """Each part's centre relative to the whole title's box, (y, x) in [0, 1]."""
+    c = np.array([p.centre for p in parts])
+    lo, hi = c.min(axis=0), c.max(axis=0)
+    return (c - lo) / np.where(hi > lo, hi - lo, 1.0)
+
+
+def _same_pairs(src: list[_Part], dst: list[_Part]) -> list[tuple[int, int]]:
+    """(i, j) of source and target parts of one shape, paired in reading order."""
+    taken = set()
+    out = []
+    for i, a in enumerate(src):
+        for j, b in enumerate(dst):
+            if j in taken:
+                continue
+            ratio = (a.mask.shape[0] / a.mask.shape[1]) / (b.mask.shape[0] / b.mask.shape[1])
+            if not 0.8 < ratio < 1.25:
+                continue
+            if shape_distance(a, b) <= 1.0 - SAME_IOU:
+                taken.add(j)
+                out.append((i, j))
+                break
+    return out
+
+
+def _align(
+    src: list[int], dst: list[int], cost
+) -> list[tuple[tuple[int, ...], tuple[int, ...]]] | None:
+    """The cheapest monotone split of two sequences into groups of STEPS sizes (or None)."""
+    n, m = len(src), len(dst)
+    best = np.full((n + 1, m + 1), np.inf)
+    back: dict[tuple[int, int], tuple[int, int]] = {}
+    best[0, 0] = 0.0
+    for i in range(n + 1):
+        for j in range(m + 1):
+            if not np.isfinite(best[i, j]):
+                continue
+            for di, dj in STEPS:
+                if i + di > n or j + dj > m:
+                    continue
+                c = best[i, j] + cost(tuple(src[i : i + di]), tuple(dst[j : j + dj]))
+                if c < best[i + di, j + dj]:
+                    best[i + di, j + dj] = c
+                    back[(i + di, j + dj)] = (di, dj)
+    if not np.isfinite(best[n, m]):
+        return None
+    out = []
+    i, j = n, m
+    while i or j:
+        di, dj = back[(i, j)]
+        out.append((tuple(src[i - di : i]), tuple(dst[j - dj : j])))
+        i, j = i - di, j - dj
+    return out[::-1]
+
+
+def pair(
+    source_labels: np.ndarray, target_labels: np.ndarray, pairing: str | Sequence = "auto"
+) -> list[Group]:
+    """Groups of source and target part ids, in the reading order of their sources."""
+    ids_s, ids_d = reading_order(source_labels), reading_order(target_labels)
+    if not isinstance(pairing, str):
+        return check_groups(pairing, ids_s, ids_d)
+    if pairing not in PAIRINGS:
+        raise ValueError(
+            f"pairing must be one of {', '.join(map(repr, PAIRINGS))} or a list of "
+            f"(source ids, target ids) groups, got {pairing!r}"
+        )
+    if pairing == "whole" or len(ids_s) == 1 or len(ids_d) == 1:
+        return [Group(tuple(sorted(ids_s)), tuple(sorted(ids_d)))]
+    src = [_Part.of(source_labels, [k]) for k in ids_s]
+    dst = [_Part.of(target_labels, [k]) for k in ids_d]
+    same = _same_pairs(src, dst)
+    groups = [Group((ids_s[i],), (ids_d[j],), True) for i, j in same]
+    rest_s = [i for i in range(len(src)) if i not in {a for a, _ in same}]
+    rest_d = [j for j in range(len(dst)) if j not in {b for _, b in same}]
+    place_s, place_d = _places(src), _places(dst)
+
+    def cost(a: tuple[int, ...], b: tuple[int, ...]) -> float:
+        pa = src[a[0]] if len(a) == 1 else _Part.of(source_labels, [ids_s[i] for i in a])
+        pb = dst[b[0]] if len(b) == 1 else _Part.of(target_labels, [ids_d[j] for j in b])
+        where = np.linalg.norm(place_s[list(a)].mean(0) - place_d[list(b)].mean(0))
+        # Weighted by the parts it holds, so that merging is never a way to pay less.
+        size = 0.5 * (len(a) + len(b))
+        return size * (shape_distance(pa, pb) + POSITION * where) + MERGE * (2 * size - 2)
+
+    if rest_s and rest_d:
+        aligned = _align(rest_s, rest_d, cost) or [(tuple(rest_s), tuple(rest_d))]
+        groups += [
+            Group(tuple(ids_s[i] for i in a), tuple(ids_d[j] for j in b)) for a, b in aligned
+        ]
+    else:
+        # Parts with no counterpart join the group of their nearest neighbour in
+        # reading order on their own side, which then morphs instead of moving.
+        for i in rest_s:
+            groups = _join(groups, "source", i, ids_s)
+        for j in rest_d:
+            groups = _join(groups, "target", j, ids_d)
+    rank_s = {k: r for r, k in enumerate(ids_s)}
+    return sorted(groups, key=lambda g: min(rank_s[k] for k in g.source))
+
+
+def _join(groups: list[Group], side: str, index: int, order: list[int]) -> list[Group]:
+    """Put a lone part (its place in reading order) into the group nearest to it there."""
+    rank = {k: r for r, k in enumerate(order)}
+
+    def gap(g: Group) -> int:
+        ids = g.source if side == "source" else g.target
+        return min(abs(rank[k] - index) for k in ids)
+
+    near = min(groups, key=gap)
+    part = order[index]
+    if side == "source":
+        grown = Group(tuple(sorted((*near.source, part))), near.target)
+    else:
+        grown = Group(near.source, tuple(sorted((*near.target, part))))
+    return [grown if g is near else g for g in groups]
+
+
+def check_groups(groups: Sequence, ids_s: list[int], ids_d: list[int]) -> list[Group]:
+    """Validate an explicit pairing: every part in exactly one group, none empty."""
+    out = []
+    seen_s: list[int] = []
+    seen_d: list[int] = []
+    for g in groups:
+        try:
+            a, b = g
+            a = tuple(int(k) for k in np.atleast_1d(a))
+            b = tuple(int(k) for k in np.atleast_1d(b))
+        except (TypeError, ValueError):
+            raise ValueError(
+                f"each group must be (source ids, target ids), got {g!r}"
+            ) from None
+        if not a or not b:
+            raise ValueError(f"group {g!r} is empty on one side: every group needs both")
+        seen_s += a
+        seen_d += b
+        out.append(Group(a, b))
+    for name, seen, ids in (("source", seen_s, ids_s), ("target", seen_d, ids_d)):
+        if sorted(seen) != sorted(ids):
+            raise ValueError(
+                f"the groups must use every {name} part {sorted(ids)} exactly once, "
+                f"got {sorted(seen)}"
+            )
+    return out

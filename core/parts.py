@@ -1,0 +1,109 @@
+"""Parts of a silhouette (letters, pieces): found, checked and put in reading order."""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy import ndimage
+
+from .topology import pieces
+
+# A piece smaller than this fraction of the median piece is a dot or an accent (the dot
+# of an i, a period, an umlaut) and belongs to the piece nearest to it.
+DOT_FRACTION = 0.3
+
+
+def parts(mask: np.ndarray) -> np.ndarray:
+    """Label a mask's connected pieces 1..n, each dot or accent joined to its nearest piece.
+
+    Parameters
+    ----------
+    mask : (H, W) array, inside where true (or > 0.5).
+
+    Returns
+    -------
+    labels : int32 (H, W), 0 outside, k > 0 on the pixels of part k; parts are numbered
+        in reading order (lines top to bottom, then left to right).
+    """
+    mask = np.asarray(mask)
+    inside = mask > 0.5 if mask.dtype != bool else mask
+    labels, n = pieces(inside)
+    if n <= 1:
+        return labels.astype(np.int32)
+    sizes = np.bincount(labels.ravel(), minlength=n + 1)[1:]
+    small = sizes < DOT_FRACTION * np.median(sizes)
+    if small.any() and not small.all():
+        big = np.isin(labels, np.flatnonzero(~small) + 1)
+        # Every pixel's nearest big-piece pixel; a dot goes to the piece that comes
+        # closest to any of its pixels.
+        dist, (iy, ix) = ndimage.distance_transform_edt(~big, return_indices=True)
+        nearest = labels[iy, ix]
+        remap = np.arange(n + 1)
+        for k in np.flatnonzero(small) + 1:
+            where = labels == k
+            remap[k] = nearest[where][np.argmin(dist[where])]
+        labels = remap[labels]
+    return renumber(labels)
+
+
+def reading_order(labels: np.ndarray) -> list[int]:
+    """The part ids of a label image in reading order: lines top to bottom, then by x."""
+    ids = [int(k) for k in np.unique(labels) if k > 0]
+    if not ids:
+        return []
+    boxes = ndimage.find_objects(labels)
+    spans = {k: (boxes[k - 1][0].start, boxes[k - 1][0].stop) for k in ids}
+    centres = dict(zip(ids, ndimage.center_of_mass(labels > 0, labels, ids), strict=True))
+    lines: list[list[int]] = []
+    # Parts join a line when their rows overlap it by half the smaller height: a dot
+    # above its letter or a descender below the line stays on the line.
+    for k in sorted(ids, key=lambda k: spans[k][0]):
+        lo, hi = spans[k]
+        for line in lines:
+            top = min(spans[j][0] for j in line)
+            bottom = max(spans[j][1] for j in line)
+            overlap = min(hi, bottom) - max(lo, top)
+            if overlap >= 0.5 * min(hi - lo, bottom - top):
+                line.append(k)
+                break
+        else:
+            lines.append([k])
+    return [k for line in lines for k in sorted(line, key=lambda j: centres[j][1])]
+
+
+def renumber(labels: np.ndarray) -> np.ndarray:
+    """The same parts numbered 1..n in reading order."""
+    order = reading_order(labels)
+    remap = np.zeros(int(labels.max()) + 1, np.int32)
+    remap[order] = np.arange(1, len(order) + 1, dtype=np.int32)
+    return remap[labels]
+
+
+def check_parts(labels: np.ndarray | None, mask: np.ndarray, name: str) -> np.ndarray:
+    """Validate user part labels for `mask` (their ids kept), or find the parts if None."""
+    if labels is None:
+        return parts(mask)
+    a = np.asarray(labels)
+    if a.shape != mask.shape:
+        raise ValueError(
+            f"{name} has shape {a.shape} but its mask has shape {mask.shape}: "
+            "give one label per pixel of the mask"
+        )
+    if a.dtype == bool or not np.issubdtype(a.dtype, np.number):
+        raise ValueError(f"{name} must be an integer array (0 outside, k > 0 for part k)")
+    if not np.issubdtype(a.dtype, np.integer):
+        if not np.isfinite(a).all() or (a != np.round(a)).any():
+            raise ValueError(f"{name} has non-integer values: use whole part numbers")
+        a = a.astype(np.int64)
+    if (a < 0).any():
+        raise ValueError(f"{name} has negative values: use 0 outside and k > 0 for part k")
+    if (a[~mask] != 0).any():
+        raise ValueError(
+            f"{name} labels {int(np.count_nonzero(a[~mask]))} pixels outside the mask: "
+            "set them to 0"
+        )
+    if (a[mask] == 0).any():
+        raise ValueError(
+            f"{name} leaves {int(np.count_nonzero(a[mask] == 0))} pixels inside the mask "
+            "without a part: give every inside pixel a part number > 0"
+        )
+    return a.astype(np.int32)

@@ -1,0 +1,163 @@
+"""Similarity transforms between two shapes: fitted, interpolated, and applied to images.
+
+A similarity maps a point p (pixel (y, x)) of the source to c_to + s R(theta) (p - c_from).
+A letter that only moves, grows or turns is exactly such a map; morphing it as the map
+keeps its shape, where transport alone would melt it into its new place.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy import ndimage
+
+from .topology import holes
+
+# Rotations tried when fitting, in degrees either way, and the fit's working size.
+MAX_TURN = 45.0
+FIT_SIDE = 96
+# A turn is kept only if it fits this much better than none: unrelated shapes would
+# otherwise spin by whatever angle happens to overlap a little more.
+TURN_GAIN = 0.05
+TURN_FLOOR = 0.75
+
+
+@dataclass(frozen=True)
+class Similarity:
+    """p -> c_to + scale * R(angle) (p - c_from), points as (y, x) pixel coordinates."""
+
+    c_from: tuple[float, float]
+    c_to: tuple[float, float]
+    scale: float = 1.0
+    angle: float = 0.0  # radians, counter-clockwise on screen (y down)
+
+    def matrix(self) -> np.ndarray:
+        """The linear part s R(angle) in (y, x) coordinates."""
+        c, s = np.cos(self.angle), np.sin(self.angle)
+        # Counter-clockwise on screen with y pointing down.
+        return self.scale * np.array([[c, -s], [s, c]])
+
+    def apply(self, points: np.ndarray) -> np.ndarray:
+        """Map (N, 2) points (y, x)."""
+        p = np.asarray(points, np.float64) - np.asarray(self.c_from)
+        return p @ self.matrix().T + np.asarray(self.c_to)
+
+    def inverse(self) -> Similarity:
+        """The map back."""
+        return Similarity(self.c_to, self.c_from, 1.0 / self.scale, -self.angle)
+
+    def then(self, other: Similarity) -> Similarity:
+        """This map followed by `other`."""
+        c_to = other.apply(np.asarray([self.c_to]))[0]
+        return Similarity(
+            self.c_from, tuple(c_to), self.scale * other.scale, self.angle + other.angle
+        )
+
+    def at(self, t: float) -> Similarity:
+        """The map a fraction t of the way: centre on a line, area and angle in proportion.
+
+        The scale grows so that the area grows linearly, as a morph's area does.
+        """
+        c = (1 - t) * np.asarray(self.c_from) + t * np.asarray(self.c_to)
+        scale = float(np.sqrt((1 - t) + t * self.scale**2))
+        return Similarity(self.c_from, tuple(c), scale, t * self.angle)
+
+    @property
+    def is_identity(self) -> bool:
+        """True when the map moves no point by more than a hundredth of a pixel per 100."""
+        shift = np.hypot(*np.subtract(self.c_to, self.c_from))
+        return shift < 1e-2 and abs(self.scale - 1) < 1e-4 and abs(self.angle) < 1e-4
+
+
+def filled(mask: np.ndarray) -> np.ndarray:
+    """The mask with its holes filled."""
+    return mask | holes(mask)
+
+
+def _centre(mask: np.ndarray) -> tuple[float, float]:
+    ys, xs = np.nonzero(mask)
+    return float(ys.mean()), float(xs.mean())
+
+
+def warp(
+    image: np.ndarray,
+    sim: Similarity,
+    shape: tuple[int, int],
+    origin: tuple[int, int] = (0, 0),
+    origin_in: tuple[int, int] = (0, 0),
+) -> np.ndarray:
+    """`image` moved by `sim`, sampled on a grid of `shape` whose pixel (0, 0) is at `origin`.
+
+    origin_in: where `image`'s own pixel (0, 0) is. Bilinear; shrinking is pre-filtered
+    so that a letter made small does not alias.
+    """
+    img = np.asarray(image, np.float32)
+    if sim.scale < 0.7:
+        img = ndimage.gaussian_filter(img, 0.4 / sim.scale, truncate=3.0)
+    back = sim.inverse()
+    m = back.matrix()
+    # out[o] = img[m (o + origin - c_to') + c_from' - origin_in]
+    offset = (
+        np.asarray(back.c_to)
+        - np.asarray(origin_in)
+        + m @ (np.asarray(origin, np.float64) - np.asarray(back.c_from))
+    )
+    return ndimage.affine_transform(
+        img, m, offset=offset, output_shape=shape, order=1, mode="constant", cval=0.0
+    )
+
+
+def _crop_pair(a: np.ndarray, b: np.ndarray) -> float:
+    """A factor (<= 1) that brings both shapes' boxes within FIT_SIDE pixels."""
+    side = 1
+    for m in (a, b):
+        ys, xs = np.nonzero(m)
+        side = max(side, ys.ptp() + 1, xs.ptp() + 1)
+    return min(1.0, FIT_SIDE / side)
+
+
+def _iou_at(src, dst, sim, zoom) -> float:
+    """IoU of `src` moved by `sim` with `dst`, on dst's box, at `zoom` of the canvas."""
+    ys, xs = np.nonzero(dst)
+    lo = (max(0, ys.min() - 2), max(0, xs.min() - 2))
+    hi = (ys.max() + 3, xs.max() + 3)
+    small = Similarity(
+        tuple(zoom * np.asarray(sim.c_from)), tuple(zoom * np.asarray(sim.c_to)), sim.scale, sim.angle
+    )
+    src_z = ndimage.zoom(src.astype(np.float32), zoom, order=1) if zoom < 1 else src
+    dst_box = dst[lo[0] : hi[0], lo[1] : hi[1]].astype(np.float32)
+    if zoom < 1:
+        dst_box = ndimage.zoom(dst_box, zoom, order=1)
+    origin = (int(round(lo[0] * zoom)), int(round(lo[1] * zoom)))
+    moved = warp(src_z, small, dst_box.shape, origin) >= 0.5
+    want = dst_box >= 0.5
+    union = np.count_nonzero(moved | want)
+    return np.count_nonzero(moved & want) / union if union else 1.0
+
+
+def fit(source: np.ndarray, target: np.ndarray) -> tuple[Similarity, float]:
+    """The similarity that best lays `source` on `target`, and the IoU it reaches.
+
+    Centres and scale come from the shapes with their holes filled (a disk and an annulus
+    of one outline are the same size); the angle is searched, and kept only where it
+    clearly beats no turn.
+    """
+    fs, fd = filled(source), filled(target)
+    scale = float(np.sqrt(fd.sum() / fs.sum()))
+    base = Similarity(_centre(fs), _centre(fd), scale, 0.0)
+    zoom = _crop_pair(source, target)
+    best, best_iou = base, _iou_at(source, target, base, zoom)
+    flat = best_iou
+    for step, span in ((3.0, MAX_TURN), (0.75, 3.0)):
+        centre = np.degrees(best.angle)
+        for deg in np.arange(centre - span, centre + span + 1e-9, step):
+            if abs(deg) > MAX_TURN or deg == centre:
+                continue
+            cand = Similarity(base.c_from, base.c_to, scale, np.radians(deg))
+            score = _iou_at(source, target, cand, zoom)
+            if score > best_iou:
+                best, best_iou = cand, score
+    if best.angle != 0.0 and (best_iou < TURN_FLOOR or best_iou - flat < TURN_GAIN):
+        best, best_iou = base, flat
+    return best, _iou_at(source, target, best, 1.0)
