@@ -15,17 +15,19 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
+from scipy import ndimage
 
 from . import pipeline
 from .inputs import as_alphas, as_mask, check_pair, check_real
 from .pairing import Group, pair
 from .parts import check_parts
+from .progress import CancelledError
 from .result import Flows, MorphResult
 from .similarity import Similarity, filled, fit, warp
 
 # A group whose source, once moved, overlaps its target this much is carried by the
 # move alone (and the two cross-fade inside it).
-CARRY_IOU = 0.9
+CARRY_IOU = 0.85
 # Below these a group's move is too small to be worth resampling: it morphs in place.
 MIN_SHIFT = 0.05  # of the group's size (square root of its filled area)
 MIN_SCALE = 0.05  # |log scale|
@@ -229,7 +231,7 @@ def _compose(s, d, labels_s, labels_d, groups, alphas, stagger, options, progres
             _morph_group(g, gs, gd, times, share, opts, report.for_group(rank))
         )
     if progress is not None and progress(1.0) is False:
-        raise pipeline.CancelledError("the morph was cancelled")
+        raise CancelledError("the morph was cancelled")
 
     def render(i: int, blend: bool = False) -> np.ndarray:
         out = np.zeros(s.shape, np.float32)
@@ -266,7 +268,8 @@ def _morph_group(
     progress,
 ) -> _GroupMorph:
     """One group's morph: carried by its similarity, or its residual morphed and carried."""
-    margin = 8 + int(0.1 * max(s for m in (gs, gd) for s in np.ptp(np.nonzero(m), axis=1)))
+    # Room for the blend's blur around the group, in proportion to its size.
+    margin = 2 + int(0.15 * max(s for m in (gs, gd) for s in np.ptp(np.nonzero(m), axis=1)))
     box = _union(_box(gs, margin), _box(gd, margin))
     crop_s, crop_d = _cut(gs, box), _cut(gd, box)
     sim_local, iou = fit(crop_s, crop_d)
@@ -307,7 +310,11 @@ def _morph_group(
     fewest = int(min(ref_s.sum(), ref_d.sum()))
     opts = dict(options)
     opts["clusters"] = int(min(fewest, max(MIN_CLUSTERS, round(clusters * share))))
-    result = pipeline.morph(ref_s, ref_d, unique, progress=progress, **opts)
+    # Both reference frames are canvas pixels (at the source or at the target).
+    length = max(gs.shape)
+    result = pipeline.morph(
+        ref_s, ref_d, unique, progress=progress, canvas_length=length, **opts
+    )
     index = np.searchsorted(unique, times)
     ref_origin = ref_box[:2]
 
@@ -344,9 +351,21 @@ def _morph_group(
     )
 
 
+# Gaussian width (pixels) that turns a carried letter's pixels into a smooth field, so
+# that its outline does not grow a staircase when the letter grows.
+CARRY_SMOOTHING = 0.7
+
+
 def _carried(group, times, sim, gs, gd, soft_s, soft_d, margin, progress) -> _GroupMorph:
-    """A group that is one shape moved: carried by the similarity, its ends cross-faded."""
+    """A group that is one shape moved: carried by the similarity, its ends cross-faded.
+
+    The ends are smoothed a little, moved, and faded into each other; the outline is the
+    half level, and the edge is sharpened back to about a pixel's width.
+    """
     back = sim.inverse()
+    sigma = CARRY_SMOOTHING
+    smooth_s = ndimage.gaussian_filter(soft_s, sigma)
+    smooth_d = ndimage.gaussian_filter(soft_d, sigma)
 
     def frame(i: int) -> tuple[np.ndarray, tuple[int, int]]:
         t = float(times[i])
@@ -355,11 +374,15 @@ def _carried(group, times, sim, gs, gd, soft_s, soft_d, margin, progress) -> _Gr
         if t == 1.0:
             return soft_d, (0, 0)
         step = sim.at(t)
+        to_d = back.then(step)
         out_box = _moved_box(gs, step, margin)
         shape = (out_box[2] - out_box[0], out_box[3] - out_box[1])
-        a = warp(soft_s, step, shape, out_box[:2])
-        b = warp(soft_d, back.then(step), shape, out_box[:2])
-        return (1 - t) * a + t * b, out_box[:2]
+        a = warp(smooth_s, step, shape, out_box[:2])
+        b = warp(smooth_d, to_d, shape, out_box[:2])
+        level = (1 - t) * a + t * b - 0.5
+        # A Gaussian edge of width w rises with slope 1 / (w sqrt(2 pi)) at its middle.
+        width = sigma * ((1 - t) * step.scale + t * to_d.scale)
+        return np.clip(0.5 + level * width * np.sqrt(2 * np.pi), 0.0, 1.0), out_box[:2]
 
     if progress is not None:
         progress(1.0)

@@ -244,6 +244,7 @@ def morph(
     neighbours: int = 4,
     pacing: str = "even",
     progress: Callable[[float], bool | None] | None = None,
+    canvas_length: float | None = None,
 ) -> MorphResult:
     """Morph silhouette `source` into `target` by Earth Mover's Morphing.
 
@@ -276,6 +277,8 @@ def morph(
         silhouette by about equal steps from frame to frame (a neck breaking or a hole
         opening no longer jumps); "linear" moves them at constant speed, alpha being the
         transport time, as in the paper. Either way a frame's area follows its alpha.
+    canvas_length: the long side of the canvas the masks were cut from (default: theirs),
+        which the NOR lengths and the pop-up reach are fractions of.
     progress: called now and then with the fraction of the work done (0 to 1); if it
         returns False the morph stops by raising `CancelledError`. It runs in the calling
         thread, so a UI can run the morph in a worker thread and poll a flag here.
@@ -303,7 +306,9 @@ def morph(
             f"shape: use at most {fewest} clusters or a larger canvas"
         )
 
-    length = float(max(s.shape))
+    # Lengths are fractions of the canvas's long side; a morph of a part cut out of a
+    # larger canvas is told that canvas's side, so its settings mean the same.
+    length = float(canvas_length or max(s.shape))
     spacing = float(np.sqrt(min(s.sum(), d.sum()) / clusters))
     factor = max(1, round(spacing / WORK_SPACING))
     # Everything is computed on the shapes' box: a title is often a small part of its

@@ -86,6 +86,7 @@ def warp(
     shape: tuple[int, int],
     origin: tuple[int, int] = (0, 0),
     origin_in: tuple[int, int] = (0, 0),
+    cval: float = 0.0,
 ) -> np.ndarray:
     """`image` moved by `sim`, sampled on a grid of `shape` whose pixel (0, 0) is at `origin`.
 
@@ -93,7 +94,7 @@ def warp(
     so that a letter made small does not alias.
     """
     img = np.asarray(image, np.float32)
-    if sim.scale < 0.7:
+    if sim.scale < 0.7 and cval == 0.0:
         img = ndimage.gaussian_filter(img, 0.4 / sim.scale, truncate=3.0)
     back = sim.inverse()
     m = back.matrix()
@@ -104,7 +105,7 @@ def warp(
         + m @ (np.asarray(origin, np.float64) - np.asarray(back.c_from))
     )
     return ndimage.affine_transform(
-        img, m, offset=offset, output_shape=shape, order=1, mode="constant", cval=0.0
+        img, m, offset=offset, output_shape=shape, order=1, mode="constant", cval=cval
     )
 
 
@@ -136,12 +137,25 @@ def _iou_at(src, dst, sim, zoom) -> float:
     return np.count_nonzero(moved & want) / union if union else 1.0
 
 
+def _box_guess(source: np.ndarray, target: np.ndarray) -> Similarity:
+    """Box centres and the ratio of box sizes: the natural move between unrelated shapes
+    (a letter's holes or an open side do not shift or shrink it)."""
+    def box(m):
+        ys, xs = np.nonzero(m)
+        centre = ((ys.min() + ys.max()) / 2, (xs.min() + xs.max()) / 2)
+        return centre, float((ys.ptp() + 1) * (xs.ptp() + 1))
+
+    (cs, area_s), (cd, area_d) = box(source), box(target)
+    return Similarity(cs, cd, float(np.sqrt(area_d / area_s)), 0.0)
+
+
 def fit(source: np.ndarray, target: np.ndarray) -> tuple[Similarity, float]:
     """The similarity that best lays `source` on `target`, and the IoU it reaches.
 
-    Centres and scale come from the shapes with their holes filled (a disk and an annulus
-    of one outline are the same size); the angle is searched, and kept only where it
-    clearly beats no turn.
+    Two guesses are tried: centres and scale of the shapes with their holes filled (exact
+    for one shape moved, grown and turned; the angle is searched and kept only where it
+    clearly beats no turn), and the shapes' boxes (for unrelated shapes, where a hole or
+    an open side would move the centre of mass). The better overlap wins.
     """
     fs, fd = filled(source), filled(target)
     scale = float(np.sqrt(fd.sum() / fs.sum()))
@@ -160,4 +174,7 @@ def fit(source: np.ndarray, target: np.ndarray) -> tuple[Similarity, float]:
                 best, best_iou = cand, score
     if best.angle != 0.0 and (best_iou < TURN_FLOOR or best_iou - flat < TURN_GAIN):
         best, best_iou = base, flat
+    boxed = _box_guess(source, target)
+    if _iou_at(source, target, boxed, zoom) > best_iou:
+        best = boxed
     return best, _iou_at(source, target, best, 1.0)

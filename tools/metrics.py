@@ -324,11 +324,13 @@ def evaluate(
     ideal: Callable[[float], np.ndarray] | None = None,
     *,
     stage: str = "frames",
+    partial: bool = False,
 ) -> dict:
     """Every metric of one morph result (frames sorted by alpha) as a dict.
 
     stage: "frames" judges the final frames (> 0.5), "binary" the graph-cut labels.
     ideal: alpha -> the ideally moved mask, for the rigid-motion IoU (None: not rigid).
+    partial: the ideal holds only some letters (kept ones); judge the IoU near them.
     """
     if stage not in ("frames", "binary"):
         raise ValueError(f"stage must be 'frames' or 'binary', got {stage!r}")
@@ -357,11 +359,31 @@ def evaluate(
         "hole_changes": int(np.abs(np.diff(holes)).sum()),
         "hole_change_bound": hole_change_bound(s, d, small),
         "perimeter_ratio": perimeter_ratio(frames, alphas, s, d),
-        "rigid_iou": None if ideal is None else rigid_iou(full, alphas, ideal),
+        "rigid_iou": None
+        if ideal is None
+        else rigid_iou_near(full, alphas, ideal, radius)
+        if partial
+        else rigid_iou(full, alphas, ideal),
         "stability": stability(frames),
         "stability_floor": stability_floor(s, d, len(frames) - 1),
         "pieces": pieces.tolist(),
         "holes": holes.tolist(),
+        **letter_metrics(frames, alphas, s, d, max(full.shape[-2:])),
+        **_ideal_figures(ideal, alphas, small, full.shape, partial),
+    }
+
+
+def _ideal_figures(ideal, alphas, small, shape, partial) -> dict:
+    """The ideal motion's own area error, hole changes and wobble: letters carried on
+    straight lines cross and overlap, a turned letter's pixel staircase turns, and no
+    morph that follows the ideal can do better."""
+    if ideal is None or partial:
+        return {}
+    stack = np.array([np.asarray(ideal(float(a)), bool) for a in alphas])
+    return {
+        "ideal_wobble": wobble(stack, alphas, stack[0], stack[-1], max(shape[-2:])),
+        "ideal_area_error": area_error(stack, alphas, stack[0], stack[-1]),
+        "ideal_hole_changes": int(np.abs(np.diff(hole_counts(stack, small))).sum()),
     }
 
 
@@ -374,18 +396,147 @@ def failures(metrics: dict, baseline: dict | None = None) -> dict[str, str]:
     """
     out = {}
     for key in ("area_error", "empty_frames", "popups", "specks", "pinholes", "perimeter_ratio"):
-        if metrics[key] > BOUNDS[key]:
-            out[key] = f"{key} {metrics[key]:.3g} > {BOUNDS[key]:g}"
+        bound = BOUNDS[key]
+        if key == "area_error" and "ideal_area_error" in metrics:
+            bound = max(bound, metrics["ideal_area_error"] + 0.01)
+        if metrics[key] > bound:
+            out[key] = f"{key} {metrics[key]:.3g} > {bound:.3g}"
     if not metrics["ends_exact"]:
         out["ends_exact"] = "end frames differ from the inputs"
-    if metrics["hole_changes"] > metrics["hole_change_bound"]:
-        out["hole_changes"] = (
-            f"hole_changes {metrics['hole_changes']} > {metrics['hole_change_bound']}"
-        )
-    if metrics["rigid_iou"] is not None and metrics["rigid_iou"] < BOUNDS["rigid_iou"]:
-        out["rigid_iou"] = f"rigid_iou {metrics['rigid_iou']:.3f} < {BOUNDS['rigid_iou']:g}"
+    holes_bound = max(metrics["hole_change_bound"], metrics.get("ideal_hole_changes", 0))
+    if metrics["hole_changes"] > holes_bound:
+        out["hole_changes"] = f"hole_changes {metrics['hole_changes']} > {holes_bound}"
+    bound = metrics.get("rigid_bound", BOUNDS["rigid_iou"])
+    if metrics["rigid_iou"] is not None and metrics["rigid_iou"] < bound:
+        out["rigid_iou"] = f"rigid_iou {metrics['rigid_iou']:.3f} < {bound:g}"
     if baseline is not None and not (baseline["empty_frames"] or baseline["popups"]):
         limit = BOUNDS["stability_vs_sdf"] * baseline["stability"]
         if metrics["stability"] > limit:
             out["stability"] = f"stability {metrics['stability']:.3f} > {limit:.3f} (1.2 x sdf)"
+    return out
+
+
+# ------------------------------------------------------------- per-letter metrics (issue 11)
+
+# Outlines for the turning are taken from the mask blurred by this (px), resampled every
+# WOBBLE_STEP of the canvas's long side, so pixel staircases do not count as turning.
+WOBBLE_SIGMA = 1.0
+WOBBLE_STEP = 0.004
+# Pieces of at least this fraction of the mean end area count for shattering.
+SHATTER_FRACTION = 0.002
+# Thin parts: what an opening by a disk of this radius (fraction of L) removes.
+THIN_RADIUS = 0.02
+# Thin parts are judged where the ends have at least this fraction of the larger area.
+THIN_FLOOR = 0.02
+LETTER_BOUNDS = {"wobble": 1.3, "wobble_vs_sdf": 1.05, "shatter": 1, "thin": 0.5}
+# Rigid bounds: a letter moved, grown and turned; letters carried or kept.
+RIGID_BOUNDS = {"turn": 0.97, "moved": 0.95, "same": 0.97}
+
+
+def turning(mask: np.ndarray, length: float | None = None) -> float:
+    """Total absolute turning (radians) of a mask's outlines: 2 pi per clean convex ring.
+
+    length: the canvas's long side (default: the mask's), which sets the resampling step.
+    """
+    import contourpy  # dev-only, comes with matplotlib
+
+    m = np.asarray(mask, bool)
+    if not m.any():
+        return 0.0
+    step = WOBBLE_STEP * (length or max(m.shape))
+    rows, cols = np.flatnonzero(m.any(axis=1)), np.flatnonzero(m.any(axis=0))
+    f = np.pad(m[rows[0] : rows[-1] + 1, cols[0] : cols[-1] + 1].astype(np.float64), 4)
+    f = ndimage.gaussian_filter(f, WOBBLE_SIGMA, mode="constant")
+    total = 0.0
+    for line in contourpy.contour_generator(z=f).lines(0.5):
+        p = np.asarray(line, np.float64)
+        if len(p) < 4:
+            continue
+        seg = np.hypot(*np.diff(p, axis=0).T)
+        s = np.r_[0.0, np.cumsum(seg)]
+        if s[-1] < 3 * step:
+            continue
+        t = np.arange(0.0, s[-1], s[-1] / max(3, round(s[-1] / step)))
+        q = np.stack([np.interp(t, s, p[:, 0]), np.interp(t, s, p[:, 1])], axis=1)
+        d = np.diff(np.vstack([q, q[:1]]), axis=0)
+        heading = np.arctan2(d[:, 1], d[:, 0])
+        turn = np.diff(np.r_[heading, heading[:1]])
+        total += float(np.abs((turn + np.pi) % (2 * np.pi) - np.pi).sum())
+    return total
+
+
+def wobble(frames: np.ndarray, alphas: np.ndarray, source, target, length=None) -> float:
+    """Largest frame turning over the linear interpolation of the ends' turning."""
+    a = np.asarray(alphas, np.float64)
+    lin = (1 - a) * turning(source, length) + a * turning(target, length)
+    per = np.array([turning(m, length) for m in as_masks(frames)])
+    return float(np.max(per / np.maximum(lin, 1e-9)))
+
+
+def shatter(frames: np.ndarray, source, target) -> int:
+    """Most pieces (of at least SHATTER_FRACTION of the mean end area) beyond the larger end's."""
+    least = SHATTER_FRACTION * 0.5 * (np.count_nonzero(source) + np.count_nonzero(target))
+    ends = max(int((piece_sizes(m) >= least).sum()) for m in (source, target))
+    return int(max((piece_sizes(m) >= least).sum() for m in as_masks(frames)) - ends)
+
+
+def thin_area(mask: np.ndarray, radius: float) -> int:
+    """Pixels a morphological opening by a disk of `radius` px removes: the thin parts."""
+    m = np.asarray(mask, bool)
+    if not m.any():
+        return 0
+    pad = int(np.ceil(radius)) + 2
+    m = np.pad(m, pad)
+    core = ndimage.distance_transform_edt(m) > radius
+    opened = ndimage.distance_transform_edt(~core) <= radius if core.any() else core
+    return int(np.count_nonzero(m & ~opened))
+
+
+def thin_kept(frames, alphas, source, target, length=None) -> float | None:
+    """Least share of the linearly interpolated thin area a frame keeps (None: no thin parts)."""
+    r = THIN_RADIUS * (length or max(np.shape(source)))
+    a = np.asarray(alphas, np.float64)
+    lin = (1 - a) * thin_area(source, r) + a * thin_area(target, r)
+    big = max(np.count_nonzero(source), np.count_nonzero(target))
+    judged = lin >= THIN_FLOOR * big
+    if not judged.any():
+        return None
+    masks = as_masks(frames)
+    return float(min(thin_area(masks[i], r) / lin[i] for i in np.flatnonzero(judged)))
+
+
+def rigid_iou_near(
+    frames: np.ndarray, alphas: np.ndarray, ideal: Callable[[float], np.ndarray], reach: int
+) -> float:
+    """Smallest IoU with `ideal(alpha)`, both cut to within `reach` px of the ideal."""
+    worst = 1.0
+    for m, a in zip(as_masks(frames), alphas, strict=True):
+        want = np.asarray(ideal(float(a)), bool)
+        near = ndimage.binary_dilation(want, iterations=reach)
+        worst = min(worst, iou(m & near, want))
+    return float(worst)
+
+
+def letter_metrics(frames, alphas, source, target, length: float | None = None) -> dict:
+    """The per-letter metrics of one morph (frames in alpha order; length: canvas long side)."""
+    return {
+        "wobble": wobble(frames, alphas, source, target, length),
+        "shatter": shatter(frames, source, target),
+        "thin": thin_kept(frames, alphas, source, target, length),
+    }
+
+
+def letter_failures(metrics: dict, baseline: dict | None = None) -> dict[str, str]:
+    """The per-letter bounds (issue 11) that `metrics` breaks: key -> message."""
+    out = {}
+    limit = LETTER_BOUNDS["wobble"]
+    for ref in (baseline or {}).get("wobble"), metrics.get("ideal_wobble"):
+        if ref is not None:
+            limit = max(limit, LETTER_BOUNDS["wobble_vs_sdf"] * ref)
+    if metrics["wobble"] > limit:
+        out["wobble"] = f"wobble {metrics['wobble']:.2f} > {limit:.2f}"
+    if metrics["shatter"] > LETTER_BOUNDS["shatter"]:
+        out["shatter"] = f"shatter {metrics['shatter']} > {LETTER_BOUNDS['shatter']}"
+    if metrics["thin"] is not None and metrics["thin"] < LETTER_BOUNDS["thin"]:
+        out["thin"] = f"thin {metrics['thin']:.2f} < {LETTER_BOUNDS['thin']}"
     return out

@@ -16,11 +16,10 @@ from pathlib import Path
 
 import numpy as np
 
-from core import sdf_morph
+from core import morph, sdf_morph
 from core.imaging import contact_sheet, save_png
-from core.pipeline import morph
 
-from .metrics import evaluate, failures
+from .metrics import evaluate, failures, letter_failures
 from .samples import pairs
 
 # The one bound EMM does not meet, and the figure it is held to instead. A disk torn in
@@ -50,6 +49,9 @@ COLUMNS = (
     ("perim", "perimeter_ratio", "{:.3f}"),
     ("iou", "rigid_iou", "{:.3f}"),
     ("stab", "stability", "{:.3f}"),
+    ("wobbl", "wobble", "{:.2f}"),
+    ("shatr", "shatter", "{}"),
+    ("thin", "thin", "{:.2f}"),
 )
 
 
@@ -70,7 +72,7 @@ def table_rows(name: str, runs: dict[str, dict]) -> list[list[str]]:
     rows = []
     base = runs.get("sdf")
     for method, m in runs.items():
-        bad = failures(m, base if method != "sdf" else None)
+        bad = all_failures(m, base if method != "sdf" else None)
         cells = [name, method]
         cells += [_cell(m, key, fmt) + ("!" if key in bad else "") for _, key, fmt in COLUMNS]
         cells += [
@@ -94,31 +96,40 @@ def format_table(rows: list[list[str]]) -> str:
     return "\n".join(lines)
 
 
+def all_failures(metrics: dict, baseline: dict | None = None) -> dict[str, str]:
+    """Every bound a method's metrics break: the title-grade ones and the per-letter ones."""
+    return {**failures(metrics, baseline), **letter_failures(metrics, baseline)}
+
+
 def run_pair(pair, size: int, frames: int, morph_kwargs: dict | None = None, stage: str = "frames"):
-    """Morph one pair by EMM and by sdf_morph; return (metrics per method, results)."""
+    """Morph one pair by EMM per letter, EMM whole and sdf_morph: (metrics per method, results)."""
     s, d = pair.masks(size)
+    ps, pd = pair.parts(size)
     ideal = None if pair.ideal is None else (lambda a: pair.ideal(size, a))
+    kwargs = morph_kwargs or {}
     runs, results = {}, {}
     for method, fn in (
-        ("emm", lambda: morph(s, d, frames, **(morph_kwargs or {}))),
+        ("emm", lambda: morph(s, d, frames, source_parts=ps, target_parts=pd, **kwargs)),
+        ("whole", lambda: morph(s, d, frames, pairing="whole", **kwargs)),
         ("sdf", lambda: sdf_morph(s, d, frames)),
     ):
         t0 = time.perf_counter()
         result = fn()
         seconds = time.perf_counter() - t0
-        m = evaluate(result, s, d, ideal, stage=stage)
+        m = evaluate(result, s, d, ideal, stage=stage, partial=pair.partial)
+        m["rigid_bound"] = pair.rigid_bound
         m["seconds"] = seconds
         runs[method], results[method] = m, result
     return runs, results
 
 
 def pair_sheet(name: str, results: dict, columns: int = 8) -> np.ndarray:
-    """Contact sheet of one pair: EMM blend, EMM final frames, SDF frames."""
-    emm, sdf = results["emm"], results["sdf"]
+    """Contact sheet of one pair: EMM per letter, EMM whole, SDF frames."""
+    emm, whole, sdf = results["emm"], results["whole"], results["sdf"]
     alphas = [f"a={a:.2f}" for a in emm.alphas]
     return contact_sheet(
-        [emm.blend, emm.frames, sdf.frames],
-        ["EMM blend", "EMM frames", "SDF frames"],
+        [emm.frames, whole.frames, sdf.frames],
+        ["EMM letters", "EMM whole", "SDF frames"],
         columns=columns,
         column_labels=alphas,
         title=name,
@@ -194,9 +205,9 @@ def main(argv: list[str] | None = None) -> int:
     )
     print(format_table(rows))
     unexpected, known = [], []
-    for method in ("emm", "sdf"):
-        base = {n: r["sdf"] for n, r in everything.items()} if method == "emm" else {}
-        broken = {n: failures(r[method], base.get(n)) for n, r in everything.items()}
+    for method in ("emm", "whole", "sdf"):
+        base = {n: r["sdf"] for n, r in everything.items()} if method != "sdf" else {}
+        broken = {n: all_failures(r[method], base.get(n)) for n, r in everything.items()}
         total = sum(len(b) for b in broken.values())
         clean = sum(not b for b in broken.values())
         print(f"{method}: {clean}/{len(broken)} pairs within every bound, {total} bounds broken")

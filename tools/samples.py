@@ -28,6 +28,7 @@ FONTS = {
     "sans-bold": "DejaVuSans-Bold.ttf",
     "serif": "DejaVuSerif.ttf",
     "serif-bold": "DejaVuSerif-Bold.ttf",
+    "thin": "cmr10.ttf",  # Computer Modern Roman: a serif with hairline strokes
 }
 
 
@@ -179,7 +180,7 @@ def walker(size: Size, pose: str = "crossed") -> np.ndarray:
 
 @cache
 def font_path(font: str) -> Path:
-    """The DejaVu TTF file for a font name ("sans", "sans-bold", "serif", "serif-bold")."""
+    """The TTF file (from matplotlib) for a font name of FONTS."""
     if font not in FONTS:
         raise ValueError(f"font must be one of {', '.join(FONTS)}, got {font!r}")
     spec = importlib.util.find_spec("matplotlib")
@@ -239,6 +240,78 @@ def glyphs(
     return mask
 
 
+def text_parts(
+    text: str,
+    size: Size,
+    font: str = "sans",
+    *,
+    margin: float = 0.12,
+    fit: Sequence[str | tuple[str, str]] | None = None,
+    align: str = "centre",
+) -> np.ndarray:
+    """Text laid out as `glyphs` does, one label per character (0 outside, k for the k-th).
+
+    Characters are drawn one by one at their place on the line (as a title's letters are
+    separate glyphs), so the mask is the union of the parts; a later character wins a
+    pixel two share. align "left": every text of `fit` starts at the same place (letters
+    kept from one text to the next stay where they were).
+    """
+    if not text or not text.strip():
+        raise ValueError("text must contain at least one visible character")
+    h, w = _shape(size)
+    items = [(text, font)] + [(t, font) if isinstance(t, str) else tuple(t) for t in fit or ()]
+    boxes = [_ink_box(t, f) for t, f in items]
+    width = max(b[2] - b[0] for b in boxes)
+    top, bottom = min(b[1] for b in boxes), max(b[3] for b in boxes)
+    scale = min(w * (1 - 2 * margin) / width, h * (1 - 2 * margin) / (bottom - top))
+    pil = require_pillow()
+    face = _font(font, _REF_PX * scale)
+    x0, _, x1, _ = boxes[0]
+    if align == "left":
+        left = min(b[0] for b in boxes)
+        ox = w / 2 - scale * (left + left + width) / 2
+    else:
+        ox = w / 2 - scale * (x0 + x1) / 2
+    oy = h / 2 - scale * (top + bottom) / 2
+    labels = np.zeros((h, w), np.int32)
+    k = 0
+    for i, ch in enumerate(text):
+        if ch.isspace():
+            continue
+        k += 1
+        img = pil.Image.new("L", (w, h), 0)
+        at = (ox + face.getlength(text[:i]), oy)
+        pil.ImageDraw.Draw(img).text(at, ch, fill=255, font=face, anchor="ls")
+        labels[np.asarray(img) >= 128] = k
+    if not labels.any():
+        raise ValueError(f"{text!r} renders to no pixel on a {w}x{h} canvas")
+    return labels
+
+
+def turned_glyph(
+    text: str, size: Size, font: str, centre: Point, height: float, angle: float
+) -> np.ndarray:
+    """A glyph `height` canvas units tall, centred (filled centroid) at `centre`, turned
+    counter-clockwise by `angle` degrees."""
+    from scipy import ndimage
+
+    h, w = _shape(size)
+    n = min(h, w)
+    px = 512
+    big = text_parts(text, (px, px), font, margin=0.05) > 0
+    ys, xs = np.nonzero(big)
+    cy, cx = ys.mean(), xs.mean()
+    zoom = height * n / (ys.ptp() + 1)
+    th = np.radians(angle)
+    rot = np.array([[np.cos(th), -np.sin(th)], [np.sin(th), np.cos(th)]])
+    # Output pixel o (canvas) reads the big glyph at c_big + R^-1 (o - c_out) / zoom.
+    m = rot.T / zoom
+    c_out = np.array([centre[0] * n + (h - n) / 2, centre[1] * n + (w - n) / 2]) - 0.5
+    offset = np.array([cy, cx]) - m @ c_out
+    out = ndimage.affine_transform(big.astype(np.float32), m, offset, (h, w), order=1)
+    return out >= 0.5
+
+
 # ---------------------------------------------------------------------------- pairs
 
 
@@ -251,10 +324,24 @@ class Pair:
     build: Callable[[Size], tuple[np.ndarray, np.ndarray]]
     ideal: Callable[[Size, float], np.ndarray] | None = None
     needs_fonts: bool = False
+    # (source labels, target labels), one part per letter, as a title would give them.
+    labels: Callable[[Size], tuple[np.ndarray, np.ndarray]] | None = None
+    # The ideal covers only some letters (the kept ones): judge it near them only.
+    partial: bool = False
+    # The least IoU with the ideal (issue 11: 0.97 for a letter moved, grown and turned
+    # and for letters kept in place, 0.95 for letters carried and for the disks).
+    rigid_bound: float = 0.95
 
     def masks(self, size: Size) -> tuple[np.ndarray, np.ndarray]:
         """(source, target) on a canvas of `size`."""
+        if self.labels is not None:
+            a, b = self.labels(size)
+            return a > 0, b > 0
         return self.build(size)
+
+    def parts(self, size: Size) -> tuple[np.ndarray | None, np.ndarray | None]:
+        """(source parts, target parts), or (None, None) where the pair has none."""
+        return (None, None) if self.labels is None else self.labels(size)
 
 
 def _text_pair(a: str, fa: str, b: str, fb: str) -> Callable[[Size], tuple]:
@@ -268,6 +355,90 @@ def _text(name: str, a: str, fa: str, b: str, fb: str | None = None) -> Pair:
     fb = fb or fa
     desc = f"{a!r} ({fa}) -> {b!r} ({fb})"
     return Pair(name, desc, _text_pair(a, fa, b, fb), needs_fonts=True)
+
+
+def _word_pair(
+    name: str, a: str, b: str, font: str, align: str = "centre", kept: str = ""
+) -> Pair:
+    """Two words, one part per letter; `kept`: the letters that should not move at all
+    ("same"), or travel as themselves ("moved")."""
+
+    def labels(size: Size) -> tuple[np.ndarray, np.ndarray]:
+        return (
+            text_parts(a, size, font, fit=[b], align=align),
+            text_parts(b, size, font, fit=[a], align=align),
+        )
+
+    ideal = None
+    if kept == "same":
+        # The letters both texts have at one place stay: their pixels are the ideal.
+        def ideal(size: Size, alpha: float) -> np.ndarray:
+            la, lb = labels(size)
+            keep = [i + 1 for i in range(min(len(a), len(b))) if a[i] == b[i]]
+            return np.isin(la, keep) & np.isin(lb, keep)
+    elif kept == "moved":
+        # Every letter travels on a straight line to its twin: its own pixels, moved by
+        # alpha times the move of its centre (resampled as a signed distance, so a
+        # fraction of a pixel moves the outline by as much).
+        def ideal(size: Size, alpha: float) -> np.ndarray:
+            from scipy import ndimage
+
+            la, lb = labels(size)
+            out = np.zeros(la.shape, bool)
+            used: set[int] = set()
+            chars_a = [c for c in a if not c.isspace()]
+            chars_b = [c for c in b if not c.isspace()]
+            for i, ch in enumerate(chars_a):
+                j = next(j for j, c in enumerate(chars_b) if c == ch and j not in used)
+                used.add(j)
+                ma, mb = la == i + 1, lb == j + 1
+                move = np.subtract(ndimage.center_of_mass(mb), ndimage.center_of_mass(ma))
+                dist = ndimage.distance_transform_edt(~ma) - ndimage.distance_transform_edt(ma)
+                moved = ndimage.shift(dist, alpha * move, order=1, mode="nearest")
+                out |= moved < 0
+            return out
+    desc = f"{a!r} -> {b!r} ({font}, one part per letter)"
+    return Pair(
+        name,
+        desc,
+        lambda s: labels(s),
+        ideal=ideal,
+        needs_fonts=True,
+        labels=labels,
+        partial=kept == "same",
+        rigid_bound=0.97 if kept == "same" else 0.95,
+    )
+
+
+TURN = ((0.6, 0.25), (0.45, 0.68), 0.22, 0.44, 30.0)  # centres, heights, angle
+
+
+def turned_letter(size: Size, alpha: float) -> np.ndarray:
+    """The letter R moving right, growing 2x and turning 30 degrees: ideal at alpha."""
+    (c0, c1, h0, h1, turn) = TURN
+    c = (c0[0] + alpha * (c1[0] - c0[0]), c0[1] + alpha * (c1[1] - c0[1]))
+    height = float(np.sqrt((1 - alpha) * h0 * h0 + alpha * h1 * h1))
+    return turned_glyph("R", size, "sans-bold", c, height, alpha * turn)
+
+
+def deer(size: Size, mirrored: bool = False) -> np.ndarray:
+    """A deer seen from the side: body, neck, head, antlers and four thin legs."""
+    y, x = _grid(size)
+    out = _in_ellipse(y, x, (0.5, 0.5), 0.09, 0.2)  # body
+    out |= _limb(y, x, [(0.46, 0.66), (0.34, 0.72), (0.27, 0.75)], 0.035)  # neck
+    out |= _in_ellipse(y, x, (0.26, 0.79), 0.035, 0.06, angle=-0.3)  # head
+    out |= _limb(y, x, [(0.24, 0.74), (0.14, 0.7), (0.08, 0.74)], 0.008)  # antler
+    out |= _limb(y, x, [(0.14, 0.7), (0.1, 0.64)], 0.008)
+    out |= _limb(y, x, [(0.5, 0.32), (0.44, 0.26), (0.47, 0.22)], 0.012)  # tail
+    for x0, x1 in ((0.36, 0.33), (0.42, 0.44), (0.6, 0.58), (0.66, 0.69)):  # legs
+        out |= _limb(y, x, [(0.55, x0), (0.7, (x0 + x1) / 2), (0.86, x1)], 0.011)
+    return out[:, ::-1] if mirrored else out
+
+
+def _dot_letter(size: Size) -> tuple[np.ndarray, np.ndarray]:
+    """A small dot at the left growing into a large bold B at the centre."""
+    big = glyphs("B", size, "sans-bold", margin=0.1)
+    return disk(size, 0.03, (0.6, 0.15)), big
 
 
 def pairs() -> dict[str, Pair]:
@@ -313,5 +484,27 @@ def pairs() -> dict[str, Pair]:
         _text("percent-and", "%", "sans", "&"),
         _text("Hi-OK", "Hi", "sans-bold", "OK"),
         _text("EMM-OK", "EMM", "sans", "OK"),
+        # Per-letter classes (issue 11): one part per letter, as Blender's titles give.
+        _word_pair("lemon-melon", "LEMON", "MELON", "sans", kept="moved"),
+        _word_pair("v1.2-v1.3", "v1.2", "v1.3", "sans", align="left", kept="same"),
+        _word_pair("2025-2026", "2025", "2026", "serif", align="left", kept="same"),
+        _word_pair("blender-morph", "BLENDER", "MORPH", "sans-bold"),
+        _word_pair("earth-moon", "Earth", "Moon", "serif"),
+        _word_pair("summer-fall", "Summer", "Fall", "thin"),
+        Pair(
+            "letter-turn",
+            "letter R moving, growing 2x and turning 30 degrees",
+            lambda s: (turned_letter(s, 0.0), turned_letter(s, 1.0)),
+            ideal=turned_letter,
+            needs_fonts=True,
+            rigid_bound=0.97,
+        ),
+        Pair(
+            "deer-mirror",
+            "deer with thin legs and antlers -> its mirror image",
+            lambda s: (deer(s), deer(s, mirrored=True)),
+        ),
+        _text("divide-at", "÷", "sans", "@"),
+        Pair("dot-B", "small dot -> large bold B", _dot_letter, needs_fonts=True),
     ]
     return {p.name: p for p in items}
