@@ -12,7 +12,7 @@ turns keeps its shape. The groups' frames are laid over each other on the canvas
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 from scipy import ndimage
@@ -226,10 +226,10 @@ def _compose(s, d, labels_s, labels_d, groups, alphas, stagger, options, progres
         times = _local_times(alphas, rank, len(groups), stagger)
         share = min(gs.sum(), gd.sum()) / min(total_s, total_d)
         opts = dict(options)
-        opts["min_feature"] = min(0.25, options["min_feature"] * (total_s + total_d) / weights[rank])
-        morphs.append(
-            _morph_group(g, gs, gd, times, share, opts, report.for_group(rank))
+        opts["min_feature"] = min(
+            0.25, options["min_feature"] * (total_s + total_d) / weights[rank]
         )
+        morphs.append(_morph_group(g, gs, gd, times, share, opts, report.for_group(rank)))
     if progress is not None and progress(1.0) is False:
         raise CancelledError("the morph was cancelled")
 
@@ -251,7 +251,7 @@ def _compose(s, d, labels_s, labels_d, groups, alphas, stagger, options, progres
         binary=frames >= 0.5,
         blend=lambda: np.stack([render(i, True) for i in range(len(alphas))]),
         alphas=alphas,
-        flows=morphs[0].flows if len(morphs) == 1 else None,
+        flows=_joined_flows(morphs, weights),
         timings={},
     )
     result.groups = [(g.source, g.target) for g in groups]
@@ -291,7 +291,6 @@ def _morph_group(
     if sim.is_identity:
         ref_box = box
         ref_s, ref_d = crop_s, crop_d
-        to_frame = sim  # canvas -> reference frame at the source (identity)
     elif to_target:
         ref_box = _union(_moved_box(gs, sim, margin), _box(gd, margin))
         shape = (ref_box[2] - ref_box[0], ref_box[3] - ref_box[1])
@@ -312,11 +311,11 @@ def _morph_group(
     opts["clusters"] = int(min(fewest, max(MIN_CLUSTERS, round(clusters * share))))
     # Both reference frames are canvas pixels (at the source or at the target).
     length = max(gs.shape)
-    result = pipeline.morph(
-        ref_s, ref_d, unique, progress=progress, canvas_length=length, **opts
-    )
+    result = pipeline.morph(ref_s, ref_d, unique, progress=progress, canvas_length=length, **opts)
     index = np.searchsorted(unique, times)
     ref_origin = ref_box[:2]
+    area_s, area_d = float(gs.sum()), float(gd.sum())
+    area_ref_s, area_ref_d = float(ref_s.sum()), float(ref_d.sum())
 
     def carry(stack_of, i: int) -> tuple[np.ndarray, tuple[int, int]]:
         t = float(times[i])
@@ -329,6 +328,13 @@ def _morph_group(
             return image, ref_origin
         # The reference frame sits at the target (or source); T_t lays it in the canvas.
         step = sim.at(t)
+        # The scale along the way is set so that the frame's area is the linear one: the
+        # residual's own area is linear between its ends, which need not have the ends'
+        # ratio of areas (a dot grown to a B's box is a disk, fuller than the B).
+        want = (1 - t) * area_s + t * area_d
+        have = (1 - t) * area_ref_s + t * area_ref_d
+        rel = float(np.sqrt(want / have))
+        step = replace(step, scale=rel * sim.scale if to_target else rel)
         move = sim.inverse().then(step) if to_target else step
         # `image` is in reference-box pixels: pixel q lies at q + origin of the frame.
         local = Similarity(
@@ -347,7 +353,7 @@ def _morph_group(
         sim,
         frame_of=lambda i: carry(lambda: result.frames, i),
         blend_of=lambda i: carry(lambda: result.blend, i),
-        flows=result.flows,
+        flows=_to_canvas(result.flows, ref_origin, sim, to_target),
     )
 
 
@@ -386,4 +392,42 @@ def _carried(group, times, sim, gs, gd, soft_s, soft_d, margin, progress) -> _Gr
 
     if progress is not None:
         progress(1.0)
-    return _GroupMorph(group, times, sim, frame_of=frame, blend_of=frame)
+    centre = (np.asarray([sim.c_from]), np.asarray([sim.c_to]))
+    one = Flows(centre[0], centre[1], np.ones(1), np.ones(1), np.ones((1, 1)), np.zeros((1, 1)))
+    return _GroupMorph(group, times, sim, frame_of=frame, blend_of=frame, flows=one)
+
+
+def _to_canvas(flows: Flows, origin, sim: Similarity, to_target: bool) -> Flows:
+    """A residual morph's flows with source means at the source and target means at the
+    target, in canvas pixels (the residual ran in a box of the target's or source's frame)."""
+    src = flows.source_means + np.asarray(origin, np.float64)
+    dst = flows.target_means + np.asarray(origin, np.float64)
+    if not sim.is_identity:
+        if to_target:
+            src = sim.inverse().apply(src)
+        else:
+            dst = sim.apply(dst)
+    return replace(flows, source_means=src, target_means=dst)
+
+
+def _joined_flows(morphs: list[_GroupMorph], weights: list[float]) -> Flows:
+    """Every group's flows as one block-diagonal transport: mass never crosses groups."""
+    share = np.asarray(weights) / sum(weights)
+    parts = [(gm.flows, w) for gm, w in zip(morphs, share, strict=True)]
+    ns = sum(f.matrix.shape[0] for f, _ in parts)
+    nt = sum(f.matrix.shape[1] for f, _ in parts)
+    matrix, cost = np.zeros((ns, nt)), np.zeros((ns, nt))
+    i = j = 0
+    for f, w in parts:
+        a, b = f.matrix.shape
+        matrix[i : i + a, j : j + b] = f.matrix * w
+        cost[i : i + a, j : j + b] = f.cost
+        i, j = i + a, j + b
+    return Flows(
+        np.vstack([f.source_means for f, _ in parts]),
+        np.vstack([f.target_means for f, _ in parts]),
+        np.concatenate([f.source_weights * w for f, w in parts]),
+        np.concatenate([f.target_weights * w for f, w in parts]),
+        matrix,
+        cost,
+    )

@@ -12,6 +12,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
+
 from .parts import reading_order
 from .similarity import Similarity, _iou_at, filled
 
@@ -201,9 +202,7 @@ def check_groups(groups: Sequence, ids_s: list[int], ids_d: list[int]) -> list[G
             a = tuple(int(k) for k in np.atleast_1d(a))
             b = tuple(int(k) for k in np.atleast_1d(b))
         except (TypeError, ValueError):
-            raise ValueError(
-                f"each group must be (source ids, target ids), got {g!r}"
-            ) from None
+            raise ValueError(f"each group must be (source ids, target ids), got {g!r}") from None
         if not a or not b:
             raise ValueError(f"group {g!r} is empty on one side: every group needs both")
         seen_s += a

@@ -124,7 +124,10 @@ def _iou_at(src, dst, sim, zoom) -> float:
     lo = (max(0, ys.min() - 2), max(0, xs.min() - 2))
     hi = (ys.max() + 3, xs.max() + 3)
     small = Similarity(
-        tuple(zoom * np.asarray(sim.c_from)), tuple(zoom * np.asarray(sim.c_to)), sim.scale, sim.angle
+        tuple(zoom * np.asarray(sim.c_from)),
+        tuple(zoom * np.asarray(sim.c_to)),
+        sim.scale,
+        sim.angle,
     )
     src_z = ndimage.zoom(src.astype(np.float32), zoom, order=1) if zoom < 1 else src
     dst_box = dst[lo[0] : hi[0], lo[1] : hi[1]].astype(np.float32)
@@ -140,6 +143,7 @@ def _iou_at(src, dst, sim, zoom) -> float:
 def _box_guess(source: np.ndarray, target: np.ndarray) -> Similarity:
     """Box centres and the ratio of box sizes: the natural move between unrelated shapes
     (a letter's holes or an open side do not shift or shrink it)."""
+
     def box(m):
         ys, xs = np.nonzero(m)
         centre = ((ys.min() + ys.max()) / 2, (xs.min() + xs.max()) / 2)

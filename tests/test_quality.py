@@ -297,12 +297,17 @@ def test_every_pair_builds_scale_free():
     reg = samples.pairs()
     assert len(reg) >= 14
     for name, pair in reg.items():
-        s64, d64 = pair.masks(64)
-        s128, d128 = pair.masks(128)
+        # Words of thin letters need 128 px to keep their strokes.
+        s64, d64 = pair.masks(128)
+        s128, d128 = pair.masks(256)
         for a, b in ((s64, s128), (d64, d128)):
-            assert a.dtype == bool and a.shape == (64, 64) and b.shape == (128, 128)
+            assert a.dtype == bool and a.shape == (128, 128) and b.shape == (256, 256)
             assert a.any(), name
             assert b.sum() / a.sum() == pytest.approx(4, rel=0.12), name
+        ps, pd = pair.parts(256)
+        if ps is not None:
+            # One part per letter, covering the mask exactly.
+            assert np.array_equal(ps > 0, s128) and np.array_equal(pd > 0, d128), name
 
 
 @pytest.mark.parametrize(
@@ -376,21 +381,22 @@ def test_runner_prints_the_table_and_writes_sheets(tmp_path, capsys):
                 "--out",
                 str(tmp_path),
                 "--size",
-                "64",
+                "128",
                 "--frames",
                 "6",
                 "--pairs",
-                "disk-annulus",
+                "walker",
                 "slide",
             ]
         )
         == 0
     )
     out = capsys.readouterr().out
-    lines = [ln for ln in out.splitlines() if ln.startswith(("disk-annulus", "slide"))]
-    assert [ln.split()[1] for ln in lines] == ["emm", "sdf", "emm", "sdf"]
-    assert "perim" in out and "popup" in out
-    assert (tmp_path / "disk-annulus.png").is_file() and (tmp_path / "slide.png").is_file()
+    lines = [ln for ln in out.splitlines() if ln.startswith(("walker", "slide"))]
+    methods = ["emm", "whole", "sdf"]
+    assert [ln.split()[1] for ln in lines] == methods + methods
+    assert "perim" in out and "popup" in out and "wobbl" in out and "thin" in out
+    assert (tmp_path / "walker.png").is_file() and (tmp_path / "slide.png").is_file()
     assert (tmp_path / "metrics.json").is_file()
 
 

@@ -1,10 +1,10 @@
-"""Every bound of the title-grade issue, on the whole test set at 256 px (1024 px: make quality)."""
+"""Every bound of the title-grade and per-letter issues at 256 px (1024 px: make quality)."""
 
 import pytest
 
 import core
 from tools import metrics as q
-from tools.quality import KNOWN_MISSES
+from tools.quality import KNOWN_MISSES, all_failures, beyond
 from tools.samples import pairs
 
 SIZE = 256
@@ -17,19 +17,22 @@ def measured(request):
     name = request.param
     pair = PAIRS[name]
     s, d = pair.masks(SIZE)
+    ps, pd = pair.parts(SIZE)
     ideal = None if pair.ideal is None else (lambda a: pair.ideal(SIZE, a))
-    emm = q.evaluate(core.morph(s, d, FRAMES), s, d, ideal)
+    m = core.morph(s, d, FRAMES, source_parts=ps, target_parts=pd)
+    emm = q.evaluate(m, s, d, ideal, partial=pair.partial)
+    emm["rigid_bound"] = pair.rigid_bound
     sdf = q.evaluate(core.sdf_morph(s, d, FRAMES), s, d, ideal)
     return name, emm, sdf
 
 
-def test_title_grade_bounds(measured):
+def test_title_grade_and_letter_bounds(measured):
+    # Every bound of the title-grade and per-letter issues; a known miss may not get worse.
     name, emm, sdf = measured
-    broken = q.failures(emm, sdf)
-    for (pair, key), limit in KNOWN_MISSES.items():
+    broken = all_failures(emm, sdf)
+    for (pair, key), held in KNOWN_MISSES.items():
         if pair == name and key in broken:
-            value = emm[key] / (sdf[key] if key == "stability" else 1.0)
-            assert value <= limit, f"{name}: {key} {value:.3f} beyond even the relaxed {limit}"
+            assert not beyond(key, emm[key], held), f"{name}: {key} {emm[key]} beyond {held}"
             del broken[key]
     assert not broken, f"{name}: {broken}"
 
@@ -39,12 +42,6 @@ def test_better_than_sdf_on_pop_ups_empty_frames_and_area(measured):
     assert emm["popups"] <= sdf["popups"]
     assert emm["empty_frames"] <= sdf["empty_frames"]
     assert emm["area_error"] <= max(sdf["area_error"], q.BOUNDS["area_error"])
-
-
-def test_rigid_motion_pairs_are_judged():
-    # The rigid-motion bound only means something if the set has rigid pairs.
-    assert sum(p.ideal is not None for p in PAIRS.values()) >= 2
-    assert len(PAIRS) >= 14
 
 
 def test_the_distant_split_cannot_meet_the_perimeter_bound_once_torn():

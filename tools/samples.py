@@ -357,9 +357,7 @@ def _text(name: str, a: str, fa: str, b: str, fb: str | None = None) -> Pair:
     return Pair(name, desc, _text_pair(a, fa, b, fb), needs_fonts=True)
 
 
-def _word_pair(
-    name: str, a: str, b: str, font: str, align: str = "centre", kept: str = ""
-) -> Pair:
+def _word_pair(name: str, a: str, b: str, font: str, align: str = "centre", kept: str = "") -> Pair:
     """Two words, one part per letter; `kept`: the letters that should not move at all
     ("same"), or travel as themselves ("moved")."""
 
@@ -397,6 +395,7 @@ def _word_pair(
                 moved = ndimage.shift(dist, alpha * move, order=1, mode="nearest")
                 out |= moved < 0
             return out
+
     desc = f"{a!r} -> {b!r} ({font}, one part per letter)"
     return Pair(
         name,

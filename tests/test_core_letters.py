@@ -1,0 +1,139 @@
+"""Per-letter morphing: parts, pairing, staggering, carried letters, flows kept in groups."""
+
+import numpy as np
+import pytest
+from scipy import ndimage
+
+import core
+from core import pipeline
+from tools import metrics as q
+from tools.samples import pairs, text_parts
+
+pytest.importorskip("PIL")
+SIZE = 256
+
+
+@pytest.fixture(scope="module")
+def lemon():
+    pair = pairs()["lemon-melon"]
+    s, d = pair.masks(SIZE)
+    ps, pd = pair.parts(SIZE)
+    return s, d, ps, pd
+
+
+def test_parts_are_letters_in_reading_order_with_dots_joined():
+    mask = text_parts("ij l", SIZE) > 0
+    labels = core.parts(mask)
+    assert labels.max() == 3  # i and its dot, j and its dot, l
+    assert np.array_equal(labels > 0, mask)
+    xs = [ndimage.center_of_mass(labels == k)[1] for k in (1, 2, 3)]
+    assert xs == sorted(xs)
+    # Each dot belongs to the stem below it, not to its own part.
+    for k in (1, 2):
+        assert ndimage.label(labels == k, np.ones((3, 3)))[1] == 2
+
+
+@pytest.mark.parametrize(
+    ("labels", "message"),
+    [
+        (lambda m: np.zeros((3, 3), int), "shape"),
+        (lambda m: np.where(m, 1, 2), "outside the mask"),
+        (lambda m: np.where(m, 1, 0) * (np.arange(m.shape[1]) % 2), "without a part"),
+        (lambda m: np.where(m, -1, 0), "negative"),
+        (lambda m: np.where(m, 1.5, 0.0), "non-integer"),
+    ],
+)
+def test_bad_part_labels_say_what_to_change(lemon, labels, message):
+    s, d, _, pd = lemon
+    with pytest.raises(ValueError, match=message):
+        core.morph(s, d, 3, source_parts=labels(s), target_parts=pd)
+
+
+def test_shared_letters_pair_with_their_twins_and_travel_as_themselves(lemon):
+    s, d, ps, pd = lemon
+    m = core.morph(s, d, 9, source_parts=ps, target_parts=pd)
+    # LEMON -> MELON: L (1) -> L (3), E -> E, M (3) -> M (1), O -> O, N -> N.
+    assert sorted(m.groups) == [
+        ((1,), (3,)),
+        ((2,), (2,)),
+        ((3,), (1,)),
+        ((4,), (4,)),
+        ((5,), (5,)),
+    ]
+    # On the way every letter is its own shape moved along a straight line (at 0.5 the L,
+    # E and M are stacked on one place, which leaves a union too small to judge by).
+    ideal = pairs()["lemon-melon"].ideal(SIZE, 0.375)
+    assert q.iou(m.binary[3], ideal) > 0.95
+
+
+def test_flows_never_leave_their_group():
+    pair = pairs()["earth-moon"]
+    s, d = pair.masks(SIZE)
+    ps, pd = pair.parts(SIZE)
+    m = core.morph(s, d, 5, source_parts=ps, target_parts=pd)
+    assert len(m.groups) >= 3
+    f = m.flows
+    assert f.matrix.sum() == pytest.approx(1.0)
+
+    def group_of(labels, means, sides):
+        # The part nearest each cluster mean (a mean may fall in a counter or a gap).
+        _, (iy, ix) = ndimage.distance_transform_edt(labels == 0, return_indices=True)
+        y = np.clip(np.round(means[:, 0]).astype(int), 0, SIZE - 1)
+        x = np.clip(np.round(means[:, 1]).astype(int), 0, SIZE - 1)
+        ids = labels[iy[y, x], ix[y, x]]
+        return np.array([next(g for g, side in enumerate(sides) if k in side) for k in ids])
+
+    gs = group_of(ps, f.source_means, [g[0] for g in m.groups])
+    gd = group_of(pd, f.target_means, [g[1] for g in m.groups])
+    j, k = np.nonzero(f.matrix)
+    assert np.all(gs[j] == gd[k])
+
+
+def test_explicit_groups_are_used_and_checked(lemon):
+    s, d, ps, pd = lemon
+    groups = [((1, 2), (1, 2)), ((3,), (3,)), ((4, 5), (4, 5))]
+    m = core.morph(s, d, 3, source_parts=ps, target_parts=pd, pairing=groups)
+    assert m.groups == [((1, 2), (1, 2)), ((3,), (3,)), ((4, 5), (4, 5))]
+    with pytest.raises(ValueError, match="exactly once"):
+        core.morph(s, d, 3, source_parts=ps, target_parts=pd, pairing=[((1,), (1,))])
+    with pytest.raises(ValueError, match="pairing must be"):
+        core.morph(s, d, 3, pairing="letters")
+
+
+def test_stagger_starts_groups_in_reading_order_and_keeps_the_ends(lemon):
+    s, d, ps, pd = lemon
+    m = core.morph(s, d, 11, source_parts=ps, target_parts=pd, stagger=0.6)
+    assert np.array_equal(m.binary[0], s) and np.array_equal(m.binary[-1], d)
+    # At alpha 0.1 the last letter (N, unmoved in place) and the O have not started: the
+    # O's group starts at 0.45; the first letter (L) is already on its way.
+    early = m.binary[1]
+    o_src = ps == 4
+    assert q.iou(early & ndimage.binary_dilation(o_src, iterations=3), o_src) > 0.97
+    l_src = ps == 1
+    assert q.iou(early & ndimage.binary_dilation(l_src, iterations=3), l_src) < 0.9
+    with pytest.raises(ValueError, match="stagger"):
+        core.morph(s, d, 3, stagger=1.0)
+
+
+def test_a_shape_that_does_not_move_morphs_as_before():
+    pair = pairs()["disk-annulus"]
+    s, d = pair.masks(128)
+    a = core.morph(s, d, 6)
+    b = pipeline.morph(s, d, 6)
+    assert np.array_equal(a.frames, b.frames)
+    assert a.groups == [((1,), (1,))]
+
+
+def test_progress_covers_every_group_and_can_cancel(lemon):
+    s, d, ps, pd = lemon
+    seen = []
+    core.morph(s, d, 5, source_parts=ps, target_parts=pd, progress=seen.append)
+    assert seen[-1] == 1.0 and all(b >= a - 1e-9 for a, b in zip(seen, seen[1:], strict=False))
+
+    def stop(f):
+        return f < 0.3
+
+    pair = pairs()["earth-moon"]
+    s2, d2 = pair.masks(SIZE)
+    with pytest.raises(core.CancelledError):
+        core.morph(s2, d2, 5, progress=stop)
