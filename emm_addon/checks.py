@@ -22,7 +22,8 @@ def object_problem(obj: bpy.types.Object) -> str | None:
     pg = obj.emm
     if not pg.is_result or not pg.folder:
         return None
-    names = [frame_name(i) for i in range(pg.length)]
+    # The baked length: Length on the panel may have been edited since without a re-bake.
+    names = [frame_name(i) for i in range(pg.keyed_length)]
     return missing_frames(Path(bpy.path.abspath(pg.folder)), names)
 
 

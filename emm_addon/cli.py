@@ -1,12 +1,20 @@
-"""The command line: ``blender -b file.blend -c emm bake --source A --target B ...``."""
+"""The command line: ``blender -b file.blend -c emm bake --source A --target B ...``.
+
+``execute()`` is the one place that catches: whatever goes wrong, the command prints one
+``emm: error: ...`` line and exits with 1. Every check (the file can be saved included)
+runs before the first frame is written.
+"""
 
 from __future__ import annotations
 
 import argparse
+import os
+import uuid
 from dataclasses import replace
 
 import bpy
 
+from . import plane as result_plane
 from . import sequencer, transition
 from .operators import user_error
 from .runner import MorphTask
@@ -82,45 +90,86 @@ class _Progress:
             print(f"emm: {fraction:4.0%} {status}", flush=True)
 
 
-def execute(argv: list[str]) -> int:
-    """Run the command with `argv` (the words after ``-c emm``); return the exit code."""
+class CommandError(Exception):
+    """The command cannot run as asked; the message says why."""
+
+
+def check_can_save() -> None:
+    """Raise CommandError when the .blend cannot be saved where it is (before any bake)."""
+    if not bpy.data.filepath:
+        raise CommandError(
+            "the file has never been saved, so it cannot be saved after the bake; "
+            "open a saved .blend or pass --no-save"
+        )
+    folder = os.path.dirname(bpy.data.filepath)
+    probe = os.path.join(folder, f".emm-save-probe-{uuid.uuid4().hex[:8]}")
+    try:
+        with open(probe, "wb"):
+            pass
+        os.remove(probe)
+    except OSError as exc:
+        raise CommandError(
+            f"the file cannot be saved to {folder!r} ({exc.strerror or exc}); "
+            f"make the folder writable or pass --no-save"
+        ) from None
+    if os.path.isdir(bpy.data.filepath):
+        raise CommandError(f"{bpy.data.filepath!r} is a folder now; pass --no-save")
+
+
+def error_line(exc: BaseException) -> str:
+    """The one line the command prints for `exc`."""
+    msg = user_error(exc)
+    if msg is None and isinstance(exc, CommandError):
+        msg = str(exc)
+    if msg is None:
+        msg = f"unexpected {type(exc).__name__}: {exc} (a bug in the add-on: please report it)"
+    return f"emm: error: {msg[:1].upper() + msg[1:]}"
+
+
+def _bake(args) -> None:
+    context = bpy.context
+    if args.action == "bake":
+        src, tgt = transition.find_inputs(context, args.source, args.target)
+        plan = transition.plan(context, src, tgt, _bake_settings(args))
+    else:
+        plan = transition.plan_rebake(context, transition.result_of(context, args.result))
+    task = MorphTask(plan.job)
+    task.run(progress=_Progress())
+    plan.check_alive()
+    task.commit()
+    plane = result_plane.apply(context, plan)
+    if plan.warning:
+        print(f"emm: warning: {plan.warning}", flush=True)
+    print(f"emm: baked {plane.name!r}: {plan.settings.length} frames in {plan.folder_path}")
+
+
+def _run(argv: list[str]) -> int:
     try:
         args = _parser().parse_args(argv)
     except SystemExit as exc:  # argparse exits on --help and on errors
         return int(exc.code or 0)
-    context = bpy.context
-    if not args.no_save and not bpy.data.filepath:
-        print(
-            "emm: error: the file has never been saved, so it cannot be saved after the bake; "
-            "open a saved .blend or pass --no-save",
-            flush=True,
-        )
-        return 1
-    if args.action == "sequencer":
-        return sequencer.run_cli(args, progress=_Progress())
-    try:
-        if args.action == "bake":
-            src, tgt = transition.find_inputs(context, args.source, args.target)
-            plan = transition.plan(context, src, tgt, _bake_settings(args))
-            plane = None
-        else:
-            plane = transition.result_of(context, args.result)
-            plan = transition.plan_rebake(context, plane)
-        MorphTask(plan.job).run(progress=_Progress())
-        plane = transition.apply(context, plan, plane)
-    except Exception as exc:
-        msg = user_error(exc)
-        if msg is None:
-            raise
-        print(f"emm: error: {msg}", flush=True)
-        return 1
-    if plan.warning:
-        print(f"emm: warning: {plan.warning}", flush=True)
-    print(f"emm: baked {plane.name!r}: {plan.settings.length} frames in {plan.folder_path}")
     if not args.no_save:
-        bpy.ops.wm.save_mainfile()
+        check_can_save()
+    if args.action == "sequencer":
+        sequencer.run_cli(args, progress=_Progress())
+    else:
+        _bake(args)
+    if not args.no_save:
+        try:
+            bpy.ops.wm.save_mainfile()
+        except RuntimeError as exc:
+            raise CommandError(f"the bake is done but saving the file failed: {exc}") from None
         print(f"emm: saved {bpy.data.filepath}", flush=True)
     return 0
+
+
+def execute(argv: list[str]) -> int:
+    """Run the command with `argv` (the words after ``-c emm``); return the exit code."""
+    try:
+        return _run(argv)
+    except Exception as exc:
+        print(error_line(exc), flush=True)
+        return 1
 
 
 def register() -> None:

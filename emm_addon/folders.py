@@ -2,14 +2,42 @@
 
 from __future__ import annotations
 
+import contextlib
 import os
+import re
 import shutil
 import uuid
 from pathlib import Path
 
+# What a folder of frames may hold: the frames (emm_0001.png ...), nothing of the user's.
+FRAME_FILE = re.compile(r"emm_\d{4,}\.png")
+
 
 class FolderError(Exception):
     """The output folder cannot be used; the message says why and what to do."""
+
+
+def check_final(final: Path) -> None:
+    """Refuse a frames folder whose place holds the user's own file or files."""
+    if final.exists() and not final.is_dir():
+        raise FolderError(
+            f"there is a file where the frames' folder goes ({str(final)!r}); move or "
+            f"rename it, or give the transition another name"
+        )
+    if final.is_dir():
+        theirs = sorted(p.name for p in final.iterdir() if not FRAME_FILE.fullmatch(p.name))
+        if theirs:
+            raise FolderError(
+                f"the folder {str(final)!r} holds files that are not morph frames "
+                f"({theirs[0]!r}…), which a bake would replace; move them, or give the "
+                f"transition another name"
+            )
+
+
+def discard_parent(parent: Path) -> None:
+    """Remove a folder this bake created for its frames if nothing ended up in it."""
+    with contextlib.suppress(OSError):  # not empty, or gone: leave it
+        parent.rmdir()
 
 
 def staging_dir(final: Path) -> Path:

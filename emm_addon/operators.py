@@ -7,6 +7,7 @@ from dataclasses import replace
 import bpy
 from bpy.props import IntProperty, StringProperty
 
+from . import plane as result_plane
 from . import transition
 from .folders import FolderError
 from .runner import CancelledError, MorphTask
@@ -52,8 +53,13 @@ class _BakeModal:
     def make_plan(self, context):
         raise NotImplementedError
 
-    def target_plane(self, context):
-        return None
+    def apply_plan(self, context):
+        """Build the result of the finished bake in the scene; return it."""
+        raise NotImplementedError
+
+    def finished(self, context, result) -> None:
+        """Make the result active and report what was made."""
+        raise NotImplementedError
 
     def _fail(self, exc: BaseException) -> set[str]:
         msg = user_error(exc)
@@ -62,22 +68,18 @@ class _BakeModal:
         self.report({"WARNING"} if isinstance(exc, CancelledError) else {"ERROR"}, msg)
         return {"CANCELLED"}
 
-    def _finish(self, context) -> set[str]:
+    def _finish(self, context, task: MorphTask) -> set[str]:
+        """Check the plan still holds, swap the frames in, then change the scene."""
         try:
-            plane = transition.apply(context, self._plan, self.target_plane(context))
-        except (ReferenceError, KeyError):
-            self.report(
-                {"ERROR"},
-                "The source, the target or the result was deleted during the bake; bake again",
-            )
-            return {"CANCELLED"}
-        if context.view_layer is not None:
-            context.view_layer.objects.active = plane
+            self._plan.check_alive()
+            task.commit()
+        except Exception as exc:
+            task.abandon()
+            return self._fail(exc)
+        result = self.apply_plan(context)
         if self._plan.warning:
             self.report({"WARNING"}, self._plan.warning[:1].upper() + self._plan.warning[1:])
-        self.report(
-            {"INFO"}, f"Baked {self._plan.settings.length} frames into {self._plan.folder_path}"
-        )
+        self.finished(context, result)
         return {"FINISHED"}
 
     def execute(self, context) -> set[str]:
@@ -87,7 +89,7 @@ class _BakeModal:
             task.run()
         except Exception as exc:
             return self._fail(exc)
-        return self._finish(context)
+        return self._finish(context, task)
 
     def invoke(self, context, event) -> set[str]:
         # Timers never fire without a window: run in place, as the command line does.
@@ -142,7 +144,7 @@ class _BakeModal:
         self._end(context)
         if self._task.error is not None:
             return self._fail(self._task.error)
-        return self._finish(context)
+        return self._finish(context, self._task)
 
     def cancel(self, context) -> None:
         if self._task is not None:
@@ -151,7 +153,21 @@ class _BakeModal:
         self._end(context)
 
 
-class EMM_OT_bake(_BakeModal, bpy.types.Operator):
+class _PlaneBake(_BakeModal):
+    """The image-plane back end of the bake: a keyed plane in the 3D scene."""
+
+    def apply_plan(self, context):
+        return result_plane.apply(context, self._plan)
+
+    def finished(self, context, result) -> None:
+        if context.view_layer is not None:
+            context.view_layer.objects.active = result
+        self.report(
+            {"INFO"}, f"Baked {self._plan.settings.length} frames into {self._plan.folder_path}"
+        )
+
+
+class EMM_OT_bake(_PlaneBake, bpy.types.Operator):
     """Morph the source into the target: bake the frames and key a plane over the transition"""
 
     bl_idname = "emm.bake"
@@ -206,7 +222,7 @@ class EMM_OT_bake(_BakeModal, bpy.types.Operator):
         return transition.plan(context, src, tgt, self.settings(context))
 
 
-class EMM_OT_rebake(_BakeModal, bpy.types.Operator):
+class EMM_OT_rebake(_PlaneBake, bpy.types.Operator):
     """Bake a morph result again with the settings stored on it"""
 
     bl_idname = "emm.rebake"
@@ -217,15 +233,8 @@ class EMM_OT_rebake(_BakeModal, bpy.types.Operator):
         name="Result", default="", description="The result plane (empty: the active object)"
     )
 
-    _plane_name = ""
-
-    def target_plane(self, context):
-        return bpy.data.objects[self._plane_name]
-
     def make_plan(self, context):
-        plane = transition.result_of(context, self.result)
-        self._plane_name = plane.name
-        return transition.plan_rebake(context, plane)
+        return transition.plan_rebake(context, transition.result_of(context, self.result))
 
 
 class EMM_OT_remove(bpy.types.Operator):
@@ -246,7 +255,7 @@ class EMM_OT_remove(bpy.types.Operator):
             self.report({"ERROR"}, user_error(exc))
             return {"CANCELLED"}
         name = plane.name
-        transition.remove(plane)
+        result_plane.remove(plane)
         context.scene.frame_set(context.scene.frame_current)
         self.report({"INFO"}, f"Removed {name}; its frames stay on disk")
         return {"FINISHED"}

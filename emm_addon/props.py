@@ -199,10 +199,14 @@ class EMM_PG_settings(bpy.types.PropertyGroup):
     # The frames the visibility keys were put at (start and length may be edited since).
     keyed_start: IntProperty(default=1, options={"HIDDEN"})
     keyed_length: IntProperty(default=24, options={"HIDDEN"})
-    source_hidden: BoolProperty(default=False, options={"HIDDEN"})
-    source_render_hidden: BoolProperty(default=False, options={"HIDDEN"})
-    target_hidden: BoolProperty(default=False, options={"HIDDEN"})
-    target_render_hidden: BoolProperty(default=False, options={"HIDDEN"})
+    # Tells results apart whatever they are renamed to; a copy (Shift+D) shares it.
+    uid: StringProperty(default="", options={"HIDDEN"})
+    # The material the bake made (a re-bake refuses one the user put in its place).
+    material: PointerProperty(type=bpy.types.Material, options={"HIDDEN"})
+    # Set on titles: their visibility before the first morph that keyed them.
+    title_kept: BoolProperty(default=False, options={"HIDDEN"})
+    title_hide_viewport: BoolProperty(default=False, options={"HIDDEN"})
+    title_hide_render: BoolProperty(default=False, options={"HIDDEN"})
 
 
 CLASSES = (EMM_PG_settings,)

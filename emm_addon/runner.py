@@ -37,7 +37,11 @@ class MorphJob:
 
 
 class MorphTask:
-    """One bake in progress: start(), then poll() until it returns True; or run()."""
+    """One bake in progress: start(), then poll() until it returns True; or run().
+
+    The frames wait in a staging folder until commit() swaps them in, so a bake whose
+    inputs vanished meanwhile can still abandon() and leave the disk as it was.
+    """
 
     # Share of the progress bar for computing (the rest is writing frames).
     COMPUTE_SHARE = 0.8
@@ -55,9 +59,11 @@ class MorphTask:
         self._next = 0
         self._cancelled = False
         self._computed = 0.0  # fraction of core.morph done, set by its progress callback
+        self._made_parent = False  # the bake created the frames folder's parent (emm/)
 
     def start(self) -> None:
         """Check the folder (may raise FolderError), then start the computation thread."""
+        self._made_parent = not self.job.folder.parent.exists()
         self._staging = folders.staging_dir(self.job.folder)
         self.status = "Computing the morph"
         self._thread = threading.Thread(target=self._compute, name="emm-morph", daemon=True)
@@ -120,17 +126,31 @@ class MorphTask:
                 return False
         self._writer.close()
         self._writer = None
-        folders.swap_in(self._staging, self.job.folder)
-        self._staging = None
         self.progress, self.status, self.done = 1.0, "Done", True
         return True
 
-    def _finish_failed(self, exc: BaseException) -> None:
+    def commit(self) -> None:
+        """Swap the written frames in for the old ones (the last step before the scene)."""
+        try:
+            folders.swap_in(self._staging, self.job.folder)
+        except OSError:
+            self.abandon()
+            raise
+        self._staging = None
+
+    def abandon(self) -> None:
+        """Throw away what the bake wrote (the frames folder stays as it was)."""
         if self._writer is not None:
             self._writer.close()
             self._writer = None
         folders.discard(self._staging)
         self._staging = None
+        if self._made_parent:
+            folders.discard_parent(self.job.folder.parent)
+            self._made_parent = False
+
+    def _finish_failed(self, exc: BaseException) -> None:
+        self.abandon()
         self.error = exc
         self.done = True
 

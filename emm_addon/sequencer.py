@@ -23,7 +23,8 @@ from bpy.props import (
     StringProperty,
 )
 
-from . import checks, compat, crop, easing, overlap, strips
+from . import checks, compat, crop, easing, opacity, overlap, strips
+from .opacity import record_of as _record
 from .operators import NO_VALUE, _BakeModal, user_error
 from .pngio import frame_name
 from .props import (
@@ -118,6 +119,17 @@ class Plan:
     job: MorphJob
     folder_path: str
     warning: str = ""
+    result_name: str = ""  # the morph strip a re-bake updates
+
+    def check_alive(self) -> None:
+        """Raise InputError if a strip of the plan was deleted or renamed (during a bake)."""
+        everything = compat.all_strips(self.scene)
+        names = [self.first, self.second] + ([self.result_name] if self.result_name else [])
+        if any(everything.get(n) is None for n in names):
+            raise InputError(
+                "a strip of the morph was deleted or renamed during the bake; nothing was "
+                "changed: bake again"
+            )
 
 
 def _values(pg) -> dict:
@@ -154,38 +166,26 @@ def find_strips(scene, first: str = "", second: str = "") -> tuple:
 
 
 def _free_channel(scene, span: overlap.Span, above: int, ignore=None) -> int:
-    """The lowest channel above `above` with no strip over the span's frames."""
+    """The lowest channel above `above` with no strip over the span's frames, not muted
+    or locked (a muted channel would render nothing of the morph)."""
     busy = {
         s.channel
         for s in compat.sequencer_strips(scene)
         if s != ignore and s.frame_final_start < span.end and s.frame_final_end > span.start
     }
+    channels = getattr(scene.sequence_editor, "channels", None)
+    if channels is not None:
+        busy |= {i for i in range(1, len(channels)) if channels[i].mute or channels[i].lock}
     for ch in range(above + 1, MAX_CHANNEL + 1):
         if ch not in busy:
             return ch
     raise InputError(f"there is no free channel above channel {above} for the morph strip")
 
 
-def _alpha_fcurve(scene, strip):
-    path = strip.path_from_id("blend_alpha")
-    return next((fc for fc in compat.action_fcurves(scene) if fc.data_path == path), None)
-
-
-def _record(strip, uid: str):
-    """The record on `strip` of the morph with id `uid`, or None."""
-    return next((r for r in strip.emm.hidden if uid and r.morph == uid), None)
-
-
-def _key_frames(strip, record) -> set[float]:
-    """Where the keys of `record` are now (they moved along if the strip was moved)."""
-    shift = strip.frame_start - record.origin
-    return {record.start - 1 + shift, record.start + shift, record.end + shift}
-
-
 def own_key_frames(result, strip) -> set[float]:
     """The frames of the opacity keys that `result` put on its input `strip` (none if not)."""
     record = _record(strip, result.emm.uid) if result is not None else None
-    return set() if record is None else _key_frames(strip, record)
+    return set() if record is None else opacity.record_frames(strip, record)
 
 
 def inputs_of(scene, result) -> dict:
@@ -202,20 +202,6 @@ def orphans(scene, strip) -> list:
     """Records on `strip` of morphs whose strip is gone (deleted by hand)."""
     alive = {s.emm.uid for s in compat.all_strips(scene) if s.emm.is_result}
     return [r for r in strip.emm.hidden if r.morph not in alive]
-
-
-def _check_opacity_free(scene, strip, span: overlap.Span, own: set[float]) -> None:
-    """Refuse a strip whose opacity the user animated where the morph keys it."""
-    fc = _alpha_fcurve(scene, strip)
-    if fc is None:
-        return
-    lo, hi = span.start - 1, span.end
-    theirs = [k.co[0] for k in fc.keyframe_points if lo <= k.co[0] <= hi and k.co[0] not in own]
-    if theirs:
-        raise InputError(
-            f"the opacity of {strip.name!r} is keyed at frame {int(theirs[0])}, where the morph "
-            f"hides it (frames {lo} to {hi}); remove those keys (a fade?) first"
-        )
 
 
 def unique_name(scene, base: str) -> str:
@@ -244,6 +230,7 @@ def plan(context, first, second, values: dict, name: str = "", result=None) -> P
                 f"the top level of the sequencer (ungroup the meta strip first)"
             )
         strips.check_input(strip, role)
+        _check_shown(scene, strip, role)
     try:
         span = overlap.span(
             (first.frame_final_start, first.frame_final_end),
@@ -253,8 +240,14 @@ def plan(context, first, second, values: dict, name: str = "", result=None) -> P
         )
     except overlap.SpanError as exc:
         raise InputError(str(exc)) from None
+    if second.frame_final_end < first.frame_final_end:
+        raise InputError(
+            f"{second.name!r} ends before {first.name!r} does, so {first.name!r} would show "
+            f"again after the morph; end {first.name!r} where {second.name!r} ends (or later "
+            f"than it)"
+        )
     for strip in (first, second):
-        _check_opacity_free(scene, strip, span, own_key_frames(result, strip))
+        opacity.check_free(scene, strip, span)
     channel = _free_channel(scene, span, max(first.channel, second.channel), ignore=result)
     a = strips.silhouette(scene, first, span.first_frame, "first")
     b = strips.silhouette(scene, second, span.second_frame, "second")
@@ -292,54 +285,29 @@ def plan(context, first, second, values: dict, name: str = "", result=None) -> P
         job=job,
         folder_path=folder_path,
         warning=warning,
+        result_name=result.name if result is not None else "",
     )
+
+
+def _check_shown(scene, strip, role: str) -> None:
+    """Refuse a muted strip, or one on a muted channel: the cut does not show it."""
+    channels = getattr(scene.sequence_editor, "channels", None)
+    muted_channel = channels is not None and channels[strip.channel].mute
+    if strip.mute or muted_channel:
+        where = "is muted" if strip.mute else f"is on the muted channel {strip.channel}"
+        raise InputError(
+            f"the {role} strip {strip.name!r} {where}, so the cut does not show it; "
+            f"unmute it to morph it"
+        )
 
 
 # -- the result in the sequencer ----------------------------------------------------------
 
 
-def _hide(scene, strip, span: overlap.Span, uid: str, role: str) -> None:
-    """Key the strip's opacity to 0 over the span, and back to what it was after."""
-    fc = _alpha_fcurve(scene, strip)
-    static = strip.blend_alpha
-    record = strip.emm.hidden.add()
-    record.morph, record.role = uid, role
-    record.start, record.end = span.start, span.end
-    record.origin, record.static = strip.frame_start, static
-    before = fc.evaluate(span.start - 1) if fc is not None else static
-    after = fc.evaluate(span.end) if fc is not None else static
-    keys = ((span.start - 1, before), (span.start, 0.0), (span.end, after))
-    for frame, value in keys:
-        strip.blend_alpha = value
-        strip.keyframe_insert("blend_alpha", frame=frame)
-    fc = _alpha_fcurve(scene, strip)
-    frames = {float(f) for f, _ in keys}
-    for kp in fc.keyframe_points:
-        if kp.co[0] in frames:
-            kp.interpolation = "CONSTANT"
-    strip.blend_alpha = static
-
-
-def unhide(scene, strip, record) -> None:
-    """Take out the keys of `record` (and the curve if nothing else is keyed on it)."""
-    frames = _key_frames(strip, record)
-    static = record.static
-    fc = _alpha_fcurve(scene, strip)
-    if fc is not None:
-        for kp in reversed(list(fc.keyframe_points)):
-            if kp.co[0] in frames:
-                fc.keyframe_points.remove(kp)
-        if len(fc.keyframe_points) == 0:
-            compat.remove_fcurves(scene, {fc.data_path})
-    hidden = strip.emm.hidden
-    hidden.remove(next(i for i, r in enumerate(hidden) if r == record))
-    strip.blend_alpha = static
-
-
 def _release_inputs(scene, result) -> None:
     """Undo the hiding of the inputs of `result` (those still in the scene)."""
     for strip in inputs_of(scene, result).values():
-        unhide(scene, strip, _record(strip, result.emm.uid))
+        opacity.unhide(scene, strip, _record(strip, result.emm.uid))
 
 
 def _set_frames(strip, plan_: Plan) -> None:
@@ -368,11 +336,12 @@ def _set_frames(strip, plan_: Plan) -> None:
     c.min_x = c.max_x = c.min_y = c.max_y = 0
 
 
-def apply(context, plan_: Plan, result=None):
-    """Add the result strip (or update `result` after a re-bake) and hide the inputs."""
+def apply(context, plan_: Plan):
+    """Add the result strip (or update the re-baked one) and hide the inputs."""
     scene = plan_.scene
     everything = compat.all_strips(scene)
     first, second = everything[plan_.first], everything[plan_.second]
+    result = everything[plan_.result_name] if plan_.result_name else None
     if result is not None:
         _release_inputs(scene, result)
         _set_frames(result, plan_)
@@ -399,8 +368,8 @@ def apply(context, plan_: Plan, result=None):
     pg.size = (plan_.box.W, plan_.box.H)
     if not pg.uid:
         pg.uid = uuid.uuid4().hex
-    _hide(scene, first, plan_.span, pg.uid, "first")
-    _hide(scene, second, plan_.span, pg.uid, "second")
+    opacity.hide(scene, first, plan_.span, pg.uid, "first")
+    opacity.hide(scene, second, plan_.span, pg.uid, "second")
     for s in (first, second, strip):
         s.invalidate_cache("COMPOSITE")
     scene.frame_set(scene.frame_current)
@@ -455,29 +424,19 @@ def _has_sequencer(context) -> bool:
 
 
 class _SeqBake(_BakeModal):
-    """The bake flow of the 3D transition (progress, Esc), ending in a result strip."""
+    """The sequencer back end of the bake (progress, Esc): a result strip over two strips."""
 
-    _result_name = ""
+    def apply_plan(self, context):
+        return apply(context, self._plan)
 
-    def _finish(self, context) -> set[str]:
+    def finished(self, context, strip) -> None:
         plan_ = self._plan
-        try:
-            result = (
-                compat.all_strips(plan_.scene)[self._result_name] if self._result_name else None
-            )
-            strip = apply(context, plan_, result)
-        except (ReferenceError, KeyError):
-            self.report({"ERROR"}, "A strip of the morph was deleted during the bake; bake again")
-            return {"CANCELLED"}
         plan_.scene.sequence_editor.active_strip = strip
-        if plan_.warning:
-            self.report({"WARNING"}, plan_.warning[:1].upper() + plan_.warning[1:])
         self.report(
             {"INFO"},
             f"Morphed {plan_.first!r} into {plan_.second!r} over frames {plan_.span.start} to "
             f"{plan_.span.end - 1}: {plan_.span.length} frames in {plan_.folder_path}",
         )
-        return {"FINISHED"}
 
 
 class EMM_OT_sequencer_morph(_SeqBake, bpy.types.Operator):
@@ -520,7 +479,6 @@ class EMM_OT_sequencer_morph(_SeqBake, bpy.types.Operator):
         if self.length != NO_VALUE:
             values["length"] = self.length
         name = unique_name(scene, self.transition_name) if self.transition_name.strip() else ""
-        self._result_name = ""
         return plan(context, first, second, values, name=name)
 
 
@@ -540,9 +498,7 @@ class EMM_OT_sequencer_rebake(_SeqBake, bpy.types.Operator):
         return _has_sequencer(context)
 
     def make_plan(self, context) -> Plan:
-        result = result_of(context, self.result)
-        self._result_name = result.name
-        return plan_rebake(context, result)
+        return plan_rebake(context, result_of(context, self.result))
 
 
 class EMM_OT_sequencer_remove(bpy.types.Operator):
@@ -597,7 +553,7 @@ class EMM_OT_sequencer_release(bpy.types.Operator):
             self.report({"ERROR"}, f"No deleted morph hides {what}; nothing to show again")
             return {"CANCELLED"}
         for record in records:
-            unhide(scene, strip, record)
+            opacity.unhide(scene, strip, record)
         strip.invalidate_cache("COMPOSITE")
         scene.frame_set(scene.frame_current)
         self.report({"INFO"}, f"Took out the keys of {len(records)} deleted morph(s)")
@@ -728,8 +684,8 @@ def add_cli_parser(sub) -> None:
     p.add_argument("--no-save", action="store_true", help="do not save the .blend after")
 
 
-def run_cli(args, progress=None) -> int:
-    """Run ``-c emm sequencer ...`` (parsed `args`); return the exit code."""
+def run_cli(args, progress=None) -> None:
+    """Run ``-c emm sequencer ...`` (parsed `args`); errors propagate to the command."""
     context = bpy.context
     scene = compat.sequencer_scene(context)
     over = {
@@ -743,24 +699,18 @@ def run_cli(args, progress=None) -> int:
         "output_dir": args.output,
     }
     over = {k: v for k, v in over.items() if v is not None}
-    try:
-        if args.rebake:
-            result = result_of(context, args.rebake)
-            plan_ = plan_rebake(context, result, over)
-        else:
-            result = None
-            first, second = find_strips(scene, args.first or "", args.second or "")
-            values = {**_values(scene.emm_sequencer), **over}
-            name = unique_name(scene, args.name) if args.name else ""
-            plan_ = plan(context, first, second, values, name=name)
-        MorphTask(plan_.job).run(progress=progress)
-        strip = apply(context, plan_, result)
-    except Exception as exc:
-        msg = user_error(exc)
-        if msg is None:
-            raise
-        print(f"emm: error: {msg}", flush=True)
-        return 1
+    if args.rebake:
+        plan_ = plan_rebake(context, result_of(context, args.rebake), over)
+    else:
+        first, second = find_strips(scene, args.first or "", args.second or "")
+        values = {**_values(scene.emm_sequencer), **over}
+        name = unique_name(scene, args.name) if args.name else ""
+        plan_ = plan(context, first, second, values, name=name)
+    task = MorphTask(plan_.job)
+    task.run(progress=progress)
+    plan_.check_alive()
+    task.commit()
+    strip = apply(context, plan_)
     if plan_.warning:
         print(f"emm: warning: {plan_.warning}", flush=True)
     print(
@@ -768,10 +718,6 @@ def run_cli(args, progress=None) -> int:
         f"{strip.channel}, frames {plan_.span.start}-{plan_.span.end - 1}, in {plan_.folder_path}",
         flush=True,
     )
-    if not args.no_save:
-        bpy.ops.wm.save_mainfile()
-        print(f"emm: saved {bpy.data.filepath}", flush=True)
-    return 0
 
 
 # -- registration ---------------------------------------------------------------------------

@@ -74,88 +74,115 @@ def _check_image_alpha(strip, role: str) -> None:
         )
 
 
-class _Solo:
-    """Render settings and strip states changed for one solo render, and put back after."""
+# Set back first: what the others' valid values depend on (colour depths on the file
+# format, looks on the view transform).
+RESTORE_FIRST = ("media_type", "file_format", "view_transform", "display_device")
+SIMPLE = {"BOOLEAN", "INT", "FLOAT", "ENUM", "STRING"}
 
-    def __init__(self, scene, strip) -> None:
+
+def snapshot(struct) -> dict:
+    """Every writable plain setting of an RNA struct (render, view settings, ...)."""
+    out = {}
+    for p in struct.bl_rna.properties:
+        if p.is_readonly or p.type not in SIMPLE:
+            continue
+        value = getattr(struct, p.identifier)
+        if isinstance(value, set | str | bool | int | float):
+            out[p.identifier] = value
+        else:
+            out[p.identifier] = tuple(value)
+    return out
+
+
+def restore(struct, saved: dict) -> None:
+    """Set back what changed since `snapshot()`, dependencies first."""
+    order = sorted(saved, key=lambda k: RESTORE_FIRST.index(k) if k in RESTORE_FIRST else 99)
+    now = snapshot(struct)
+    for key in order:
+        if now.get(key) != saved[key]:
+            # An option the restored format does not offer is left as Blender set it.
+            with contextlib.suppress(TypeError, ValueError, AttributeError):
+                setattr(struct, key, saved[key])
+
+
+class SceneSettings:
+    """Context manager: everything a solo render changes in the scene, put back after.
+
+    All plain settings of the render, its output format (image and movie), the view
+    (transform, look, exposure, white balance, curves) and the display are saved whole
+    and set back in dependency order; strips, channels and curves muted for the render
+    are unmuted again.
+    """
+
+    def __init__(self, scene) -> None:
         self.scene = scene
-        self.strip = strip
-        self.saved: list[tuple[object, str, object]] = []
         r = scene.render
-        im = r.image_settings
-        # The output may be a movie; 5.0 only offers PNG once the media type is an image.
-        self.format = (getattr(im, "media_type", None), im.file_format)
-        # Switching the format away and back resets the movie codec (4.2): keep them all.
-        self.movie = {
-            p.identifier: getattr(r.ffmpeg, p.identifier)
-            for p in r.ffmpeg.bl_rna.properties
-            if not p.is_readonly and p.type in {"BOOLEAN", "INT", "FLOAT", "ENUM", "STRING"}
-        }
+        self.structs = [
+            r,
+            r.image_settings,
+            r.ffmpeg,
+            scene.view_settings,
+            scene.display_settings,
+        ]
+        self.saved = [snapshot(s) for s in self.structs]
+        self.changed: list[tuple[object, str, object]] = []
 
     def set(self, owner, attr: str, value) -> None:
-        self.saved.append((owner, attr, getattr(owner, attr)))
+        """Set `owner.attr` for the render (strips, channels, curves: put back on exit)."""
+        self.changed.append((owner, attr, getattr(owner, attr)))
         setattr(owner, attr, value)
 
-    def __enter__(self) -> _Solo:
-        try:
-            self._solo()
-        except BaseException:
-            self.__exit__()  # put back what was changed before the failure
-            raise
+    def __enter__(self) -> SceneSettings:
         return self
 
-    def _solo(self) -> None:
-        scene, strip = self.scene, self.strip
-        r = scene.render
-        im = r.image_settings
-        if self.format[0] is not None:
-            im.media_type = "IMAGE"
-        im.file_format = "PNG"
-        self.set(r, "use_sequencer", True)
-        self.set(r, "resolution_percentage", 100)
-        self.set(r, "use_border", False)
-        self.set(r, "use_stamp", False)  # burnt-in metadata would become part of the shape
-        self.set(r, "dither_intensity", 0.0)
-        self.set(r.image_settings, "color_mode", "RGBA")
-        self.set(r.image_settings, "color_depth", "8")
-        self.set(r, "filepath", r.filepath)
-        # Colours come out as the sequencer holds them (sRGB), not through a look.
-        vs = scene.view_settings
-        self.set(vs, "view_transform", "Standard")
-        self.set(vs, "look", "None")
-        self.set(vs, "exposure", 0.0)
-        self.set(vs, "gamma", 1.0)
-        self.set(vs, "use_curve_mapping", False)
-        for other in compat.sequencer_strips(scene):
-            if other != strip and not other.mute:
-                self.set(other, "mute", True)
-        self.set(strip, "mute", False)
-        # A muted channel hides its strips as muting them does (channels exist from 3.3 on).
-        channels = getattr(scene.sequence_editor, "channels", None)
-        if channels is not None and channels[strip.channel].mute:
-            self.set(channels[strip.channel], "mute", False)
-        # Animated opacity (the morph's own keys on a re-bake, or the user's fades) is
-        # switched off for the read: the silhouette is the strip at full strength.
-        path = strip.path_from_id("blend_alpha")
-        for fc in compat.action_fcurves(scene):
-            if fc.data_path == path and not fc.mute:
-                self.set(fc, "mute", True)
-        self.set(strip, "blend_alpha", 1.0)
-        self.set(strip, "blend_type", "ALPHA_OVER")
-
     def __exit__(self, *exc) -> None:
-        im = self.scene.render.image_settings
-        media_type, file_format = self.format
-        # The format first: colour mode and depth are only valid for their own format.
-        if media_type is not None:
-            im.media_type = media_type
-        im.file_format = file_format
-        for key, value in self.movie.items():
-            # An option the restored codec does not offer is left as Blender set it.
-            with contextlib.suppress(TypeError, ValueError):
-                setattr(self.scene.render.ffmpeg, key, value)
-        for owner, attr, value in reversed(self.saved):
+        for owner, attr, value in reversed(self.changed):
             setattr(owner, attr, value)
+        for struct, saved in zip(self.structs, self.saved, strict=True):
+            restore(struct, saved)
+
+
+def _solo(settings: SceneSettings, strip) -> None:
+    """Render settings and strip states for rendering `strip` alone, RGBA, as stored."""
+    scene = settings.scene
+    r = scene.render
+    im = r.image_settings
+    # The output may be a movie; 5.0 only offers PNG once the media type is an image.
+    if hasattr(im, "media_type"):
+        im.media_type = "IMAGE"
+    im.file_format = "PNG"
+    im.color_mode = "RGBA"
+    im.color_depth = "8"
+    r.use_sequencer = True
+    r.resolution_percentage = 100
+    r.use_border = False
+    r.use_stamp = False  # burnt-in metadata would become part of the shape
+    r.dither_intensity = 0.0
+    # Colours come out as the sequencer holds them (sRGB), not through a look.
+    scene.display_settings.display_device = "sRGB"
+    vs = scene.view_settings
+    vs.view_transform = "Standard"
+    vs.look = "None"
+    vs.exposure, vs.gamma = 0.0, 1.0
+    vs.use_curve_mapping = False
+    if hasattr(vs, "use_white_balance"):
+        vs.use_white_balance = False
+    for other in compat.sequencer_strips(scene):
+        if other != strip and not other.mute:
+            settings.set(other, "mute", True)
+    settings.set(strip, "mute", False)
+    # A muted channel hides its strips as muting them does (channels exist from 3.3 on).
+    channels = getattr(scene.sequence_editor, "channels", None)
+    if channels is not None and channels[strip.channel].mute:
+        settings.set(channels[strip.channel], "mute", False)
+    # Animated opacity (the morph's own keys on a re-bake, or the user's fades) is
+    # switched off for the read: the silhouette is the strip at full strength.
+    path = strip.path_from_id("blend_alpha")
+    for fc in compat.action_fcurves(scene):
+        if fc.data_path == path and not fc.mute:
+            settings.set(fc, "mute", True)
+    settings.set(strip, "blend_alpha", 1.0)
+    settings.set(strip, "blend_type", "ALPHA_OVER")
 
 
 def render_alone(scene, strip, frame: int) -> np.ndarray:
@@ -164,7 +191,8 @@ def render_alone(scene, strip, frame: int) -> np.ndarray:
     path = folder / "solo.png"
     old_frame = scene.frame_current
     try:
-        with _Solo(scene, strip):
+        with SceneSettings(scene) as settings:
+            _solo(settings, strip)
             scene.render.filepath = str(path)
             scene.frame_set(frame)
             bpy.ops.render.render(write_still=True, scene=scene.name)

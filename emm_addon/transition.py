@@ -1,29 +1,30 @@
-"""A transition between two objects in the 3D scene: check inputs, plan the bake, build the result.
+"""A transition between two objects in the 3D scene: check the inputs and plan the bake.
 
-Nothing here changes the scene until ``apply()``: every check happens in ``plan()``,
-so bad input leaves the file untouched.
+Nothing here changes the file: every check that can fail runs in ``plan()`` (and
+``plan_rebake()``), so bad input leaves the scene and the disk untouched; ``plane.apply()``
+builds the result afterwards.
 """
 
 from __future__ import annotations
 
 import os
 import tempfile
+import uuid
 from dataclasses import dataclass, replace
 from pathlib import Path
 
 import bpy
 import numpy as np
-from mathutils import Matrix
 
-from . import compat, easing, geometry, raster
-from .pngio import frame_name
+from . import compat, easing, folders, geometry, raster, visibility
+from .plane import COLLECTION_PREFIX, texture_node
 from .props import SHAPE_TYPES
 from .runner import MorphJob
 from .settings import Settings
 
-VIS_PATHS = ("hide_viewport", "hide_render")
 MAX_LENGTH = 1000
-COLLECTION_PREFIX = "EMM "
+# The range of the Pixels setting, also for the command line's --resolution.
+MIN_RESOLUTION, MAX_RESOLUTION = 16, 8192
 
 
 class InputError(Exception):
@@ -42,6 +43,25 @@ class Plan:
     job: MorphJob
     folder_path: str  # Blender path of the frames' folder ('//' relative when saved)
     warning: str = ""
+    plane: bpy.types.Object | None = None  # the result a re-bake updates
+    independent: bool = False  # a copy of another result that gets its own id and frames
+
+    def check_alive(self) -> None:
+        """Raise InputError if an object of the plan was deleted since (e.g. during a bake)."""
+        try:
+            for obj in (self.source, self.target, self.plane):
+                if obj is not None:
+                    obj.name  # noqa: B018 -- a deleted object raises ReferenceError here
+        except ReferenceError:
+            raise InputError(
+                "the source, the target or the result was deleted during the bake; "
+                "nothing was changed: bake again"
+            ) from None
+
+
+def article(word: str) -> str:
+    """'a' or 'an' before `word`."""
+    return "an" if word[:1].lower() in "aeiou" else "a"
 
 
 def find_inputs(
@@ -71,21 +91,59 @@ def find_inputs(
         if tgt not in selected:
             raise InputError("make the target the active object (click it last)")
         src = selected[0] if selected[1] == tgt else selected[1]
+    check_inputs(context, src, tgt)
+    return src, tgt
+
+
+def check_inputs(context, src: bpy.types.Object, tgt: bpy.types.Object) -> None:
+    """Raise InputError unless both objects can be morphed and keyed in this scene."""
     if src == tgt:
         raise InputError("the source and the target must be two different objects")
     for role, obj in (("source", src), ("target", tgt)):
         if obj.type not in SHAPE_TYPES:
+            kind = obj.type.lower().replace("_", " ")
             raise InputError(
-                f"the {role} {obj.name!r} is a {obj.type.lower()}; use a text, "
+                f"the {role} {obj.name!r} is {article(kind)} {kind}; use a text, "
                 f"a filled curve or a mesh with faces"
             )
         if obj.emm.is_result:
             raise InputError(f"the {role} {obj.name!r} is itself a morph result")
-    return src, tgt
+        _check_in_scene(context, obj, role)
+        try:
+            visibility.check_title(obj, role)
+        except visibility.VisibilityError as exc:
+            raise InputError(str(exc)) from None
+
+
+def _view_layer(context) -> bpy.types.ViewLayer:
+    return getattr(context, "view_layer", None) or context.scene.view_layers[0]
+
+
+def _check_in_scene(context, obj: bpy.types.Object, role: str) -> None:
+    """Refuse a title the scene does not show: in another scene, in none, or excluded."""
+    scene = context.scene
+    if scene.objects.get(obj.name) != obj:
+        raise InputError(
+            f"the {role} {obj.name!r} is not in the scene {scene.name!r}; link it into "
+            f"one of this scene's collections first"
+        )
+    layer = _view_layer(context)
+    if layer.objects.get(obj.name) != obj:
+        raise InputError(
+            f"the {role} {obj.name!r} is only in collections excluded from the view layer "
+            f"{layer.name!r}; include one (its checkbox in the Outliner) to bake"
+        )
 
 
 def check_timing(settings: Settings) -> None:
-    """Raise InputError when the start frame or the length is out of range."""
+    """Raise InputError when the start frame, the length or the resolution is out of range."""
+    if settings.resolution_mode == "FIXED" and not (
+        MIN_RESOLUTION <= settings.resolution <= MAX_RESOLUTION
+    ):
+        raise InputError(
+            f"the resolution must be between {MIN_RESOLUTION} and {MAX_RESOLUTION} pixels, "
+            f"got {settings.resolution}"
+        )
     if not 2 <= settings.length <= MAX_LENGTH:
         raise InputError(
             f"the length must be between 2 and {MAX_LENGTH} frames, got {settings.length}"
@@ -107,23 +165,27 @@ def _depsgraph(context) -> bpy.types.Depsgraph:
     return depsgraph
 
 
-def _shape_triangles(obj: bpy.types.Object, role: str, context) -> np.ndarray:
+def _triangles_at(context, obj: bpy.types.Object, frame: int) -> np.ndarray:
+    """The object's world triangles at `frame` (an animated title is read where it shows)."""
+    scene = context.scene
+    old = scene.frame_current
+    # Hidden objects are not evaluated: show it for the read, as the user sees it unhidden.
+    hidden = obj.hide_viewport, obj.hide_get(view_layer=_view_layer(context))
+    try:
+        scene.frame_set(frame)
+        obj.hide_viewport = False
+        obj.hide_set(False, view_layer=_view_layer(context))
+        return geometry.world_triangles(obj, _depsgraph(context))
+    finally:
+        obj.hide_viewport = hidden[0]
+        obj.hide_set(hidden[1], view_layer=_view_layer(context))
+        scene.frame_set(old)
+
+
+def _shape_triangles(obj: bpy.types.Object, role: str, context, frame: int) -> np.ndarray:
     if obj.type == "FONT" and not obj.data.body.strip():
         raise InputError(f"the {role} text {obj.name!r} is empty; type some text into it")
-    # Hidden objects are not evaluated; show it for the read (keys restore it on frame change).
-    hidden = obj.hide_viewport
-    if hidden:
-        obj.hide_viewport = False
-    try:
-        tris = geometry.world_triangles(obj, _depsgraph(context))
-    finally:
-        if hidden:
-            obj.hide_viewport = True
-    if len(tris) == 0 and not obj.visible_get():
-        raise InputError(
-            f"the {role} {obj.name!r} is in a hidden or excluded collection; "
-            f"make it visible to bake"
-        )
+    tris = _triangles_at(context, obj, frame)
     if len(tris) == 0:
         hint = {
             "CURVE": "close the curve and set its Fill Mode to Both (2D) so it has area",
@@ -142,12 +204,26 @@ def long_side(context, settings: Settings) -> int:
     return settings.resolution
 
 
-def transition_name(src, tgt, settings: Settings) -> str:
-    """The name of a new transition: the setting, or Source_to_Target, unique in the file."""
+def _taken(exclude=None) -> tuple[set[str], set[str]]:
+    """Names and frame folders in use by results (and result collections) of the file."""
+    names = {c.name[len(COLLECTION_PREFIX) :] for c in bpy.data.collections}
+    results = [o for o in bpy.data.objects if o.emm.is_result and o != exclude]
+    names |= {o.emm.name for o in results}
+    paths = {str(Path(bpy.path.abspath(o.emm.folder))) for o in results if o.emm.folder}
+    return names, paths
+
+
+def transition_name(src, tgt, settings: Settings, exclude=None) -> str:
+    """The name of a new transition: the setting, or Source_to_Target, unique in the file.
+
+    Unique among the results' names and frame folders too, so renaming a result's
+    collection never lets a new bake write into its frames.
+    """
     base = settings.name.strip() or f"{src.name}_to_{tgt.name}"
     base = bpy.path.clean_name(base)
+    names, paths = _taken(exclude)
     name, i = base, 1
-    while bpy.data.collections.get(COLLECTION_PREFIX + name) is not None:
+    while name in names or str(frames_folder(settings, name)[0]) in paths:
         i += 1
         name = f"{base}_{i}"
     return name
@@ -156,9 +232,12 @@ def transition_name(src, tgt, settings: Settings) -> str:
 def frames_folder(settings: Settings, name: str) -> tuple[Path, str, str]:
     """(absolute folder, Blender path of it, warning) for the frames of transition `name`."""
     out = settings.output_dir or "//"
+    if not out.startswith("//") and not os.path.isabs(out):
+        # A bare relative folder means beside the .blend, not the process's directory.
+        out = "//" + out
     if out.startswith("//") and not bpy.data.filepath:
-        # Per process: two unsaved sessions may both have a "Title1_to_Title2".
-        folder = Path(tempfile.gettempdir()) / f"emm-unsaved-{os.getpid()}" / name
+        # One folder per bake: two unsaved files may both have a "Title1_to_Title2".
+        folder = Path(tempfile.gettempdir()) / f"emm-unsaved-{uuid.uuid4().hex[:8]}" / name
         return (
             folder,
             str(folder),
@@ -172,11 +251,15 @@ def frames_folder(settings: Settings, name: str) -> tuple[Path, str, str]:
     return Path(bpy.path.abspath(base + name)), base + name, ""
 
 
-def plan(context, src, tgt, settings: Settings, name: str | None = None) -> Plan:
-    """Check everything and rasterize both objects onto one canvas in the source's plane."""
+def plan(context, src, tgt, settings: Settings, name: str | None = None, plane=None) -> Plan:
+    """Check everything and rasterize both objects onto one canvas in the source's plane.
+
+    The source is read at the start frame and the target at the last frame of the
+    transition, where each meets the morph.
+    """
     check_timing(settings)
-    tris_s = _shape_triangles(src, "source", context)
-    tris_t = _shape_triangles(tgt, "target", context)
+    tris_s = _shape_triangles(src, "source", context, settings.start)
+    tris_t = _shape_triangles(tgt, "target", context, settings.start + settings.length - 1)
     n_s = geometry.object_normal(src, tris_s)
     n_t = geometry.object_normal(tgt, tris_t)
     if n_s is None or n_t is None:
@@ -222,6 +305,7 @@ def plan(context, src, tgt, settings: Settings, name: str | None = None) -> Plan
     if name is None:
         name = transition_name(src, tgt, settings)
     folder, folder_path, warning = frames_folder(settings, name)
+    folders.check_final(folder)
     job = MorphJob(
         source=mask_s,
         target=mask_t,
@@ -239,177 +323,8 @@ def plan(context, src, tgt, settings: Settings, name: str | None = None) -> Plan
         job=job,
         folder_path=folder_path,
         warning=warning,
+        plane=plane,
     )
-
-
-# -- the result in the scene ------------------------------------------------------------
-
-
-def _plane_mesh(name: str, canvas: raster.Canvas) -> bpy.types.Mesh:
-    w, h = canvas.size
-    mesh = bpy.data.meshes.new(name)
-    verts = [(-w / 2, -h / 2, 0.0), (w / 2, -h / 2, 0.0), (w / 2, h / 2, 0.0), (-w / 2, h / 2, 0.0)]
-    mesh.from_pydata(verts, [], [(0, 1, 2, 3)])
-    uv = mesh.uv_layers.new(name="UVMap")
-    for loop, co in zip(uv.data, [(0, 0), (1, 0), (1, 1), (0, 1)], strict=True):
-        loop.uv = co
-    mesh.update()
-    return mesh
-
-
-def _plane_matrix(canvas: raster.Canvas) -> Matrix:
-    m = Matrix.Identity(4)
-    for i, axis in enumerate((canvas.u, canvas.v, canvas.normal)):
-        for r in range(3):
-            m[r][i] = float(axis[r])
-    m.translation = [float(x) for x in canvas.centre]
-    return m
-
-
-def _material(name: str, image: bpy.types.Image, settings: Settings) -> bpy.types.Material:
-    """An image-sequence material after Blender's Import Images as Planes."""
-    mat = bpy.data.materials.new(name)
-    if bpy.app.version < (5, 0, 0):
-        mat.use_nodes = True
-    compat.set_alpha_blended(mat)
-    # Viewport solid mode shows this colour; the texture carries the real one.
-    mat.diffuse_color = (*settings.source_color[:3], 1.0)
-    tree = mat.node_tree
-    tree.nodes.clear()
-    out = tree.nodes.new("ShaderNodeOutputMaterial")
-    out.location = (300, 0)
-    tex = tree.nodes.new("ShaderNodeTexImage")
-    tex.location = (-400, 0)
-    tex.image = image
-    tex.interpolation = "Linear"
-    tex.extension = "CLIP"
-    shader = tree.nodes.new("ShaderNodeBsdfPrincipled")
-    if settings.shader == "EMISSION":
-        shader.inputs["Base Color"].default_value = (0.0, 0.0, 0.0, 1.0)
-        shader.inputs["Emission Strength"].default_value = 1.0
-        shader.inputs["Specular IOR Level"].default_value = 0.0
-        tree.links.new(shader.inputs["Emission Color"], tex.outputs["Color"])
-    else:
-        tree.links.new(shader.inputs["Base Color"], tex.outputs["Color"])
-    tree.links.new(shader.inputs["Alpha"], tex.outputs["Alpha"])
-    tree.links.new(out.inputs["Surface"], shader.outputs[0])
-    tree.nodes.active = tex  # Workbench's Texture colour mode shows the active image node
-    return mat
-
-
-def texture_node(plane: bpy.types.Object) -> bpy.types.ShaderNodeTexImage | None:
-    """The image-sequence node of a result plane."""
-    mat = plane.active_material
-    if mat is None or mat.node_tree is None:
-        return None
-    return next((n for n in mat.node_tree.nodes if n.type == "TEX_IMAGE"), None)
-
-
-def _set_sequence(plane: bpy.types.Object, plan_: Plan) -> None:
-    tex = texture_node(plane)
-    image = tex.image
-    image.source = "SEQUENCE"
-    image.filepath = f"{plan_.folder_path}/{frame_name(0)}"
-    image.reload()
-    user = tex.image_user
-    user.frame_start = plan_.settings.start
-    user.frame_duration = plan_.settings.length
-    user.frame_offset = 0
-    user.use_cyclic = False
-    user.use_auto_refresh = True
-
-
-def key_frames(start: int, length: int) -> dict[str, list[tuple[int, bool]]]:
-    """(frame, hidden) keys of a transition: source before, plane during, target after."""
-    s, e = start, start + length
-    return {
-        "source": [(s - 1, False), (s, True)],
-        "plane": [(s - 1, True), (s, False), (e, True)],
-        "target": [(e - 1, True), (e, False)],
-    }
-
-
-def _key_visibility(obj: bpy.types.Object, keys: list[tuple[int, bool]]) -> None:
-    """Constant keyframes on both visibility toggles at the given (frame, hidden) pairs.
-
-    Other keys stay, so one title can be the target of one transition and the source of
-    the next.
-    """
-    for path in VIS_PATHS:
-        for frame, hidden in keys:
-            setattr(obj, path, hidden)
-            obj.keyframe_insert(path, frame=frame)
-    frames = {frame for frame, _ in keys}
-    for fc in compat.action_fcurves(obj):
-        if fc.data_path in VIS_PATHS:
-            for kp in fc.keyframe_points:
-                if round(kp.co[0]) in frames:
-                    kp.interpolation = "CONSTANT"
-
-
-def _unkey_visibility(obj: bpy.types.Object, keys: list[tuple[int, bool]]) -> None:
-    """Delete the keys one transition put on the object's visibility; drop emptied curves."""
-    frames = {frame for frame, _ in keys}
-    for fc in compat.action_fcurves(obj):
-        if fc.data_path in VIS_PATHS:
-            for kp in [kp for kp in fc.keyframe_points if round(kp.co[0]) in frames][::-1]:
-                fc.keyframe_points.remove(kp)
-    empty = {
-        fc.data_path
-        for fc in compat.action_fcurves(obj)
-        if fc.data_path in VIS_PATHS and not len(fc.keyframe_points)
-    }
-    compat.remove_fcurves(obj, empty)
-
-
-def _key_all(plane, src, tgt, settings: Settings) -> None:
-    keys = key_frames(settings.start, settings.length)
-    _key_visibility(src, keys["source"])
-    compat.remove_fcurves(plane, set(VIS_PATHS))
-    _key_visibility(plane, keys["plane"])
-    _key_visibility(tgt, keys["target"])
-    plane.emm.keyed_start, plane.emm.keyed_length = settings.start, settings.length
-
-
-def apply(context, plan_: Plan, plane: bpy.types.Object | None = None) -> bpy.types.Object:
-    """Create the result (collection, plane, material, keys) or update `plane` after a re-bake."""
-    scene = context.scene
-    settings = plan_.settings
-    src, tgt = plan_.source, plan_.target
-    if plane is None:
-        coll = bpy.data.collections.new(COLLECTION_PREFIX + plan_.name)
-        scene.collection.children.link(coll)
-        mesh = _plane_mesh(plan_.name, plan_.canvas)
-        plane = bpy.data.objects.new(plan_.name, mesh)
-        coll.objects.link(plane)
-        image = bpy.data.images.load(str(plan_.job.folder / frame_name(0)), check_existing=False)
-        image.name = COLLECTION_PREFIX + plan_.name
-        mesh.materials.append(_material(COLLECTION_PREFIX + plan_.name, image, settings))
-        pg = plane.emm
-        pg.is_result = True
-        pg.source, pg.target = src, tgt
-        pg.source_hidden, pg.source_render_hidden = src.hide_viewport, src.hide_render
-        pg.target_hidden, pg.target_render_hidden = tgt.hide_viewport, tgt.hide_render
-    else:
-        old_keys = key_frames(plane.emm.keyed_start, plane.emm.keyed_length)
-        _unkey_visibility(src, old_keys["source"])
-        _unkey_visibility(tgt, old_keys["target"])
-        old = plane.data
-        plane.data = _plane_mesh(plan_.name, plan_.canvas)
-        plane.data.materials.append(old.materials[0])
-        if old.users == 0:
-            bpy.data.meshes.remove(old)
-        mat = plane.active_material
-        mat.diffuse_color = (*settings.source_color[:3], 1.0)
-    plane.matrix_world = _plane_matrix(plan_.canvas)
-    settings.to_pg(plane.emm)
-    plane.emm.name = plan_.name
-    plane.emm.folder = plan_.folder_path
-    _set_sequence(plane, plan_)
-    _key_all(plane, src, tgt, settings)
-    # Show the state of the current frame now that the keys are in.
-    scene.frame_set(scene.frame_current)
-    return plane
 
 
 def result_of(context, name: str = "") -> bpy.types.Object:
@@ -421,54 +336,57 @@ def result_of(context, name: str = "") -> bpy.types.Object:
     return obj
 
 
+def twins(plane: bpy.types.Object) -> list[bpy.types.Object]:
+    """Other results with the same id or frame folder as `plane` (a copy, or its original)."""
+    pg = plane.emm
+
+    def same(o) -> bool:
+        return bool(pg.uid and o.emm.uid == pg.uid) or o.emm.folder == pg.folder
+
+    return [o for o in bpy.data.objects if o != plane and o.emm.is_result and same(o)]
+
+
+def _check_material(plane: bpy.types.Object) -> None:
+    """Refuse a re-bake that would write into a material the user put on the plane."""
+    mat = plane.active_material
+    if mat is None:
+        return  # the slot was emptied: the re-bake makes a new material
+    if mat != plane.emm.material:
+        raise InputError(
+            f"the material of {plane.name!r} was replaced by {mat.name!r}, which the morph "
+            f"will not change; empty the plane's material slot to get a new morph material"
+        )
+    if texture_node(plane) is None:
+        raise InputError(
+            f"the material {mat.name!r} of {plane.name!r} has no Image Texture node any "
+            f"more; empty the plane's material slot to get a new morph material"
+        )
+
+
 def plan_rebake(context, plane: bpy.types.Object) -> Plan:
-    """Plan a re-bake of a result from the settings stored on it."""
+    """Plan a re-bake of a result from the settings stored on it.
+
+    A copy of another result (Shift+D: same id or folder) becomes independent: it gets a
+    name, a folder, a material and an id of its own, so the original keeps its frames.
+    """
     pg = plane.emm
     if pg.source is None or pg.target is None:
         raise InputError(
             f"the source or the target of {plane.name!r} was deleted; "
             f"remove this result and bake again"
         )
-    return plan(context, pg.source, pg.target, Settings.from_pg(pg), name=pg.name)
-
-
-def remove(plane: bpy.types.Object) -> None:
-    """Delete a result: its keys on source and target, its plane, material, image, collection."""
-    pg = plane.emm
-    keys = key_frames(pg.keyed_start, pg.keyed_length)
-    for obj, role, hidden, render_hidden in (
-        (pg.source, "source", pg.source_hidden, pg.source_render_hidden),
-        (pg.target, "target", pg.target_hidden, pg.target_render_hidden),
-    ):
-        if obj is None:
-            continue
-        _unkey_visibility(obj, keys[role])
-        still_keyed = any(fc.data_path in VIS_PATHS for fc in compat.action_fcurves(obj))
-        anim = obj.animation_data
-        if anim is not None and anim.action is not None and compat.action_is_empty(anim.action):
-            action = anim.action
-            anim.action = None
-            if action.users == 0:
-                bpy.data.actions.remove(action)
-        if anim is not None and anim.action is None and not anim.drivers and not anim.nla_tracks:
-            obj.animation_data_clear()
-        if not still_keyed:
-            obj.hide_viewport, obj.hide_render = hidden, render_hidden
-    mat = plane.active_material
-    tex = texture_node(plane)
-    image = tex.image if tex is not None else None
-    mesh = plane.data
-    action = plane.animation_data.action if plane.animation_data is not None else None
-    colls = list(plane.users_collection)
-    bpy.data.objects.remove(plane)
-    if action is not None and action.users == 0:
-        bpy.data.actions.remove(action)
-    if mesh.users == 0:
-        bpy.data.meshes.remove(mesh)
-    if mat is not None and mat.users == 0:
-        bpy.data.materials.remove(mat)
-    if image is not None and image.users == 0:
-        bpy.data.images.remove(image)
-    for coll in colls:
-        if coll.name.startswith(COLLECTION_PREFIX) and not coll.all_objects:
-            bpy.data.collections.remove(coll)
+    src, tgt = pg.source, pg.target
+    check_inputs(context, src, tgt)
+    settings = Settings.from_pg(pg)
+    if twins(plane):
+        name = transition_name(src, tgt, replace(settings, name=plane.name), exclude=plane)
+        p = plan(context, src, tgt, settings, name=name, plane=plane)
+        p.independent = True
+        note = (
+            f"{plane.name!r} shared its frames with another result (a copy?); it now has "
+            f"its own, in {p.folder_path}"
+        )
+        p.warning = f"{note}; {p.warning}" if p.warning else note
+        return p
+    _check_material(plane)
+    return plan(context, src, tgt, settings, name=pg.name, plane=plane)

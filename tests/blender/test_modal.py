@@ -18,7 +18,7 @@ class Event:
     def __init__(self, type, value="NOTHING"):
         self.type, self.value = type, value
 
-class Bake(operators._BakeModal):
+class Bake(operators._PlaneBake):
     # The operator's code on a plain object (Blender creates operator instances itself).
     settings = operators.EMM_OT_bake.settings
     make_plan = operators.EMM_OT_bake.make_plan

@@ -1,0 +1,181 @@
+"""The result of a 3D transition in the scene: a keyed image-sequence plane in its collection.
+
+``apply()`` only runs after ``transition.plan()`` checked everything and the frames are
+in their folder, and it does nothing that can fail on user data: the titles' keys are
+rebuilt by ``visibility.sync`` from every result, never edited in place.
+"""
+
+from __future__ import annotations
+
+import uuid
+
+import bpy
+from mathutils import Matrix
+
+from . import compat, raster, visibility
+from .pngio import frame_name
+from .settings import Settings
+
+COLLECTION_PREFIX = "EMM "
+
+
+def _plane_mesh(name: str, canvas: raster.Canvas) -> bpy.types.Mesh:
+    w, h = canvas.size
+    mesh = bpy.data.meshes.new(name)
+    verts = [(-w / 2, -h / 2, 0.0), (w / 2, -h / 2, 0.0), (w / 2, h / 2, 0.0), (-w / 2, h / 2, 0.0)]
+    mesh.from_pydata(verts, [], [(0, 1, 2, 3)])
+    uv = mesh.uv_layers.new(name="UVMap")
+    for loop, co in zip(uv.data, [(0, 0), (1, 0), (1, 1), (0, 1)], strict=True):
+        loop.uv = co
+    mesh.update()
+    return mesh
+
+
+def _plane_matrix(canvas: raster.Canvas) -> Matrix:
+    m = Matrix.Identity(4)
+    for i, axis in enumerate((canvas.u, canvas.v, canvas.normal)):
+        for r in range(3):
+            m[r][i] = float(axis[r])
+    m.translation = [float(x) for x in canvas.centre]
+    return m
+
+
+def _material(name: str, image: bpy.types.Image, settings: Settings) -> bpy.types.Material:
+    """An image-sequence material after Blender's Import Images as Planes."""
+    mat = bpy.data.materials.new(name)
+    if bpy.app.version < (5, 0, 0):
+        mat.use_nodes = True
+    compat.set_alpha_blended(mat)
+    # Viewport solid mode shows this colour; the texture carries the real one.
+    mat.diffuse_color = (*settings.source_color[:3], 1.0)
+    tree = mat.node_tree
+    tree.nodes.clear()
+    out = tree.nodes.new("ShaderNodeOutputMaterial")
+    out.location = (300, 0)
+    tex = tree.nodes.new("ShaderNodeTexImage")
+    tex.location = (-400, 0)
+    tex.image = image
+    tex.interpolation = "Linear"
+    tex.extension = "CLIP"
+    shader = tree.nodes.new("ShaderNodeBsdfPrincipled")
+    if settings.shader == "EMISSION":
+        shader.inputs["Base Color"].default_value = (0.0, 0.0, 0.0, 1.0)
+        shader.inputs["Emission Strength"].default_value = 1.0
+        shader.inputs["Specular IOR Level"].default_value = 0.0
+        tree.links.new(shader.inputs["Emission Color"], tex.outputs["Color"])
+    else:
+        tree.links.new(shader.inputs["Base Color"], tex.outputs["Color"])
+    tree.links.new(shader.inputs["Alpha"], tex.outputs["Alpha"])
+    tree.links.new(out.inputs["Surface"], shader.outputs[0])
+    tree.nodes.active = tex  # Workbench's Texture colour mode shows the active image node
+    return mat
+
+
+def texture_node(plane: bpy.types.Object) -> bpy.types.ShaderNodeTexImage | None:
+    """The image-sequence node of a result plane."""
+    mat = plane.active_material
+    if mat is None or mat.node_tree is None:
+        return None
+    return next((n for n in mat.node_tree.nodes if n.type == "TEX_IMAGE"), None)
+
+
+def _new_image(plan_) -> bpy.types.Image:
+    image = bpy.data.images.load(str(plan_.job.folder / frame_name(0)), check_existing=False)
+    image.name = COLLECTION_PREFIX + plan_.name
+    return image
+
+
+def _give_material(plane: bpy.types.Object, plan_) -> None:
+    """A new material of the result's own in its first slot (new, copied or emptied)."""
+    name = COLLECTION_PREFIX + plan_.name
+    mat = _material(name, _new_image(plan_), plan_.settings)
+    mesh = plane.data
+    if len(mesh.materials):
+        mesh.materials[0] = mat
+    else:
+        mesh.materials.append(mat)
+    plane.emm.material = mat
+
+
+def _set_sequence(plane: bpy.types.Object, plan_) -> None:
+    tex = texture_node(plane)
+    if tex.image is None:
+        tex.image = _new_image(plan_)
+    image = tex.image
+    image.source = "SEQUENCE"
+    image.filepath = f"{plan_.folder_path}/{frame_name(0)}"
+    image.reload()
+    user = tex.image_user
+    user.frame_start = plan_.settings.start
+    user.frame_duration = plan_.settings.length
+    user.frame_offset = 0
+    user.use_cyclic = False
+    user.use_auto_refresh = True
+
+
+def apply(context, plan_) -> bpy.types.Object:
+    """Create the result (collection, plane, material, keys) or update the re-baked plane."""
+    scene = context.scene
+    settings = plan_.settings
+    src, tgt = plan_.source, plan_.target
+    plane = plan_.plane
+    if plane is None:
+        coll = bpy.data.collections.new(COLLECTION_PREFIX + plan_.name)
+        scene.collection.children.link(coll)
+        plane = bpy.data.objects.new(plan_.name, _plane_mesh(plan_.name, plan_.canvas))
+        coll.objects.link(plane)
+        plane.emm.is_result = True
+        plane.emm.source, plane.emm.target = src, tgt
+        _give_material(plane, plan_)
+    else:
+        old = plane.data
+        mats = list(old.materials)
+        plane.data = _plane_mesh(plan_.name, plan_.canvas)
+        for mat in mats[:1]:
+            plane.data.materials.append(mat)
+        if old.users == 0:
+            bpy.data.meshes.remove(old)
+        if plan_.independent or plane.active_material is None:
+            _give_material(plane, plan_)
+        plane.active_material.diffuse_color = (*settings.source_color[:3], 1.0)
+    if plan_.independent or not plane.emm.uid:
+        plane.emm.uid = uuid.uuid4().hex
+    plane.matrix_world = _plane_matrix(plan_.canvas)
+    settings.to_pg(plane.emm)
+    plane.emm.name = plan_.name
+    plane.emm.folder = plan_.folder_path
+    _set_sequence(plane, plan_)
+    plane.emm.keyed_start, plane.emm.keyed_length = settings.start, settings.length
+    visibility.key_plane(plane, settings.start, settings.length)
+    for title in (src, tgt):
+        visibility.sync(title)
+    # Show the state of the current frame now that the keys are in.
+    scene.frame_set(scene.frame_current)
+    return plane
+
+
+def remove(plane: bpy.types.Object) -> None:
+    """Delete a result (plane, its own material, image, collection) and re-key its titles."""
+    pg = plane.emm
+    titles = (pg.source, pg.target)
+    mat = plane.active_material
+    tex = texture_node(plane)
+    image = tex.image if tex is not None else None
+    mesh = plane.data
+    action = plane.animation_data.action if plane.animation_data is not None else None
+    colls = list(plane.users_collection)
+    bpy.data.objects.remove(plane)
+    for title in titles:
+        visibility.sync(title)
+    # A copy (Shift+D) may share the material, image or action: only unused ones go.
+    if action is not None and action.users == 0:
+        bpy.data.actions.remove(action)
+    if mesh.users == 0:
+        bpy.data.meshes.remove(mesh)
+    if mat is not None and mat.users == 0:
+        bpy.data.materials.remove(mat)
+    if image is not None and image.users == 0:
+        bpy.data.images.remove(image)
+    for coll in colls:
+        if coll.name.startswith(COLLECTION_PREFIX) and not coll.all_objects:
+            bpy.data.collections.remove(coll)
