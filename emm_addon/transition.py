@@ -119,16 +119,28 @@ def _view_layer(context) -> bpy.types.ViewLayer:
     return getattr(context, "view_layer", None) or context.scene.view_layers[0]
 
 
+def _included(layer_collection) -> list[bpy.types.Collection]:
+    """The collections a view layer shows: those not excluded, nor under an excluded one."""
+    if layer_collection.exclude:
+        return []
+    out = [layer_collection.collection]
+    for child in layer_collection.children:
+        out += _included(child)
+    return out
+
+
 def _check_in_scene(context, obj: bpy.types.Object, role: str) -> None:
     """Refuse a title the scene does not show: in another scene, in none, or excluded."""
     scene = context.scene
-    if scene.objects.get(obj.name) != obj:
+    # Walk the collections (a view layer's object list lags behind new links).
+    homes = set(obj.users_collection)
+    if not homes & {scene.collection, *scene.collection.children_recursive}:
         raise InputError(
             f"the {role} {obj.name!r} is not in the scene {scene.name!r}; link it into "
             f"one of this scene's collections first"
         )
     layer = _view_layer(context)
-    if layer.objects.get(obj.name) != obj:
+    if not homes & set(_included(layer.layer_collection)):
         raise InputError(
             f"the {role} {obj.name!r} is only in collections excluded from the view layer "
             f"{layer.name!r}; include one (its checkbox in the Outliner) to bake"

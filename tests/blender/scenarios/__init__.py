@@ -1,0 +1,1 @@
+"""Scenario scripts run in a fresh Blender process each (see conftest.BlenderRun)."""

@@ -1,0 +1,167 @@
+"""Bakes that must stop cleanly: replaced materials, deleted inputs, the user's files."""
+
+import hashlib
+import os
+from pathlib import Path
+
+import bpy
+import numpy as np
+from bscene import emit, fcurve_keys, fingerprint, load_addon, new_file, settings, text
+
+load_addon()
+from emm_src.emm_addon import checks, operators  # noqa: E402
+from emm_src.emm_addon.runner import MorphJob, MorphTask  # noqa: E402
+
+tmp = Path(os.environ["EMM_TMP"])
+out = {}
+
+
+def attempt(label, call):
+    """Run `call`; record its error message and whether the file and folder stayed the same."""
+    before = fingerprint(tmp)
+    try:
+        call()
+        msg = None
+    except RuntimeError as exc:
+        msg = str(exc)
+    after = fingerprint(tmp)
+    out[label] = {"message": msg, "unchanged": before == after}
+
+
+def hashes(folder):
+    return {p.name: hashlib.sha1(p.read_bytes()).hexdigest() for p in sorted(folder.iterdir())}
+
+
+class Event:
+    """The two fields modal() reads from Blender's event."""
+
+    def __init__(self, type, value="NOTHING"):
+        self.type, self.value = type, value
+
+
+class Bake(operators._PlaneBake):
+    """The bake operator's code on a plain object, driven as the window manager would."""
+
+    settings = operators.EMM_OT_bake.settings
+    make_plan = operators.EMM_OT_bake.make_plan
+
+    def __init__(self, source, target, name=""):
+        self.source, self.target = source, target
+        self.start = self.length = operators.NO_VALUE
+        self.transition_name = name
+        self.reports = []
+
+    def report(self, kind, message):
+        self.reports.append([sorted(kind)[0], message])
+
+
+# 13: a refused, a failed and a cancelled first bake leave no emm/ folder behind.
+new_file()
+a, b = text("A", "AB"), text("B", "CD")
+blank = text("Blank", "  ")
+bpy.ops.wm.save_as_mainfile(filepath=str(tmp / "failures.blend"))
+settings()
+attempt("refused_first", lambda: bpy.ops.emm.bake(source="Blank", target="B"))
+square = np.zeros((64, 64), bool)
+square[16:48, 16:48] = True
+task = MorphTask(
+    MorphJob(square, square, np.linspace(0, 1, 4), np.ones((4, 3)), tmp / "emm" / "Failed")
+)
+task.job.morph_options = {"pacing": "no such pacing"}
+try:
+    task.run()
+    out["failed_error"] = None
+except ValueError as exc:
+    out["failed_error"] = str(exc)
+out["failed_left"] = (tmp / "emm").exists()
+op = Bake("A", "B")
+op.start_modal(bpy.context)
+op.modal(bpy.context, Event("ESC", "PRESS"))
+out["cancelled"] = [op.reports, (tmp / "emm").exists()]
+
+# 7: the target deleted while a modal bake runs: nothing of the result stays.
+before = fingerprint(tmp)
+doomed = text("Doomed", "EF")
+op = Bake("A", "Doomed", name="Gone")
+op.start_modal(bpy.context)
+bpy.data.objects.remove(doomed)
+result = {"RUNNING_MODAL"}
+while result == {"RUNNING_MODAL"}:
+    result = op.modal(bpy.context, Event("TIMER"))
+    op._task._thread.join(0.01)
+after = fingerprint(tmp)
+after["counts"]["curves"] -= 1  # the deleted target's text data stays, as Blender keeps it
+out["deleted_during"] = {
+    "result": sorted(result),
+    "reports": op.reports,
+    "unchanged": after == before,
+    "folder": (tmp / "emm" / "Gone").exists(),
+}
+
+# 14: the type refusal's grammar.
+empty = bpy.data.objects.new("Instance", None)
+bpy.context.scene.collection.objects.link(empty)
+attempt("empty_source", lambda: bpy.ops.emm.bake(source="Instance", target="B"))
+bpy.data.objects.remove(empty)
+
+# 12: a file (or a folder of the user's) where the frames folder goes is never touched.
+(tmp / "emm").mkdir(exist_ok=True)
+(tmp / "emm" / "Mine").write_text("the user's notes")
+(tmp / "emm" / "Theirs").mkdir()
+(tmp / "emm" / "Theirs" / "keep.txt").write_text("keep")
+attempt("file_in_the_way", lambda: bpy.ops.emm.bake(source="A", target="B", transition_name="Mine"))
+attempt(
+    "folder_in_the_way", lambda: bpy.ops.emm.bake(source="A", target="B", transition_name="Theirs")
+)
+out["users_files"] = [
+    (tmp / "emm" / "Mine").read_text(),
+    (tmp / "emm" / "Theirs" / "keep.txt").read_text(),
+    sorted(p.name for p in (tmp / "emm").iterdir()),
+]
+
+# 5: re-bake after the user replaced, emptied or deleted the plane's material.
+bpy.ops.emm.bake(source="A", target="B", start=1)
+plane = bpy.data.objects["A_to_B"]
+folder = tmp / "emm" / "A_to_B"
+frames = hashes(folder)
+keys = fcurve_keys(a, "hide_render")
+own = plane.active_material
+theirs = bpy.data.materials.new("Theirs")
+plane.data.materials[0] = theirs
+plane.emm.seed = 5
+attempt("replaced_material", lambda: bpy.ops.emm.rebake(result="A_to_B"))
+out["replaced_kept"] = [hashes(folder) == frames, fcurve_keys(a, "hide_render") == keys]
+plane.data.materials[0] = own
+own.node_tree.nodes.remove(own.node_tree.nodes["Image Texture"])
+attempt("no_image_node", lambda: bpy.ops.emm.rebake(result="A_to_B"))
+plane.data.materials[0] = None
+out["emptied_slot"] = sorted(bpy.ops.emm.rebake(result="A_to_B"))
+plane.emm.seed = 6
+bpy.data.materials.remove(plane.active_material)
+out["deleted_material"] = sorted(bpy.ops.emm.rebake(result="A_to_B"))
+node = plane.active_material.node_tree.nodes["Image Texture"]
+out["new_material"] = [plane.active_material.name, node.image.filepath, hashes(folder) != frames]
+
+# 6: the missing-frames check counts the baked frames, not the edited Length.
+settings(length=10)
+plane.emm.length = 30
+out["longer_length"] = checks.object_problem(plane)
+plane.emm.length = 5
+for name in ("emm_0009.png", "emm_0010.png"):
+    (folder / name).unlink()
+out["shorter_length"] = checks.object_problem(plane)
+
+# 1: titles linked from another .blend are refused (their keys would not be saved).
+new_file()
+text("LinkA", "AB")
+text("LinkB", "CD")
+bpy.ops.wm.save_as_mainfile(filepath=str(tmp / "library.blend"))
+new_file()
+bpy.ops.wm.save_as_mainfile(filepath=str(tmp / "linking.blend"))
+with bpy.data.libraries.load(str(tmp / "library.blend"), link=True) as (src, dst):
+    dst.objects = ["LinkA", "LinkB"]
+for obj in dst.objects:
+    bpy.context.scene.collection.objects.link(obj)
+settings()
+attempt("linked", lambda: bpy.ops.emm.bake(source="LinkA", target="LinkB"))
+emit(out)
