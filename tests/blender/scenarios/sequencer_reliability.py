@@ -1,0 +1,133 @@
+"""Issue 9 in the sequencer: settings put back, muted channels, chains, muted and
+contained strips."""
+
+import os
+from pathlib import Path
+
+import bpy
+from bscene import emit, load_addon, load_png, new_file
+
+load_addon()
+from emm_src.emm_addon import compat  # noqa: E402
+from emm_src.emm_addon import strips as strip_io  # noqa: E402
+
+tmp = Path(os.environ["EMM_TMP"])
+W, H = 128, 72
+out = {}
+
+new_file()
+scene = bpy.context.scene
+r = scene.render
+r.resolution_x, r.resolution_y, r.resolution_percentage = W, H, 100
+r.image_settings.file_format = "PNG"
+r.image_settings.color_mode = "RGBA"
+scene.frame_start, scene.frame_end = 1, 100
+scene.sequence_editor_create()
+scene.emm_sequencer.clusters, scene.emm_sequencer.length = 60, 10
+bpy.ops.wm.save_as_mainfile(filepath=str(tmp / "seq.blend"))
+strips = compat.sequencer_strips(scene)
+
+
+def text_strip(name, body, channel, start, length):
+    s = compat.new_effect_strip(strips, name, "TEXT", channel, start, length)
+    s.text, s.font_size, s.use_bold = body, 44, True
+    return s
+
+
+def coverage(frame):
+    """Opaque pixels of the cut at `frame`."""
+    scene.frame_set(frame)
+    r.filepath = str(tmp / f"cut_{frame}.png")
+    bpy.ops.render.render(write_still=True)
+    return load_png(Path(r.filepath))[..., 3] > 0.5
+
+
+def alone(strip, frame):
+    return strip_io.render_alone(scene, strip, frame)[..., 3] > 0.5
+
+
+def iou(a, b):
+    return float((a & b).sum() / max(1, (a | b).sum()))
+
+
+def keys(strip):
+    path = strip.path_from_id("blend_alpha")
+    for fc in compat.action_fcurves(scene):
+        if fc.data_path == path:
+            return [[k.co[0], round(k.co[1], 3)] for k in fc.keyframe_points]
+    return []
+
+
+def everything():
+    """Every plain setting of the render, its formats, the view and the display."""
+    structs = {
+        "render": r,
+        "image": r.image_settings,
+        "movie": r.ffmpeg,
+        "view": scene.view_settings,
+        "display": scene.display_settings,
+    }
+    return {k: {a: repr(v) for a, v in strip_io.snapshot(s).items()} for k, s in structs.items()}
+
+
+# 10 and 11: a look, exposure and white balance of the user's, and a muted channel where
+# the morph strip would go.
+a = text_strip("A", "EMM", 1, 1, 30)
+b = text_strip("B", "OK", 2, 21, 21)  # frames 21-41
+vs = scene.view_settings
+vs.view_transform = "AgX"
+vs.look = "AgX - Punchy"
+vs.exposure, vs.gamma = 0.5, 1.2
+if hasattr(vs, "use_white_balance"):
+    vs.use_white_balance = True
+r.use_stamp = True
+r.dither_intensity = 2.0
+scene.sequence_editor.channels[3].mute = True
+before = everything()
+out["ret1"] = sorted(bpy.ops.emm.sequencer_morph(first="A", second="B"))
+after = everything()
+out["settings_changed"] = {
+    k: {a: [before[k][a], after[k].get(a)] for a in before[k] if before[k][a] != after[k].get(a)}
+    for k in before
+}
+out["look"] = vs.look
+m1 = compat.all_strips(scene)["A_to_B"]
+out["morph_channel"] = [m1.channel, scene.sequence_editor.channels[m1.channel].mute]
+vs.view_transform, vs.look = "Standard", "None"
+r.use_stamp = False
+out["middle_area"] = int(coverage(25).sum())
+
+# 15: a chain A -> B -> C where B shows alone for one frame (31) between the morphs.
+c = text_strip("C", "GO", 1, 32, 20)  # frames 32-51: overlaps B over 32-41
+solo_b = alone(b, 31)
+out["ret2"] = sorted(bpy.ops.emm.sequencer_morph(first="B", second="C"))
+out["b_keys"] = keys(b)
+out["b_alone_iou"] = iou(coverage(31), solo_b)
+bpy.ops.emm.sequencer_remove(result="A_to_B")
+out["b_keys_after_first_removed"] = keys(b)
+out["b_at_25_iou"] = iou(coverage(25), alone(a, 25) | alone(b, 25))
+bpy.ops.emm.sequencer_remove(result="B_to_C")
+out["b_after_both"] = [keys(b), b.blend_alpha, keys(c)]
+
+
+# Decisions: a muted strip, a strip on a muted channel, a strip inside the other.
+def attempt(label, first, second):
+    names = sorted(s.name for s in strips)
+    try:
+        bpy.ops.emm.sequencer_morph(first=first, second=second)
+        out[label] = [None, False]
+    except RuntimeError as exc:
+        out[label] = [str(exc), sorted(s.name for s in strips) == names]
+
+
+d = text_strip("D", "HI", 1, 60, 20)
+e = text_strip("E", "LO", 2, 70, 20)
+e.mute = True
+attempt("muted_strip", "D", "E")
+e.mute = False
+scene.sequence_editor.channels[2].mute = True
+attempt("muted_channel", "D", "E")
+scene.sequence_editor.channels[2].mute = False
+f = text_strip("F", "IN", 4, 62, 8)  # frames 62-69, inside D's 60-79
+attempt("contained", "D", "F")
+emit(out)

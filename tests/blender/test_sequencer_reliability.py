@@ -1,0 +1,52 @@
+"""Issue 9, defects 10, 11, 15 and the sequencer's decisions (muted, contained strips)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+SCENARIOS = Path(__file__).parent / "scenarios"
+
+
+@pytest.fixture(scope="module")
+def seq(blender_module):
+    """One edit: a look and a muted channel, a chain A -> B -> C, muted and nested strips."""
+    path = SCENARIOS / "sequencer_reliability.py"
+    return blender_module(path.read_text(), name="seq_reliability")
+
+
+def test_the_morph_puts_back_every_scene_setting_it_touched(seq):
+    assert seq["ret1"] == ["FINISHED"]
+    assert seq["settings_changed"] == {
+        k: {} for k in ("render", "image", "movie", "view", "display")
+    }
+    assert seq["look"] == "AgX - Punchy"
+
+
+def test_the_morph_strip_skips_a_muted_channel(seq):
+    assert seq["morph_channel"] == [4, False]
+    assert seq["middle_area"] > 100  # the transition renders
+
+
+def test_a_chain_with_a_strip_shown_alone_for_one_frame(seq):
+    assert seq["ret2"] == ["FINISHED"]
+    assert seq["b_keys"] == [[20.0, 1.0], [21.0, 0.0], [31.0, 1.0], [32.0, 0.0], [42.0, 1.0]]
+    assert seq["b_alone_iou"] > 0.98
+    assert seq["b_keys_after_first_removed"] == [[31.0, 1.0], [32.0, 0.0], [42.0, 1.0]]
+    assert seq["b_at_25_iou"] > 0.98  # A and B both show where the first morph was
+    assert seq["b_after_both"] == [[], 1.0, []]
+
+
+@pytest.mark.parametrize(
+    "case, words",
+    [
+        ("muted_strip", "the second strip 'E' is muted"),
+        ("muted_channel", "the second strip 'E' is on the muted channel 2"),
+        ("contained", "'F' ends before 'D' does, so 'D' would show again"),
+    ],
+)
+def test_muted_and_contained_strips_are_refused(seq, case, words):
+    msg, unchanged = seq[case]
+    assert msg is not None and words.lower() in msg.lower(), msg
+    assert unchanged
