@@ -23,7 +23,7 @@ from bpy.props import (
     StringProperty,
 )
 
-from . import checks, compat, crop, easing, opacity, overlap, strips
+from . import checks, compat, crop, easing, folders, opacity, overlap, strips
 from .opacity import record_of as _record
 from .operators import NO_VALUE, _BakeModal, user_error
 from .pngio import frame_name
@@ -120,6 +120,7 @@ class Plan:
     folder_path: str
     warning: str = ""
     result_name: str = ""  # the morph strip a re-bake updates
+    independent: bool = False  # a copy of another morph strip: it gets an id of its own
 
     def check_alive(self) -> None:
         """Raise InputError if a strip of the plan was deleted or renamed (during a bake)."""
@@ -209,8 +210,12 @@ def unique_name(scene, base: str) -> str:
     # Blender cuts strip names at 61 bytes; cut first so the folder keeps the same name.
     base = bpy.path.clean_name(base).encode()[:MAX_NAME].decode(errors="ignore")
     taken = compat.all_strips(scene)
+    # A renamed morph strip keeps its folder: a new morph must not write into it.
+    folders_in_use = {
+        s.emm.folder.rstrip("/\\").rsplit("/", 1)[-1] for s in taken if s.emm.is_result
+    }
     name, i = base, 1
-    while taken.get(name) is not None:
+    while taken.get(name) is not None or name in folders_in_use:
         i += 1
         suffix = f"_{i}"
         name = base.encode()[: MAX_NAME - len(suffix)].decode(errors="ignore") + suffix
@@ -263,6 +268,7 @@ def plan(context, first, second, values: dict, name: str = "", result=None) -> P
     if not name:
         name = unique_name(scene, f"{first.name}_to_{second.name}")
     folder, folder_path, warning = frames_folder(Settings(output_dir=values["output_dir"]), name)
+    folders.check_final(folder)
     options = Settings(**{k: values[k] for k in MORPH_NAMES}).morph_options()
     box = crop.frame_box(a.mask, b.mask)
     job = MorphJob(
@@ -343,7 +349,10 @@ def apply(context, plan_: Plan):
     first, second = everything[plan_.first], everything[plan_.second]
     result = everything[plan_.result_name] if plan_.result_name else None
     if result is not None:
-        _release_inputs(scene, result)
+        if plan_.independent:
+            result.emm.uid = ""  # the records on the inputs stay the original's
+        else:
+            _release_inputs(scene, result)
         _set_frames(result, plan_)
         result.invalidate_cache("RAW")
         strip = result
@@ -404,13 +413,22 @@ def plan_rebake(context, result, overrides: dict | None = None) -> Plan:
         )
     first, second = sorted((first, second), key=lambda s: (s.frame_final_start, s.channel))
     values = {**_values(pg), **(overrides or {})}
-    return plan(context, first, second, values, name=result.name, result=result)
+    plan_ = plan(context, first, second, values, name=result.name, result=result)
+    plan_.independent = bool(twins(scene, result))
+    return plan_
+
+
+def twins(scene, result) -> list:
+    """Other morph strips with the same id as `result` (a copy of it, or its original)."""
+    uid = result.emm.uid
+    return [s for s in compat.all_strips(scene) if s != result and uid and s.emm.uid == uid]
 
 
 def remove(context, result) -> None:
     """Delete a result strip and its keys on the inputs; the frames stay on disk."""
     scene = compat.sequencer_scene(context)
-    _release_inputs(scene, result)
+    if not twins(scene, result):  # a copy's inputs stay hidden by the original
+        _release_inputs(scene, result)
     compat.sequencer_strips(scene).remove(result)
     scene.frame_set(scene.frame_current)
 

@@ -50,3 +50,15 @@ def test_muted_and_contained_strips_are_refused(seq, case, words):
     msg, unchanged = seq[case]
     assert msg is not None and words.lower() in msg.lower(), msg
     assert unchanged
+
+
+def test_a_copied_morph_strip_rebakes_on_its_own(seq):
+    assert seq["copy_rebake"] == ["FINISHED"]
+    assert seq["copy"] == dict.fromkeys(
+        ("own_uid", "own_folder", "original_frames_same", "g_keys_same"), True
+    )
+    assert seq["copy_removed_g_keys_same"]
+
+
+def test_a_renamed_morph_strip_keeps_its_folder(seq):
+    assert seq["renamed"] == [["G_to_H_2", "Intro"], True]

@@ -61,3 +61,9 @@ def test_removing_a_copy_keeps_the_originals_keys_and_frames(twins):
 def test_a_renamed_collection_does_not_hand_out_its_results_name(twins):
     assert twins["renamed"]["results"] == ["A_to_B", "A_to_B_2"]
     assert twins["renamed"]["first_frames_same"]
+
+
+def test_a_linked_duplicate_of_a_keyed_title_gets_its_own_keys(twins):
+    r = twins["linked_title"]
+    assert r["shared_before"] and r["own_action"] and r["original_keys_same"]
+    assert r["copy_keys"] == [[59.0, 0.0, K], [60.0, 1.0, K]]

@@ -21,7 +21,7 @@ r = scene.render
 r.resolution_x, r.resolution_y, r.resolution_percentage = W, H, 100
 r.image_settings.file_format = "PNG"
 r.image_settings.color_mode = "RGBA"
-scene.frame_start, scene.frame_end = 1, 100
+scene.frame_start, scene.frame_end = 1, 200
 scene.sequence_editor_create()
 scene.emm_sequencer.clusters, scene.emm_sequencer.length = 60, 10
 bpy.ops.wm.save_as_mainfile(filepath=str(tmp / "seq.blend"))
@@ -130,4 +130,41 @@ attempt("muted_channel", "D", "E")
 scene.sequence_editor.channels[2].mute = False
 f = text_strip("F", "IN", 4, 62, 8)  # frames 62-69, inside D's 60-79
 attempt("contained", "D", "F")
+
+
+# A copy of a morph strip (as Shift+D makes it: the same frames and settings, the same id)
+# re-bakes into its own folder and leaves the original's keys and frames alone.
+def hashes(folder):
+    return {p.name: p.read_bytes() for p in sorted(Path(bpy.path.abspath(folder)).iterdir())}
+
+
+g = text_strip("G", "AB", 1, 100, 30)
+h = text_strip("H", "CD", 2, 120, 30)
+bpy.ops.emm.sequencer_morph(first="G", second="H")
+orig = compat.all_strips(scene)["G_to_H"]
+frames = hashes(orig.directory)
+g_keys = keys(g)
+copy = strips.new_image("G_to_H.001", orig.directory + orig.elements[0].filename, 5, 120)
+for prop in orig.emm.bl_rna.properties:
+    if not prop.is_readonly and prop.identifier not in {"rna_type", "hidden", "size"}:
+        setattr(copy.emm, prop.identifier, getattr(orig.emm, prop.identifier))
+copy.emm.size = tuple(orig.emm.size)
+copy.emm.seed = 4
+out["copy_rebake"] = sorted(bpy.ops.emm.sequencer_rebake(result=copy.name))
+out["copy"] = {
+    "own_uid": copy.emm.uid not in ("", orig.emm.uid),
+    "own_folder": copy.directory != orig.directory,
+    "original_frames_same": hashes(orig.directory) == frames,
+    "g_keys_same": keys(g) == g_keys,
+}
+bpy.ops.emm.sequencer_remove(result=copy.name)
+out["copy_removed_g_keys_same"] = keys(g) == g_keys
+
+# A renamed morph strip keeps its folder: a new morph of the pair gets a new one.
+orig.name = "Intro"
+bpy.ops.emm.sequencer_morph(first="G", second="H")
+out["renamed"] = [
+    sorted(s.name for s in strips if s.emm.is_result),
+    hashes(orig.directory) == frames,
+]
 emit(out)

@@ -71,14 +71,14 @@ folder = tmp / "emm" / "A_to_B"
 before = hashes(folder)
 
 
-def duplicate(obj):
-    """Shift+D on `obj` (at a frame where it shows, else it cannot be selected)."""
-    bpy.context.scene.frame_set(5)
+def duplicate(obj, frame=5, linked=False):
+    """Shift+D (Alt+D: linked) on `obj`, at a frame where it shows (else it is unselectable)."""
+    bpy.context.scene.frame_set(frame)
     for o in bpy.context.scene.objects:
         o.select_set(o == obj)
     bpy.context.view_layer.objects.active = obj
     before = set(bpy.data.objects)
-    bpy.ops.object.duplicate()
+    bpy.ops.object.duplicate(linked=linked)
     (new,) = set(bpy.data.objects) - before
     return new
 
@@ -116,5 +116,20 @@ bpy.ops.emm.bake(source="A", target="B", start=40, length=10)
 out["renamed"] = {
     "results": sorted(o.emm.name for o in bpy.data.objects if o.emm.is_result),
     "first_frames_same": hashes(folder) == before,
+}
+
+# A linked duplicate (Alt+D) of a keyed title shares its action: baking the copy gives it
+# an action of its own, and the original's keys stay.
+a = bpy.data.objects["A"]
+keys_a = fcurve_keys(a, "hide_render")
+twin_a = duplicate(a, frame=0, linked=True)
+shared = twin_a.animation_data.action == a.animation_data.action
+twin_a.location.y = 3
+bpy.ops.emm.bake(source=twin_a.name, target="C", start=60, length=10)
+out["linked_title"] = {
+    "shared_before": shared,
+    "own_action": twin_a.animation_data.action != a.animation_data.action,
+    "original_keys_same": fcurve_keys(a, "hide_render") == keys_a,
+    "copy_keys": fcurve_keys(twin_a, "hide_render"),
 }
 emit(out)
