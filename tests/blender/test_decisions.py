@@ -64,6 +64,8 @@ def test_the_command_line_checks_it_can_save_before_baking(decisions):
     assert decisions["cli_cannot_save"] == 1
     assert "emm: error: The file cannot be saved to" in decisions["stdout"]
     assert not decisions["cli_cannot_save_frames"]
+    assert decisions["cli_sequencer_cannot_save"] == 1
+    assert decisions["stdout"].count("emm: error: The file cannot be saved to") == 2
 
 
 def test_unsaved_files_get_a_folder_per_bake(decisions):

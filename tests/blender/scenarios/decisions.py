@@ -137,6 +137,7 @@ out["cli_cannot_save"] = cli.execute(
     ["bake", "--source", "A", "--target", "B", "--output", str(tmp / "cli_frames") + "/", *fast]
 )
 out["cli_cannot_save_frames"] = (tmp / "cli_frames").exists()
+out["cli_sequencer_cannot_save"] = cli.execute(["sequencer", "--first", "X", "--second", "Y"])
 
 # Unsaved files get one temporary folder per bake: two files with the same names do not
 # overwrite each other.
