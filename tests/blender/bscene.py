@@ -180,6 +180,24 @@ def fingerprint(folder: Path | None = None) -> dict:
     return {"objects": objs, "counts": counts, "files": files}
 
 
+def refusal(call, folder: Path) -> dict:
+    """Run `call`: its error message (or None), and whether file and folder stayed the same."""
+    before = fingerprint(folder)
+    try:
+        call()
+        msg = None
+    except RuntimeError as exc:
+        msg = str(exc)
+    return {"message": msg, "unchanged": before == fingerprint(folder)}
+
+
+class Event:
+    """The two fields an operator's modal() reads from Blender's event."""
+
+    def __init__(self, type: str, value: str = "NOTHING") -> None:
+        self.type, self.value = type, value
+
+
 def fcurve_keys(obj, path: str) -> list:
     """[(frame, value, interpolation)] of the object's F-curve on `path`."""
     from emm_src.emm_addon import compat

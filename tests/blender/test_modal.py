@@ -13,11 +13,6 @@ load_addon()
 from emm_src.emm_addon import operators
 tmp = Path(os.environ["EMM_TMP"])
 
-class Event:
-    # The two fields modal() reads from Blender's event.
-    def __init__(self, type, value="NOTHING"):
-        self.type, self.value = type, value
-
 class Bake(operators._PlaneBake):
     # The operator's code on a plain object (Blender creates operator instances itself).
     settings = operators.EMM_OT_bake.settings

@@ -67,3 +67,13 @@ def test_a_linked_duplicate_of_a_keyed_title_gets_its_own_keys(twins):
     r = twins["linked_title"]
     assert r["shared_before"] and r["own_action"] and r["original_keys_same"]
     assert r["copy_keys"] == [[59.0, 0.0, K], [60.0, 1.0, K]]
+
+
+def test_there_and_back_shows_the_first_title_again(twins):
+    assert twins["there_and_back"] == {
+        "0": ["A"],
+        "5": ["There"],
+        "15": ["B"],
+        "25": ["Back"],
+        "35": ["A"],
+    }

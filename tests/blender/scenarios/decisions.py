@@ -6,7 +6,16 @@ from pathlib import Path
 
 import bpy
 import numpy as np
-from bscene import circle, emit, fingerprint, load_addon, load_png, new_file, settings, text
+from bscene import (
+    circle,
+    emit,
+    load_addon,
+    load_png,
+    new_file,
+    refusal,
+    settings,
+    text,
+)
 
 load_addon()
 from emm_src.emm_addon import cli, compat  # noqa: E402
@@ -16,14 +25,7 @@ out = {}
 
 
 def attempt(label, call):
-    """Run `call`; record its error message and whether the file and folder stayed the same."""
-    before = fingerprint(tmp)
-    try:
-        call()
-        msg = None
-    except RuntimeError as exc:
-        msg = str(exc)
-    out[label] = {"message": msg, "unchanged": before == fingerprint(tmp)}
+    out[label] = refusal(call, tmp)
 
 
 def slide(obj, frame0, co0, frame1, co1):

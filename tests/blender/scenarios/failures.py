@@ -6,7 +6,17 @@ from pathlib import Path
 
 import bpy
 import numpy as np
-from bscene import emit, fcurve_keys, fingerprint, load_addon, new_file, settings, text
+from bscene import (
+    Event,
+    emit,
+    fcurve_keys,
+    fingerprint,
+    load_addon,
+    new_file,
+    refusal,
+    settings,
+    text,
+)
 
 load_addon()
 from emm_src.emm_addon import checks, operators  # noqa: E402
@@ -17,26 +27,11 @@ out = {}
 
 
 def attempt(label, call):
-    """Run `call`; record its error message and whether the file and folder stayed the same."""
-    before = fingerprint(tmp)
-    try:
-        call()
-        msg = None
-    except RuntimeError as exc:
-        msg = str(exc)
-    after = fingerprint(tmp)
-    out[label] = {"message": msg, "unchanged": before == after}
+    out[label] = refusal(call, tmp)
 
 
 def hashes(folder):
     return {p.name: hashlib.sha1(p.read_bytes()).hexdigest() for p in sorted(folder.iterdir())}
-
-
-class Event:
-    """The two fields modal() reads from Blender's event."""
-
-    def __init__(self, type, value="NOTHING"):
-        self.type, self.value = type, value
 
 
 class Bake(operators._PlaneBake):

@@ -63,6 +63,13 @@ out["chain_after"] = {
 }
 b.hide_render = False
 
+# There and back: A -> B at 1, B -> A at 20; A shows again after the second morph.
+bpy.ops.emm.bake(source="A", target="B", start=1, length=10, transition_name="There")
+bpy.ops.emm.bake(source="B", target="A", start=20, length=10, transition_name="Back")
+out["there_and_back"] = shown(["A", "There", "B", "Back"], (0, 5, 15, 25, 35))
+bpy.ops.emm.remove(result="There")
+bpy.ops.emm.remove(result="Back")
+
 # 8: a copy of a result (Shift+D) re-bakes into its own folder; removing it keeps the
 # original's keys and frames.
 bpy.ops.emm.bake(source="A", target="B", start=1, length=10)
