@@ -1,0 +1,266 @@
+"""Frames as vector outlines: closed polygons of the 0.5 level, and SVG files of them.
+
+Coordinates are canvas pixels, as in an image: x to the right, y downwards, the canvas
+spans [0, W] x [0, H] and pixel (row r, column c) covers [c, c + 1] x [r, r + 1], so
+its centre is (c + 0.5, r + 0.5). A frame's labelling is `frame >= 0.5`; filling the
+polygons with the even-odd rule gives it back (pixel centres inside the polygons).
+
+Orientation: outer outlines have a positive signed area in these (y-down) coordinates,
+which is clockwise on screen; holes are negative (anticlockwise on screen). Even-odd
+filling does not need it, but it tells outlines and holes apart without nesting tests.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+LEVEL = 0.5
+TOLERANCE = 0.25  # pixels: how far a simplified outline may stray from the traced one
+
+# Marching squares. Corners of a cell clockwise on screen: 0 top-left, 1 top-right,
+# 2 bottom-right, 3 bottom-left; edge k joins corner k and corner k + 1 (0 top, 1 right,
+# 2 bottom, 3 left). A run of inside corners a..b (clockwise) is cut off by a segment
+# from the edge after b to the edge before a, which keeps the inside on the right on
+# screen. Saddles (5, 10) join their two inside corners: the labelling's pieces are
+# 8-connected and its holes 4-connected (see despeckle), so diagonal neighbours touch.
+_SEGMENTS: dict[int, list[tuple[int, int]]] = {
+    0: [],
+    1: [(0, 3)],
+    2: [(1, 0)],
+    3: [(1, 3)],
+    4: [(2, 1)],
+    5: [(0, 1), (2, 3)],  # 0 and 2 inside, joined: cut off the outside corners 1 and 3
+    6: [(2, 0)],
+    7: [(2, 3)],
+    8: [(3, 2)],
+    9: [(0, 2)],
+    10: [(1, 2), (3, 0)],  # 1 and 3 inside, joined: cut off the outside corners 2 and 0
+    11: [(1, 2)],
+    12: [(3, 1)],
+    13: [(0, 1)],
+    14: [(3, 0)],
+    15: [],
+}
+_TABLE = np.full((16, 2, 2), -1, np.int64)
+for _case, _segs in _SEGMENTS.items():
+    for _i, _seg in enumerate(_segs):
+        _TABLE[_case, _i] = _seg
+
+
+def outlines(
+    frame: np.ndarray, tolerance: float = TOLERANCE, level: float = LEVEL
+) -> list[np.ndarray]:
+    """Closed polygons (outer outlines and holes) of `frame >= level`, each (N, 2) as (x, y)."""
+    traced = _trace(frame, level)
+    if tolerance <= 0:
+        return [ring for ring, _, _ in traced]
+    return [simplify(ring, tolerance, ins, outs) for ring, ins, outs in traced]
+
+
+def trace(frame: np.ndarray, level: float = LEVEL) -> list[np.ndarray]:
+    """The level set of a soft frame by marching squares, with sub-pixel vertices."""
+    return [ring for ring, _, _ in _trace(frame, level)]
+
+
+def _trace(frame: np.ndarray, level: float) -> list[tuple[np.ndarray, np.ndarray, np.ndarray]]:
+    """Rings of the level set, each with the inside and outside pixel centre of every vertex."""
+    frame = np.asarray(frame, np.float64)
+    if frame.ndim != 2:
+        raise ValueError(f"a frame is a 2-D array (H, W); got shape {frame.shape}")
+    if not np.isfinite(frame).all():
+        raise ValueError("the frame has NaN or infinite values; give coverage values in [0, 1]")
+    # Pad with outside so that shapes touching the border close along the canvas edge.
+    p = np.pad(frame, 1, constant_values=0.0 if level > 0 else level - 1.0)
+    inside = p >= level
+    rows, cols = p.shape
+    n_h = rows * (cols - 1)  # horizontal edges, between (r, c) and (r, c + 1)
+    bit = inside.astype(np.int64)
+    case = bit[:-1, :-1] | bit[:-1, 1:] << 1 | bit[1:, 1:] << 2 | bit[1:, :-1] << 3
+    r, c = np.nonzero((case != 0) & (case != 15))
+    if len(r) == 0:
+        return []
+    # Global ids of each cell's four edges (top, right, bottom, left).
+    edge_ids = np.stack(
+        [
+            r * (cols - 1) + c,
+            n_h + r * cols + c + 1,
+            (r + 1) * (cols - 1) + c,
+            n_h + r * cols + c,
+        ],
+        axis=1,
+    )
+    segs = _TABLE[case[r, c]]  # (n, 2, 2) local (from, to) edges, -1 for no segment
+    used = segs[..., 0] >= 0
+    cell = np.broadcast_to(np.arange(len(r))[:, None], used.shape)[used]
+    src = edge_ids[cell, segs[..., 0][used]]
+    dst = edge_ids[cell, segs[..., 1][used]]
+    # Every crossing point has exactly one segment leaving it: follow them into rings.
+    nxt = dict(zip(src.tolist(), dst.tolist(), strict=True))
+    rings = []
+    for start in src.tolist():
+        if start not in nxt:
+            continue
+        ring = [start]
+        node = nxt.pop(start)
+        while node != start:
+            ring.append(node)
+            node = nxt.pop(node)
+        rings.append(ring)
+    ids = np.concatenate([np.array(ring) for ring in rings])
+    pts, ins, outs = _edge_points(ids, p, level)
+    bounds = np.cumsum([0] + [len(ring) for ring in rings])
+    return [(pts[i:j], ins[i:j], outs[i:j]) for i, j in zip(bounds[:-1], bounds[1:], strict=True)]
+
+
+def _edge_points(
+    ids: np.ndarray, p: np.ndarray, level: float
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Crossing point, inside centre and outside centre (x, y) of each edge of padded `p`."""
+    rows, cols = p.shape
+    n_h = rows * (cols - 1)
+    horizontal = ids < n_h
+    k = np.where(horizontal, ids, ids - n_h)
+    r0 = np.where(horizontal, k // (cols - 1), k // cols)
+    c0 = np.where(horizontal, k % (cols - 1), k % cols)
+    r1, c1 = r0 + ~horizontal, c0 + horizontal
+    a, b = p[r0, c0], p[r1, c1]
+    t = _crossing(a, b, level)
+    # Padded index (r, c) is the pixel centre (c - 0.5, r - 0.5).
+    end0 = np.stack([c0, r0], axis=1) - 0.5
+    end1 = np.stack([c1, r1], axis=1) - 0.5
+    pts = end0 + t[:, None] * (end1 - end0)
+    first_in = (a >= level)[:, None]
+    return pts, np.where(first_in, end0, end1), np.where(first_in, end1, end0)
+
+
+def _crossing(a: np.ndarray, b: np.ndarray, level: float) -> np.ndarray:
+    """Where between a (t = 0) and b (t = 1) the linear interpolation reaches `level`."""
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t = (level - a) / (b - a)
+    # A value exactly at the level is inside: keep the vertex off that pixel centre, so
+    # filling the polygon still finds the centre on its side.
+    return np.clip(np.nan_to_num(t, nan=0.5), 0.01, 0.99)
+
+
+def simplify(
+    ring: np.ndarray,
+    tolerance: float = TOLERANCE,
+    inside: np.ndarray | None = None,
+    outside: np.ndarray | None = None,
+) -> np.ndarray:
+    """A closed ring with fewer vertices, none of the dropped ones farther than `tolerance`.
+
+    Douglas-Peucker on the two halves between the first vertex and the one farthest from
+    it. With `inside` and `outside` (a point per vertex that must stay inside, on the
+    ring's right on screen, and one that must stay outside), a shortcut that would move
+    either across keeps more vertices, so filling the ring gives the same pixels. Rings
+    that would fall below three vertices stay as they are.
+    """
+    n = len(ring)
+    if n <= 3:
+        return ring
+    guarded = inside is not None and outside is not None
+    far = int(np.argmax(((ring - ring[0]) ** 2).sum(axis=1)))
+    keep = np.zeros(n, bool)
+    keep[0] = keep[far] = True
+    closed = np.concatenate([ring, ring[:1]])
+    if guarded:
+        ins = np.concatenate([inside, inside[:1]])
+        outs = np.concatenate([outside, outside[:1]])
+    for lo, hi in ((0, far), (far, n)):
+        stack = [(lo, hi)]
+        while stack:
+            i, j = stack.pop()
+            if j - i < 2:
+                continue
+            a, b = closed[i], closed[j]
+            dist = _distance_to_segment(closed[i + 1 : j], a, b)
+            k = int(np.argmax(dist))
+            split = dist[k] > tolerance
+            if not split and guarded:
+                wrong = (_side(ins[i + 1 : j], a, b) <= 0) | (_side(outs[i + 1 : j], a, b) >= 0)
+                if wrong.any():
+                    split, k = True, int(np.argmax(np.where(wrong, dist, -1.0)))
+            if split:
+                m = i + 1 + k
+                keep[m % n] = True
+                stack += [(i, m), (m, j)]
+    out = ring[keep]
+    return out if len(out) >= 3 else ring
+
+
+def _side(pts: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Positive for points (N, 2) to the right of a->b on screen (y down), negative left."""
+    d = b - a
+    return d[0] * (pts[:, 1] - a[1]) - d[1] * (pts[:, 0] - a[0])
+
+
+def _distance_to_segment(pts: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Distances of points (N, 2) to the segment a-b."""
+    d = b - a
+    length2 = float(d @ d)
+    if length2 == 0:
+        return np.sqrt(((pts - a) ** 2).sum(axis=1))
+    t = np.clip(((pts - a) @ d) / length2, 0.0, 1.0)
+    return np.sqrt(((pts - a - t[:, None] * d) ** 2).sum(axis=1))
+
+
+def signed_area(ring: np.ndarray) -> float:
+    """Shoelace area of a closed ring: positive for outer outlines, negative for holes."""
+    x, y = ring[:, 0], ring[:, 1]
+    return float((x * np.roll(y, -1) - np.roll(x, -1) * y).sum() / 2)
+
+
+def fill(rings: list[np.ndarray], shape: tuple[int, int]) -> np.ndarray:
+    """The pixels (H, W) whose centres the rings enclose under the even-odd rule."""
+    h, w = shape
+    toggles = np.zeros((h, w + 1), np.int64)
+    for ring in rings:
+        x0, y0 = ring[:, 0], ring[:, 1]
+        x1, y1 = np.roll(x0, -1), np.roll(y0, -1)
+        lo, hi = np.minimum(y0, y1), np.maximum(y0, y1)
+        # Rows whose centre y = r + 0.5 lies in [lo, hi) of an edge.
+        r0 = np.maximum(np.ceil(lo - 0.5).astype(np.int64), 0)
+        r1 = np.minimum(np.ceil(hi - 0.5).astype(np.int64), h)
+        counts = np.maximum(r1 - r0, 0)
+        if counts.sum() == 0:
+            continue
+        edge = np.repeat(np.arange(len(x0)), counts)
+        first = np.cumsum(counts) - counts
+        row = np.repeat(r0, counts) + np.arange(counts.sum()) - np.repeat(first, counts)
+        yc = row + 0.5
+        x = x0[edge] + (yc - y0[edge]) * (x1[edge] - x0[edge]) / (y1[edge] - y0[edge])
+        # The crossing flips every pixel whose centre lies to its right.
+        col = np.clip(np.floor(x - 0.5).astype(np.int64) + 1, 0, w)
+        np.add.at(toggles, (row, col), 1)
+    return (np.cumsum(toggles, axis=1)[:, :w] % 2).astype(bool)
+
+
+def svg_path(rings: list[np.ndarray], decimals: int = 2) -> str:
+    """The SVG path data of the rings: one `M ... Z` subpath per ring."""
+    parts = []
+    for ring in rings:
+        pts = " ".join(f"{x:.{decimals}f} {y:.{decimals}f}" for x, y in ring)
+        parts.append(f"M{pts}Z")
+    return "".join(parts)
+
+
+def svg(rings: list[np.ndarray], width: int, height: int, color: str = "#000000") -> str:
+    """An SVG document of the canvas with the rings as one even-odd filled path."""
+    return (
+        '<?xml version="1.0" encoding="UTF-8"?>\n'
+        f'<svg xmlns="http://www.w3.org/2000/svg" width="{width}" height="{height}" '
+        f'viewBox="0 0 {width} {height}">\n'
+        f'<path fill="{color}" fill-rule="evenodd" d="{svg_path(rings)}"/>\n'
+        "</svg>\n"
+    )
+
+
+def write_svg(path: str | Path, frame: np.ndarray, tolerance: float = TOLERANCE) -> Path:
+    """Write the outlines of a soft frame (H, W) as an SVG file of the canvas's size."""
+    path = Path(path)
+    h, w = np.shape(frame)
+    path.write_text(svg(outlines(frame, tolerance), w, h))
+    return path
