@@ -1,6 +1,6 @@
 """Command line: morph two silhouette PNGs into a numbered PNG sequence.
 
-    python -m core SOURCE.png TARGET.png -o DIR --frames 24 [--sheet sheet.png] [--rgba]
+    python -m core SOURCE.png TARGET.png -o DIR --frames 24 [--sheet sheet.png] [--rgba] [--svg]
 
 Silhouettes are read from the alpha channel when the image has one that is not fully
 opaque everywhere (inside = alpha >= 50 %), otherwise from the luminance (inside =
@@ -20,6 +20,7 @@ from pathlib import Path
 import numpy as np
 
 from .imaging import contact_sheet, require_pillow, save_png, to_uint8
+from .outline import write_svg
 from .pipeline import PACINGS
 
 
@@ -63,6 +64,7 @@ def frame_name(index: int, count: int) -> str:
 
 
 _FRAME_FILE = re.compile(r"frame_\d{4,}\.png")
+_SVG_FILE = re.compile(r"frame_\d{4,}\.svg")
 
 
 def write_frames(frames: np.ndarray, out: Path, rgba: bool = False) -> list[Path]:
@@ -74,11 +76,28 @@ def write_frames(frames: np.ndarray, out: Path, rgba: bool = False) -> list[Path
         if rgba:
             grey = np.dstack([np.full_like(grey, 255)] * 3 + [grey])
         save_png(path, grey)
+    _remove_others(out, _FRAME_FILE, paths)
+    return paths
+
+
+def write_svgs(frames: np.ndarray, out: Path) -> list[Path]:
+    """Write every frame's outlines as frame_NNNN.svg (one even-odd path), beside the PNGs."""
+    out.mkdir(parents=True, exist_ok=True)
+    paths = [
+        out / frame_name(i + 1, len(frames)).replace(".png", ".svg") for i in range(len(frames))
+    ]
+    for path, frame in zip(paths, frames, strict=True):
+        write_svg(path, frame)
+    _remove_others(out, _SVG_FILE, paths)
+    return paths
+
+
+def _remove_others(out: Path, pattern: re.Pattern, paths: list[Path]) -> None:
+    """Delete frame files of `pattern` not in `paths`."""
     # Frames left from a longer earlier run would join this sequence in any image loader.
     for old in out.iterdir():
-        if _FRAME_FILE.fullmatch(old.name) and old not in paths:
+        if pattern.fullmatch(old.name) and old not in paths:
             old.unlink()
-    return paths
 
 
 def parser() -> argparse.ArgumentParser:
@@ -105,6 +124,11 @@ def parser() -> argparse.ArgumentParser:
         "--rgba",
         action="store_true",
         help="write white RGBA frames with alpha = coverage instead of grey",
+    )
+    ap.add_argument(
+        "--svg",
+        action="store_true",
+        help="also write each frame's outlines as DIR/frame_0001.svg ... (even-odd filled path)",
     )
     ap.add_argument(
         "--invert",
@@ -170,6 +194,8 @@ def run(args: argparse.Namespace) -> str:
     out = Path(args.out)
     try:
         write_frames(result.frames, out, args.rgba)
+        if args.svg:
+            write_svgs(result.frames, out)
         if args.sheet:
             labels = [f"a={a:.2f}" for a in result.alphas]
             sheet = contact_sheet(
@@ -180,7 +206,8 @@ def run(args: argparse.Namespace) -> str:
     except OSError as err:
         raise CliError(f"cannot write the frames: {err}") from None
     h, w = src.shape
-    return f"wrote {len(result.frames)} frames ({w}x{h}) to {out} in {seconds:.2f} s"
+    kinds = "frames and SVGs" if args.svg else "frames"
+    return f"wrote {len(result.frames)} {kinds} ({w}x{h}) to {out} in {seconds:.2f} s"
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -2,14 +2,16 @@
 
 from __future__ import annotations
 
+import re
 import subprocess
 import sys
+import xml.etree.ElementTree as ET
 from pathlib import Path
 
 import numpy as np
 import pytest
 
-from core import samples
+from core import outline, samples
 
 Image = pytest.importorskip("PIL.Image")
 
@@ -88,6 +90,31 @@ def test_rgba_frames_carry_coverage_in_alpha(tmp_path, pngs, shapes):
     assert first.shape == (N, N, 4) and (first[..., :3] == 255).all()
     assert np.array_equal(first[..., 3], shapes[0] * np.uint8(255))
     assert np.array_equal(last[..., 3], shapes[1] * np.uint8(255))
+
+
+def test_svg_writes_each_frames_outlines_beside_its_png(tmp_path, pngs, shapes):
+    out = tmp_path / "svg"
+    out.mkdir()
+    (out / "frame_0009.svg").write_text("<svg/>")  # from a longer earlier run
+    r = cli(*pngs, "-o", out, "--frames", "5", "--svg", "--clusters", "40")
+    assert r.returncode == 0, r.stderr
+    assert "wrote 5 frames and SVGs" in r.stdout
+    names = [f"frame_{i:04d}" for i in range(1, 6)]
+    assert sorted(f.name for f in out.glob("*.svg")) == [n + ".svg" for n in names]
+    assert sorted(f.name for f in out.glob("*.png")) == [n + ".png" for n in names]
+    ns = {"svg": "http://www.w3.org/2000/svg"}
+    for i, name in enumerate(names):
+        root = ET.parse(out / f"{name}.svg").getroot()
+        (path,) = root.findall("svg:path", ns)
+        assert path.get("fill-rule") == "evenodd" and root.get("viewBox") == f"0 0 {N} {N}"
+        subpaths = re.findall(r"M([^MZ]*)Z", path.get("d"))
+        rings = [np.array(p.split(), float).reshape(-1, 2) for p in subpaths]
+        filled = outline.fill(rings, (N, N))
+        labels = read(out / f"{name}.png") >= 128
+        assert (filled & labels).sum() >= 0.99 * (filled | labels).sum(), name
+        if i == len(names) - 1:  # the annulus: an outline and a hole running the other way
+            assert sorted(outline.signed_area(r) > 0 for r in rings) == [False, True]
+            assert np.array_equal(filled, shapes[1])
 
 
 def test_alpha_channel_wins_over_colour(tmp_path, shapes):
