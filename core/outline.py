@@ -76,7 +76,7 @@ def _trace(frame: np.ndarray, level: float) -> list[tuple[np.ndarray, np.ndarray
     inside = p >= level
     rows, cols = p.shape
     n_h = rows * (cols - 1)  # horizontal edges, between (r, c) and (r, c + 1)
-    bit = inside.astype(np.int64)
+    bit = inside.astype(np.uint8)
     case = bit[:-1, :-1] | bit[:-1, 1:] << 1 | bit[1:, 1:] << 2 | bit[1:, :-1] << 3
     r, c = np.nonzero((case != 0) & (case != 15))
     if len(r) == 0:
@@ -158,10 +158,20 @@ def simplify(
     either across keeps more vertices, so filling the ring gives the same pixels. Rings
     that would fall below three vertices stay as they are.
     """
-    n = len(ring)
-    if n <= 3:
+    if len(ring) <= 3:
         return ring
     guarded = inside is not None and outside is not None
+    # Vertices in the middle of a straight run go first, at no cost (most of them, on the
+    # pixel-edge runs of a hard-edged frame), so the search below sees far fewer points.
+    d0 = ring - np.roll(ring, 1, axis=0)
+    d1 = np.roll(ring, -1, axis=0) - ring
+    bend = np.abs(d0[:, 0] * d1[:, 1] - d0[:, 1] * d1[:, 0]) > 1e-9
+    bend |= (d0 * d1).sum(axis=1) <= 0  # turning back on itself
+    if bend.sum() >= 3:
+        ring = ring[bend]
+        if guarded:
+            inside, outside = inside[bend], outside[bend]
+    n = len(ring)
     far = int(np.argmax(((ring - ring[0]) ** 2).sum(axis=1)))
     keep = np.zeros(n, bool)
     keep[0] = keep[far] = True
