@@ -1,0 +1,160 @@
+"""The morph as real geometry: one extruded, bevelled 2-D curve object per frame (bpy).
+
+Each frame's outlines (``core.outline``, canvas pixels: x right, y down) become POLY
+splines of one filled 2-D curve; Blender fills them even-odd (holes open) and extrudes
+and bevels them natively. The objects are plain curves, keyed visible (viewport and
+render) on their own frame only, so a file renders without the add-on.
+
+Placement follows the image plane exactly (``transition._plane_matrix``): the canvas
+centre, axes u, v and normal; the source title's scale is kept on the objects so its
+extrude, bevel and offset mean here what they mean on the title.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import bpy
+import numpy as np
+from mathutils import Matrix
+
+from . import compat, raster
+
+VIS_PATHS = ("hide_viewport", "hide_render")
+
+
+@dataclass(frozen=True)
+class Look:
+    """How the frames' curves are built: the source title's curve settings (local units)."""
+
+    extrude: float = 0.0
+    bevel_depth: float = 0.0
+    bevel_resolution: int = 4
+    bevel_mode: str = "ROUND"
+    scale: tuple[float, float, float] = (1.0, 1.0, 1.0)  # the title's object scale
+    materials: tuple[bpy.types.Material | None, ...] = ()
+
+
+def look_of(obj: bpy.types.Object) -> Look:
+    """The curve settings, scale and materials of a title (text or curve; meshes: flat)."""
+    scale = tuple(abs(s) for s in obj.matrix_world.to_scale())
+    materials = tuple(slot.material for slot in obj.material_slots)
+    if obj.type not in {"FONT", "CURVE"}:
+        return Look(scale=scale, materials=materials)
+    cu = obj.data
+    return Look(
+        extrude=cu.extrude,
+        bevel_depth=cu.bevel_depth,
+        bevel_resolution=cu.bevel_resolution,
+        # An object bevel or a custom profile needs data this copy does not carry.
+        bevel_mode="ROUND" if cu.bevel_mode == "OBJECT" else cu.bevel_mode,
+        scale=scale,
+        materials=materials,
+    )
+
+
+def frame_matrix(canvas: raster.Canvas, scale: Sequence[float] = (1.0, 1.0, 1.0)) -> Matrix:
+    """World matrix of the frame objects: the image plane's, with the title's scale."""
+    m = Matrix.Identity(4)
+    for i, (axis, s) in enumerate(zip((canvas.u, canvas.v, canvas.normal), scale, strict=True)):
+        for r in range(3):
+            m[r][i] = float(axis[r]) * s
+    m.translation = [float(x) for x in canvas.centre]
+    return m
+
+
+def to_local(
+    ring: np.ndarray, canvas: raster.Canvas, scale: Sequence[float] = (1.0, 1.0, 1.0)
+) -> np.ndarray:
+    """Object-local (x, y) of a ring in canvas pixels (x right, y down; the plane's mapping)."""
+    x = (ring[:, 0] - canvas.width / 2) * canvas.pixel / scale[0]
+    y = (canvas.height / 2 - ring[:, 1]) * canvas.pixel / scale[1]
+    return np.stack([x, y], axis=1)
+
+
+def curve_data(
+    name: str, rings: Sequence[np.ndarray], canvas: raster.Canvas, look: Look
+) -> bpy.types.Curve:
+    """A filled 2-D curve of the rings, extruded and bevelled as `look` says."""
+    cu = bpy.data.curves.new(name, "CURVE")
+    cu.dimensions = "2D"
+    cu.fill_mode = "BOTH"
+    cu.extrude = look.extrude
+    cu.bevel_mode = look.bevel_mode
+    cu.bevel_depth = look.bevel_depth
+    cu.bevel_resolution = look.bevel_resolution
+    # The outlines are the title's silhouette, which already holds the title's offset and
+    # its bevel (a bevel grows the outline by its depth): shrink by the bevel so that the
+    # bevelled curve has that same silhouette.
+    cu.offset = -look.bevel_depth
+    for ring in rings:
+        local = to_local(np.asarray(ring, np.float64), canvas, look.scale)
+        spline = cu.splines.new("POLY")
+        spline.points.add(len(local) - 1)
+        co = np.zeros((len(local), 4))
+        co[:, :2] = local
+        co[:, 3] = 1.0
+        spline.points.foreach_set("co", co.ravel())
+        spline.use_cyclic_u = True
+    for mat in look.materials:
+        cu.materials.append(mat)
+    return cu
+
+
+def frame_keys(frame: int) -> list[tuple[int, bool]]:
+    """(frame, hidden) keys showing an object on `frame` alone."""
+    return [(frame - 1, True), (frame, False), (frame + 1, True)]
+
+
+def _key_visible_on(obj: bpy.types.Object, frame: int) -> None:
+    """Constant keys on both visibility toggles: shown on `frame`, hidden before and after."""
+    for path in VIS_PATHS:
+        for f, hidden in frame_keys(frame):
+            setattr(obj, path, hidden)
+            obj.keyframe_insert(path, frame=f)
+    for fc in compat.action_fcurves(obj):
+        if fc.data_path in VIS_PATHS:
+            for kp in fc.keyframe_points:
+                kp.interpolation = "CONSTANT"
+
+
+def build(
+    polygons: Sequence[Sequence[np.ndarray]],
+    canvas: raster.Canvas,
+    look: Look,
+    collection: bpy.types.Collection,
+    start: int,
+    name: str,
+    colors: np.ndarray | None = None,
+) -> list[bpy.types.Object]:
+    """One curve object per frame (frame i shown on start + i only), linked to `collection`.
+
+    polygons[i] are frame i's outlines in canvas pixels; colors (T, 3), if given, become
+    the objects' colours (Workbench's Object colour, the Object Info node).
+    """
+    matrix = frame_matrix(canvas, look.scale)
+    digits = max(4, len(str(len(polygons))))
+    objects = []
+    for i, rings in enumerate(polygons):
+        label = f"{name} {i + 1:0{digits}d}"
+        obj = bpy.data.objects.new(label, curve_data(label, rings, canvas, look))
+        obj.matrix_world = matrix
+        if colors is not None:
+            obj.color = (*(float(c) for c in colors[i][:3]), 1.0)
+        collection.objects.link(obj)
+        _key_visible_on(obj, start + i)
+        objects.append(obj)
+    return objects
+
+
+def remove(objects: Sequence[bpy.types.Object]) -> None:
+    """Delete frame objects with their curves and actions (what build() made)."""
+    for obj in objects:
+        data = obj.data
+        action = obj.animation_data.action if obj.animation_data is not None else None
+        bpy.data.objects.remove(obj)
+        if data is not None and data.users == 0:
+            bpy.data.curves.remove(data)
+        if action is not None and action.users == 0:
+            bpy.data.actions.remove(action)

@@ -1,0 +1,191 @@
+"""The morph as real geometry: one extruded, bevelled curve object per frame, in real Blender.
+
+Two extruded, bevelled texts are planned and morphed as a bake does; each frame's
+outlines become a curve object (emm_addon.curves). Rendered with Cycles: from the front
+the mid frame is the morph's labelling, at a grazing angle it is solid and lit, and the
+saved file renders the same in a Blender without the add-on.
+"""
+
+from __future__ import annotations
+
+import pytest
+
+LENGTH = 10
+START = 5
+MID = LENGTH // 2
+
+SCENE = f"""
+import math
+from mathutils import Matrix
+new_file()
+load_addon()
+from emm_src.core import morph, outline
+from emm_src.emm_addon import curves, transition
+from emm_src.emm_addon.settings import Settings
+
+scene = bpy.context.scene
+tmp = Path(os.environ["EMM_TMP"])
+
+def principled(name, color):
+    mat = bpy.data.materials.new(name)
+    if bpy.app.version < (5, 0, 0):
+        mat.use_nodes = True
+    mat.node_tree.nodes["Principled BSDF"].inputs["Base Color"].default_value = (*color, 1)
+    return mat
+
+src, tgt = text("Src", "Hi"), text("Tgt", "OK", location=(0.1, 0.0, 0.0))
+for obj, color in ((src, (0.8, 0.8, 0.8)), (tgt, (0.8, 0.3, 0.1))):
+    obj.data.extrude, obj.data.bevel_depth = 0.1, 0.02
+    obj.data.materials.append(principled(obj.name, color))
+bpy.context.view_layer.update()  # matrix_world follows location only after an update
+titles_before = fingerprint()["objects"]
+
+plan = transition.plan(
+    bpy.context, src, tgt, Settings(resolution=128, clusters=60, length={LENGTH}, start={START}),
+    name="T",
+)
+job = plan.job
+result = morph(job.source, job.target, job.alphas, **job.morph_options)
+polygons = [outline.outlines(f) for f in result.frames]
+coll = bpy.data.collections.new("EMM T geometry")
+scene.collection.children.link(coll)
+objs = curves.build(polygons, plan.canvas, curves.look_of(src), coll, {START}, "T", job.colors)
+scene.frame_set({START})
+
+# Which frame objects each frame shows, in the viewport and in renders.
+shown = {{}}
+for f in range({START} - 2, {START} + {LENGTH} + 2):
+    scene.frame_set(f)
+    shown[f] = [
+        [o.name for o in objs if not o.hide_viewport and o.visible_get()],
+        [o.name for o in objs if not o.hide_render],
+    ]
+
+c = plan.canvas
+sun = bpy.data.objects.new("Sun", bpy.data.lights.new("Sun", "SUN"))
+sun.data.energy = 3.0
+scene.collection.objects.link(sun)
+cam = bpy.data.objects.new("Cam", bpy.data.cameras.new("Cam"))
+cam.data.type = "ORTHO"
+scene.collection.objects.link(cam)
+scene.camera = cam
+scene.world = None
+scene.render.film_transparent = True
+scene.render.resolution_percentage = 100
+scene.view_settings.view_transform = "Standard"
+base = curves.frame_matrix(c)
+
+def view(angle, res):
+    # Turn the camera (and the sun with it) about the canvas's x axis, away from the normal.
+    m = base @ Matrix.Rotation(math.radians(angle), 4, "X")
+    m.translation = base.translation + 5 * m.col[2].to_3d()
+    cam.matrix_world = sun.matrix_world = m
+    cam.data.ortho_scale = max(c.width, c.height) * c.pixel * (1.0 if angle == 0 else 1.05)
+    scene.render.resolution_x, scene.render.resolution_y = res
+
+def shot(name, frame, *only):
+    # Titles have no keys here: hide them by hand; frame objects follow their keys.
+    src.hide_render, tgt.hide_render = src not in only, tgt not in only
+    return render(tmp / f"{{name}}.png", frame, "CYCLES")
+
+after = {START} + {LENGTH} + 3  # a frame without any frame object
+facts = {{"shown": shown, "canvas": [c.width, c.height]}}
+view(0, (c.width, c.height))
+front = shot("front_mid", {START} + {MID})
+labels = result.frames[{MID}] >= 0.5
+sil = front[..., 3] >= 0.5
+facts["front_iou"] = float((sil & labels).sum() / (sil | labels).sum())
+view(80, (256, 96))
+areas, light = {{}}, {{}}
+for name, frame, only in (
+    ("src", after, (src,)), ("tgt", after, (tgt,)), ("mid", {START} + {MID}, ()),
+):
+    img = shot("grazing_" + name, frame, *only)
+    cover = img[..., 3] >= 0.5
+    rgb = img[..., :3][cover]
+    areas[name] = int(cover.sum())
+    light[name] = [float(rgb.mean()), float((rgb.max(axis=1) < 0.05).mean())]
+facts["grazing_areas"], facts["grazing_light"] = areas, light
+src.hide_render = tgt.hide_render = False
+now = fingerprint()["objects"]
+facts["titles"] = [[now[n], titles_before[n]] for n in ("Src", "Tgt")]
+facts["types"] = sorted({{o.type for o in objs}})
+facts["spline_types"] = sorted({{s.type for o in objs for s in o.data.splines}})
+facts["materials"] = sorted({{m.name for o in objs for m in o.data.materials}})
+src.hide_render = tgt.hide_render = True  # so the farm render below shows the morph alone
+view(0, (c.width, c.height))
+bpy.ops.wm.save_as_mainfile(filepath=str(tmp / "geometry.blend"))
+emit(facts)
+"""
+
+FARM = f"""
+# A Blender that never loaded the add-on: only the saved file.
+bpy.ops.wm.open_mainfile(filepath=str(Path(os.environ["EMM_TMP"]) / "geometry.blend"))
+assert "emm_src" not in sys.modules
+scene = bpy.context.scene
+facts = {{}}
+for engine in ("CYCLES", "BLENDER_WORKBENCH"):
+    img = render(Path(os.environ["EMM_TMP"]) / f"farm_{{engine}}.png", {START} + {MID}, engine)
+    facts[engine] = (img[..., 3] >= 0.5).tolist()
+first = render(Path(os.environ["EMM_TMP"]) / "farm_first.png", {START}, "CYCLES")
+facts["first"] = (first[..., 3] >= 0.5).tolist()
+emit(facts)
+"""
+
+
+@pytest.fixture(scope="module")
+def built(blender_module):
+    """The scene's facts, and the folder holding its renders and saved file."""
+    return blender_module(SCENE, name="curves"), blender_module
+
+
+def test_exactly_one_frame_object_shows_on_each_frame_of_the_transition(built):
+    facts, _ = built
+    for frame, (viewport, rendered) in facts["shown"].items():
+        frame = int(frame)
+        inside = START <= frame < START + LENGTH
+        expected = [f"T {frame - START + 1:04d}"] if inside else []
+        assert viewport == expected and rendered == expected, frame
+
+
+def test_frame_objects_are_plain_filled_curves_with_the_source_material(built):
+    facts, _ = built
+    assert facts["types"] == ["CURVE"] and facts["spline_types"] == ["POLY"]
+    assert facts["materials"] == ["Src"]
+    for now, before in facts["titles"]:
+        assert now == before
+
+
+def test_front_view_of_the_mid_frame_is_the_morphs_labelling(built):
+    facts, _ = built
+    assert facts["front_iou"] >= 0.9, facts["front_iou"]
+
+
+def test_at_a_grazing_angle_the_mid_frame_is_solid_and_its_walls_lit(built):
+    facts, _ = built
+    areas, light = facts["grazing_areas"], facts["grazing_light"]
+    mean = (areas["src"] + areas["tgt"]) / 2
+    # A flat plane would cover about cos(80) of the face area, some 30 % of the titles'.
+    assert areas["mid"] >= 0.7 * mean, areas
+    mid_brightness, mid_black = light["mid"]
+    src_brightness, _ = light["src"]
+    # Lit like the source title (same material, same light), hardly any black pixel.
+    assert mid_brightness >= 0.6 * src_brightness, light
+    assert mid_black <= 0.1, light
+
+
+def test_the_saved_file_renders_the_morph_without_the_add_on(built):
+    import numpy as np
+
+    _, run = built
+    facts = run(FARM, name="farm")
+    from PIL import Image
+
+    with Image.open(run.tmp / "front_mid.png") as img:
+        before = np.asarray(img)[..., 3] >= 128
+    for engine in ("CYCLES", "BLENDER_WORKBENCH"):
+        after = np.array(facts[engine])
+        iou = (after & before).sum() / (after | before).sum()
+        assert iou >= 0.98, (engine, iou)
+    first = np.array(facts["first"])
+    assert first.any() and (first & before).sum() < first.sum()  # another frame's shape
