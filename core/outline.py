@@ -15,6 +15,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
+from scipy import ndimage
 
 LEVEL = 0.5
 TOLERANCE = 0.25  # pixels: how far a simplified outline may stray from the traced one
@@ -50,13 +51,34 @@ for _case, _segs in _SEGMENTS.items():
 
 
 def outlines(
-    frame: np.ndarray, tolerance: float = TOLERANCE, level: float = LEVEL
+    frame: np.ndarray, tolerance: float = TOLERANCE, level: float = LEVEL, inset: float = 0.0
 ) -> list[np.ndarray]:
-    """Closed polygons (outer outlines and holes) of `frame >= level`, each (N, 2) as (x, y)."""
+    """Closed polygons (outer outlines and holes) of `frame >= level`, each (N, 2) as (x, y).
+
+    inset > 0: the outlines of the labelling shrunk by that many pixels (an erosion by a
+    disk; parts thinner than twice the inset vanish), for geometry whose bevel grows the
+    outline back by as much.
+    """
+    if inset > 0:
+        frame, level = inside_distance(np.asarray(frame) >= level), inset
     traced = _trace(frame, level)
     if tolerance <= 0:
         return [ring for ring, _, _ in traced]
     return [simplify(ring, tolerance, ins, outs) for ring, ins, outs in traced]
+
+
+def inside_distance(labels: np.ndarray) -> np.ndarray:
+    """Distance (pixels) of each inside pixel centre to the labelling's outline; -0.5 outside.
+
+    Outside pixels get the distance of those next to the outline, which is all that
+    tracing a level above zero reads of them (it interpolates between neighbours only).
+    """
+    # Distance to the nearest outside centre; the outline lies half a pixel before it
+    # (between the two centres), exactly so along straight pixel edges. Outside the
+    # canvas counts as outside, as in trace().
+    padded = np.pad(labels, 1)
+    inside = ndimage.distance_transform_edt(padded)[1:-1, 1:-1] - 0.5
+    return np.where(labels, inside, -0.5)
 
 
 def trace(frame: np.ndarray, level: float = LEVEL) -> list[np.ndarray]:

@@ -2,12 +2,20 @@
 
 Each frame's outlines (``core.outline``, canvas pixels: x right, y down) become POLY
 splines of one filled 2-D curve; Blender fills them even-odd (holes open) and extrudes
-and bevels them natively. The objects are plain curves, keyed visible (viewport and
-render) on their own frame only, so a file renders without the add-on.
+and bevels them natively. A bevel grows an outline by its depth, so the outlines are
+traced shrunk by it first (``frame_outlines``): the bevelled frame then has the
+silhouette of the morph, as the bevelled title has the silhouette the morph started from.
+Shrinking the traced outline exactly (an erosion), rather than with the curve's own
+offset, matters: Blender offsets each point along its normal, which folds the outline
+over itself wherever it bends more sharply than the bevel is deep.
+
+The objects are plain curves, keyed visible (viewport and render) on their own frame
+only, so a file renders without the add-on.
 
 Placement follows the image plane exactly (``transition._plane_matrix``): the canvas
 centre, axes u, v and normal; the source title's scale is kept on the objects so its
-extrude, bevel and offset mean here what they mean on the title.
+extrude and bevel mean here what they mean on the title (its offset, like its bevel's
+growth, is already part of the silhouette the morph starts from).
 """
 
 from __future__ import annotations
@@ -19,6 +27,7 @@ import bpy
 import numpy as np
 from mathutils import Matrix
 
+from ..core import outline
 from . import compat, raster
 
 VIS_PATHS = ("hide_viewport", "hide_render")
@@ -34,6 +43,10 @@ class Look:
     bevel_mode: str = "ROUND"
     scale: tuple[float, float, float] = (1.0, 1.0, 1.0)  # the title's object scale
     materials: tuple[bpy.types.Material | None, ...] = ()
+
+    def inset_pixels(self, canvas: raster.Canvas) -> float:
+        """How far (canvas pixels) the bevel grows an outline, so much to shrink it first."""
+        return self.bevel_depth * (self.scale[0] + self.scale[1]) / 2 / canvas.pixel
 
 
 def look_of(obj: bpy.types.Object) -> Look:
@@ -84,10 +97,9 @@ def curve_data(
     cu.bevel_mode = look.bevel_mode
     cu.bevel_depth = look.bevel_depth
     cu.bevel_resolution = look.bevel_resolution
-    # The outlines are the title's silhouette, which already holds the title's offset and
-    # its bevel (a bevel grows the outline by its depth): shrink by the bevel so that the
-    # bevelled curve has that same silhouette.
-    cu.offset = -look.bevel_depth
+    # The outlines come shrunk by the bevel (frame_outlines); the title's own offset is
+    # already part of its silhouette, so of the morph's.
+    cu.offset = 0.0
     for ring in rings:
         local = to_local(np.asarray(ring, np.float64), canvas, look.scale)
         spline = cu.splines.new("POLY")
@@ -100,6 +112,14 @@ def curve_data(
     for mat in look.materials:
         cu.materials.append(mat)
     return cu
+
+
+def frame_outlines(
+    frames: Sequence[np.ndarray], canvas: raster.Canvas, look: Look
+) -> list[list[np.ndarray]]:
+    """Each soft frame's outlines in canvas pixels, shrunk by the bevel `look` will add."""
+    inset = look.inset_pixels(canvas)
+    return [outline.outlines(frame, inset=inset) for frame in frames]
 
 
 def frame_keys(frame: int) -> list[tuple[int, bool]]:
@@ -130,8 +150,9 @@ def build(
 ) -> list[bpy.types.Object]:
     """One curve object per frame (frame i shown on start + i only), linked to `collection`.
 
-    polygons[i] are frame i's outlines in canvas pixels; colors (T, 3), if given, become
-    the objects' colours (Workbench's Object colour, the Object Info node).
+    polygons[i] are frame i's outlines in canvas pixels (from frame_outlines); colors
+    (T, 3), if given, become the objects' colours (Workbench's Object colour, the Object
+    Info node).
     """
     matrix = frame_matrix(canvas, look.scale)
     digits = max(4, len(str(len(polygons))))

@@ -42,11 +42,14 @@ def main(argv: list[str] | None = None) -> None:
     ap.add_argument("--frames", type=int, default=48)
     ap.add_argument("--source", default="Title")
     ap.add_argument("--target", default="Morph")
+    ap.add_argument(
+        "--repeat", type=int, default=3, help="time each part this often, keep the best"
+    )
     args = ap.parse_args(argv)
 
     bpy.ops.wm.read_factory_settings(use_empty=True)
     load_addon()
-    from emm_src.core import morph, outline
+    from emm_src.core import morph
     from emm_src.emm_addon import curves, pngio, transition
     from emm_src.emm_addon.settings import Settings
 
@@ -63,21 +66,26 @@ def main(argv: list[str] | None = None) -> None:
     result = morph(job.source, job.target, job.alphas, **job.morph_options)
     t_morph = time.perf_counter() - t0
 
+    # The machine may be shared: the best of a few runs of each part is its cost.
     writer = pngio.FrameWriter(plan.canvas.width, plan.canvas.height)
-    t0 = time.perf_counter()
-    for i, frame in enumerate(result.frames):
-        writer.write(tmp / pngio.frame_name(i), frame, job.colors[i])
-    t_png = time.perf_counter() - t0
+    t_png = t_outline = float("inf")
+    for _ in range(args.repeat):
+        t0 = time.perf_counter()
+        for i, frame in enumerate(result.frames):
+            writer.write(tmp / pngio.frame_name(i), frame, job.colors[i])
+        t_png = min(t_png, time.perf_counter() - t0)
     writer.close()
     png_bytes = sum(p.stat().st_size for p in tmp.glob("emm_*.png"))
 
-    t0 = time.perf_counter()
-    polygons = [outline.outlines(f) for f in result.frames]
-    t_outline = time.perf_counter() - t0
+    look = curves.look_of(src)
+    for _ in range(args.repeat):
+        t0 = time.perf_counter()
+        polygons = curves.frame_outlines(result.frames, plan.canvas, look)
+        t_outline = min(t_outline, time.perf_counter() - t0)
     coll = bpy.data.collections.new("EMM Cost geometry")
     bpy.context.scene.collection.children.link(coll)
     t0 = time.perf_counter()
-    objs = curves.build(polygons, plan.canvas, curves.look_of(src), coll, 1, "Cost", job.colors)
+    objs = curves.build(polygons, plan.canvas, look, coll, 1, "Cost", job.colors)
     t_build = time.perf_counter() - t0
     # Blender extrudes and bevels a curve when it is first shown: every frame once.
     scene = bpy.context.scene

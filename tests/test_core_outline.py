@@ -114,6 +114,27 @@ def test_simplifying_keeps_every_traced_vertex_within_the_tolerance():
         assert dist.min(axis=1).max() <= 0.25 + 1e-9
 
 
+def test_an_inset_outline_is_the_labelling_eroded_by_a_disk():
+    frame = np.zeros((40, 50))
+    frame[10:30, 5:45] = 1.0  # the rectangle [5, 45] x [10, 30]
+    (ring,) = outline.outlines(frame, inset=3)
+    assert ring[:, 0].min() == 8 and ring[:, 0].max() == 42
+    assert ring[:, 1].min() == 13 and ring[:, 1].max() == 27
+    glyph = samples.glyphs("S", 256, "serif-bold")
+    for inset in (2, 6):
+        # The outline runs half a pixel outside the border pixels' centres: a centre
+        # stays when no outside centre lies within inset + 0.5.
+        y, x = np.ogrid[-inset - 1 : inset + 2, -inset - 1 : inset + 2]
+        eroded = ndimage.binary_erosion(glyph, x * x + y * y <= (inset + 0.5) ** 2)
+        filled = outline.fill(outline.outlines(glyph.astype(float), inset=inset), glyph.shape)
+        assert _iou(filled, eroded) >= 0.99
+        assert not (filled & ~glyph).any()
+    # A stroke thinner than twice the inset has nothing left.
+    bar = np.zeros((20, 20))
+    bar[5:15, 8:11] = 1.0
+    assert outline.outlines(bar, inset=2) == []
+
+
 @pytest.fixture(scope="module")
 def morph_frames():
     """Every sample pair morphed at 256 x 256, 24 frames."""

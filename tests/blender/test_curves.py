@@ -19,7 +19,7 @@ import math
 from mathutils import Matrix
 new_file()
 load_addon()
-from emm_src.core import morph, outline
+from emm_src.core import morph
 from emm_src.emm_addon import curves, transition
 from emm_src.emm_addon.settings import Settings
 
@@ -46,10 +46,11 @@ plan = transition.plan(
 )
 job = plan.job
 result = morph(job.source, job.target, job.alphas, **job.morph_options)
-polygons = [outline.outlines(f) for f in result.frames]
+look = curves.look_of(src)
+polygons = curves.frame_outlines(result.frames, plan.canvas, look)
 coll = bpy.data.collections.new("EMM T geometry")
 scene.collection.children.link(coll)
-objs = curves.build(polygons, plan.canvas, curves.look_of(src), coll, {START}, "T", job.colors)
+objs = curves.build(polygons, plan.canvas, look, coll, {START}, "T", job.colors)
 scene.frame_set({START})
 
 # Which frame objects each frame shows, in the viewport and in renders.
