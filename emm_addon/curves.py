@@ -114,6 +114,48 @@ def curve_data(
     return cu
 
 
+OWNED = "emm_geometry"  # custom property marking the materials blend_material() made
+
+
+def blend_material(
+    material: bpy.types.Material | None, color: Sequence[float], name: str
+) -> bpy.types.Material:
+    """A copy of `material` whose `color` comes from each object's colour, frame by frame.
+
+    Every unlinked colour input holding `color` (the title's colour, as the plane reads
+    it: Principled Base Color, a flat emission) is fed by an Object Info node, so objects
+    with colours from the source's to the target's go through them as the plane does.
+    Everything else (roughness, metal, node setups) stays the source's.
+    """
+    if material is None:
+        mat = bpy.data.materials.new(name)
+        if bpy.app.version < (5, 0, 0):
+            mat.use_nodes = True
+        mat.diffuse_color = (*color[:3], 1.0)
+    else:
+        mat = material.copy()
+        mat.name = name
+        if mat.node_tree is None and bpy.app.version < (5, 0, 0):
+            mat.use_nodes = True
+    mat[OWNED] = True
+    tree = mat.node_tree
+    sockets = [
+        sock
+        for node in tree.nodes
+        if node.type in {"BSDF_PRINCIPLED", "EMISSION", "BSDF_DIFFUSE"}
+        for sock in node.inputs
+        if sock.type == "RGBA"
+        and not sock.is_linked
+        and np.allclose(tuple(sock.default_value)[:3], color[:3], atol=1e-4)
+    ]
+    if sockets:
+        info = tree.nodes.new("ShaderNodeObjectInfo")
+        info.location = (min(n.location.x for n in tree.nodes) - 250, 0)
+        for sock in sockets:
+            tree.links.new(sock, info.outputs["Color"])
+    return mat
+
+
 def frame_outlines(
     frames: Sequence[np.ndarray], canvas: raster.Canvas, look: Look
 ) -> list[list[np.ndarray]]:
@@ -170,12 +212,17 @@ def build(
 
 
 def remove(objects: Sequence[bpy.types.Object]) -> None:
-    """Delete frame objects with their curves and actions (what build() made)."""
+    """Delete frame objects with their curves, actions and blend materials left unused."""
+    materials = set()
     for obj in objects:
         data = obj.data
+        materials |= {m for m in data.materials if m is not None and m.get(OWNED)}
         action = obj.animation_data.action if obj.animation_data is not None else None
         bpy.data.objects.remove(obj)
-        if data is not None and data.users == 0:
+        if data.users == 0:
             bpy.data.curves.remove(data)
         if action is not None and action.users == 0:
             bpy.data.actions.remove(action)
+    for mat in materials:
+        if mat.users == 0:
+            bpy.data.materials.remove(mat)

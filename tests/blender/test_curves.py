@@ -20,7 +20,8 @@ from mathutils import Matrix
 new_file()
 load_addon()
 from emm_src.core import morph
-from emm_src.emm_addon import curves, transition
+from dataclasses import replace
+from emm_src.emm_addon import curves, geometry, transition
 from emm_src.emm_addon.settings import Settings
 
 scene = bpy.context.scene
@@ -30,7 +31,9 @@ def principled(name, color):
     mat = bpy.data.materials.new(name)
     if bpy.app.version < (5, 0, 0):
         mat.use_nodes = True
-    mat.node_tree.nodes["Principled BSDF"].inputs["Base Color"].default_value = (*color, 1)
+    bsdf = mat.node_tree.nodes["Principled BSDF"]
+    bsdf.inputs["Base Color"].default_value = (*color, 1)
+    bsdf.inputs["Specular IOR Level"].default_value = 0.0  # colours measurable under light
     return mat
 
 src, tgt = text("Src", "Hi"), text("Tgt", "OK", location=(0.1, 0.0, 0.0))
@@ -46,10 +49,13 @@ plan = transition.plan(
 )
 job = plan.job
 result = morph(job.source, job.target, job.alphas, **job.morph_options)
-look = curves.look_of(src)
-polygons = curves.frame_outlines(result.frames, plan.canvas, look)
 coll = bpy.data.collections.new("EMM T geometry")
 scene.collection.children.link(coll)
+counts_before = fingerprint()["counts"]
+look = curves.look_of(src)
+polygons = curves.frame_outlines(result.frames, plan.canvas, look)
+blend = curves.blend_material(look.materials[0], geometry.object_color(src), "EMM T geometry")
+look = replace(look, materials=(blend,))
 objs = curves.build(polygons, plan.canvas, look, coll, {START}, "T", job.colors)
 scene.frame_set({START})
 
@@ -96,6 +102,13 @@ front = shot("front_mid", {START} + {MID})
 labels = result.frames[{MID}] >= 0.5
 sil = front[..., 3] >= 0.5
 facts["front_iou"] = float((sil & labels).sum() / (sil | labels).sum())
+# Colour: green over red of the lit pixels, frame by frame, against the colours asked for.
+facts["green_red"] = []
+for i in (0, {MID}, {LENGTH} - 1):
+    img = shot(f"front_{{i}}", {START} + i)
+    srgb = img[..., :3][img[..., 3] >= 0.99].mean(axis=0)
+    rgb = np.where(srgb <= 0.04045, srgb / 12.92, ((srgb + 0.055) / 1.055) ** 2.4)
+    facts["green_red"].append([float(rgb[1] / rgb[0]), float(job.colors[i][1] / job.colors[i][0])])
 view(80, (256, 96))
 areas, light = {{}}, {{}}
 for name, frame, only in (
@@ -116,6 +129,14 @@ facts["materials"] = sorted({{m.name for o in objs for m in o.data.materials}})
 src.hide_render = tgt.hide_render = True  # so the farm render below shows the morph alone
 view(0, (c.width, c.height))
 bpy.ops.wm.save_as_mainfile(filepath=str(tmp / "geometry.blend"))
+curves.remove(objs)
+bpy.data.objects.remove(sun)  # added after counts_before, for the renders
+bpy.data.objects.remove(cam)
+# Renders add a Render Result image; everything else must be as before build().
+facts["counts"] = [
+    {{k: v for k, v in counts.items() if k != "images"}}
+    for counts in (fingerprint()["counts"], counts_before)
+]
 emit(facts)
 """
 
@@ -152,7 +173,7 @@ def test_exactly_one_frame_object_shows_on_each_frame_of_the_transition(built):
 def test_frame_objects_are_plain_filled_curves_with_the_source_material(built):
     facts, _ = built
     assert facts["types"] == ["CURVE"] and facts["spline_types"] == ["POLY"]
-    assert facts["materials"] == ["Src"]
+    assert facts["materials"] == ["EMM T geometry"]
     for now, before in facts["titles"]:
         assert now == before
 
@@ -160,6 +181,20 @@ def test_frame_objects_are_plain_filled_curves_with_the_source_material(built):
 def test_front_view_of_the_mid_frame_is_the_morphs_labelling(built):
     facts, _ = built
     assert facts["front_iou"] >= 0.9, facts["front_iou"]
+
+
+def test_the_colour_goes_from_the_sources_to_the_targets_as_on_the_plane(built):
+    facts, _ = built
+    (first, want_first), (mid, want_mid), (last, want_last) = facts["green_red"]
+    assert want_first > want_mid > want_last  # white to orange
+    for got, want in facts["green_red"]:
+        assert got == pytest.approx(want, abs=0.05), facts["green_red"]
+
+
+def test_remove_deletes_the_objects_curves_keys_and_blend_material(built):
+    facts, _ = built
+    after, before = facts["counts"]
+    assert after == before
 
 
 def test_at_a_grazing_angle_the_mid_frame_is_solid_and_its_walls_lit(built):
