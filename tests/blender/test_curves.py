@@ -225,3 +225,51 @@ def test_the_saved_file_renders_the_morph_without_the_add_on(built):
         assert iou >= 0.98, (engine, iou)
     first = np.array(facts["first"])
     assert first.any() and (first & before).sum() < first.sum()  # another frame's shape
+
+
+NESTED = """
+# Rings inside holes inside rings: Blender's fill must agree with the even-odd labelling,
+# and the canvas -> object mapping must put every pixel where the image plane shows it.
+new_file()
+load_addon()
+from mathutils import Vector
+from emm_src.core import outline
+from emm_src.emm_addon import curves, raster
+
+h, w = 48, 64
+y, x = np.mgrid[0:h, 0:w] + 0.5
+r = np.hypot(x - 30, y - 22)
+# A disk with a ring-shaped hole, the island in that hole, and a box apart.
+labels = ((r < 20) & ~((r >= 9) & (r < 14))) | ((x > 56) & (y > 38))
+canvas = raster.Canvas(
+    origin=np.array([1.0, 2.0, 0.5]), u=np.array([0.0, 1.0, 0.0]), v=np.array([0.0, 0.0, 1.0]),
+    normal=np.array([1.0, 0.0, 0.0]), u0=-0.3, v0=0.1, pixel=0.05, width=w, height=h,
+)
+look = curves.Look(extrude=0.02)
+coll = bpy.context.scene.collection
+(obj,) = curves.build([outline.outlines(labels.astype(float))], canvas, look, coll, 1, "N")
+bpy.context.scene.frame_set(1)
+depsgraph = bpy.context.evaluated_depsgraph_get()
+ev = obj.evaluated_get(depsgraph)
+inv = obj.matrix_world.inverted()
+hits = np.zeros((h, w), bool)
+for i in range(h):
+    for j in range(w):
+        # The world point of pixel (i, j) on the canvas, as raster.rasterize maps it.
+        pu = canvas.u0 + (j + 0.5) * canvas.pixel
+        pv = canvas.v0 + (h - i - 0.5) * canvas.pixel
+        p = canvas.origin + pu * canvas.u + pv * canvas.v
+        start = inv @ Vector(p + canvas.normal)
+        direction = (inv.to_3x3() @ Vector(-canvas.normal)).normalized()
+        hits[i, j] = ev.ray_cast(start, direction)[0]
+emit({"labels": labels.tolist(), "hits": hits.tolist(), "splines": len(obj.data.splines)})
+"""
+
+
+def test_nested_outlines_fill_even_odd_where_the_plane_shows_the_pixels(blender):
+    import numpy as np
+
+    facts = blender(NESTED, name="nested")
+    labels, hits = np.array(facts["labels"]), np.array(facts["hits"])
+    assert facts["splines"] == 4  # the disk, its hole, the island in the hole, the box
+    assert (hits != labels).sum() <= 2, (hits != labels).sum()
