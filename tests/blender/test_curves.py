@@ -245,24 +245,29 @@ canvas = raster.Canvas(
     origin=np.array([1.0, 2.0, 0.5]), u=np.array([0.0, 1.0, 0.0]), v=np.array([0.0, 0.0, 1.0]),
     normal=np.array([1.0, 0.0, 0.0]), u0=-0.3, v0=0.1, pixel=0.05, width=w, height=h,
 )
-look = curves.Look(extrude=0.02)
 coll = bpy.context.scene.collection
-(obj,) = curves.build([outline.outlines(labels.astype(float))], canvas, look, coll, 1, "N")
-bpy.context.scene.frame_set(1)
-depsgraph = bpy.context.evaluated_depsgraph_get()
-ev = obj.evaluated_get(depsgraph)
-inv = obj.matrix_world.inverted()
-hits = np.zeros((h, w), bool)
-for i in range(h):
-    for j in range(w):
-        # The world point of pixel (i, j) on the canvas, as raster.rasterize maps it.
-        pu = canvas.u0 + (j + 0.5) * canvas.pixel
-        pv = canvas.v0 + (h - i - 0.5) * canvas.pixel
-        p = canvas.origin + pu * canvas.u + pv * canvas.v
-        start = inv @ Vector(p + canvas.normal)
-        direction = (inv.to_3x3() @ Vector(-canvas.normal)).normalized()
-        hits[i, j] = ev.ray_cast(start, direction)[0]
-emit({"labels": labels.tolist(), "hits": hits.tolist(), "splines": len(obj.data.splines)})
+rings = outline.outlines(labels.astype(float))
+facts = {"labels": labels.tolist()}
+# A title scaled unevenly keeps its scale on the frames: the same pixels must come out.
+for frame, scale in ((1, (1.0, 1.0, 1.0)), (2, (2.0, 0.5, 3.0))):
+    look = curves.Look(extrude=0.02, scale=scale)
+    (obj,) = curves.build([rings], canvas, look, coll, frame, f"N{frame}")
+    bpy.context.scene.frame_set(frame)
+    depsgraph = bpy.context.evaluated_depsgraph_get()
+    ev = obj.evaluated_get(depsgraph)
+    inv = obj.matrix_world.inverted()
+    hits = np.zeros((h, w), bool)
+    for i in range(h):
+        for j in range(w):
+            # The world point of pixel (i, j) on the canvas, as raster.rasterize maps it.
+            pu = canvas.u0 + (j + 0.5) * canvas.pixel
+            pv = canvas.v0 + (h - i - 0.5) * canvas.pixel
+            p = canvas.origin + pu * canvas.u + pv * canvas.v
+            start = inv @ Vector(p + canvas.normal)
+            direction = (inv.to_3x3() @ Vector(-canvas.normal)).normalized()
+            hits[i, j] = ev.ray_cast(start, direction)[0]
+    facts[str(frame)] = [hits.tolist(), len(obj.data.splines)]
+emit(facts)
 """
 
 
@@ -270,6 +275,8 @@ def test_nested_outlines_fill_even_odd_where_the_plane_shows_the_pixels(blender)
     import numpy as np
 
     facts = blender(NESTED, name="nested")
-    labels, hits = np.array(facts["labels"]), np.array(facts["hits"])
-    assert facts["splines"] == 4  # the disk, its hole, the island in the hole, the box
-    assert (hits != labels).sum() <= 2, (hits != labels).sum()
+    labels = np.array(facts["labels"])
+    for frame in ("1", "2"):
+        hits, splines = np.array(facts[frame][0]), facts[frame][1]
+        assert splines == 4  # the disk, its hole, the island in the hole, the box
+        assert (hits != labels).sum() <= 2, (frame, (hits != labels).sum())
