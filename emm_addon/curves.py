@@ -189,12 +189,13 @@ def build(
     start: int,
     name: str,
     colors: np.ndarray | None = None,
+    parent: bpy.types.Object | None = None,
 ) -> list[bpy.types.Object]:
     """One curve object per frame (frame i shown on start + i only), linked to `collection`.
 
     polygons[i] are frame i's outlines in canvas pixels (from frame_outlines); colors
     (T, 3), if given, become the objects' colours (Workbench's Object colour, the Object
-    Info node).
+    Info node). A `parent` (e.g. an empty holding the result's settings) keeps them in place.
     """
     matrix = frame_matrix(canvas, look.scale)
     digits = max(4, len(str(len(polygons))))
@@ -202,7 +203,10 @@ def build(
     for i, rings in enumerate(polygons):
         label = f"{name} {i + 1:0{digits}d}"
         obj = bpy.data.objects.new(label, curve_data(label, rings, canvas, look))
-        obj.matrix_world = matrix
+        if parent is not None:
+            obj.parent = parent
+            obj.matrix_parent_inverse = parent.matrix_world.inverted()
+        obj.matrix_basis = matrix
         if colors is not None:
             obj.color = (*(float(c) for c in colors[i][:3]), 1.0)
         collection.objects.link(obj)

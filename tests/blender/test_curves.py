@@ -248,10 +248,17 @@ canvas = raster.Canvas(
 coll = bpy.context.scene.collection
 rings = outline.outlines(labels.astype(float))
 facts = {"labels": labels.tolist()}
-# A title scaled unevenly keeps its scale on the frames: the same pixels must come out.
-for frame, scale in ((1, (1.0, 1.0, 1.0)), (2, (2.0, 0.5, 3.0))):
+# A title scaled unevenly keeps its scale on the frames, and a parent somewhere else
+# (a result's holder) leaves them in place: the same pixels must come out.
+holder = bpy.data.objects.new("Holder", None)
+coll.objects.link(holder)
+holder.location, holder.rotation_euler = (3.0, 1.0, -2.0), (0.3, 0.2, 1.0)
+bpy.context.view_layer.update()
+for frame, scale, parent in (
+    (1, (1.0, 1.0, 1.0), None), (2, (2.0, 0.5, 3.0), None), (3, (1.0, 1.0, 1.0), holder),
+):
     look = curves.Look(extrude=0.02, scale=scale)
-    (obj,) = curves.build([rings], canvas, look, coll, frame, f"N{frame}")
+    (obj,) = curves.build([rings], canvas, look, coll, frame, f"N{frame}", parent=parent)
     bpy.context.scene.frame_set(frame)
     depsgraph = bpy.context.evaluated_depsgraph_get()
     ev = obj.evaluated_get(depsgraph)
@@ -276,7 +283,7 @@ def test_nested_outlines_fill_even_odd_where_the_plane_shows_the_pixels(blender)
 
     facts = blender(NESTED, name="nested")
     labels = np.array(facts["labels"])
-    for frame in ("1", "2"):
+    for frame in ("1", "2", "3"):
         hits, splines = np.array(facts[frame][0]), facts[frame][1]
         assert splines == 4  # the disk, its hole, the island in the hole, the box
         assert (hits != labels).sum() <= 2, (frame, (hits != labels).sum())
