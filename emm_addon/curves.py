@@ -1,0 +1,232 @@
+"""The morph as real geometry: one extruded, bevelled 2-D curve object per frame (bpy).
+
+Each frame's outlines (``core.outline``, canvas pixels: x right, y down) become POLY
+splines of one filled 2-D curve; Blender fills them even-odd (holes open) and extrudes
+and bevels them natively. A bevel grows an outline by its depth, so the outlines are
+traced shrunk by it first (``frame_outlines``): the bevelled frame then has the
+silhouette of the morph, as the bevelled title has the silhouette the morph started from.
+Shrinking the traced outline exactly (an erosion), rather than with the curve's own
+offset, matters: Blender offsets each point along its normal, which folds the outline
+over itself wherever it bends more sharply than the bevel is deep.
+
+The objects are plain curves, keyed visible (viewport and render) on their own frame
+only, so a file renders without the add-on.
+
+Placement follows the image plane exactly (``transition._plane_matrix``): the canvas
+centre, axes u, v and normal; the source title's scale is kept on the objects so its
+extrude and bevel mean here what they mean on the title (its offset, like its bevel's
+growth, is already part of the silhouette the morph starts from).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import bpy
+import numpy as np
+from mathutils import Matrix
+
+from ..core import outline
+from . import compat, raster
+
+VIS_PATHS = ("hide_viewport", "hide_render")
+
+
+@dataclass(frozen=True)
+class Look:
+    """How the frames' curves are built: the source title's curve settings (local units)."""
+
+    extrude: float = 0.0
+    bevel_depth: float = 0.0
+    bevel_resolution: int = 4
+    bevel_mode: str = "ROUND"
+    scale: tuple[float, float, float] = (1.0, 1.0, 1.0)  # the title's object scale
+    materials: tuple[bpy.types.Material | None, ...] = ()
+
+    def inset_pixels(self, canvas: raster.Canvas) -> float:
+        """How far (canvas pixels) the bevel grows an outline, so much to shrink it first."""
+        return self.bevel_depth * (self.scale[0] + self.scale[1]) / 2 / canvas.pixel
+
+
+def look_of(obj: bpy.types.Object) -> Look:
+    """The curve settings, scale and materials of a title (text or curve; meshes: flat)."""
+    scale = tuple(abs(s) for s in obj.matrix_world.to_scale())
+    materials = tuple(slot.material for slot in obj.material_slots)
+    if obj.type not in {"FONT", "CURVE"}:
+        return Look(scale=scale, materials=materials)
+    cu = obj.data
+    return Look(
+        extrude=cu.extrude,
+        bevel_depth=cu.bevel_depth,
+        bevel_resolution=cu.bevel_resolution,
+        # An object bevel or a custom profile needs data this copy does not carry.
+        bevel_mode="ROUND" if cu.bevel_mode == "OBJECT" else cu.bevel_mode,
+        scale=scale,
+        materials=materials,
+    )
+
+
+def frame_matrix(canvas: raster.Canvas, scale: Sequence[float] = (1.0, 1.0, 1.0)) -> Matrix:
+    """World matrix of the frame objects: the image plane's, with the title's scale."""
+    m = Matrix.Identity(4)
+    for i, (axis, s) in enumerate(zip((canvas.u, canvas.v, canvas.normal), scale, strict=True)):
+        for r in range(3):
+            m[r][i] = float(axis[r]) * s
+    m.translation = [float(x) for x in canvas.centre]
+    return m
+
+
+def to_local(
+    ring: np.ndarray, canvas: raster.Canvas, scale: Sequence[float] = (1.0, 1.0, 1.0)
+) -> np.ndarray:
+    """Object-local (x, y) of a ring in canvas pixels (x right, y down; the plane's mapping)."""
+    x = (ring[:, 0] - canvas.width / 2) * canvas.pixel / scale[0]
+    y = (canvas.height / 2 - ring[:, 1]) * canvas.pixel / scale[1]
+    return np.stack([x, y], axis=1)
+
+
+def curve_data(
+    name: str, rings: Sequence[np.ndarray], canvas: raster.Canvas, look: Look
+) -> bpy.types.Curve:
+    """A filled 2-D curve of the rings, extruded and bevelled as `look` says."""
+    cu = bpy.data.curves.new(name, "CURVE")
+    cu.dimensions = "2D"
+    cu.fill_mode = "BOTH"
+    cu.extrude = look.extrude
+    cu.bevel_mode = look.bevel_mode
+    cu.bevel_depth = look.bevel_depth
+    cu.bevel_resolution = look.bevel_resolution
+    # The outlines come shrunk by the bevel (frame_outlines); the title's own offset is
+    # already part of its silhouette, so of the morph's.
+    cu.offset = 0.0
+    for ring in rings:
+        local = to_local(np.asarray(ring, np.float64), canvas, look.scale)
+        spline = cu.splines.new("POLY")
+        spline.points.add(len(local) - 1)
+        co = np.zeros((len(local), 4))
+        co[:, :2] = local
+        co[:, 3] = 1.0
+        spline.points.foreach_set("co", co.ravel())
+        spline.use_cyclic_u = True
+    for mat in look.materials:
+        cu.materials.append(mat)
+    return cu
+
+
+OWNED = "emm_geometry"  # custom property marking the materials blend_material() made
+
+
+def blend_material(
+    material: bpy.types.Material | None, color: Sequence[float], name: str
+) -> bpy.types.Material:
+    """A copy of `material` whose `color` comes from each object's colour, frame by frame.
+
+    Every unlinked colour input holding `color` (the title's colour, as the plane reads
+    it: Principled Base Color, a flat emission) is fed by an Object Info node, so objects
+    with colours from the source's to the target's go through them as the plane does.
+    Everything else (roughness, metal, node setups) stays the source's.
+    """
+    if material is None:
+        mat = bpy.data.materials.new(name)
+        if bpy.app.version < (5, 0, 0):
+            mat.use_nodes = True
+        mat.diffuse_color = (*color[:3], 1.0)
+    else:
+        mat = material.copy()
+        mat.name = name
+        if mat.node_tree is None and bpy.app.version < (5, 0, 0):
+            mat.use_nodes = True
+    mat[OWNED] = True
+    tree = mat.node_tree
+    sockets = [
+        sock
+        for node in tree.nodes
+        if node.type in {"BSDF_PRINCIPLED", "EMISSION", "BSDF_DIFFUSE"}
+        for sock in node.inputs
+        if sock.type == "RGBA"
+        and not sock.is_linked
+        and np.allclose(tuple(sock.default_value)[:3], color[:3], atol=1e-4)
+    ]
+    if sockets:
+        info = tree.nodes.new("ShaderNodeObjectInfo")
+        info.location = (min(n.location.x for n in tree.nodes) - 250, 0)
+        for sock in sockets:
+            tree.links.new(sock, info.outputs["Color"])
+    return mat
+
+
+def frame_outlines(
+    frames: Sequence[np.ndarray], canvas: raster.Canvas, look: Look
+) -> list[list[np.ndarray]]:
+    """Each soft frame's outlines in canvas pixels, shrunk by the bevel `look` will add."""
+    inset = look.inset_pixels(canvas)
+    return [outline.outlines(frame, inset=inset) for frame in frames]
+
+
+def frame_keys(frame: int) -> list[tuple[int, bool]]:
+    """(frame, hidden) keys showing an object on `frame` alone."""
+    return [(frame - 1, True), (frame, False), (frame + 1, True)]
+
+
+def _key_visible_on(obj: bpy.types.Object, frame: int) -> None:
+    """Constant keys on both visibility toggles: shown on `frame`, hidden before and after."""
+    for path in VIS_PATHS:
+        for f, hidden in frame_keys(frame):
+            setattr(obj, path, hidden)
+            obj.keyframe_insert(path, frame=f)
+    for fc in compat.action_fcurves(obj):
+        if fc.data_path in VIS_PATHS:
+            for kp in fc.keyframe_points:
+                kp.interpolation = "CONSTANT"
+
+
+def build(
+    polygons: Sequence[Sequence[np.ndarray]],
+    canvas: raster.Canvas,
+    look: Look,
+    collection: bpy.types.Collection,
+    start: int,
+    name: str,
+    colors: np.ndarray | None = None,
+    parent: bpy.types.Object | None = None,
+) -> list[bpy.types.Object]:
+    """One curve object per frame (frame i shown on start + i only), linked to `collection`.
+
+    polygons[i] are frame i's outlines in canvas pixels (from frame_outlines); colors
+    (T, 3), if given, become the objects' colours (Workbench's Object colour, the Object
+    Info node). A `parent` (e.g. an empty holding the result's settings) keeps them in place.
+    """
+    matrix = frame_matrix(canvas, look.scale)
+    digits = max(4, len(str(len(polygons))))
+    objects = []
+    for i, rings in enumerate(polygons):
+        label = f"{name} {i + 1:0{digits}d}"
+        obj = bpy.data.objects.new(label, curve_data(label, rings, canvas, look))
+        if parent is not None:
+            obj.parent = parent
+            obj.matrix_parent_inverse = parent.matrix_world.inverted()
+        obj.matrix_basis = matrix
+        if colors is not None:
+            obj.color = (*(float(c) for c in colors[i][:3]), 1.0)
+        collection.objects.link(obj)
+        _key_visible_on(obj, start + i)
+        objects.append(obj)
+    return objects
+
+
+def remove(objects: Sequence[bpy.types.Object]) -> None:
+    """Delete frame objects with their curves, actions and blend materials left unused."""
+    materials = set()
+    for obj in objects:
+        data = obj.data
+        materials |= {m for m in data.materials if m is not None and m.get(OWNED)}
+        action = obj.animation_data.action if obj.animation_data is not None else None
+        bpy.data.objects.remove(obj)
+        if data.users == 0:
+            bpy.data.curves.remove(data)
+        if action is not None and action.users == 0:
+            bpy.data.actions.remove(action)
+    for mat in materials:
+        if mat.users == 0:
+            bpy.data.materials.remove(mat)

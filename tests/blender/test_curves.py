@@ -1,0 +1,289 @@
+"""The morph as real geometry: one extruded, bevelled curve object per frame, in real Blender.
+
+Two extruded, bevelled texts are planned and morphed as a bake does; each frame's
+outlines become a curve object (emm_addon.curves). Rendered with Cycles: from the front
+the mid frame is the morph's labelling, at a grazing angle it is solid and lit, and the
+saved file renders the same in a Blender without the add-on.
+"""
+
+from __future__ import annotations
+
+import pytest
+
+LENGTH = 10
+START = 5
+MID = LENGTH // 2
+
+SCENE = f"""
+import math
+from mathutils import Matrix
+new_file()
+load_addon()
+from emm_src.core import morph
+from dataclasses import replace
+from emm_src.emm_addon import curves, geometry, transition
+from emm_src.emm_addon.settings import Settings
+
+scene = bpy.context.scene
+tmp = Path(os.environ["EMM_TMP"])
+
+def principled(name, color):
+    mat = bpy.data.materials.new(name)
+    if bpy.app.version < (5, 0, 0):
+        mat.use_nodes = True
+    bsdf = mat.node_tree.nodes["Principled BSDF"]
+    bsdf.inputs["Base Color"].default_value = (*color, 1)
+    bsdf.inputs["Specular IOR Level"].default_value = 0.0  # colours measurable under light
+    return mat
+
+src, tgt = text("Src", "Hi"), text("Tgt", "OK", location=(0.1, 0.0, 0.0))
+for obj, color in ((src, (0.8, 0.8, 0.8)), (tgt, (0.8, 0.3, 0.1))):
+    obj.data.extrude, obj.data.bevel_depth = 0.1, 0.02
+    obj.data.materials.append(principled(obj.name, color))
+bpy.context.view_layer.update()  # matrix_world follows location only after an update
+titles_before = fingerprint()["objects"]
+
+plan = transition.plan(
+    bpy.context, src, tgt, Settings(resolution=128, clusters=60, length={LENGTH}, start={START}),
+    name="T",
+)
+job = plan.job
+result = morph(job.source, job.target, job.alphas, **job.morph_options)
+coll = bpy.data.collections.new("EMM T geometry")
+scene.collection.children.link(coll)
+counts_before = fingerprint()["counts"]
+look = curves.look_of(src)
+polygons = curves.frame_outlines(result.frames, plan.canvas, look)
+blend = curves.blend_material(look.materials[0], geometry.object_color(src), "EMM T geometry")
+look = replace(look, materials=(blend,))
+objs = curves.build(polygons, plan.canvas, look, coll, {START}, "T", job.colors)
+scene.frame_set({START})
+
+# Which frame objects each frame shows, in the viewport and in renders.
+shown = {{}}
+for f in range({START} - 2, {START} + {LENGTH} + 2):
+    scene.frame_set(f)
+    shown[f] = [
+        [o.name for o in objs if not o.hide_viewport and o.visible_get()],
+        [o.name for o in objs if not o.hide_render],
+    ]
+
+c = plan.canvas
+sun = bpy.data.objects.new("Sun", bpy.data.lights.new("Sun", "SUN"))
+sun.data.energy = 3.0
+scene.collection.objects.link(sun)
+cam = bpy.data.objects.new("Cam", bpy.data.cameras.new("Cam"))
+cam.data.type = "ORTHO"
+scene.collection.objects.link(cam)
+scene.camera = cam
+scene.world = None
+scene.render.film_transparent = True
+scene.render.resolution_percentage = 100
+scene.view_settings.view_transform = "Standard"
+base = curves.frame_matrix(c)
+
+def view(angle, res):
+    # Turn the camera (and the sun with it) about the canvas's x axis, away from the normal.
+    m = base @ Matrix.Rotation(math.radians(angle), 4, "X")
+    m.translation = base.translation + 5 * m.col[2].to_3d()
+    cam.matrix_world = sun.matrix_world = m
+    cam.data.ortho_scale = max(c.width, c.height) * c.pixel * (1.0 if angle == 0 else 1.05)
+    scene.render.resolution_x, scene.render.resolution_y = res
+
+def shot(name, frame, *only):
+    # Titles have no keys here: hide them by hand; frame objects follow their keys.
+    src.hide_render, tgt.hide_render = src not in only, tgt not in only
+    return render(tmp / f"{{name}}.png", frame, "CYCLES")
+
+after = {START} + {LENGTH} + 3  # a frame without any frame object
+facts = {{"shown": shown, "canvas": [c.width, c.height]}}
+view(0, (c.width, c.height))
+front = shot("front_mid", {START} + {MID})
+labels = result.frames[{MID}] >= 0.5
+sil = front[..., 3] >= 0.5
+facts["front_iou"] = float((sil & labels).sum() / (sil | labels).sum())
+# Colour: green over red of the lit pixels, frame by frame, against the colours asked for.
+facts["green_red"] = []
+for i in (0, {MID}, {LENGTH} - 1):
+    img = shot(f"front_{{i}}", {START} + i)
+    srgb = img[..., :3][img[..., 3] >= 0.99].mean(axis=0)
+    rgb = np.where(srgb <= 0.04045, srgb / 12.92, ((srgb + 0.055) / 1.055) ** 2.4)
+    facts["green_red"].append([float(rgb[1] / rgb[0]), float(job.colors[i][1] / job.colors[i][0])])
+view(80, (256, 96))
+areas, light = {{}}, {{}}
+for name, frame, only in (
+    ("src", after, (src,)), ("tgt", after, (tgt,)), ("mid", {START} + {MID}, ()),
+):
+    img = shot("grazing_" + name, frame, *only)
+    cover = img[..., 3] >= 0.5
+    rgb = img[..., :3][cover]
+    areas[name] = int(cover.sum())
+    light[name] = [float(rgb.mean()), float((rgb.max(axis=1) < 0.05).mean())]
+facts["grazing_areas"], facts["grazing_light"] = areas, light
+src.hide_render = tgt.hide_render = False
+now = fingerprint()["objects"]
+facts["titles"] = [[now[n], titles_before[n]] for n in ("Src", "Tgt")]
+facts["types"] = sorted({{o.type for o in objs}})
+facts["spline_types"] = sorted({{s.type for o in objs for s in o.data.splines}})
+facts["materials"] = sorted({{m.name for o in objs for m in o.data.materials}})
+src.hide_render = tgt.hide_render = True  # so the farm render below shows the morph alone
+view(0, (c.width, c.height))
+bpy.ops.wm.save_as_mainfile(filepath=str(tmp / "geometry.blend"))
+curves.remove(objs)
+bpy.data.objects.remove(sun)  # added after counts_before, for the renders
+bpy.data.objects.remove(cam)
+# Renders add a Render Result image; everything else must be as before build().
+facts["counts"] = [
+    {{k: v for k, v in counts.items() if k != "images"}}
+    for counts in (fingerprint()["counts"], counts_before)
+]
+emit(facts)
+"""
+
+FARM = f"""
+# A Blender that never loaded the add-on: only the saved file.
+bpy.ops.wm.open_mainfile(filepath=str(Path(os.environ["EMM_TMP"]) / "geometry.blend"))
+assert "emm_src" not in sys.modules
+scene = bpy.context.scene
+facts = {{}}
+for engine in ("CYCLES", "BLENDER_WORKBENCH"):
+    img = render(Path(os.environ["EMM_TMP"]) / f"farm_{{engine}}.png", {START} + {MID}, engine)
+    facts[engine] = (img[..., 3] >= 0.5).tolist()
+first = render(Path(os.environ["EMM_TMP"]) / "farm_first.png", {START}, "CYCLES")
+facts["first"] = (first[..., 3] >= 0.5).tolist()
+emit(facts)
+"""
+
+
+@pytest.fixture(scope="module")
+def built(blender_module):
+    """The scene's facts, and the folder holding its renders and saved file."""
+    return blender_module(SCENE, name="curves"), blender_module
+
+
+def test_exactly_one_frame_object_shows_on_each_frame_of_the_transition(built):
+    facts, _ = built
+    for frame, (viewport, rendered) in facts["shown"].items():
+        frame = int(frame)
+        inside = START <= frame < START + LENGTH
+        expected = [f"T {frame - START + 1:04d}"] if inside else []
+        assert viewport == expected and rendered == expected, frame
+
+
+def test_frame_objects_are_plain_filled_curves_with_the_source_material(built):
+    facts, _ = built
+    assert facts["types"] == ["CURVE"] and facts["spline_types"] == ["POLY"]
+    assert facts["materials"] == ["EMM T geometry"]
+    for now, before in facts["titles"]:
+        assert now == before
+
+
+def test_front_view_of_the_mid_frame_is_the_morphs_labelling(built):
+    facts, _ = built
+    assert facts["front_iou"] >= 0.9, facts["front_iou"]
+
+
+def test_the_colour_goes_from_the_sources_to_the_targets_as_on_the_plane(built):
+    facts, _ = built
+    (first, want_first), (mid, want_mid), (last, want_last) = facts["green_red"]
+    assert want_first > want_mid > want_last  # white to orange
+    for got, want in facts["green_red"]:
+        assert got == pytest.approx(want, abs=0.05), facts["green_red"]
+
+
+def test_remove_deletes_the_objects_curves_keys_and_blend_material(built):
+    facts, _ = built
+    after, before = facts["counts"]
+    assert after == before
+
+
+def test_at_a_grazing_angle_the_mid_frame_is_solid_and_its_walls_lit(built):
+    facts, _ = built
+    areas, light = facts["grazing_areas"], facts["grazing_light"]
+    mean = (areas["src"] + areas["tgt"]) / 2
+    # A flat plane would cover about cos(80) of the face area, some 30 % of the titles'.
+    assert areas["mid"] >= 0.7 * mean, areas
+    mid_brightness, mid_black = light["mid"]
+    src_brightness, _ = light["src"]
+    # Lit like the source title (same material, same light), hardly any black pixel.
+    assert mid_brightness >= 0.6 * src_brightness, light
+    assert mid_black <= 0.1, light
+
+
+def test_the_saved_file_renders_the_morph_without_the_add_on(built):
+    import numpy as np
+
+    _, run = built
+    facts = run(FARM, name="farm")
+    from PIL import Image
+
+    with Image.open(run.tmp / "front_mid.png") as img:
+        before = np.asarray(img)[..., 3] >= 128
+    for engine in ("CYCLES", "BLENDER_WORKBENCH"):
+        after = np.array(facts[engine])
+        iou = (after & before).sum() / (after | before).sum()
+        assert iou >= 0.98, (engine, iou)
+    first = np.array(facts["first"])
+    assert first.any() and (first & before).sum() < first.sum()  # another frame's shape
+
+
+NESTED = """
+# Rings inside holes inside rings: Blender's fill must agree with the even-odd labelling,
+# and the canvas -> object mapping must put every pixel where the image plane shows it.
+new_file()
+load_addon()
+from mathutils import Vector
+from emm_src.core import outline
+from emm_src.emm_addon import curves, raster
+
+h, w = 48, 64
+y, x = np.mgrid[0:h, 0:w] + 0.5
+r = np.hypot(x - 30, y - 22)
+# A disk with a ring-shaped hole, the island in that hole, and a box apart.
+labels = ((r < 20) & ~((r >= 9) & (r < 14))) | ((x > 56) & (y > 38))
+canvas = raster.Canvas(
+    origin=np.array([1.0, 2.0, 0.5]), u=np.array([0.0, 1.0, 0.0]), v=np.array([0.0, 0.0, 1.0]),
+    normal=np.array([1.0, 0.0, 0.0]), u0=-0.3, v0=0.1, pixel=0.05, width=w, height=h,
+)
+coll = bpy.context.scene.collection
+rings = outline.outlines(labels.astype(float))
+facts = {"labels": labels.tolist()}
+# A title scaled unevenly keeps its scale on the frames, and a parent somewhere else
+# (a result's holder) leaves them in place: the same pixels must come out.
+holder = bpy.data.objects.new("Holder", None)
+coll.objects.link(holder)
+holder.location, holder.rotation_euler = (3.0, 1.0, -2.0), (0.3, 0.2, 1.0)
+bpy.context.view_layer.update()
+for frame, scale, parent in (
+    (1, (1.0, 1.0, 1.0), None), (2, (2.0, 0.5, 3.0), None), (3, (1.0, 1.0, 1.0), holder),
+):
+    look = curves.Look(extrude=0.02, scale=scale)
+    (obj,) = curves.build([rings], canvas, look, coll, frame, f"N{frame}", parent=parent)
+    bpy.context.scene.frame_set(frame)
+    depsgraph = bpy.context.evaluated_depsgraph_get()
+    ev = obj.evaluated_get(depsgraph)
+    inv = obj.matrix_world.inverted()
+    hits = np.zeros((h, w), bool)
+    for i in range(h):
+        for j in range(w):
+            # The world point of pixel (i, j) on the canvas, as raster.rasterize maps it.
+            pu = canvas.u0 + (j + 0.5) * canvas.pixel
+            pv = canvas.v0 + (h - i - 0.5) * canvas.pixel
+            p = canvas.origin + pu * canvas.u + pv * canvas.v
+            start = inv @ Vector(p + canvas.normal)
+            direction = (inv.to_3x3() @ Vector(-canvas.normal)).normalized()
+            hits[i, j] = ev.ray_cast(start, direction)[0]
+    facts[str(frame)] = [hits.tolist(), len(obj.data.splines)]
+emit(facts)
+"""
+
+
+def test_nested_outlines_fill_even_odd_where_the_plane_shows_the_pixels(blender):
+    import numpy as np
+
+    facts = blender(NESTED, name="nested")
+    labels = np.array(facts["labels"])
+    for frame in ("1", "2", "3"):
+        hits, splines = np.array(facts[frame][0]), facts[frame][1]
+        assert splines == 4  # the disk, its hole, the island in the hole, the box
+        assert (hits != labels).sum() <= 2, (frame, (hits != labels).sum())
