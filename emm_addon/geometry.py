@@ -10,21 +10,30 @@ from .raster import dominant_normal
 
 def world_triangles(obj: bpy.types.Object, depsgraph: bpy.types.Depsgraph) -> np.ndarray:
     """The evaluated object's filled triangles in world space, shape (N, 3, 3)."""
+    return world_triangles_and_materials(obj, depsgraph)[0]
+
+
+def world_triangles_and_materials(
+    obj: bpy.types.Object, depsgraph: bpy.types.Depsgraph
+) -> tuple[np.ndarray, np.ndarray]:
+    """The evaluated object's triangles in world space (N, 3, 3) and their material indices (N,)."""
     ev = obj.evaluated_get(depsgraph)
     mesh = ev.to_mesh()
     try:
         if mesh is None:
-            return np.zeros((0, 3, 3))
+            return np.zeros((0, 3, 3)), np.zeros(0, np.int32)
         mesh.calc_loop_triangles()
         co = np.empty(len(mesh.vertices) * 3, np.float32)
         mesh.vertices.foreach_get("co", co)
         idx = np.empty(len(mesh.loop_triangles) * 3, np.int32)
         mesh.loop_triangles.foreach_get("vertices", idx)
+        materials = np.empty(len(mesh.loop_triangles), np.int32)
+        mesh.loop_triangles.foreach_get("material_index", materials)
     finally:
         ev.to_mesh_clear()
     m = np.array(ev.matrix_world, dtype=np.float64)
     world = co.reshape(-1, 3).astype(np.float64) @ m[:3, :3].T + m[:3, 3]
-    return world[idx.reshape(-1, 3)]
+    return world[idx.reshape(-1, 3)], materials
 
 
 def object_normal(obj: bpy.types.Object, triangles: np.ndarray) -> np.ndarray | None:

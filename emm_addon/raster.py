@@ -119,9 +119,8 @@ def _inside(tri: np.ndarray, sign: np.ndarray, xs: np.ndarray, ys: np.ndarray) -
     return inside
 
 
-def rasterize(tris2d: np.ndarray, canvas: Canvas) -> np.ndarray:
-    """Boolean mask (H, W): pixels whose centre lies in at least one triangle."""
-    mask = np.zeros((canvas.height, canvas.width), bool)
+def _pixel_hits(tris2d: np.ndarray, canvas: Canvas):
+    """Chunks of (triangle index, row, column): each pixel centre inside each triangle."""
     # Pixel coordinates: x to the right, y downwards from the top edge.
     px = (tris2d[..., 0] - canvas.u0) / canvas.pixel
     py = canvas.height - (tris2d[..., 1] - canvas.v0) / canvas.pixel
@@ -129,7 +128,7 @@ def rasterize(tris2d: np.ndarray, canvas: Canvas) -> np.ndarray:
     e1 = pts[:, 1] - pts[:, 0]
     e2 = pts[:, 2] - pts[:, 0]
     area2 = e1[:, 0] * e2[:, 1] - e1[:, 1] * e2[:, 0]
-    keep = np.abs(area2) > 1e-12
+    keep = np.flatnonzero(np.abs(area2) > 1e-12)
     pts, sign = pts[keep], np.sign(area2[keep])
     # Pixel boxes: centres (i + 0.5) that may lie inside, clipped to the canvas.
     x0 = np.maximum(np.floor(pts[..., 0].min(axis=1) - 0.5).astype(np.int64), 0)
@@ -146,9 +145,65 @@ def rasterize(tris2d: np.ndarray, canvas: Canvas) -> np.ndarray:
         inside = _inside(pts[idx, None, None], sign[idx, None, None], xs + 0.5, ys + 0.5)
         inside &= (xs <= x1[idx, None, None]) & (ys <= y1[idx, None, None])
         shape = inside.shape
-        mask[np.broadcast_to(ys, shape)[inside], np.broadcast_to(xs, shape)[inside]] = True
+        tri = np.broadcast_to(keep[idx, None, None], shape)[inside]
+        yield tri, np.broadcast_to(ys, shape)[inside], np.broadcast_to(xs, shape)[inside]
     for i in np.flatnonzero(valid & ~small):
         xs = np.arange(x0[i], x1[i] + 1) + 0.5
         ys = (np.arange(y0[i], y1[i] + 1) + 0.5)[:, None]
-        mask[y0[i] : y1[i] + 1, x0[i] : x1[i] + 1] |= _inside(pts[i], sign[i], xs, ys)
+        rows, cols = np.nonzero(_inside(pts[i], sign[i], xs, ys))
+        yield np.full(len(rows), keep[i]), rows + y0[i], cols + x0[i]
+
+
+def rasterize(tris2d: np.ndarray, canvas: Canvas) -> np.ndarray:
+    """Boolean mask (H, W): pixels whose centre lies in at least one triangle."""
+    mask = np.zeros((canvas.height, canvas.width), bool)
+    for _tri, rows, cols in _pixel_hits(tris2d, canvas):
+        mask[rows, cols] = True
     return mask
+
+
+def rasterize_labels(tris2d: np.ndarray, labels: np.ndarray, canvas: Canvas) -> np.ndarray:
+    """Int32 (H, W): each pixel's smallest label (> 0) among the triangles covering it, else 0."""
+    none = np.iinfo(np.int32).max
+    out = np.full((canvas.height, canvas.width), none, np.int32)
+    labels = np.asarray(labels, np.int32)
+    for tri, rows, cols in _pixel_hits(tris2d, canvas):
+        # minimum.at, not assignment: where triangles of two labels overlap, the result
+        # must not depend on the order numpy writes repeated indices in.
+        np.minimum.at(out, (rows, cols), labels[tri])
+    out[out == none] = 0
+    return out
+
+
+# The eight neighbours in a fixed order, so that ties between labels resolve the same way.
+_STEPS = ((-1, 0), (1, 0), (0, -1), (0, 1), (-1, -1), (-1, 1), (1, -1), (1, 1))
+
+
+def _shifted(a: np.ndarray, dy: int, dx: int) -> np.ndarray:
+    """`a` moved by (dy, dx) pixels, zeros shifted in."""
+    out = np.zeros_like(a)
+    h, w = a.shape
+    out[max(dy, 0) : h + min(dy, 0), max(dx, 0) : w + min(dx, 0)] = a[
+        max(-dy, 0) : h + min(-dy, 0), max(-dx, 0) : w + min(-dx, 0)
+    ]
+    return out
+
+
+def fill_nearest(labels: np.ndarray, mask: np.ndarray) -> np.ndarray:
+    """`labels` cut to `mask`, every mask pixel without a label given its nearest pixel's one."""
+    out = np.where(mask, labels, 0).astype(np.int32)
+    todo = mask & (out == 0)
+    if not todo.any() or not labels.any():
+        return out
+    # Grow the labels one ring (8 neighbours) at a time, across the outside too, until
+    # every unlabelled mask pixel is reached: nearest in chessboard distance.
+    grown = np.asarray(labels, np.int32).copy()
+    while todo.any():
+        before = grown.copy()
+        for dy, dx in _STEPS:
+            near = _shifted(before, dy, dx)
+            take = (grown == 0) & (near > 0)
+            grown[take] = near[take]
+        out[todo] = grown[todo]
+        todo &= grown == 0
+    return out
