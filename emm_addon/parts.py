@@ -16,6 +16,7 @@ from collections.abc import Callable, Iterator
 import bpy
 import numpy as np
 from mathutils.geometry import interpolate_bezier
+from scipy import ndimage
 
 from ..core.parts import renumber
 from . import geometry, raster
@@ -36,7 +37,7 @@ def part_labels(
     tris, tri_parts = _triangle_parts(obj, depsgraph)
     flat = raster.project(tris, canvas.origin, canvas.u, canvas.v)
     labels = raster.rasterize_labels(flat, tri_parts + 1, canvas)
-    labels = raster.fill_nearest(labels, mask)
+    labels = fill_nearest(labels, mask)
     if not labels.any():
         # Nothing of the copy landed on the mask (it should not happen): one part.
         return mask.astype(np.int32)
@@ -44,6 +45,21 @@ def part_labels(
         # Characters are already in reading order (the body's).
         return _consecutive(labels)
     return renumber(labels)
+
+
+def fill_nearest(labels: np.ndarray, mask: np.ndarray) -> np.ndarray:
+    """`labels` cut to `mask`, each mask pixel without a label given its nearest part's."""
+    out = np.where(mask, labels, 0).astype(np.int32)
+    todo = mask & (out == 0)
+    if not todo.any() or not out.any():
+        return out
+    # Only the mask's box matters: every label left lies in it.
+    rows, cols = np.nonzero(mask)
+    box = np.s_[rows.min() : rows.max() + 1, cols.min() : cols.max() + 1]
+    crop = out[box]
+    _, (iy, ix) = ndimage.distance_transform_edt(crop == 0, return_indices=True)
+    crop[todo[box]] = crop[iy, ix][todo[box]]
+    return out
 
 
 def _triangle_parts(
@@ -158,25 +174,24 @@ def spline_islands(outlines: list[np.ndarray | None]) -> list[int]:
     belongs to its parent's island. Open splines (None) are islands of their own.
     """
     n = len(outlines)
-    closed = [k for k in range(n) if outlines[k] is not None]
+    closed = np.array([o is not None for o in outlines], bool)
     area = np.zeros(n)
-    lo = np.zeros((n, 2))
-    hi = np.zeros((n, 2))
-    for k in closed:
+    lo = np.full((n, 2), np.inf)
+    hi = np.full((n, 2), -np.inf)
+    for k in np.flatnonzero(closed):
         area[k] = abs(_signed_area(outlines[k]))
         lo[k], hi[k] = outlines[k].min(axis=0), outlines[k].max(axis=0)
     parent = [-1] * n
-    for a in closed:
+    for a in np.flatnonzero(closed):
         pts = outlines[a]
         sample = pts[:: max(1, len(pts) // CONTAINMENT_SAMPLES)]
-        candidates = [
-            b
-            for b in closed
-            if area[b] > area[a] and (lo[b] <= lo[a]).all() and (hi[b] >= hi[a]).all()
+        # Only larger outlines whose box holds this one's can hold it.
+        boxed = closed & (area > area[a]) & (lo <= lo[a]).all(axis=1) & (hi >= hi[a]).all(axis=1)
+        holders = [
+            b for b in np.flatnonzero(boxed) if _inside_polygon(sample, outlines[b]).mean() > 0.5
         ]
-        holders = [b for b in candidates if _inside_polygon(sample, outlines[b]).mean() > 0.5]
         if holders:
-            parent[a] = min(holders, key=lambda b: area[b])
+            parent[a] = int(min(holders, key=lambda b: area[b]))
     depth = [0] * n
     for k in range(n):
         p = parent[k]

@@ -173,37 +173,3 @@ def rasterize_labels(tris2d: np.ndarray, labels: np.ndarray, canvas: Canvas) -> 
         np.minimum.at(out, (rows, cols), labels[tri])
     out[out == none] = 0
     return out
-
-
-# The eight neighbours in a fixed order, so that ties between labels resolve the same way.
-_STEPS = ((-1, 0), (1, 0), (0, -1), (0, 1), (-1, -1), (-1, 1), (1, -1), (1, 1))
-
-
-def _shifted(a: np.ndarray, dy: int, dx: int) -> np.ndarray:
-    """`a` moved by (dy, dx) pixels, zeros shifted in."""
-    out = np.zeros_like(a)
-    h, w = a.shape
-    out[max(dy, 0) : h + min(dy, 0), max(dx, 0) : w + min(dx, 0)] = a[
-        max(-dy, 0) : h + min(-dy, 0), max(-dx, 0) : w + min(-dx, 0)
-    ]
-    return out
-
-
-def fill_nearest(labels: np.ndarray, mask: np.ndarray) -> np.ndarray:
-    """`labels` cut to `mask`, every mask pixel without a label given its nearest pixel's one."""
-    out = np.where(mask, labels, 0).astype(np.int32)
-    todo = mask & (out == 0)
-    if not todo.any() or not labels.any():
-        return out
-    # Grow the labels one ring (8 neighbours) at a time, across the outside too, until
-    # every unlabelled mask pixel is reached: nearest in chessboard distance.
-    grown = np.asarray(labels, np.int32).copy()
-    while todo.any():
-        before = grown.copy()
-        for dy, dx in _STEPS:
-            near = _shifted(before, dy, dx)
-            take = (grown == 0) & (near > 0)
-            grown[take] = near[take]
-        out[todo] = grown[todo]
-        todo &= grown == 0
-    return out

@@ -157,6 +157,42 @@ lab, mask, canvas = labelled(two_tone)
 out["two_tone"] = found(lab, mask)
 out["two_tone"]["centre"] = disk_labels(lab, canvas, (20.0, 0.0, 0.0), 0.3)
 
+# A text converted to a curve: one island per glyph outline group, the dots of i and j apart.
+converted = text("Converted", "Bolo 8e ij", location=(0, 40, 0))
+bpy.context.view_layer.update()
+for o in bpy.context.view_layer.objects:
+    o.select_set(o == converted)
+bpy.context.view_layer.objects.active = converted
+bpy.ops.object.convert(target="CURVE", keep_original=True)
+outlines = next(o for o in bpy.data.objects if o.type == "CURVE" and o.name.startswith("Conv"))
+outlines.name = "Outlines"
+by_char, _, _ = labelled(converted)
+by_island, mask, _ = labelled(outlines)
+out["converted"] = found(by_island, mask)
+out["converted"]["chars"] = int(by_char.max())
+# Which character each island lies on, and how much of it does.
+on = []
+for k in range(1, int(by_island.max()) + 1):
+    under = by_char[by_island == k]
+    ids, counts = np.unique(under, return_counts=True)
+    on.append([int(ids[np.argmax(counts)]), float(counts.max() / counts.sum())])
+out["converted"]["on"] = on
+
+# A 3-D curve has no fill: each bevelled spline is a part.
+tube = bpy.data.curves.new("Tubes", "CURVE")
+tube.dimensions = "3D"
+tube.bevel_depth = 0.1
+for y in (0.0, 1.0):
+    s = tube.splines.new("POLY")
+    s.points.add(1)
+    s.points[0].co = (0, y, 0, 1)
+    s.points[1].co = (2, y + 0.2, 0, 1)
+tubes = bpy.data.objects.new("Tubes", tube)
+bpy.context.scene.collection.objects.link(tubes)
+tubes.location = (0, 50, 0)
+lab, mask, _ = labelled(tubes)
+out["tubes"] = found(lab, mask)
+
 # -- meshes: one part per connected piece, of the evaluated mesh ---------------------------
 me = bpy.data.meshes.new("Quads")
 me.from_pydata(
@@ -294,6 +330,23 @@ def test_curve_islands_keep_their_holes(found):
     assert b["sizes"][0] > b["sizes"][1]
 
 
+def test_converted_text_islands_are_its_glyphs(found):
+    f = found["converted"]
+    _agrees(f)
+    # B o l o 8 e i j: eight characters; as outlines the dots of i and j are islands too.
+    assert f["chars"] == 8 and len(f["ids"]) == 10
+    on = f["on"]
+    assert all(share > 0.99 for _, share in on), on
+    # In reading order, each on one character: i and its dot on the 7th, j and its on the 8th.
+    assert [char for char, _ in on] == [1, 2, 3, 4, 5, 6, 7, 7, 8, 8]
+
+
+def test_3d_curve_one_part_per_spline(found):
+    _agrees(found["tubes"])
+    assert len(found["tubes"]["ids"]) == 2
+    assert found["tubes"]["y"][0] < found["tubes"]["y"][1]  # the upper tube first
+
+
 def test_mesh_one_part_per_piece(found):
     _agrees(found["quads"])
     assert len(found["quads"]["ids"]) == 2
@@ -319,6 +372,6 @@ def test_user_text_unchanged(found):
     assert undo["undone"]["counts"] == u["before"]["counts"]
     assert undo["undone"]["slots"] == u["before"]["slots"]
     # No temporary object or data is left, after every kind of object.
-    made = ["Letters", "Quads", "Ref", "Spaced", "Squeezed", "Strip", "Target", "Title"]
-    assert found["objects_end"] == sorted([*made, "TwoTone", "Word"])
-    assert found["data_end"] == [7, 3]  # the texts and curves above; Ref, Quads, Strip
+    made = ["Converted", "Letters", "Outlines", "Quads", "Ref", "Spaced", "Squeezed", "Strip"]
+    assert found["objects_end"] == sorted([*made, "Target", "Title", "Tubes", "TwoTone", "Word"])
+    assert found["data_end"] == [10, 3]  # the texts and curves above; Ref, Quads, Strip
