@@ -5,6 +5,8 @@ Modules, and what a new feature (e.g. a sequencer transition) can reuse:
 - ``compat``: Blender 4.2 / 5.0 differences (actions, materials, EEVEE id, strips).
 - ``raster``: triangles -> boolean masks on one canvas in a plane (numpy only).
 - ``geometry``: evaluated triangles, plane and colour of an object (bpy).
+- ``parts``: part labels of an object on the bake's canvas (one per character, spline
+  island or mesh piece) for per-letter morphs.
 - ``runner``: MorphTask, core.morph in a thread with progress and cancel, frames
   written on the main thread, folder swapped in atomically at the end.
 - ``pngio``, ``folders``: RGBA PNG frames via bpy images; output folders and the swap.
