@@ -9,7 +9,8 @@ import numpy as np
 import pytest
 from scipy import ndimage
 
-from core import morph, outline, samples
+from core import morph, outline
+from tools import samples
 
 EIGHT = np.ones((3, 3), bool)
 
