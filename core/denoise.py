@@ -1,10 +1,18 @@
-"""One 3-D graph cut over (alpha, y, x) that binarises the blend (section 3.4, eq. 9-11)."""
+"""The area-keeping 3-D graph cut over (alpha, y, x) that binarises the blend (section 3.4)."""
 
 from __future__ import annotations
 
 import maxflow
 import numpy as np
 from scipy import ndimage
+
+# The Potts weight between frames, relative to within a frame. Frames next to an end
+# shape are close to it; a full weight would snap them onto it (a held frame).
+TEMPORAL_WEIGHT = 0.3
+# Cuts are repeated, at most AREA_PASSES times, until every frame's area is within
+# this fraction of the linear interpolation.
+AREA_TOLERANCE = 0.01
+AREA_PASSES = 3
 
 
 def thresholds_for_area(blend: np.ndarray, areas: np.ndarray) -> np.ndarray:
@@ -49,14 +57,43 @@ def graph_cut(
     weight_t: float,
     band_radius: int,
 ) -> np.ndarray:
-    """Return the minimum-energy binary labelling of the volume.
+    r"""Return the binary labelling L of the volume that minimises the energy of eq. (9)-(11).
 
-    Data term (eq. 10, typo corrected): label 1 costs 1 - I, label 0 costs I, with I
-    shifted so that the frame's threshold sits at 0.5. Smoothness (eq. 11): Potts,
-    6-neighbourhood, `weight_xy` within a frame and `weight_t` between frames.
-    Frames where `fixed` is true keep `fixed_labels` (the exact end shapes).
-    Only voxels within `band_radius` of a change of the thresholded labelling enter
-    the graph; the rest keep their thresholded label and act as boundary conditions.
+    .. math::
+        E(L) = \sum_v D_v(L_v)
+             + w_{xy} \sum_{(u,v) \in N_{xy}} [L_u \ne L_v]
+             + w_t \sum_{(u,v) \in N_t} [L_u \ne L_v]
+
+    over the voxels v = (t, y, x), where :math:`N_{xy}` are the 4-neighbours within a frame
+    and :math:`N_t` the same pixel in consecutive frames (a 6-neighbourhood), with the
+    data term of eq. (10), typo corrected (as printed it charges I for label 1):
+
+    .. math::
+        D_v(1) = 1 - \tilde I_v, \quad D_v(0) = \tilde I_v, \quad
+        \tilde I_v = I_v - \tau_t + \tfrac12
+
+    where :math:`\tau_t` is frame t's threshold, so the cut without smoothing is the
+    threshold itself. A minimum cut only sees the difference
+    :math:`D_v(0) - D_v(1) = 2 (I_v - \tau_t)`, so each voxel's terminal edges are the
+    hinges :math:`\max(2 (I_v - \tau_t), 0)` for label 0 (outside where the blend says
+    inside) and :math:`\max(2 (\tau_t - I_v), 0)` for label 1: non-negative capacities,
+    zero on the side the blend already favours. The Potts term (eq. 11) then trims what
+    the threshold alone would leave: pixel-scale noise, ragged edges, one-frame blips.
+
+    Parameters
+    ----------
+    blend: float (T, H, W), I_blend on the working grid.
+    thresholds: (T,) the frames' thresholds tau_t.
+    fixed: bool (T,), frames that keep `fixed_labels` (the exact end shapes).
+    fixed_labels: bool (F, H, W), one per fixed frame.
+    weight_xy, weight_t: the Potts weights within a frame and between frames.
+    band_radius: only voxels within this many pixels of a change of the thresholded
+        labelling enter the graph; the rest keep their thresholded label and act as
+        boundary conditions (their Potts edges become data terms of their neighbours).
+
+    Returns
+    -------
+    bool (T, H, W), the labelling (1 = inside).
     """
     t, h, w = blend.shape
     labels = blend > thresholds[:, None, None]
@@ -106,3 +143,46 @@ def graph_cut(
     out = flat_labels.copy()
     out[nodes] = ~sink
     return out.reshape(t, h, w)
+
+
+def area_keeping_cut(
+    blend: np.ndarray,
+    areas: np.ndarray,
+    fixed: np.ndarray,
+    ends: np.ndarray,
+    smoothness: float,
+    passes: int = AREA_PASSES,
+    aim: np.ndarray | None = None,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The area-keeping graph-cut labelling of the volume, each frame's threshold, next aim.
+
+    Each frame's threshold is set so that the thresholded frame has the frame's target
+    area (the linear interpolation of the end areas), then `graph_cut` smooths it with
+    weights `smoothness` within a frame and TEMPORAL_WEIGHT times that between frames.
+    The Potts term trims or fills what the threshold alone would decide (thin parts,
+    corners, gaps), so the area after a cut misses the target; further cuts aim past it
+    by the miss, and the cut whose worst frame is closest is kept. aim: the areas the
+    first cut's thresholds aim at (default: the targets); the aim a further cut would
+    use is returned, so a later labelling of a similar volume can start from it.
+    """
+    aim = areas.copy() if aim is None else aim.copy()
+    best = None
+    for _ in range(passes):
+        thresholds = thresholds_for_area(blend, np.maximum(aim, 1))
+        labels = graph_cut(
+            blend,
+            thresholds,
+            fixed,
+            ends,
+            weight_xy=smoothness,
+            weight_t=smoothness * TEMPORAL_WEIGHT,
+            band_radius=1,
+        )
+        miss = (areas - labels.sum(axis=(1, 2)))[~fixed]
+        worst = float(np.max(np.abs(miss) / areas[~fixed], initial=0.0))
+        if best is None or worst < best[0]:
+            best = (worst, labels, thresholds)
+        aim[~fixed] += miss
+        if worst <= AREA_TOLERANCE:
+            break
+    return best[1], best[2], aim

@@ -7,6 +7,9 @@ from scipy import ndimage
 
 from .topology import EIGHT, FOUR, holes, near, pieces, tube
 
+# Pop-ups are removed up to this many times the speck size.
+POPUP_LIMIT = 10.0
+
 
 def _small_parts(
     volume: np.ndarray, free: np.ndarray, structure: np.ndarray, min_size: float
@@ -86,3 +89,12 @@ def remove_popups(
         drop[0] = False
         out[t][drop[labels]] = False
     return out
+
+
+def clean(labels: np.ndarray, fixed: np.ndarray, speck: float, reach: int) -> np.ndarray:
+    """The labelling without specks, pinholes (below `speck` pixels) and pop-ups.
+
+    A pop-up is a piece born beyond the pop-up `reach` (core.topology) of the previous
+    frame; it is removed if it is at most POPUP_LIMIT times the speck size.
+    """
+    return remove_popups(despeckle(labels, fixed, speck), fixed, reach, POPUP_LIMIT * speck)

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 
 import numpy as np
@@ -128,3 +130,22 @@ def histogram(
         index=remap[idx].astype(np.int32),
         membership=u,
     )
+
+
+def histograms(
+    shapes: Sequence[tuple[np.ndarray, np.ndarray]],
+    clusters: int,
+    fuzziness: float,
+    neighbours: int,
+    seed: int,
+) -> list[Histogram]:
+    """The histograms of several (points, weights) shapes, built side by side.
+
+    They are independent and their k-d tree queries release the GIL, so two threads
+    take about the time of one.
+    """
+    with ThreadPoolExecutor(max_workers=2) as pool:
+        jobs = [
+            pool.submit(histogram, p, w, clusters, fuzziness, neighbours, seed) for p, w in shapes
+        ]
+        return [j.result() for j in jobs]

@@ -6,9 +6,11 @@ from collections.abc import Sequence
 
 import numpy as np
 
-# The largest canvas (pixels per frame times frames) the morph accepts. The frames and
-# the labelling take 5 bytes a voxel (the rest of the work runs on the coarser working
-# grid), so this keeps a morph near 1 GiB at most: 1920 x 1080 x 64 frames fits.
+# The largest working grid (working pixels per frame times frames) a morph accepts. The
+# cut and pacing take about 24 bytes a working voxel, so this keeps a morph near 1.5 GiB;
+# canvas frames are made one at a time from it, so the canvas itself has no cap.
+MAX_WORK_VOXELS = 64 * 1024 * 1024
+# The largest canvas of sdf_morph, which keeps the whole (T, H, W) stack at 5 bytes a voxel.
 MAX_VOXELS = 128 * 1024 * 1024
 MAX_SIDE = 8192
 
@@ -65,20 +67,35 @@ def as_alphas(frames: int | Sequence[float] | np.ndarray) -> np.ndarray:
     return alphas
 
 
-def check_pair(source: np.ndarray, target: np.ndarray, alphas: np.ndarray) -> None:
-    """Raise if the two masks cannot be morphed on one canvas within the memory budget."""
+def check_pair(source: np.ndarray, target: np.ndarray) -> None:
+    """Raise if the two masks are not on one canvas."""
     if source.shape != target.shape:
         raise ValueError(
             f"source and target must have the same shape, got {source.shape} "
             f"and {target.shape}: rasterize both onto one canvas"
         )
-    voxels = source.size * len(alphas)
+
+
+def check_canvas(shape: tuple[int, int], frames: int) -> None:
+    """Raise if a whole (frames, H, W) stack at canvas size is beyond the memory budget."""
+    voxels = shape[0] * shape[1] * frames
     if voxels > MAX_VOXELS:
-        h, w = source.shape
+        h, w = shape
         raise ValueError(
-            f"{w}x{h} pixels x {len(alphas)} frames = {voxels / 2**20:.0f} M voxels is more "
+            f"{w}x{h} pixels x {frames} frames = {voxels / 2**20:.0f} M voxels is more "
             f"than the {MAX_VOXELS // 2**20} M allowed (e.g. 1920x1080 x 64 frames): "
             f"use fewer frames or a smaller canvas"
+        )
+
+
+def check_work_grid(shape: tuple[int, int], factor: int, frames: int) -> None:
+    """Raise if the working grid (`shape` blocks of factor² pixels) x frames is too large."""
+    voxels = -(-shape[0] // factor) * -(-shape[1] // factor) * frames
+    if voxels > MAX_WORK_VOXELS:
+        raise ValueError(
+            f"the working grid of {voxels / 2**20:.0f} M voxels ({frames} frames) is more "
+            f"than the {MAX_WORK_VOXELS // 2**20} M allowed: use fewer frames or fewer clusters "
+            f"(the grid is about 6 pixels per cluster spacing)"
         )
 
 
@@ -107,3 +124,41 @@ def check_real(
         rng = lo if high is None else f"{lo} and <= {high:g}"
         raise ValueError(f"{name} must be {rng}, got {value!r}")
     return v
+
+
+def check_settings(
+    clusters: int,
+    fuzziness: float,
+    nor_weight: float,
+    smoothness: float,
+    blur: float,
+    min_feature: float,
+    neighbours: int,
+    seed: int,
+    pacing: str,
+    pacings: Sequence[str],
+) -> dict:
+    """The morph's numeric settings checked and converted (int/float); raises if one is bad."""
+    checked = {
+        "clusters": check_count(clusters, "clusters", 1),
+        "fuzziness": check_real(fuzziness, "fuzziness", 1.0, low_open=True),
+        "nor_weight": check_real(nor_weight, "nor_weight", 0.0),
+        "smoothness": check_real(smoothness, "smoothness", 0.0),
+        "blur": check_real(blur, "blur", 0.0),
+        "min_feature": check_real(min_feature, "min_feature", 0.0, 1.0),
+        "neighbours": check_count(neighbours, "neighbours", 1),
+        "seed": check_count(seed, "seed", 0),
+    }
+    if pacing not in pacings:
+        raise ValueError(f"pacing must be one of {', '.join(map(repr, pacings))}, got {pacing!r}")
+    return checked
+
+
+def check_clusters(clusters: int, source: np.ndarray, target: np.ndarray) -> None:
+    """Raise if there are more clusters than pixels in the smaller shape."""
+    fewest = min(int(source.sum()), int(target.sum()))
+    if clusters > fewest:
+        raise ValueError(
+            f"clusters={clusters} is more than the {fewest} pixels of the smaller "
+            f"shape: use at most {fewest} clusters or a larger canvas"
+        )

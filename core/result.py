@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Protocol
 
 import numpy as np
 
@@ -25,30 +26,57 @@ class Flows:
         return np.argwhere(self.matrix > 0)
 
 
+class FrameSource(Protocol):
+    """Frames made one at a time: len(), shape (H, W), frame(i) and blend(i)."""
+
+    shape: tuple[int, int]
+
+    def __len__(self) -> int: ...
+
+    def frame(self, i: int) -> np.ndarray: ...
+
+    def blend(self, i: int) -> np.ndarray: ...
+
+
+def _stack(
+    count: int, shape: tuple[int, int], make: Callable[[int], np.ndarray], dtype: type
+) -> np.ndarray:
+    """The (count, H, W) stack of make(0), make(1), ... filled in place (no list of frames)."""
+    out = np.empty((count, *shape), dtype)
+    for i in range(count):
+        out[i] = make(i)
+    return out
+
+
 class MorphResult:
     """A morph sequence and its intermediate stages, one entry per transition value.
 
-    frames: float32 (T, H, W) in [0, 1], the final dithered frames.
-    binary: bool (T, H, W), the denoised labelling (equal to frames >= 0.5).
+    frame(i): frame i, float32 (H, W) in [0, 1], made when asked for (and not kept):
+        write long or large sequences frame by frame with it.
+    frames: float32 (T, H, W) in [0, 1], the final dithered frames. Where the morph
+        makes frames on demand, the whole stack is built on first access and kept.
+    binary: bool (T, H, W), the denoised labelling (equal to frames >= 0.5), built on
+        first access like `frames`.
     blend: float32 (T, H, W), I_blend before the graph cut (made on first access).
     alphas: float64 (T,), the transition value of each frame (its area follows it).
     times: float64 (T,), how far along the flows each frame's clusters are (= alphas
         with pacing="linear").
-    flows: the EMD result. timings: seconds per stage.
+    flows: the EMD result. timings: seconds per stage. shape: (H, W) of a frame.
     """
 
     def __init__(
         self,
-        frames: np.ndarray,
-        binary: np.ndarray,
-        blend: np.ndarray | Callable[[], np.ndarray],
+        frames: np.ndarray | FrameSource,
+        binary: np.ndarray | None,
+        blend: np.ndarray | Callable[[], np.ndarray] | None,
         alphas: np.ndarray,
         flows: Flows | None = None,
         timings: dict[str, float] | None = None,
         times: np.ndarray | None = None,
     ) -> None:
-        self.frames = frames
-        self.binary = binary
+        self._source = None if isinstance(frames, np.ndarray) else frames
+        self._frames = frames if self._source is None else None
+        self._binary = binary
         self._blend = blend
         self.alphas = alphas
         self.flows = flows
@@ -56,9 +84,46 @@ class MorphResult:
         self.times = alphas if times is None else times
 
     @property
+    def shape(self) -> tuple[int, int]:
+        """(H, W) of every frame."""
+        return self._frames.shape[1:] if self._frames is not None else self._source.shape
+
+    def _index(self, i: int) -> int:
+        n = len(self)
+        if not -n <= i < n:
+            raise IndexError(f"frame {i} of a {n}-frame morph: use 0 to {n - 1}")
+        return i % n
+
+    def frame(self, i: int) -> np.ndarray:
+        """Frame i as float32 (H, W) in [0, 1] (inside where >= 0.5)."""
+        i = self._index(int(i))
+        if self._frames is not None:
+            return self._frames[i]
+        return self._source.frame(i)
+
+    @property
+    def frames(self) -> np.ndarray:
+        """Every frame, float32 (T, H, W); built on first access where made on demand."""
+        if self._frames is None:
+            self._frames = _stack(len(self), self.shape, self._source.frame, np.float32)
+        return self._frames
+
+    @property
+    def binary(self) -> np.ndarray:
+        """The labelling, bool (T, H, W) (= frames >= 0.5); built on first access."""
+        if self._binary is None:
+            if self._frames is not None:
+                self._binary = self._frames >= 0.5
+            else:
+                self._binary = _stack(len(self), self.shape, lambda i: self.frame(i) >= 0.5, bool)
+        return self._binary
+
+    @property
     def blend(self) -> np.ndarray:
         """I_blend at canvas resolution; computed once, when first asked for."""
-        if callable(self._blend):
+        if self._blend is None:
+            self._blend = _stack(len(self), self.shape, self._source.blend, np.float32)
+        elif callable(self._blend):
             self._blend = self._blend()
         return self._blend
 

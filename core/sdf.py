@@ -8,7 +8,7 @@ from collections.abc import Sequence
 import numpy as np
 from scipy import ndimage
 
-from .inputs import as_alphas, as_mask, check_pair
+from .inputs import as_alphas, as_mask, check_canvas, check_pair
 from .result import MorphResult
 
 
@@ -28,7 +28,8 @@ def sdf_morph(
     s = as_mask(source, "source")
     d = as_mask(target, "target")
     alphas = as_alphas(frames)
-    check_pair(s, d, alphas)
+    check_pair(s, d)
+    check_canvas(s.shape, len(alphas))
     ds, dd = signed_distance(s), signed_distance(d)
     h, w = s.shape
     blend = np.empty((len(alphas), h, w), np.float32)

@@ -2,12 +2,20 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
 from scipy import ndimage
 
 from .fcm import Histogram
+from .result import Flows
+
+# Flows of one cluster whose displacements differ by less than this many cluster
+# spacings move together (one branch); beyond it the cluster splits.
+BRANCH_RADIUS = 2.0
+# Width, in cluster spacings, over which the coherent displacement field is averaged.
+MOTION_SMOOTHING = 1.0
 
 
 @dataclass(frozen=True)
@@ -191,3 +199,80 @@ def blend_frame(
         parts_w.append(wt)
     img = np.bincount(np.concatenate(parts_i), np.concatenate(parts_w), minlength=h * w)
     return img.reshape(h, w).astype(np.float32)
+
+
+def both_ways(
+    flows: Flows,
+    source: tuple[np.ndarray, np.ndarray, Histogram],
+    target: tuple[np.ndarray, np.ndarray, Histogram],
+    coherent: bool,
+    work_spacing: float,
+    shape: tuple[int, int],
+) -> tuple[Deposits, Deposits]:
+    """The forward (source along the flows) and backward (target against them) deposits.
+
+    source, target: (points, coverage, histogram) of each shape on the working grid.
+    """
+    radius = BRANCH_RADIUS * work_spacing if coherent else 0.0
+    smooth = MOTION_SMOOTHING * work_spacing
+    (pts_s, wts_s, hist_s), (pts_d, wts_d, hist_d) = source, target
+    fwd = deposits(
+        pts_s,
+        wts_s,
+        hist_s,
+        branches(flows.matrix, hist_s.means, hist_d.means, radius),
+        coherent,
+        smooth,
+        shape,
+    )
+    bwd = deposits(
+        pts_d,
+        wts_d,
+        hist_d,
+        branches(flows.matrix.T, hist_d.means, hist_s.means, radius),
+        coherent,
+        smooth,
+        shape,
+    )
+    return fwd, bwd
+
+
+def ramp(alpha: float) -> float:
+    """How much of the full blend smoothing applies at alpha: 0 at the ends, 1 mid-way.
+
+    Linear near the ends, so the first and last steps away from the exact end shapes
+    are as small as the others.
+    """
+    return float(min(1.0, 4.0 * alpha * (1.0 - alpha)))
+
+
+def blend_volume(
+    forward: Deposits,
+    backward: Deposits,
+    times: np.ndarray,
+    ends: tuple[np.ndarray, np.ndarray],
+    sigma: float,
+    done: Callable[[float], None] = lambda fraction: None,
+) -> np.ndarray:
+    """I_blend at every transport time on the working grid, smoothed by sigma ramped over it.
+
+    ends: the coverage of the source and the target, the blend at times 0 and 1.
+    done: called with the fraction of the frames made after each frame.
+    """
+    cov_s, cov_d = ends
+    blend = np.empty((len(times), *cov_s.shape), np.float32)
+    for i, a in enumerate(times):
+        if a == 0.0:
+            blend[i] = cov_s
+        elif a == 1.0:
+            blend[i] = cov_d
+        else:
+            frame = blend_frame(forward, backward, float(a), cov_s.shape)
+            if sigma * ramp(float(a)) > 0:
+                # Three sigmas hold all but 0.3 % of the kernel, at 3/4 of the cost of four.
+                frame = ndimage.gaussian_filter(
+                    frame, sigma * ramp(float(a)), mode="constant", truncate=3.0
+                )
+            blend[i] = frame
+        done((i + 1) / len(times))
+    return blend

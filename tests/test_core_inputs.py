@@ -40,11 +40,25 @@ def test_bad_input_says_what_is_wrong(source, target, kwargs, error, words):
     assert words in str(info.value)
 
 
-def test_canvas_beyond_the_memory_budget_says_how_large_is_allowed():
-    big = np.zeros((4096, 4096), bool)
-    big[1000:3000, 1000:3000] = True
+def _square(n: int) -> np.ndarray:
+    m = np.zeros((n, n), bool)
+    m[n // 4 : 3 * n // 4, n // 4 : 3 * n // 4] = True
+    return m
+
+
+@pytest.mark.parametrize(
+    "run",
+    [
+        # core.morph's cap is on its working grid (the canvas has none) ...
+        lambda: core.morph(_square(1024), _square(1024), frames=20_000),
+        # ... sdf_morph's on its canvas stack.
+        lambda: core.sdf_morph(_square(4096), _square(4096), frames=48),
+    ],
+    ids=["morph-working-grid", "sdf-canvas"],
+)
+def test_beyond_the_memory_budget_says_how_large_is_allowed(run):
     with pytest.raises(ValueError) as info:
-        core.morph(big, big, frames=48)
+        run()
     message = str(info.value)
     assert "M voxels" in message and "allowed" in message and "fewer frames" in message
 

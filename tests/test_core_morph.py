@@ -2,9 +2,10 @@
 
 import numpy as np
 import pytest
+from scipy import ndimage
 
 import core
-from core import denoise, dither
+from core import denoise
 from tools import metrics as q
 from tools.samples import annulus, disk, holed_disk, pairs
 
@@ -107,14 +108,44 @@ def test_same_input_and_seed_give_bit_identical_output(ring):
     assert not np.array_equal(m.blend, other.blend)
 
 
-def test_dithering_softens_only_boundary_pixels(ring):
+def test_dithering_softens_edge_pixels_and_never_moves_an_edge(ring):
     s, d, m = ring
-    soft = (m.frames > 0) & (m.frames < 1)
-    assert soft.any()
-    assert not (soft & ~dither.boundary(m.binary)).any()
     hard = _morph(s, d, dither=False)
     assert set(np.unique(hard.frames)) <= {0.0, 1.0}
-    assert np.array_equal(hard.frames.astype(bool), hard.binary)
+    # Read at 0.5, the dithered frames are exactly the undithered ones.
+    assert np.array_equal(m.frames >= 0.5, hard.frames == 1.0)
+    soft = (m.frames > 0) & (m.frames < 1)
+    assert soft.sum() > 4 * FRAMES  # every inner frame has soft edges
+    assert len(np.unique(m.frames[soft])) > 20  # graded by the blend, not one grey
+    # Every soft pixel is a 4-neighbour of a pixel with the other label.
+    inside = m.frames >= 0.5
+    for t in range(FRAMES):
+        to_out = ndimage.distance_transform_edt(inside[t])
+        to_in = ndimage.distance_transform_edt(~inside[t])
+        assert (np.where(inside[t], to_out, to_in)[soft[t]] == 1).all()
+
+
+def test_frames_are_made_one_at_a_time_and_match_the_stack(ring):
+    s, d, m = ring
+    fresh = _morph(s, d)
+    one = [fresh.frame(i) for i in range(FRAMES)]
+    assert all(f.dtype == np.float32 and f.shape == (N, N) for f in one)
+    assert fresh.shape == (N, N) and len(fresh) == FRAMES
+    assert np.array_equal(np.stack(one), m.frames)
+    assert np.array_equal(fresh.frame(-1), d.astype(np.float32))
+    assert np.array_equal(fresh.binary, m.binary)  # built frame by frame too
+    with pytest.raises(IndexError, match="0 to 15"):
+        fresh.frame(FRAMES)
+
+
+def test_a_4k_canvas_has_no_voxel_cap():
+    s, d = pairs()["A-B"].masks((2160, 3840))
+    m = core.morph(s, d, 72)
+    mid = m.frame(36)
+    assert mid.shape == (2160, 3840) and mid.dtype == np.float32
+    lin = 0.5 * (s.sum() + d.sum())
+    assert abs((mid >= 0.5).sum() - lin) < 0.05 * lin
+    assert np.array_equal(m.frame(0), s.astype(np.float32))
 
 
 def test_alpha_values_can_be_given_for_easing(ring):

@@ -41,10 +41,18 @@ def test_better_than_sdf_on_pop_ups_empty_frames_and_area(measured):
     assert emm["area_error"] <= max(sdf["area_error"], q.BOUNDS["area_error"])
 
 
-def test_rigid_motion_pairs_are_judged():
-    # The rigid-motion bound only means something if the set has rigid pairs.
-    assert sum(p.ideal is not None for p in PAIRS.values()) >= 2
-    assert len(PAIRS) >= 14
+def test_rigid_motion_pairs_are_judged_against_their_ideal_motion(measured):
+    name, emm, sdf = measured
+    pair = PAIRS[name]
+    if pair.ideal is None:
+        assert emm["rigid_iou"] is None and sdf["rigid_iou"] is None
+        return
+    # The ideal motion starts and ends at the pair's own shapes ...
+    s, d = pair.masks(SIZE)
+    assert q.iou(pair.ideal(SIZE, 0.0), s) == 1.0 and q.iou(pair.ideal(SIZE, 1.0), d) == 1.0
+    # ... and the bound tells motion from blending: sdf_morph, which shrinks a disk in
+    # place while the other grows, breaks it where EMM, which moves the disk, holds it.
+    assert emm["rigid_iou"] >= q.BOUNDS["rigid_iou"] > sdf["rigid_iou"]
 
 
 def test_the_distant_split_cannot_meet_the_perimeter_bound_once_torn():

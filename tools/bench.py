@@ -16,7 +16,7 @@ import tempfile
 import time
 from pathlib import Path
 
-STAGES = ("fcm", "flows", "transport", "pacing", "denoise", "dither")
+STAGES = ("fcm", "flows", "transport", "pacing", "denoise", "frames")
 SIZES = ((256, 24), (512, 24), (1024, 48))
 SHAPES = ("Hi-OK", "disk-split", "disk-annulus")
 # The targets of the core engine issue, checked and printed with each run.
@@ -54,10 +54,15 @@ def _case(size: int, frames: int, shape: str, queue: mp.Queue) -> None:
     again_total, m = _timed(lambda: core.morph(source, target, frames))
     total = min(first_total, again_total)
     sdf = min(_timed(lambda: core.sdf_morph(source, target, frames))[0] for _ in range(2))
+    t0 = time.perf_counter()
+    for i in range(len(m)):
+        m.frame(i)
+    m.timings["frames"] = time.perf_counter() - t0
+    total += m.timings["frames"]
     with tempfile.TemporaryDirectory() as tmp:
         t0 = time.perf_counter()
-        for i, frame in enumerate(m.frames):
-            save_png(Path(tmp) / f"frame_{i + 1:04d}.png", frame)
+        for i in range(len(m)):
+            save_png(Path(tmp) / f"frame_{i + 1:04d}.png", m.frame(i))
         png = time.perf_counter() - t0
     queue.put(
         {
