@@ -15,11 +15,12 @@ import argparse
 import re
 import sys
 import time
+from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
 
-from .imaging import contact_sheet, require_pillow, save_png, to_uint8
+from .imaging import contact_sheet, pick_columns, require_pillow, save_png, to_uint8
 from .pipeline import PACINGS
 
 
@@ -65,12 +66,18 @@ def frame_name(index: int, count: int) -> str:
 _FRAME_FILE = re.compile(r"frame_\d{4,}\.png")
 
 
-def write_frames(frames: np.ndarray, out: Path, rgba: bool = False) -> list[Path]:
-    """Write every frame as 8-bit grey PNG (or white RGBA with alpha = coverage)."""
+def write_frames(
+    frame: Callable[[int], np.ndarray], count: int, out: Path, rgba: bool = False
+) -> list[Path]:
+    """Write frame(0) .. frame(count - 1) as 8-bit grey PNG (or white RGBA, alpha = coverage).
+
+    Each frame is made, written and dropped in turn (MorphResult.frame), so memory does
+    not grow with the number of frames.
+    """
     out.mkdir(parents=True, exist_ok=True)
-    paths = [out / frame_name(i + 1, len(frames)) for i in range(len(frames))]
-    for path, frame in zip(paths, frames, strict=True):
-        grey = to_uint8(frame)
+    paths = [out / frame_name(i + 1, count) for i in range(count)]
+    for i, path in enumerate(paths):
+        grey = to_uint8(frame(i))
         if rgba:
             grey = np.dstack([np.full_like(grey, 255)] * 3 + [grey])
         save_png(path, grey)
@@ -169,18 +176,22 @@ def run(args: argparse.Namespace) -> str:
     seconds = time.perf_counter() - t0
     out = Path(args.out)
     try:
-        write_frames(result.frames, out, args.rgba)
+        write_frames(result.frame, len(result), out, args.rgba)
         if args.sheet:
-            labels = [f"a={a:.2f}" for a in result.alphas]
+            # Only the frames on the sheet are made again, not the whole stack.
+            picked = pick_columns(len(result), 8)
             sheet = contact_sheet(
-                [result.frames], ["SDF" if args.sdf else "EMM"], column_labels=labels
+                [np.stack([result.frame(i) for i in picked])],
+                ["SDF" if args.sdf else "EMM"],
+                columns=len(picked),
+                column_labels=[f"a={result.alphas[i]:.2f}" for i in picked],
             )
             Path(args.sheet).parent.mkdir(parents=True, exist_ok=True)
             save_png(args.sheet, sheet)
     except OSError as err:
         raise CliError(f"cannot write the frames: {err}") from None
     h, w = src.shape
-    return f"wrote {len(result.frames)} frames ({w}x{h}) to {out} in {seconds:.2f} s"
+    return f"wrote {len(result)} frames ({w}x{h}) to {out} in {seconds:.2f} s"
 
 
 def main(argv: list[str] | None = None) -> int:

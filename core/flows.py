@@ -47,10 +47,36 @@ def emd_flows(
     nor_weight: float,
     length: float,
 ) -> Flows:
-    """Solve the exact EMD with cost t_jk = d_jk^2 + nor_weight * d_jk^NOR^2 (eq. 5).
+    r"""Solve the exact EMD between two floating-bin histograms with the cost of eq. (5).
 
-    Lengths are divided by `length` (the canvas's long side), so the weight means
-    the same at every resolution.
+    .. math::
+        f^* = \arg\min_{f \ge 0} \sum_{j,k} f_{jk} t_{jk}
+        \quad \text{s.t.} \quad \sum_k f_{jk} = a_j, \quad \sum_j f_{jk} = b_k
+
+    .. math::
+        t_{jk} = \frac{d_{jk}^2 + \lambda_{NOR} (d^{NOR}_{jk})^2}{L^2}
+
+    where :math:`d_{jk} = \lVert \mu^S_j - \mu^D_k \rVert` is the distance between the
+    cluster means, :math:`d^{NOR}_{jk}` the length of the segment between them that lies in
+    the NOR region (`nor_lengths`, sampled at NOR_SAMPLES points), :math:`\lambda_{NOR}`
+    = `nor_weight` and L = `length`, the canvas's long side, so that the weight means the
+    same at every resolution. Squared lengths make long moves dear (mass moves to its
+    nearest counterpart); the NOR term makes moves across enclosed empty space dear, so
+    that mass goes round a counter instead of jumping it. Solved by the network simplex
+    of `ot.emd` (exact, no regularisation).
+
+    Parameters
+    ----------
+    source_means, target_means: (Ns, 2), (Nt, 2) cluster means mu (y, x).
+    source_weights, target_weights: (Ns,), (Nt,) cluster masses; normalised to a, b.
+    nor: bool mask of the NOR region on the same grid (None or empty: no NOR term).
+    nor_weight: lambda_NOR >= 0.
+    length: the length unit L (pixels of the same grid).
+
+    Returns
+    -------
+    Flows: the optimal flows f* (Ns, Nt) (entries below 1e-12 set to 0), the costs t and
+    the inputs.
     """
     d2 = ((source_means[:, None, :] - target_means[None, :, :]) ** 2).sum(-1) / length**2
     cost = d2

@@ -163,3 +163,21 @@ def test_pacing_is_passed_to_the_morph(tmp_path, pngs):
 def test_bad_arguments_exit_2(tmp_path, pngs):
     r = cli(*pngs)  # no -o
     assert r.returncode == 2 and "Traceback" not in r.stderr and "-o" in r.stderr
+
+
+def test_frames_are_written_as_they_are_made(tmp_path, pngs, shapes, monkeypatch):
+    import core
+    from core import cli as core_cli
+    from core.imaging import to_uint8
+
+    def no_stack(self):
+        raise AssertionError("the command line built the whole stack of frames")
+
+    # In-process, so that building the (T, H, W) stack would fail the run.
+    monkeypatch.setattr(core.MorphResult, "frames", property(no_stack))
+    code = core_cli.main([*map(str, pngs), "-o", str(tmp_path / "o"), "--frames", "7"])
+    assert code == 0
+    written = [read(p) for p in sorted((tmp_path / "o").glob("frame_*.png"))]
+    m = core.morph(*shapes, 7)
+    assert len(written) == 7
+    assert all(np.array_equal(w, to_uint8(m.frame(i))) for i, w in enumerate(written))
