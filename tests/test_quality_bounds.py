@@ -44,6 +44,23 @@ def test_better_than_sdf_on_pop_ups_empty_frames_and_area(measured):
     assert emm["area_error"] <= max(sdf["area_error"], q.BOUNDS["area_error"])
 
 
+def test_rigid_motion_pairs_are_judged_against_their_ideal_motion(measured):
+    name, emm, sdf = measured
+    pair = PAIRS[name]
+    if pair.ideal is None:
+        assert emm["rigid_iou"] is None and sdf["rigid_iou"] is None
+        return
+    # The ideal motion starts and ends at the pair's own shapes (where it holds all) ...
+    s, d = pair.masks(SIZE)
+    if not pair.partial:
+        assert q.iou(pair.ideal(SIZE, 0.0), s) == 1.0 and q.iou(pair.ideal(SIZE, 1.0), d) > 0.95
+    # ... and the bound tells motion from blending where the ideal moves: sdf_morph, which
+    # shrinks a shape in place while the other grows, breaks it where EMM holds it.
+    assert emm["rigid_iou"] >= pair.rigid_bound
+    if not pair.partial:
+        assert sdf["rigid_iou"] < pair.rigid_bound
+
+
 def test_the_distant_split_cannot_meet_the_perimeter_bound_once_torn():
     # Why its perimeter is a known miss: every frame of ours in two pieces has pieces
     # whose areas alone need more edge than the bound allows (isoperimetric inequality).
