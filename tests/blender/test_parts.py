@@ -18,8 +18,9 @@ out = {}
 new_file()
 RES = 256
 
-def plan(obj):
-    # A small square inside the object's box keeps the canvas the object's own.
+def plan(obj, as_target=False):
+    # A small square inside the object's box keeps the canvas the object's own; as the
+    # source of a plan it lies in a plane in front of the object's, parallel to it.
     ref = bpy.data.objects.get("Ref")
     if ref is None:
         me = bpy.data.meshes.new("Ref")
@@ -27,13 +28,15 @@ def plan(obj):
         ref = bpy.data.objects.new("Ref", me)
         bpy.context.scene.collection.objects.link(ref)
     bpy.context.view_layer.update()
-    ref.location = obj.matrix_world.translation + Vector((0.05, 0.05, 0))
+    ref.location = obj.matrix_world.translation + Vector((0.05, 0.05, 0.5 * as_target))
     s = Settings.from_pg(settings(resolution=RES, clusters=8))
+    if as_target:
+        return transition.plan(bpy.context, ref, obj, s)
     return transition.plan(bpy.context, obj, ref, s)
 
-def labelled(obj):
-    p = plan(obj)
-    mask = p.job.source
+def labelled(obj, as_target=False):
+    p = plan(obj, as_target)
+    mask = p.job.target if as_target else p.job.source
     lab = parts.part_labels(obj, bpy.context.evaluated_depsgraph_get(), p.canvas, mask)
     return lab, mask, p.canvas
 
@@ -88,8 +91,12 @@ def prefixes(obj, lab, canvas):
 
 out["v12"]["prefix"] = prefixes(word, lab, canvas)
 
-lab, mask, _ = labelled(text("Spaced", "A B"))
+spaced = text("Spaced", "A B")
+lab, mask, _ = labelled(spaced)
 out["a_b"] = found(lab, mask)
+# The target of a bake is seen in the source's plane (here in front of it): the same parts.
+lab, mask, _ = labelled(spaced, as_target=True)
+out["a_b_target"] = found(lab, mask)
 
 # Squeezed letters overlap; every pixel of the mask still has exactly one part.
 squeezed = text("Squeezed", "AVAWAY")
@@ -294,10 +301,13 @@ def test_text_one_part_per_character_in_reading_order(found):
 
 
 def test_text_spaces_have_no_part(found):
-    f = found["a_b"]
-    _agrees(f)
-    assert len(f["ids"]) == 2
-    assert f["x"][0] < f["x"][1]
+    for f in (found["a_b"], found["a_b_target"]):
+        _agrees(f)
+        assert len(f["ids"]) == 2
+        assert f["x"][0] < f["x"][1]
+    # (Another canvas: the pixel grid may fall a fraction of a pixel apart.)
+    for a, b in zip(found["a_b_target"]["sizes"], found["a_b"]["sizes"], strict=True):
+        assert abs(a - b) < 0.03 * b
 
 
 def test_overlapping_letters_label_every_pixel(found):
