@@ -88,8 +88,6 @@ def _evaluated_copy(
     tmp = None
     try:
         if mark is not None:
-            # Mark before the copy is first evaluated: adding slots to evaluated data
-            # does not re-evaluate it.
             mark(data)
         # The object's copy keeps its modifiers, parent and constraints, so it evaluates
         # to the same geometry and place; it is visible even where `obj` is hidden.
@@ -108,7 +106,11 @@ def _evaluated_copy(
 
 
 def _give_slots(curve: bpy.types.Curve, count: int) -> None:
-    """Exactly `count` empty material slots (a material index is clamped to the slots)."""
+    """Exactly `count` empty material slots, given before any index is set.
+
+    Blender clamps material indices to the slots there are: a spline's when it is set,
+    a character's when the text is evaluated.
+    """
     curve.materials.clear()
     for _ in range(count):
         curve.materials.append(None)
