@@ -155,7 +155,7 @@ def morph(
     s = as_mask(source, "source")
     d = as_mask(target, "target")
     alphas = as_alphas(frames)
-    check_pair(s, d, alphas)
+    check_pair(s, d)
     stagger = check_real(stagger, "stagger", 0.0, 1.0)
     if stagger >= 1.0:
         raise ValueError(f"stagger must be below 1 (each group needs some time), got {stagger}")
@@ -233,29 +233,45 @@ def _compose(s, d, labels_s, labels_d, groups, alphas, stagger, options, progres
     if progress is not None and progress(1.0) is False:
         raise CancelledError("the morph was cancelled")
 
-    def render(i: int, blend: bool = False) -> np.ndarray:
-        out = np.zeros(s.shape, np.float32)
-        for gm in morphs:
-            image, origin = (gm.blend_of if blend else gm.frame_of)(i)
-            _paste(out, image, origin)
-        return out
-
-    frames = np.stack([render(i) for i in range(len(alphas))])
-    for i, a in enumerate(alphas):
-        if a == 0.0:
-            frames[i] = s
-        elif a == 1.0:
-            frames[i] = d
     result = MorphResult(
-        frames=frames,
-        binary=frames >= 0.5,
-        blend=lambda: np.stack([render(i, True) for i in range(len(alphas))]),
+        frames=_Composite(morphs, s, d, alphas),
+        binary=None,
+        blend=None,
         alphas=alphas,
         flows=_joined_flows(morphs, weights),
         timings={},
     )
     result.groups = [(g.source, g.target) for g in groups]
     return result
+
+
+class _Composite:
+    """The title's frames made one at a time: every group's frame laid over the canvas."""
+
+    def __init__(self, morphs: list[_GroupMorph], s: np.ndarray, d: np.ndarray, alphas):
+        self.morphs, self.s, self.d, self.alphas = morphs, s, d, alphas
+        self.shape = s.shape
+
+    def __len__(self) -> int:
+        return len(self.alphas)
+
+    def _render(self, i: int, blend: bool) -> np.ndarray:
+        # The ends are the inputs exactly.
+        if self.alphas[i] == 0.0:
+            return self.s.astype(np.float32)
+        if self.alphas[i] == 1.0:
+            return self.d.astype(np.float32)
+        out = np.zeros(self.shape, np.float32)
+        for gm in self.morphs:
+            image, origin = (gm.blend_of if blend else gm.frame_of)(i)
+            _paste(out, image, origin)
+        return out
+
+    def frame(self, i: int) -> np.ndarray:
+        return self._render(i, False)
+
+    def blend(self, i: int) -> np.ndarray:
+        return self._render(i, True)
 
 
 def _morph_group(

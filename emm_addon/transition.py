@@ -16,7 +16,7 @@ from pathlib import Path
 import bpy
 import numpy as np
 
-from . import compat, easing, folders, geometry, raster, visibility
+from . import compat, easing, folders, geometry, parts, raster, visibility
 from .plane import COLLECTION_PREFIX, texture_node
 from .props import SHAPE_TYPES
 from .runner import MorphJob
@@ -318,13 +318,20 @@ def plan(context, src, tgt, settings: Settings, name: str | None = None, plane=N
         name = transition_name(src, tgt, settings)
     folder, folder_path, warning = frames_folder(settings, name)
     folders.check_final(folder)
+    # One part per character (text), spline island (curve) or piece (mesh), so that the
+    # morph pairs letters and moves each on its own (core.morph's Letters correspondence).
+    graph = _depsgraph(context)
+    letters = {
+        "source_parts": parts.part_labels(src, graph, canvas, mask_s),
+        "target_parts": parts.part_labels(tgt, graph, canvas, mask_t),
+    }
     job = MorphJob(
         source=mask_s,
         target=mask_t,
         alphas=alphas,
         colors=colors,
         folder=folder,
-        morph_options=settings.morph_options(),
+        morph_options={**settings.morph_options(), **letters},
     )
     return Plan(
         source=src,
