@@ -14,11 +14,11 @@ from dataclasses import replace
 
 import bpy
 
+from . import options, sequencer, transition
 from . import plane as result_plane
-from . import sequencer, transition
 from .operators import user_error
 from .runner import MorphTask
-from .settings import PACING_HELP, PACINGS, Settings, pacing_id
+from .settings import ROWS, Settings
 
 COMMAND = "emm"
 _handle = None
@@ -33,20 +33,7 @@ def _parser() -> argparse.ArgumentParser:
     bake = sub.add_parser("bake", help="morph one object into another, then save the file")
     bake.add_argument("--source", required=True, help="name of the object shown before")
     bake.add_argument("--target", required=True, help="name of the object shown after")
-    bake.add_argument("--start", type=int, help="first frame of the transition")
-    bake.add_argument("--length", type=int, help="frames in the transition")
-    bake.add_argument("--name", help="name of the transition (default Source_to_Target)")
-    bake.add_argument("--resolution", type=int, help="long side of the frames in pixels")
-    bake.add_argument("--clusters", type=int)
-    bake.add_argument("--nor-weight", type=float)
-    bake.add_argument("--smoothness", type=float)
-    bake.add_argument("--seed", type=int)
-    bake.add_argument("--pacing", choices=PACINGS, help=PACING_HELP)
-    bake.add_argument(
-        "--easing", choices=["LINEAR", "EASE_IN", "EASE_OUT", "EASE_IN_OUT", "BEZIER"]
-    )
-    bake.add_argument("--shader", choices=["PRINCIPLED", "EMISSION"])
-    bake.add_argument("--output", help="folder for the frames (default //emm/)")
+    options.add_flags(bake, ROWS, options.OBJECT)
     rebake = sub.add_parser("rebake", help="bake a result again with its stored settings")
     rebake.add_argument("--result", required=True, help="name of the result plane")
     for q in (bake, rebake):
@@ -56,23 +43,10 @@ def _parser() -> argparse.ArgumentParser:
 
 
 def _bake_settings(args) -> Settings:
-    s = Settings.from_pg(bpy.context.scene.emm_settings)
-    over = {
-        "start": args.start,
-        "length": args.length,
-        "name": args.name,
-        "resolution": args.resolution,
-        "clusters": args.clusters,
-        "nor_weight": args.nor_weight,
-        "smoothness": args.smoothness,
-        "seed": args.seed,
-        "pacing": pacing_id(args.pacing) if args.pacing else None,
-        "easing": args.easing,
-        "shader": args.shader,
-        "output_dir": args.output,
-    }
-    s = replace(s, **{k: v for k, v in over.items() if v is not None})
-    if args.resolution is not None:
+    """The scene's settings with the flags given."""
+    given = options.given_flags(args, ROWS, options.OBJECT)
+    s = replace(Settings.from_pg(bpy.context.scene.emm_settings), **given)
+    if "resolution" in given:
         s = replace(s, resolution_mode="FIXED")
     return s
 

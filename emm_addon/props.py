@@ -1,4 +1,7 @@
-"""EMM_PG_settings: the bake settings, on the scene (next bake) and on each result (re-bake)."""
+"""EMM_PG_settings: the bake settings, on the scene (next bake) and on each result (re-bake).
+
+The settings themselves are made from the options table (options.py).
+"""
 
 from __future__ import annotations
 
@@ -13,8 +16,9 @@ from bpy.props import (
     StringProperty,
 )
 
+from . import options
 from .compat import path_options
-from .settings import DEFAULT_OUTPUT, Settings
+from .settings import ROWS
 
 SHAPE_TYPES = {"FONT", "CURVE", "MESH"}
 
@@ -23,98 +27,33 @@ def _is_shape(_self, obj: bpy.types.Object) -> bool:
     return obj.type in SHAPE_TYPES
 
 
-# The morph settings, shared by the object transition and the sequencer transition, with
-# the library's defaults (Settings takes them from core.morph).
-def easing_property() -> EnumProperty:
-    """The easing of the transition."""
-    return EnumProperty(
-        name="Easing",
-        default="LINEAR",
-        items=[
-            ("LINEAR", "Linear", "Constant speed"),
-            ("EASE_IN", "Ease In", "Start slowly"),
-            ("EASE_OUT", "Ease Out", "End slowly"),
-            ("EASE_IN_OUT", "Ease In-Out", "Start and end slowly"),
-            ("BEZIER", "Bezier", "A quick start and a long soft landing (CSS 'ease')"),
-        ],
-    )
+def blender_property(opt: options.Option, role: str):
+    """The bpy property of one row of the options table."""
+    kw = {"name": opt.label, "description": opt.help_for(role), "default": opt.default}
+    for key in ("min", "max", "soft_max"):
+        if getattr(opt, key) is not None:
+            kw[key] = getattr(opt, key)
+    if opt.kind == "int":
+        return IntProperty(**kw)
+    if opt.kind == "float":
+        return FloatProperty(**kw)
+    if opt.kind == "bool":
+        return BoolProperty(**kw)
+    if opt.kind == "enum":
+        return EnumProperty(items=list(opt.items), **kw)
+    if opt.kind == "color":
+        return FloatVectorProperty(subtype="COLOR", size=3, min=0.0, max=1.0, **kw)
+    if opt.kind == "path":
+        return StringProperty(subtype="DIR_PATH", options=path_options(), **kw)
+    return StringProperty(**kw)
 
 
-def clusters_property() -> IntProperty:
-    """N_c, fuzzy clusters per shape."""
-    return IntProperty(
-        name="Clusters",
-        default=Settings.clusters,
-        min=1,
-        max=5000,
-        description="Fuzzy clusters per shape: more follow finer detail",
-    )
-
-
-def nor_weight_property() -> FloatProperty:
-    """lambda_NOR."""
-    return FloatProperty(
-        name="Outside Cost",
-        default=Settings.nor_weight,
-        min=0.0,
-        soft_max=100.0,
-        description="Cost of flows crossing space the two titles enclose (lambda_NOR)",
-    )
-
-
-def smoothness_property() -> FloatProperty:
-    """The graph cut's Potts weight."""
-    return FloatProperty(
-        name="Smoothness",
-        default=Settings.smoothness,
-        min=0.0,
-        soft_max=2.0,
-        description="Graph-cut smoothness: higher removes more pixel noise",
-    )
-
-
-def dither_property() -> BoolProperty:
-    """Soft edges."""
-    return BoolProperty(
-        name="Soft Edges",
-        default=Settings.dither,
-        description="Anti-alias the boundary with the blend (dithering)",
-    )
-
-
-def seed_property() -> IntProperty:
-    """The clustering's seed."""
-    return IntProperty(
-        name="Seed", default=Settings.seed, min=0, description="Fixes the clustering"
-    )
-
-
-def pacing_property() -> EnumProperty:
-    """How the frames are timed along the flows."""
-    return EnumProperty(
-        name="Pacing",
-        default=Settings.pacing,
-        items=[
-            (
-                "EVEN",
-                "Even",
-                "Even steps: the shape changes by about as much every frame (a letter's hole "
-                "opening does not jump)",
-            ),
-            ("LINEAR", "Linear", "Constant speed along the flows, as in the paper"),
-        ],
-    )
-
-
-def output_dir_property() -> StringProperty:
-    """Where the frame folders go."""
-    return StringProperty(
-        name="Folder",
-        default=DEFAULT_OUTPUT,
-        subtype="DIR_PATH",
-        options=path_options(),
-        description="Frames go to <folder>/<name>/ ('//': beside the .blend)",
-    )
+def add_options(cls: type, role: str) -> type:
+    """Give PropertyGroup `cls` one property per setting of transition `role` (before
+    it is registered)."""
+    for opt in options.for_role(ROWS, role):
+        cls.__annotations__[opt.name] = blender_property(opt, role)
+    return cls
 
 
 class EMM_PG_settings(bpy.types.PropertyGroup):
@@ -132,61 +71,6 @@ class EMM_PG_settings(bpy.types.PropertyGroup):
         poll=_is_shape,
         description="The object shown after the transition",
     )
-    name: StringProperty(
-        name="Name", default="", description="Name of the transition (empty: Source_to_Target)"
-    )
-    start: IntProperty(
-        name="Start",
-        default=1,
-        min=-1048574,
-        max=1048574,
-        description="First frame of the transition",
-    )
-    length: IntProperty(
-        name="Length", default=24, min=2, max=1000, description="Number of frames of the transition"
-    )
-    easing: easing_property()
-    resolution_mode: EnumProperty(
-        name="Resolution",
-        default="FIXED",
-        items=[
-            ("FIXED", "Fixed", "Long side of the frames in pixels"),
-            ("RENDER", "Render", "Long side of the scene's render resolution"),
-        ],
-    )
-    resolution: IntProperty(
-        name="Pixels",
-        default=1024,
-        min=16,
-        max=8192,
-        description="Long side of the frames in pixels",
-    )
-    clusters: clusters_property()
-    nor_weight: nor_weight_property()
-    smoothness: smoothness_property()
-    dither: dither_property()
-    seed: seed_property()
-    pacing: pacing_property()
-    use_object_colors: BoolProperty(
-        name="Object Colours",
-        default=True,
-        description="Take the colours from the source's and target's materials",
-    )
-    source_color: FloatVectorProperty(
-        name="From", subtype="COLOR", size=3, min=0.0, max=1.0, default=(1.0, 1.0, 1.0)
-    )
-    target_color: FloatVectorProperty(
-        name="To", subtype="COLOR", size=3, min=0.0, max=1.0, default=(1.0, 1.0, 1.0)
-    )
-    shader: EnumProperty(
-        name="Shading",
-        default="PRINCIPLED",
-        items=[
-            ("PRINCIPLED", "Principled", "Lit like the titles' own materials"),
-            ("EMISSION", "Flat", "Emits its colour, unaffected by lights"),
-        ],
-    )
-    output_dir: output_dir_property()
     # Set on results only.
     is_result: BoolProperty(default=False, options={"HIDDEN"})
     folder: StringProperty(
@@ -209,6 +93,7 @@ class EMM_PG_settings(bpy.types.PropertyGroup):
     title_hide_render: BoolProperty(default=False, options={"HIDDEN"})
 
 
+add_options(EMM_PG_settings, options.OBJECT)
 CLASSES = (EMM_PG_settings,)
 
 

@@ -23,40 +23,18 @@ from bpy.props import (
     StringProperty,
 )
 
-from . import checks, compat, crop, easing, folders, opacity, overlap, strips
+from . import checks, compat, crop, easing, folders, opacity, options, overlap, strips
 from .opacity import record_of as _record
 from .operators import NO_VALUE, _BakeModal, user_error
 from .pngio import frame_name
-from .props import (
-    clusters_property,
-    dither_property,
-    easing_property,
-    nor_weight_property,
-    output_dir_property,
-    pacing_property,
-    seed_property,
-    smoothness_property,
-)
+from .props import add_options
 from .runner import MorphJob, MorphTask
-from .settings import PACING_HELP, PACINGS, Settings, pacing_id
+from .settings import ROWS, STRIP_ROWS, Settings
 from .transition import InputError, frames_folder
+from .ui import draw_options
 
 MAX_CHANNEL = 128
 MAX_NAME = 61  # bytes of a strip name (a char[64] that starts with a 2-letter code)
-# Settings copied from the scene (next morph) to the result strip (re-bake).
-SETTING_NAMES = (
-    "length",
-    "easing",
-    "clusters",
-    "nor_weight",
-    "smoothness",
-    "dither",
-    "seed",
-    "pacing",
-    "output_dir",
-)
-# Those of them that core.morph takes (through Settings.morph_options).
-MORPH_NAMES = ("clusters", "nor_weight", "smoothness", "dither", "seed", "pacing")
 
 
 class EMM_PG_hidden(bpy.types.PropertyGroup):
@@ -73,22 +51,6 @@ class EMM_PG_hidden(bpy.types.PropertyGroup):
 class EMM_PG_sequencer(bpy.types.PropertyGroup):
     """Settings of one sequencer morph: on the scene (next morph) and on each result strip."""
 
-    length: IntProperty(
-        name="Length",
-        default=24,
-        min=overlap.MIN_LENGTH,
-        max=overlap.MAX_LENGTH,
-        description="Frames of the transition when the strips only touch (an overlap decides "
-        "its own length)",
-    )
-    easing: easing_property()
-    clusters: clusters_property()
-    nor_weight: nor_weight_property()
-    smoothness: smoothness_property()
-    dither: dither_property()
-    seed: seed_property()
-    pacing: pacing_property()
-    output_dir: output_dir_property()
     # Set on results only.
     is_result: BoolProperty(default=False, options={"HIDDEN"})
     first: StringProperty(name="From", default="", description="The strip shown before")
@@ -102,6 +64,9 @@ class EMM_PG_sequencer(bpy.types.PropertyGroup):
     uid: StringProperty(default="", options={"HIDDEN"})
     # Set on input strips: the morphs that hide them.
     hidden: CollectionProperty(type=EMM_PG_hidden, options={"HIDDEN"})
+
+
+add_options(EMM_PG_sequencer, options.STRIP)
 
 
 @dataclass
@@ -134,7 +99,7 @@ class Plan:
 
 
 def _values(pg) -> dict:
-    return {k: getattr(pg, k) for k in SETTING_NAMES}
+    return {o.name: getattr(pg, o.name) for o in STRIP_ROWS}
 
 
 def _strip(scene, name: str, role: str):
@@ -269,7 +234,7 @@ def plan(context, first, second, values: dict, name: str = "", result=None) -> P
         name = unique_name(scene, f"{first.name}_to_{second.name}")
     folder, folder_path, warning = frames_folder(Settings(output_dir=values["output_dir"]), name)
     folders.check_final(folder)
-    options = Settings(**{k: values[k] for k in MORPH_NAMES}).morph_options()
+    morph_options = {o.name: values[o.name] for o in ROWS if o.core}
     box = crop.frame_box(a.mask, b.mask)
     job = MorphJob(
         source=box.take(a.mask),
@@ -277,7 +242,7 @@ def plan(context, first, second, values: dict, name: str = "", result=None) -> P
         alphas=alphas,
         colors=colors.astype(np.float64),
         folder=folder,
-        morph_options=options,
+        morph_options=morph_options,
     )
     return Plan(
         scene=scene,
@@ -588,17 +553,7 @@ def render_size(scene) -> tuple[int, int]:
 
 def draw_settings(layout, pg) -> None:
     """The settings of an EMM_PG_sequencer."""
-    col = layout.column(align=True)
-    col.prop(pg, "length")
-    col.prop(pg, "easing")
-    col = layout.column(align=True)
-    col.prop(pg, "clusters")
-    col.prop(pg, "nor_weight")
-    col.prop(pg, "smoothness")
-    col.prop(pg, "dither")
-    col.prop(pg, "pacing")
-    col.prop(pg, "seed")
-    layout.prop(pg, "output_dir")
+    draw_options(layout, pg, options.STRIP)
 
 
 class EMM_PT_sequencer(bpy.types.Panel):
@@ -687,18 +642,11 @@ def add_cli_parser(sub) -> None:
     p = sub.add_parser("sequencer", help="morph one sequencer strip into another, then save")
     p.add_argument("--first", help="strip shown before (default: the selection)")
     p.add_argument("--second", help="strip shown after (default: the selection)")
-    p.add_argument("--length", type=int, help="frames of the transition when the strips touch")
     p.add_argument("--name", help="name of the morph strip (default First_to_Second)")
     p.add_argument(
         "--rebake", metavar="STRIP", help="bake this morph strip again (with the options given)"
     )
-    p.add_argument("--clusters", type=int)
-    p.add_argument("--nor-weight", type=float)
-    p.add_argument("--smoothness", type=float)
-    p.add_argument("--seed", type=int)
-    p.add_argument("--pacing", choices=PACINGS, help=PACING_HELP)
-    p.add_argument("--easing", choices=list(easing.EASINGS))
-    p.add_argument("--output", help="folder for the frames (default //emm/)")
+    options.add_flags(p, ROWS, options.STRIP)
     p.add_argument("--no-save", action="store_true", help="do not save the .blend after")
 
 
@@ -706,17 +654,7 @@ def run_cli(args, progress=None) -> None:
     """Run ``-c emm sequencer ...`` (parsed `args`); errors propagate to the command."""
     context = bpy.context
     scene = compat.sequencer_scene(context)
-    over = {
-        "length": args.length,
-        "clusters": args.clusters,
-        "nor_weight": args.nor_weight,
-        "smoothness": args.smoothness,
-        "seed": args.seed,
-        "pacing": pacing_id(args.pacing) if args.pacing else None,
-        "easing": args.easing,
-        "output_dir": args.output,
-    }
-    over = {k: v for k, v in over.items() if v is not None}
+    over = options.given_flags(args, ROWS, options.STRIP)
     if args.rebake:
         plan_ = plan_rebake(context, result_of(context, args.rebake), over)
     else:

@@ -4,39 +4,30 @@ from __future__ import annotations
 
 import bpy
 
-from . import checks
+from . import checks, options
+from .settings import ROWS
+
+
+def draw_options(layout, pg, role: str, skip: tuple[str, ...] = ()) -> None:
+    """Draw the settings of transition `role` from the options table, a column per group."""
+    group, col = None, layout
+    for opt in options.for_role(ROWS, role):
+        if opt.group in skip:
+            continue
+        if opt.shown_if is not None and getattr(pg, opt.shown_if[0]) != opt.shown_if[1]:
+            continue
+        if opt.group != group:
+            group, col = opt.group, layout.column(align=True)
+        col.prop(pg, opt.name)
 
 
 def draw_settings(layout, pg, with_objects: bool) -> None:
     """Draw the settings of an EMM_PG_settings (shared by the new-bake and the result panels)."""
-    col = layout.column(align=True)
     if with_objects:
+        col = layout.column(align=True)
         col.prop(pg, "source")
         col.prop(pg, "target")
-        col.prop(pg, "name")
-    col = layout.column(align=True)
-    col.prop(pg, "start")
-    col.prop(pg, "length")
-    col.prop(pg, "easing")
-    col = layout.column(align=True)
-    col.prop(pg, "resolution_mode")
-    if pg.resolution_mode == "FIXED":
-        col.prop(pg, "resolution")
-    col = layout.column(align=True)
-    col.prop(pg, "clusters")
-    col.prop(pg, "nor_weight")
-    col.prop(pg, "smoothness")
-    col.prop(pg, "dither")
-    col.prop(pg, "pacing")
-    col.prop(pg, "seed")
-    col = layout.column(align=True)
-    col.prop(pg, "shader")
-    col.prop(pg, "use_object_colors")
-    if not pg.use_object_colors:
-        row = col.row(align=True)
-        row.prop(pg, "source_color")
-        row.prop(pg, "target_color")
-    layout.prop(pg, "output_dir")
+    draw_options(layout, pg, options.OBJECT, skip=() if with_objects else ("inputs",))
 
 
 class EMM_PT_bake(bpy.types.Panel):

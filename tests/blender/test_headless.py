@@ -53,7 +53,7 @@ def test_command_handler(blender):
     assert r["bad_length"] == 1 and "length must be between 2 and 1000" in out
     assert r["usage"] == 2 and r["help"] == 0
     assert r["bad_pacing"] == 2 and "invalid choice: 'EVEN'" in blender.stderr
-    assert r["saved_result"] == [3, 8, 128, 60, "LINEAR"]
+    assert r["saved_result"] == [3, 8, 128, 60, "linear"]
     assert r["rebake"] == 0 and r["rebake_missing"] == 1
     assert r["files"] == 8
 

@@ -25,32 +25,32 @@ out["default"] = [pg.pacing, Settings.from_pg(pg).morph_options()["pacing"]]
 
 # The panel's value reaches the job that calls core.morph, in core's spelling.
 out["options"] = {}
-for pacing in ("LINEAR", "EVEN"):
+for pacing in ("linear", "even"):
     pg.pacing = pacing
     plan = transition.plan(bpy.context, a, b, Settings.from_pg(pg))
     out["options"][pacing] = plan.job.morph_options["pacing"]
 
 # Settings <-> property group, both ways.
-pg.pacing = "LINEAR"
+pg.pacing = "linear"
 s = Settings.from_pg(pg)
-replace(s, pacing="EVEN").to_pg(pg)
+replace(s, pacing="even").to_pg(pg)
 out["round_trip"] = [s.pacing, pg.pacing]
 
 # A bake stores its pacing on the result; a re-bake reads it back.
-pg.pacing = "LINEAR"
+pg.pacing = "linear"
 bpy.ops.emm.bake(source="Title1", target="Title2")
 plane = bpy.data.objects["Title1_to_Title2"]
 folder = tmp / "emm" / "Title1_to_Title2"
 linear = frames(folder)
 out["stored"] = [plane.emm.pacing, transition.plan_rebake(bpy.context, plane).job.morph_options]
-plane.emm.pacing = "EVEN"
+plane.emm.pacing = "even"
 out["rebake_even"] = sorted(bpy.ops.emm.rebake(result=plane.name))
 even = frames(folder)
 out["frames"] = {"count": len(even), "ends_equal": [linear[0] == even[0], linear[-1] == even[-1]],
                  "inner_differ": sum(x != y for x, y in zip(linear[1:-1], even[1:-1]))}
 
-# A result baked before pacing existed holds no value for it: it re-bakes with 'EVEN'.
-plane.emm.pacing = "LINEAR"
+# A result baked before pacing existed holds no value for it: it re-bakes with 'even'.
+plane.emm.pacing = "linear"
 out["stored_before"] = "pacing" in plane.emm.keys()
 plane.emm.property_unset("pacing")
 bpy.ops.wm.save_mainfile()
@@ -70,17 +70,17 @@ def pacing(blender_module):
 
 
 def test_default_is_even_as_in_the_library(pacing):
-    assert pacing["default"] == ["EVEN", "even"]
+    assert pacing["default"] == ["even", "even"]
 
 
 def test_the_chosen_pacing_is_passed_to_core(pacing):
-    assert pacing["options"] == {"LINEAR": "linear", "EVEN": "even"}
-    assert pacing["round_trip"] == ["LINEAR", "EVEN"]
+    assert pacing["options"] == {"linear": "linear", "even": "even"}
+    assert pacing["round_trip"] == ["linear", "even"]
 
 
 def test_result_keeps_its_pacing_and_rebakes_with_it(pacing):
     stored, options = pacing["stored"]
-    assert stored == "LINEAR" and options["pacing"] == "linear"
+    assert stored == "linear" and options["pacing"] == "linear"
     assert pacing["rebake_even"] == ["FINISHED"]
     # Same end frames; the re-timed frames in between are other images.
     frames = pacing["frames"]
@@ -91,6 +91,6 @@ def test_result_keeps_its_pacing_and_rebakes_with_it(pacing):
 def test_result_without_a_stored_pacing_rebakes_even(pacing):
     old = pacing["old"]
     assert pacing["stored_before"] is True  # so unsetting it did make an older result
-    assert old["stored"] is False and old["value"] == "EVEN"
+    assert old["stored"] is False and old["value"] == "even"
     assert old["plan"] == "even" and old["rebake"] == ["FINISHED"]
     assert old["frames_as_even"]

@@ -11,11 +11,11 @@ def state():
         "props": [hasattr(bpy.types.Scene, "emm_settings"), hasattr(bpy.types.Object, "emm")],
     }
 out = {"registered": state()}
-out["category"] = [bpy.types.EMM_PT_bake.bl_category, bpy.types.EMM_PT_bake.bl_space_type,
-                   bpy.types.EMM_PT_bake.bl_region_type]
-out["idnames"] = [bpy.types.EMM_OT_bake.bl_idname, bpy.types.EMM_OT_rebake.bl_idname,
-                  bpy.types.EMM_OT_remove.bl_idname]
-out["labels"] = [bpy.types.EMM_OT_bake.bl_label, bpy.types.EMM_OT_bake.__doc__ is not None]
+# Every operator the add-on registers can be called by its idname and has a tooltip.
+ops = [c for c in bpy.types.Operator.__subclasses__() if c.__module__.startswith("emm_src")]
+out["callable"] = {c.__name__: [hasattr(getattr(bpy.ops, c.bl_idname.split(".")[0]),
+                                        c.bl_idname.split(".")[1]),
+                                bool((c.__doc__ or "").strip())] for c in ops}
 from emm_src.emm_addon import cli
 out["cli_handle"] = cli._handle is not None
 mod.unregister()
@@ -37,8 +37,7 @@ def test_register_unregister(blender):
     assert r["registered"] == everything
     assert r["unregistered"] == {"ops": [False] * 3, "panels": [False] * 3, "props": [False] * 2}
     assert r["again"] == everything
-    assert r["category"] == ["Morph", "VIEW_3D", "UI"]
-    assert r["idnames"] == ["emm.bake", "emm.rebake", "emm.remove"]
-    assert r["labels"] == ["Bake Morph", True]
+    assert len(r["callable"]) >= 7  # the 3D viewport's three and the sequencer's four
+    assert all(ok == [True, True] for ok in r["callable"].values()), r["callable"]
     assert r["cli_handle"] and r["cli_after"]
     assert r["bake_again"] == ["FINISHED"]

@@ -847,8 +847,8 @@ def test_command_line_morph_then_a_plain_blender_renders_it(blender):
     assert r == {
         "rc": 0,
         "easing": ["LINEAR", "EASE_IN"],
-        "pacing": ["EVEN", "linear"],
-        "old_pacing": ["EVEN", "even"],
+        "pacing": ["even", "linear"],
+        "old_pacing": ["even", "even"],
         "files": 8,
     }
     assert "emm: saved" in blender.stdout

@@ -68,27 +68,55 @@ def test_panels_draw_real_settings(blender):
 
 
 DEFAULTS = """
+import numpy as np
 load_addon()
-import inspect
 from emm_src import core
-morph = inspect.signature(core.morph).parameters
-keys = ("clusters", "nor_weight", "smoothness", "dither", "seed", "pacing")
-out = {"core": {k: morph[k].default for k in keys}, "pacings": list(core.pipeline.PACINGS)}
-scene = bpy.context.scene
-for pg in ("emm_settings", "emm_sequencer"):
-    props = getattr(scene, pg).bl_rna.properties
-    out[pg] = {k: props[k].default for k in keys}
-    out[pg]["pacing_items"] = [i.identifier for i in props["pacing"].enum_items]
+from emm_src.emm_addon import cli, sequencer, transition
+from emm_src.emm_addon.runner import MorphTask
+from emm_src.emm_addon.settings import Settings
+new_file()
+a, b = text("A", "EMM"), text("B", "OK")
+pg = bpy.context.scene.emm_settings
+pg.resolution, pg.length = 96, 6  # only size and timing differ from a fresh scene
+out = {}
+# The panel's untouched settings make the frames the library makes with its defaults.
+plan = transition.plan(bpy.context, a, b, Settings.from_pg(pg))
+task = MorphTask(plan.job)
+task.run()
+task.abandon()
+library = core.morph(plan.job.source, plan.job.target, plan.job.alphas)
+out["object"] = bool(np.array_equal(task.result.frames, library.frames))
+# The sequencer's untouched settings hand core.morph the same keywords.
+values = sequencer._values(bpy.context.scene.emm_sequencer)
+out["strip"] = {k: values[k] == v for k, v in plan.job.morph_options.items()}
+# Every core option reaches the command line: flags flip each one away from its default.
+flipped = {"--clusters": "37", "--nor-weight": "3.5", "--smoothness": "0.75",
+           "--seed": "9", "--pacing": "linear"}
+args = ["bake", "--source", "A", "--target", "B", "--no-save", "--no-dither", "--resolution",
+        "96", "--length", "6"]
+for flag, value in flipped.items():
+    args += [flag, value]
+out["rc"] = cli.execute(args)
+r = bpy.data.objects["A_to_B"].emm
+out["cli"] = [r.clusters, round(r.nor_weight, 3), round(r.smoothness, 3), r.seed, r.pacing,
+              r.dither]
 emit(out)
 """
 
 
-def test_both_transitions_default_to_the_librarys_settings(blender):
-    r = blender(DEFAULTS, name="defaults")
-    for pg in ("emm_settings", "emm_sequencer"):
-        for key, value in r["core"].items():
-            if key == "pacing":  # core's 'even' is the enum item 'EVEN'
-                value = value.upper()
-            assert r[pg][key] == pytest.approx(value), (pg, key)
-        # Every pacing of the library, and no other, is offered.
-        assert r[pg]["pacing_items"] == [p.upper() for p in r["pacings"]]
+@pytest.fixture(scope="module")
+def defaults(blender_module):
+    """A bake with untouched settings next to core.morph's defaults, and every flag set."""
+    return blender_module(DEFAULTS, name="defaults")
+
+
+def test_default_settings_make_the_librarys_default_frames(defaults):
+    r = defaults
+    assert r["object"], "the panel's defaults give other frames than core.morph's"
+    assert r["strip"] and all(r["strip"].values()), r["strip"]
+
+
+def test_every_morph_option_has_a_command_line_flag(defaults):
+    r = defaults
+    assert r["rc"] == 0
+    assert r["cli"] == [37, 3.5, 0.75, 9, "linear", False]
