@@ -2,6 +2,10 @@
 
 A .blend copied to a render farm without its `emm/` folder renders the morphs as
 nothing; this says so before rendering, in the render's log, and in the panels.
+
+The disk is read when a file is loaded, before a render, after each bake or removal and
+every few seconds from a timer, never from a panel's draw(): panels read the last
+findings (``last_problem``).
 """
 
 from __future__ import annotations
@@ -36,11 +40,22 @@ def strip_problem(strip) -> str | None:
     return missing_frames(Path(bpy.path.abspath(strip.directory)), names)
 
 
+# The last findings: ('object' | 'strip', name) -> what is missing (None: all there).
+_found: dict[tuple[str, str], str | None] = {}
+REFRESH_SECONDS = 5.0
+
+
+def last_problem(kind: str, name: str) -> str | None:
+    """What the last check found missing for the morph `name` ('object' or 'strip')."""
+    return _found.get((kind, name))
+
+
 def scene_problems(scene: bpy.types.Scene) -> list[str]:
     """One sentence per baked morph of the scene whose frames are not all on disk."""
     out = []
     for obj in scene.objects:
         problem = object_problem(obj)
+        _found[("object", obj.name)] = problem
         if problem:
             out.append(
                 f"the morph {obj.name!r}: {problem}; copy the frames along with the .blend, "
@@ -48,6 +63,7 @@ def scene_problems(scene: bpy.types.Scene) -> list[str]:
             )
     for strip in compat.all_strips(scene):
         problem = strip_problem(strip)
+        _found[("strip", strip.name)] = problem
         if problem:
             out.append(
                 f"the morph strip {strip.name!r}: {problem}; copy the frames along with "
@@ -63,13 +79,41 @@ def warn_before_render(scene: bpy.types.Scene, *_args) -> None:
         print(f"Earth Mover's Morphing: {problem}", file=sys.stderr, flush=True)
 
 
+def refresh_all() -> None:
+    """Check every scene's morphs again (the findings are what the panels show)."""
+    _found.clear()
+    for scene in bpy.data.scenes:
+        scene_problems(scene)
+
+
+@persistent
+def _on_load(*_args) -> None:
+    refresh_all()
+
+
+def _tick() -> float:
+    refresh_all()
+    return REFRESH_SECONDS
+
+
+HANDLERS = (("render_init", warn_before_render), ("load_post", _on_load))
+
+
 def register() -> None:
-    """Install the pre-render check."""
-    if warn_before_render not in bpy.app.handlers.render_init:
-        bpy.app.handlers.render_init.append(warn_before_render)
+    """Install the pre-render and on-load checks, and the timer that repeats them."""
+    for name, handler in HANDLERS:
+        handlers = getattr(bpy.app.handlers, name)
+        if handler not in handlers:
+            handlers.append(handler)
+    if not bpy.app.background and not bpy.app.timers.is_registered(_tick):
+        bpy.app.timers.register(_tick, first_interval=REFRESH_SECONDS, persistent=True)
 
 
 def unregister() -> None:
-    """Remove the pre-render check."""
-    if warn_before_render in bpy.app.handlers.render_init:
-        bpy.app.handlers.render_init.remove(warn_before_render)
+    """Remove the checks and the timer."""
+    if bpy.app.timers.is_registered(_tick):
+        bpy.app.timers.unregister(_tick)
+    for name, handler in HANDLERS:
+        handlers = getattr(bpy.app.handlers, name)
+        if handler in handlers:
+            handlers.remove(handler)

@@ -92,13 +92,17 @@ def _sync(scene, strip, old: set[float]) -> None:
         keys[a] = 0.0
         keys.setdefault(b, users(b))
     for frame, value in sorted(keys.items()):
-        strip.blend_alpha = value
-        strip.keyframe_insert("blend_alpha", frame=frame)
-    fc = alpha_fcurve(scene, strip)
+        if fc is None:
+            # keyframe_insert makes the curve (in the scene action's slot on 5.0).
+            strip.blend_alpha = value
+            strip.keyframe_insert("blend_alpha", frame=frame)
+            fc = alpha_fcurve(scene, strip)
+            key = next(k for k in fc.keyframe_points if k.co[0] == frame)
+        else:
+            key = fc.keyframe_points.insert(frame, value, options={"FAST"})
+        key.interpolation = "CONSTANT"
     if fc is not None:
-        for kp in fc.keyframe_points:
-            if round(kp.co[0]) in keys:
-                kp.interpolation = "CONSTANT"
+        fc.update()
     strip.blend_alpha = static
 
 

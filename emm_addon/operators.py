@@ -7,13 +7,12 @@ from dataclasses import replace
 import bpy
 from bpy.props import IntProperty, StringProperty
 
+from . import checks, transition
 from . import plane as result_plane
-from . import transition
 from .folders import FolderError
 from .runner import CancelledError, MorphTask
 from .settings import Settings
 
-NO_VALUE = -(2**31)
 # Events a modal bake passes on, so the view can be navigated while it runs.
 NAVIGATION_EVENTS = {
     "MOUSEMOVE",
@@ -50,6 +49,10 @@ class _BakeModal:
     _plan = None
     _timer = None
 
+    def is_set(self, name: str) -> bool:
+        """True when the caller gave the operator property `name` (else: the panel's)."""
+        return self.properties.is_property_set(name)
+
     def make_plan(self, context):
         raise NotImplementedError
 
@@ -77,6 +80,7 @@ class _BakeModal:
             task.abandon()
             return self._fail(exc)
         result = self.apply_plan(context)
+        checks.refresh_all()
         if self._plan.warning:
             self.report({"WARNING"}, self._plan.warning[:1].upper() + self._plan.warning[1:])
         self.finished(context, result)
@@ -167,6 +171,15 @@ class _PlaneBake(_BakeModal):
         )
 
 
+def has_results(cls, context) -> bool:
+    """Poll of re-bake and remove: the scene holds a morph result (else say so)."""
+    scene = getattr(context, "scene", None)
+    if scene is not None and any(o.emm.is_result for o in scene.objects):
+        return True
+    cls.poll_message_set("This scene has no morph result: bake one first")
+    return False
+
+
 class EMM_OT_bake(_PlaneBake, bpy.types.Operator):
     """Morph the source into the target: bake the frames and key a plane over the transition"""
 
@@ -177,23 +190,26 @@ class EMM_OT_bake(_PlaneBake, bpy.types.Operator):
     source: StringProperty(
         name="Source",
         default="",
+        options={"SKIP_SAVE"},
         description="Source object (empty: the panel's pick or the selection)",
     )
     target: StringProperty(
         name="Target",
         default="",
+        options={"SKIP_SAVE"},
         description="Target object (empty: the panel's pick or the active)",
     )
     # Unbounded on purpose: out-of-range values get a clear error instead of silent clamping.
+    # Unset (is_property_set), they take the panel's setting.
     start: IntProperty(
         name="Start",
-        default=NO_VALUE,
+        default=1,
         options={"SKIP_SAVE"},
         description="First frame (default: the panel's setting)",
     )
     length: IntProperty(
         name="Length",
-        default=NO_VALUE,
+        default=24,
         options={"SKIP_SAVE"},
         description="Frames in the transition (default: the panel's setting)",
     )
@@ -207,10 +223,8 @@ class EMM_OT_bake(_PlaneBake, bpy.types.Operator):
     def settings(self, context) -> Settings:
         """The scene's settings with this call's overrides."""
         s = Settings.from_pg(context.scene.emm_settings)
-        if self.start != NO_VALUE:
-            s = replace(s, start=self.start)
-        if self.length != NO_VALUE:
-            s = replace(s, length=self.length)
+        given = {k: getattr(self, k) for k in ("start", "length") if self.is_set(k)}
+        s = replace(s, **given)
         if self.transition_name:
             s = replace(s, name=self.transition_name)
         return s
@@ -230,8 +244,15 @@ class EMM_OT_rebake(_PlaneBake, bpy.types.Operator):
     bl_options = {"REGISTER", "UNDO"}
 
     result: StringProperty(
-        name="Result", default="", description="The result plane (empty: the active object)"
+        name="Result",
+        default="",
+        options={"SKIP_SAVE"},
+        description="The result plane (empty: the active object)",
     )
+
+    @classmethod
+    def poll(cls, context) -> bool:
+        return has_results(cls, context)
 
     def make_plan(self, context):
         return transition.plan_rebake(context, transition.result_of(context, self.result))
@@ -245,8 +266,15 @@ class EMM_OT_remove(bpy.types.Operator):
     bl_options = {"REGISTER", "UNDO"}
 
     result: StringProperty(
-        name="Result", default="", description="The result plane (empty: the active object)"
+        name="Result",
+        default="",
+        options={"SKIP_SAVE"},
+        description="The result plane (empty: the active object)",
     )
+
+    @classmethod
+    def poll(cls, context) -> bool:
+        return has_results(cls, context)
 
     def execute(self, context) -> set[str]:
         try:
@@ -256,6 +284,7 @@ class EMM_OT_remove(bpy.types.Operator):
             return {"CANCELLED"}
         name = plane.name
         result_plane.remove(plane)
+        checks.refresh_all()
         context.scene.frame_set(context.scene.frame_current)
         self.report({"INFO"}, f"Removed {name}; its frames stay on disk")
         return {"FINISHED"}

@@ -25,7 +25,7 @@ from bpy.props import (
 
 from . import checks, compat, crop, easing, folders, opacity, options, overlap, strips
 from .opacity import record_of as _record
-from .operators import NO_VALUE, _BakeModal, user_error
+from .operators import _BakeModal, user_error
 from .pngio import frame_name
 from .props import add_options
 from .runner import MorphJob, MorphTask
@@ -406,6 +406,16 @@ def _has_sequencer(context) -> bool:
     return scene is not None and scene.sequence_editor is not None
 
 
+def _has_morphs(cls, context) -> bool:
+    """Poll of re-bake and remove: the sequencer holds a morph strip (else say so)."""
+    if _has_sequencer(context):
+        scene = compat.sequencer_scene(context)
+        if any(s.emm.is_result for s in compat.all_strips(scene)):
+            return True
+    cls.poll_message_set("The sequencer has no morph strip: make one first")
+    return False
+
+
 class _SeqBake(_BakeModal):
     """The sequencer back end of the bake (progress, Esc): a result strip over two strips."""
 
@@ -440,7 +450,7 @@ class EMM_OT_sequencer_morph(_SeqBake, bpy.types.Operator):
     )
     length: IntProperty(
         name="Length",
-        default=NO_VALUE,
+        default=24,
         options={"SKIP_SAVE"},
         description="Frames of the transition when the strips only touch (default: the panel's)",
     )
@@ -459,7 +469,7 @@ class EMM_OT_sequencer_morph(_SeqBake, bpy.types.Operator):
         scene = compat.sequencer_scene(context)
         first, second = find_strips(scene, self.first, self.second)
         values = _values(scene.emm_sequencer)
-        if self.length != NO_VALUE:
+        if self.is_set("length"):
             values["length"] = self.length
         name = unique_name(scene, self.transition_name) if self.transition_name.strip() else ""
         return plan(context, first, second, values, name=name)
@@ -473,12 +483,15 @@ class EMM_OT_sequencer_rebake(_SeqBake, bpy.types.Operator):
     bl_options = {"REGISTER", "UNDO"}
 
     result: StringProperty(
-        name="Result", default="", description="The morph strip (empty: the active strip)"
+        name="Result",
+        default="",
+        options={"SKIP_SAVE"},
+        description="The morph strip (empty: the active strip)",
     )
 
     @classmethod
     def poll(cls, context) -> bool:
-        return _has_sequencer(context)
+        return _has_morphs(cls, context)
 
     def make_plan(self, context) -> Plan:
         return plan_rebake(context, result_of(context, self.result))
@@ -492,12 +505,15 @@ class EMM_OT_sequencer_remove(bpy.types.Operator):
     bl_options = {"REGISTER", "UNDO"}
 
     result: StringProperty(
-        name="Result", default="", description="The morph strip (empty: the active strip)"
+        name="Result",
+        default="",
+        options={"SKIP_SAVE"},
+        description="The morph strip (empty: the active strip)",
     )
 
     @classmethod
     def poll(cls, context) -> bool:
-        return _has_sequencer(context)
+        return _has_morphs(cls, context)
 
     def execute(self, context) -> set[str]:
         try:
@@ -519,7 +535,10 @@ class EMM_OT_sequencer_release(bpy.types.Operator):
     bl_options = {"REGISTER", "UNDO"}
 
     strip: StringProperty(
-        name="Strip", default="", description="The hidden strip (empty: the active strip)"
+        name="Strip",
+        default="",
+        options={"SKIP_SAVE"},
+        description="The hidden strip (empty: the active strip)",
     )
 
     @classmethod
@@ -588,7 +607,7 @@ class EMM_PT_sequencer(bpy.types.Panel):
             col = layout.column(align=True)
             col.label(text=f"{pg.first} \u2192 {pg.second}")
             col.label(text=pg.folder, icon="FILE_FOLDER")
-            if checks.strip_problem(active):
+            if checks.last_problem("strip", active.name):
                 col.label(text="Frames missing on disk: copy them back or re-bake", icon="ERROR")
             if tuple(pg.size) != render_size(scene):
                 col.label(text="The render size changed: re-bake", icon="ERROR")

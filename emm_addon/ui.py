@@ -73,7 +73,7 @@ class EMM_PT_result(bpy.types.Panel):
         names = (getattr(pg.source, "name", "?"), getattr(pg.target, "name", "?"))
         col.label(text=" \u2192 ".join(names))
         col.label(text=pg.folder, icon="FILE_FOLDER")
-        if checks.object_problem(context.active_object):
+        if checks.last_problem("object", context.active_object.name):
             col.label(text="Frames missing on disk: copy them back or re-bake", icon="ERROR")
         draw_settings(layout, pg, with_objects=False)
         row = layout.row(align=True)

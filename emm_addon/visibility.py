@@ -118,18 +118,34 @@ def sync(obj: bpy.types.Object | None) -> None:
     key_object(obj, [(f, {p: h or base[p] for p in VIS_PATHS}) for f, h in keys])
 
 
+def _fcurve(owner, path: str):
+    """The F-curve of `owner` on `path`, or None."""
+    return next((fc for fc in compat.action_fcurves(owner) if fc.data_path == path), None)
+
+
 def key_object(obj: bpy.types.Object, keys: list[tuple[int, dict[str, bool]]]) -> None:
-    """Constant keys on the visibility toggles: (frame, {path: hidden}) pairs."""
-    static = {p: getattr(obj, p) for p in VIS_PATHS}
-    for frame, values in keys:
-        for path in VIS_PATHS:
-            setattr(obj, path, values[path])
-            obj.keyframe_insert(path, frame=frame)
-    for fc in _vis_fcurves(obj):
-        for kp in fc.keyframe_points:
+    """Constant keys on the visibility toggles: (frame, {path: hidden}) pairs.
+
+    The toggles must have no curves yet (sync() and key_plane() remove them first).
+    """
+    if not keys:
+        return
+    for path in VIS_PATHS:
+        static = getattr(obj, path)
+        # keyframe_insert makes the curve (in the action's slot on 5.0); the rest go in
+        # directly, each key returned to set its interpolation.
+        first_frame, first_values = keys[0]
+        setattr(obj, path, first_values[path])
+        obj.keyframe_insert(path, frame=first_frame)
+        setattr(obj, path, static)
+        fc = _fcurve(obj, path)
+        (first,) = fc.keyframe_points  # the curve was removed before: this key is all
+        added = [first]
+        for frame, values in keys[1:]:
+            added.append(fc.keyframe_points.insert(frame, float(values[path]), options={"FAST"}))
+        for kp in added:
             kp.interpolation = "CONSTANT"
-    for path, value in static.items():
-        setattr(obj, path, value)
+        fc.update()
 
 
 def key_plane(plane: bpy.types.Object, start: int, length: int) -> None:

@@ -44,7 +44,9 @@ out["intact"] = [checks.scene_problems(bpy.context.scene), panel_errors(), rende
 out["one_gone"] = checks.scene_problems(bpy.context.scene)
 
 shutil.move(str(folder), str(tmp / "elsewhere"))
-out["gone"] = [checks.scene_problems(bpy.context.scene), panel_errors(), render_log()]
+# The panel shows what the last check found (the render's, here).
+log = render_log()
+out["gone"] = [checks.scene_problems(bpy.context.scene), panel_errors(), log]
 emit(out)
 """
 

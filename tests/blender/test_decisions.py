@@ -70,3 +70,9 @@ def test_the_command_line_checks_it_can_save_before_baking(decisions):
 
 def test_unsaved_files_get_a_folder_per_bake(decisions):
     assert decisions["unsaved"] == [True, [10, 10]]
+
+
+def test_rebake_and_remove_say_why_they_are_greyed_out(decisions):
+    rebake, remove, message = decisions["poll_without_results"]
+    assert rebake is False and remove is False
+    assert "This scene has no morph result: bake one first" in message

@@ -19,9 +19,11 @@ class Bake(operators._PlaneBake):
     make_plan = operators.EMM_OT_bake.make_plan
     def __init__(self, source, target):
         self.source, self.target = source, target
-        self.start = self.length = operators.NO_VALUE
+        self.start, self.length = 1, 24
         self.transition_name = ""
         self.reports = []
+    def is_set(self, name):
+        return False  # as an operator called without start or length
     def report(self, kind, message):
         self.reports.append([sorted(kind)[0], message])
 

@@ -521,14 +521,20 @@ out["removed"] = {"strips": sorted(s.name for s in compat.sequencer_strips(scene
                   "keys": [keys(scene, a), keys(scene, b)],
                   "alpha": [a.blend_alpha, b.blend_alpha],
                   "files": len(list(folder.iterdir()))}
-try:
-    bpy.ops.emm.sequencer_rebake(result="Title1")
-    out["not_result"] = ""
-except RuntimeError as exc:
-    out["not_result"] = str(exc)
+def refusal(call):
+    try:
+        call()
+        return ""
+    except RuntimeError as exc:
+        return str(exc)
+
+# With no morph strip left, re-bake and remove are greyed out, saying why.
+out["no_morph"] = [refusal(lambda: bpy.ops.emm.sequencer_rebake(result="Title1")),
+                   bpy.ops.emm.sequencer_remove.poll()]
 
 # Morph again, rename both inputs: the morph still finds them (by its id, not by name).
 bpy.ops.emm.sequencer_morph(first="Title1", second="Title2")
+out["not_result"] = refusal(lambda: bpy.ops.emm.sequencer_rebake(result="Title1"))
 m = compat.all_strips(scene)["Title1_to_Title2"]
 a.name, b.name = "Intro", "Outro"
 out["renamed_rebake"] = sorted(bpy.ops.emm.sequencer_rebake(result="Title1_to_Title2"))
@@ -628,6 +634,9 @@ def test_remove_shows_the_inputs_again(life):
     assert r["keys"] == [[[1.0, 0.0, "BEZIER"], [5.0, 1.0, "BEZIER"]], []]
     assert r["alpha"] == [1.0, 1.0] and r["files"] == 15
     assert "'Title1' is not a sequencer morph" in life["not_result"]
+    message, remove_poll = life["no_morph"]
+    assert "The sequencer has no morph strip: make one first" in message
+    assert remove_poll is False
 
 
 MORE = (
@@ -965,8 +974,10 @@ class Morph(sequencer._SeqBake):
     make_plan = sequencer.EMM_OT_sequencer_morph.make_plan
     def __init__(self):
         self.first, self.second, self.transition_name = "Title1", "Title2", ""
-        self.length = operators.NO_VALUE
+        self.length = 24
         self.reports = []
+    def is_set(self, name):
+        return False  # as an operator called without start or length
     def report(self, kind, message):
         self.reports.append([sorted(kind)[0], message])
 

@@ -54,6 +54,14 @@ def mask_centre(plane, png):
     return [x0 + (cols.mean() + 0.5) / w * sx, y0 - (rows.mean() + 0.5) / h * sy]
 
 
+# Re-bake and Remove are greyed out, saying why, while the scene has no morph result.
+new_file()
+out["poll_without_results"] = [
+    bpy.ops.emm.rebake.poll(),
+    bpy.ops.emm.remove.poll(),
+    refusal(lambda: bpy.ops.emm.remove(), tmp)["message"],
+]
+
 # Animated titles are read where they meet the morph: the source at the start frame,
 # the target at the transition's last frame.
 new_file()

@@ -42,9 +42,12 @@ class Bake(operators._PlaneBake):
 
     def __init__(self, source, target, name=""):
         self.source, self.target = source, target
-        self.start = self.length = operators.NO_VALUE
+        self.start, self.length = 1, 24
         self.transition_name = name
         self.reports = []
+
+    def is_set(self, name):
+        return False  # as an operator called without start or length
 
     def report(self, kind, message):
         self.reports.append([sorted(kind)[0], message])
