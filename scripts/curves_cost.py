@@ -112,7 +112,10 @@ def main(argv: list[str] | None = None) -> None:
     )
     print(f"geometry: {points} outline points, {faces} evaluated faces in all frames")
     grow = full.stat().st_size - bare.stat().st_size
-    print(f".blend grows by {grow / 1e6:.2f} MB with the curves (the plane's PNGs stay outside)")
+    print(
+        f".blend grows by {grow / 1e6:.2f} MB with the curves, from "
+        f"{bare.stat().st_size / 1e6:.2f} MB (the plane's PNGs stay outside the file)"
+    )
     sys.stdout.flush()
     os._exit(0)  # skip bpy's GPU teardown at exit (4.2 can crash there)
 
