@@ -20,7 +20,7 @@ growth, is already part of the silhouette the morph starts from).
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 
 import bpy
@@ -157,9 +157,13 @@ def blend_material(
 
 
 def frame_outlines(
-    frames: Sequence[np.ndarray], canvas: raster.Canvas, look: Look
+    frames: Iterable[np.ndarray], canvas: raster.Canvas, look: Look
 ) -> list[list[np.ndarray]]:
-    """Each soft frame's outlines in canvas pixels, shrunk by the bevel `look` will add."""
+    """Each soft frame's outlines in canvas pixels, shrunk by the bevel `look` will add.
+
+    `frames` may be a stack or a generator (``result.frame(i) for i in range(len(result))``),
+    so that a streaming morph never holds all its frames at once.
+    """
     inset = look.inset_pixels(canvas)
     return [outline.outlines(frame, inset=inset) for frame in frames]
 
