@@ -28,9 +28,8 @@ import numpy as np
 from mathutils import Matrix
 
 from ..core import outline
-from . import compat, raster
-
-VIS_PATHS = ("hide_viewport", "hide_render")
+from . import raster, visibility
+from .visibility import VIS_PATHS
 
 
 @dataclass(frozen=True)
@@ -173,18 +172,6 @@ def frame_keys(frame: int) -> list[tuple[int, bool]]:
     return [(frame - 1, True), (frame, False), (frame + 1, True)]
 
 
-def _key_visible_on(obj: bpy.types.Object, frame: int) -> None:
-    """Constant keys on both visibility toggles: shown on `frame`, hidden before and after."""
-    for path in VIS_PATHS:
-        for f, hidden in frame_keys(frame):
-            setattr(obj, path, hidden)
-            obj.keyframe_insert(path, frame=f)
-    for fc in compat.action_fcurves(obj):
-        if fc.data_path in VIS_PATHS:
-            for kp in fc.keyframe_points:
-                kp.interpolation = "CONSTANT"
-
-
 def build(
     polygons: Sequence[Sequence[np.ndarray]],
     canvas: raster.Canvas,
@@ -203,6 +190,7 @@ def build(
     """
     matrix = frame_matrix(canvas, look.scale)
     digits = max(4, len(str(len(polygons))))
+    current = bpy.context.scene.frame_current
     objects = []
     for i, rings in enumerate(polygons):
         label = f"{name} {i + 1:0{digits}d}"
@@ -214,7 +202,13 @@ def build(
         if colors is not None:
             obj.color = (*(float(c) for c in colors[i][:3]), 1.0)
         collection.objects.link(obj)
-        _key_visible_on(obj, start + i)
+        # Shown on its frame only; the same constant keys as the plane's.
+        visibility.key_object(
+            obj, [(f, dict.fromkeys(VIS_PATHS, h)) for f, h in frame_keys(start + i)]
+        )
+        # Until the next frame change the static values show: those of the current frame.
+        hidden = start + i != current
+        obj.hide_viewport = obj.hide_render = hidden
         objects.append(obj)
     return objects
 

@@ -56,7 +56,10 @@ look = curves.look_of(src)
 polygons = curves.frame_outlines(result.frames, plan.canvas, look)
 blend = curves.blend_material(look.materials[0], geometry.object_color(src), "EMM T geometry")
 look = replace(look, materials=(blend,))
+scene.frame_current = {START} + 2
 objs = curves.build(polygons, plan.canvas, look, coll, {START}, "T", job.colors)
+# Before any frame change the static values show: the current frame's object alone.
+static = [[o.name for o in objs if not getattr(o, p)] for p in ("hide_viewport", "hide_render")]
 scene.frame_set({START})
 
 # Which frame objects each frame shows, in the viewport and in renders.
@@ -96,7 +99,7 @@ def shot(name, frame, *only):
     return render(tmp / f"{{name}}.png", frame, "CYCLES")
 
 after = {START} + {LENGTH} + 3  # a frame without any frame object
-facts = {{"shown": shown, "canvas": [c.width, c.height]}}
+facts = {{"shown": shown, "static": static, "canvas": [c.width, c.height]}}
 view(0, (c.width, c.height))
 front = shot("front_mid", {START} + {MID})
 labels = result.frames[{MID}] >= 0.5
@@ -168,6 +171,7 @@ def test_exactly_one_frame_object_shows_on_each_frame_of_the_transition(built):
         inside = START <= frame < START + LENGTH
         expected = [f"T {frame - START + 1:04d}"] if inside else []
         assert viewport == expected and rendered == expected, frame
+    assert facts["static"] == [["T 0003"], ["T 0003"]]
 
 
 def test_frame_objects_are_plain_filled_curves_with_the_source_material(built):
