@@ -3,7 +3,7 @@
 Two extruded, bevelled texts are planned and morphed as a bake does; each frame's
 outlines become a curve object (emm_addon.curves). Rendered with Cycles: from the front
 the mid frame is the morph's labelling, at a grazing angle it is solid and lit, and the
-saved file renders the same in a Blender without the add-on.
+saved file renders the same in a Blender without the add-on (Cycles, Workbench, EEVEE).
 """
 
 from __future__ import annotations
@@ -144,14 +144,19 @@ emit(facts)
 """
 
 FARM = f"""
-# A Blender that never loaded the add-on: only the saved file.
-bpy.ops.wm.open_mainfile(filepath=str(Path(os.environ["EMM_TMP"]) / "geometry.blend"))
+# A Blender that never loaded the add-on, and the file moved to another folder (a farm).
+import shutil
+moved = Path(os.environ["EMM_TMP"]) / "farm" / "moved.blend"
+moved.parent.mkdir(exist_ok=True)
+shutil.copy(Path(os.environ["EMM_TMP"]) / "geometry.blend", moved)
+bpy.ops.wm.open_mainfile(filepath=str(moved))
 assert "emm_src" not in sys.modules
 scene = bpy.context.scene
 facts = {{}}
-for engine in ("CYCLES", "BLENDER_WORKBENCH"):
-    img = render(Path(os.environ["EMM_TMP"]) / f"farm_{{engine}}.png", {START} + {MID}, engine)
-    facts[engine] = (img[..., 3] >= 0.5).tolist()
+eevee = "BLENDER_EEVEE" if bpy.app.version >= (5, 0, 0) else "BLENDER_EEVEE_NEXT"
+for key, engine in (("CYCLES", "CYCLES"), ("WORKBENCH", "BLENDER_WORKBENCH"), ("EEVEE", eevee)):
+    img = render(Path(os.environ["EMM_TMP"]) / f"farm_{{key}}.png", {START} + {MID}, engine)
+    facts[key] = (img[..., 3] >= 0.5).tolist()
 first = render(Path(os.environ["EMM_TMP"]) / "farm_first.png", {START}, "CYCLES")
 facts["first"] = (first[..., 3] >= 0.5).tolist()
 emit(facts)
@@ -223,7 +228,7 @@ def test_the_saved_file_renders_the_morph_without_the_add_on(built):
 
     with Image.open(run.tmp / "front_mid.png") as img:
         before = np.asarray(img)[..., 3] >= 128
-    for engine in ("CYCLES", "BLENDER_WORKBENCH"):
+    for engine in ("CYCLES", "WORKBENCH", "EEVEE"):
         after = np.array(facts[engine])
         iou = (after & before).sum() / (after | before).sum()
         assert iou >= 0.98, (engine, iou)
