@@ -20,7 +20,7 @@ growth, is already part of the silhouette the morph starts from).
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 
 import bpy
@@ -28,9 +28,8 @@ import numpy as np
 from mathutils import Matrix
 
 from ..core import outline
-from . import compat, raster
-
-VIS_PATHS = ("hide_viewport", "hide_render")
+from . import raster, visibility
+from .visibility import VIS_PATHS
 
 
 @dataclass(frozen=True)
@@ -157,9 +156,13 @@ def blend_material(
 
 
 def frame_outlines(
-    frames: Sequence[np.ndarray], canvas: raster.Canvas, look: Look
+    frames: Iterable[np.ndarray], canvas: raster.Canvas, look: Look
 ) -> list[list[np.ndarray]]:
-    """Each soft frame's outlines in canvas pixels, shrunk by the bevel `look` will add."""
+    """Each soft frame's outlines in canvas pixels, shrunk by the bevel `look` will add.
+
+    `frames` may be a stack or a generator (``result.frame(i) for i in range(len(result))``),
+    so that a streaming morph never holds all its frames at once.
+    """
     inset = look.inset_pixels(canvas)
     return [outline.outlines(frame, inset=inset) for frame in frames]
 
@@ -167,18 +170,6 @@ def frame_outlines(
 def frame_keys(frame: int) -> list[tuple[int, bool]]:
     """(frame, hidden) keys showing an object on `frame` alone."""
     return [(frame - 1, True), (frame, False), (frame + 1, True)]
-
-
-def _key_visible_on(obj: bpy.types.Object, frame: int) -> None:
-    """Constant keys on both visibility toggles: shown on `frame`, hidden before and after."""
-    for path in VIS_PATHS:
-        for f, hidden in frame_keys(frame):
-            setattr(obj, path, hidden)
-            obj.keyframe_insert(path, frame=f)
-    for fc in compat.action_fcurves(obj):
-        if fc.data_path in VIS_PATHS:
-            for kp in fc.keyframe_points:
-                kp.interpolation = "CONSTANT"
 
 
 def build(
@@ -199,6 +190,7 @@ def build(
     """
     matrix = frame_matrix(canvas, look.scale)
     digits = max(4, len(str(len(polygons))))
+    current = bpy.context.scene.frame_current
     objects = []
     for i, rings in enumerate(polygons):
         label = f"{name} {i + 1:0{digits}d}"
@@ -210,7 +202,13 @@ def build(
         if colors is not None:
             obj.color = (*(float(c) for c in colors[i][:3]), 1.0)
         collection.objects.link(obj)
-        _key_visible_on(obj, start + i)
+        # Shown on its frame only; the same constant keys as the plane's.
+        visibility.key_object(
+            obj, [(f, dict.fromkeys(VIS_PATHS, h)) for f, h in frame_keys(start + i)]
+        )
+        # Until the next frame change the static values show: those of the current frame.
+        hidden = start + i != current
+        obj.hide_viewport = obj.hide_render = hidden
         objects.append(obj)
     return objects
 

@@ -3,7 +3,7 @@
 Two extruded, bevelled texts are planned and morphed as a bake does; each frame's
 outlines become a curve object (emm_addon.curves). Rendered with Cycles: from the front
 the mid frame is the morph's labelling, at a grazing angle it is solid and lit, and the
-saved file renders the same in a Blender without the add-on.
+saved file renders the same in a Blender without the add-on (Cycles, Workbench, EEVEE).
 """
 
 from __future__ import annotations
@@ -56,7 +56,10 @@ look = curves.look_of(src)
 polygons = curves.frame_outlines(result.frames, plan.canvas, look)
 blend = curves.blend_material(look.materials[0], geometry.object_color(src), "EMM T geometry")
 look = replace(look, materials=(blend,))
+scene.frame_current = {START} + 2
 objs = curves.build(polygons, plan.canvas, look, coll, {START}, "T", job.colors)
+# Before any frame change the static values show: the current frame's object alone.
+static = [[o.name for o in objs if not getattr(o, p)] for p in ("hide_viewport", "hide_render")]
 scene.frame_set({START})
 
 # Which frame objects each frame shows, in the viewport and in renders.
@@ -96,7 +99,7 @@ def shot(name, frame, *only):
     return render(tmp / f"{{name}}.png", frame, "CYCLES")
 
 after = {START} + {LENGTH} + 3  # a frame without any frame object
-facts = {{"shown": shown, "canvas": [c.width, c.height]}}
+facts = {{"shown": shown, "static": static, "canvas": [c.width, c.height]}}
 view(0, (c.width, c.height))
 front = shot("front_mid", {START} + {MID})
 labels = result.frames[{MID}] >= 0.5
@@ -141,14 +144,19 @@ emit(facts)
 """
 
 FARM = f"""
-# A Blender that never loaded the add-on: only the saved file.
-bpy.ops.wm.open_mainfile(filepath=str(Path(os.environ["EMM_TMP"]) / "geometry.blend"))
+# A Blender that never loaded the add-on, and the file moved to another folder (a farm).
+import shutil
+moved = Path(os.environ["EMM_TMP"]) / "farm" / "moved.blend"
+moved.parent.mkdir(exist_ok=True)
+shutil.copy(Path(os.environ["EMM_TMP"]) / "geometry.blend", moved)
+bpy.ops.wm.open_mainfile(filepath=str(moved))
 assert "emm_src" not in sys.modules
 scene = bpy.context.scene
 facts = {{}}
-for engine in ("CYCLES", "BLENDER_WORKBENCH"):
-    img = render(Path(os.environ["EMM_TMP"]) / f"farm_{{engine}}.png", {START} + {MID}, engine)
-    facts[engine] = (img[..., 3] >= 0.5).tolist()
+eevee = "BLENDER_EEVEE" if bpy.app.version >= (5, 0, 0) else "BLENDER_EEVEE_NEXT"
+for key, engine in (("CYCLES", "CYCLES"), ("WORKBENCH", "BLENDER_WORKBENCH"), ("EEVEE", eevee)):
+    img = render(Path(os.environ["EMM_TMP"]) / f"farm_{{key}}.png", {START} + {MID}, engine)
+    facts[key] = (img[..., 3] >= 0.5).tolist()
 first = render(Path(os.environ["EMM_TMP"]) / "farm_first.png", {START}, "CYCLES")
 facts["first"] = (first[..., 3] >= 0.5).tolist()
 emit(facts)
@@ -168,6 +176,7 @@ def test_exactly_one_frame_object_shows_on_each_frame_of_the_transition(built):
         inside = START <= frame < START + LENGTH
         expected = [f"T {frame - START + 1:04d}"] if inside else []
         assert viewport == expected and rendered == expected, frame
+    assert facts["static"] == [["T 0003"], ["T 0003"]]
 
 
 def test_frame_objects_are_plain_filled_curves_with_the_source_material(built):
@@ -219,7 +228,7 @@ def test_the_saved_file_renders_the_morph_without_the_add_on(built):
 
     with Image.open(run.tmp / "front_mid.png") as img:
         before = np.asarray(img)[..., 3] >= 128
-    for engine in ("CYCLES", "BLENDER_WORKBENCH"):
+    for engine in ("CYCLES", "WORKBENCH", "EEVEE"):
         after = np.array(facts[engine])
         iou = (after & before).sum() / (after | before).sum()
         assert iou >= 0.98, (engine, iou)
