@@ -42,6 +42,13 @@ PACING_TEXT = {
     "linear": ("Linear", "Constant speed along the flows, as in the paper"),
 }
 
+# core.morph's pairings (the enum identifiers are core's names).
+PAIRING_ITEMS = (
+    ("auto", "Letters", "Letters both titles share move as themselves; each other letter "
+     "morphs into its neighbour-aware counterpart, never into the rest of the word"),
+    ("whole", "Whole", "The titles morph as one shape (words may melt mid-way)"),
+)  # fmt: skip
+
 
 @dataclass(frozen=True)
 class Option:
@@ -97,6 +104,11 @@ ROWS = (
     Option("pacing", "enum", None, "Pacing", "How the frames are timed along the flows",
            core=True, flag="--pacing"),
     Option("seed", "int", None, "Seed", "Fixes the clustering", core=True, flag="--seed", min=0),
+    Option("pairing", "enum", None, "Correspondence", "Which letters morph into which",
+           core=True, flag="--correspondence", items=PAIRING_ITEMS),
+    Option("stagger", "float", None, "Stagger", "Letters start one after another in reading "
+           "order: 0 all together, towards 1 one at a time", core=True, flag="--stagger",
+           min=0.0, max=0.9),
     Option("shader", "enum", "PRINCIPLED", "Shading", "How the plane is lit",
            roles=frozenset({OBJECT}), flag="--shader", group="look",
            items=(("PRINCIPLED", "Principled", "Lit like the titles' own materials"),

@@ -34,6 +34,9 @@ class MorphJob:
     colors: np.ndarray  # (T, 3) linear RGB of each frame
     folder: Path  # final folder of the frames; replaced atomically
     morph_options: dict = field(default_factory=dict)
+    # int32 (H, W) part labels (one per letter) of each mask, or None: core finds pieces.
+    source_parts: np.ndarray | None = None
+    target_parts: np.ndarray | None = None
 
 
 class MorphTask:
@@ -75,6 +78,8 @@ class MorphTask:
                 self.job.source,
                 self.job.target,
                 self.job.alphas,
+                source_parts=self.job.source_parts,
+                target_parts=self.job.target_parts,
                 progress=self._on_progress,
                 **self.job.morph_options,
             )

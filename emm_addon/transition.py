@@ -321,17 +321,15 @@ def plan(context, src, tgt, settings: Settings, name: str | None = None, plane=N
     # One part per character (text), spline island (curve) or piece (mesh), so that the
     # morph pairs letters and moves each on its own (core.morph's Letters correspondence).
     graph = _depsgraph(context)
-    letters = {
-        "source_parts": parts.part_labels(src, graph, canvas, mask_s),
-        "target_parts": parts.part_labels(tgt, graph, canvas, mask_t),
-    }
     job = MorphJob(
         source=mask_s,
         target=mask_t,
         alphas=alphas,
         colors=colors,
         folder=folder,
-        morph_options={**settings.morph_options(), **letters},
+        morph_options=settings.morph_options(),
+        source_parts=parts.part_labels(src, graph, canvas, mask_s),
+        target_parts=parts.part_labels(tgt, graph, canvas, mask_t),
     )
     return Plan(
         source=src,

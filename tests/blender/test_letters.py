@@ -1,0 +1,91 @@
+"""Per-letter correspondence in Blender: titles morph letter by letter, or whole on request."""
+
+from __future__ import annotations
+
+import pytest
+
+SCENARIO = """
+import os
+from pathlib import Path
+import numpy as np
+from scipy import ndimage
+load_addon()
+from emm_src.emm_addon import transition
+from emm_src.emm_addon.settings import Settings
+tmp = Path(os.environ["EMM_TMP"])
+out = {}
+
+def alpha(path):
+    return load_png(path)[..., 3] >= 0.5
+
+def pieces(mask):
+    sizes = np.bincount(ndimage.label(mask, np.ones((3, 3)))[0].ravel())[1:]
+    return int((sizes >= 0.002 * mask.sum()).sum())
+
+new_file()
+a, b = text("Title1", "LEMON"), text("Title2", "MELON")
+bpy.ops.wm.save_as_mainfile(filepath=str(tmp / "letters.blend"))
+pg = settings(resolution=256, length=9)
+out["defaults"] = [pg.pairing, pg.stagger]
+plan = transition.plan(bpy.context, a, b, Settings.from_pg(pg))
+out["parts"] = [int(plan.job.source_parts.max()), int(plan.job.target_parts.max())]
+
+runs = {}
+for pairing in ("auto", "whole"):
+    name = f"LEMON_{pairing}"
+    pg.pairing, pg.name = pairing, name
+    bpy.ops.emm.bake(source="Title1", target="Title2")
+    folder = tmp / "emm" / name
+    files = sorted(folder.iterdir())
+    runs[pairing] = [alpha(p) for p in files]
+    out[pairing] = {"pieces": [pieces(m) for m in runs[pairing]],
+                    "stored": bpy.data.objects[name].emm.pairing}
+out["differ"] = int(sum((x ^ y).sum() for x, y in zip(runs["auto"], runs["whole"])))
+
+# Stagger reaches the result and the frames: the first letter leaves before the last.
+pg.pairing, pg.stagger, pg.name = "auto", 0.6, "LEMON_stagger"
+bpy.ops.emm.bake(source="Title1", target="Title2")
+files = sorted((tmp / "emm" / "LEMON_stagger").iterdir())
+early, start = alpha(files[1]), alpha(files[0])
+w = start.shape[1]
+cols = np.flatnonzero(start.any(axis=0))
+span = cols[-1] - cols[0]
+left = slice(0, cols[0] + span // 5)
+middle = slice(cols[0] + 2 * span // 5, cols[0] + 3 * span // 5)  # the M, third of five
+together = [alpha(p) for p in sorted((tmp / "emm" / "LEMON_auto").iterdir())]
+out["stagger"] = {"stored": bpy.data.objects["LEMON_stagger"].emm.stagger,
+                  "left_moved": int((early[:, left] ^ start[:, left]).sum()),
+                  "middle_moved": int((early[:, middle] ^ start[:, middle]).sum()),
+                  "middle_moved_together": int((together[1][:, middle] ^ start[:, middle]).sum())}
+emit(out)
+"""
+
+
+@pytest.fixture(scope="module")
+def letters(blender_module):
+    return blender_module(SCENARIO, name="letters")
+
+
+def test_letters_is_the_default_and_text_gives_one_part_per_character(letters):
+    assert letters["defaults"] == ["auto", 0.0]
+    assert letters["parts"] == [5, 5]
+
+
+def test_letters_keep_the_word_in_pieces_and_whole_melts_it(letters):
+    # LEMON -> MELON: every letter is carried to its twin, so no frame has more pieces
+    # than the five letters; the whole-word morph breaks the word into more.
+    auto, whole = letters["auto"], letters["whole"]
+    assert auto["stored"] == "auto" and whole["stored"] == "whole"
+    assert auto["pieces"][0] == auto["pieces"][-1] == 5
+    assert max(auto["pieces"]) <= 5
+    assert max(whole["pieces"]) > 5
+    assert letters["differ"] > 0
+
+
+def test_stagger_starts_the_first_letter_before_the_third(letters):
+    # LEMON -> MELON with stagger 0.6: at the first step the L (first) is on its way and
+    # the M (third) has not left yet; without stagger the M has already moved.
+    s = letters["stagger"]
+    assert s["stored"] == pytest.approx(0.6)
+    assert s["left_moved"] > 0 and s["middle_moved"] == 0
+    assert s["middle_moved_together"] > 0
