@@ -114,7 +114,7 @@ def _crop_pair(a: np.ndarray, b: np.ndarray) -> float:
     side = 1
     for m in (a, b):
         ys, xs = np.nonzero(m)
-        side = max(side, ys.ptp() + 1, xs.ptp() + 1)
+        side = max(side, np.ptp(ys) + 1, np.ptp(xs) + 1)
     return min(1.0, FIT_SIDE / side)
 
 
@@ -147,7 +147,7 @@ def _box_guess(source: np.ndarray, target: np.ndarray) -> Similarity:
     def box(m):
         ys, xs = np.nonzero(m)
         centre = ((ys.min() + ys.max()) / 2, (xs.min() + xs.max()) / 2)
-        return centre, float((ys.ptp() + 1) * (xs.ptp() + 1))
+        return centre, float((np.ptp(ys) + 1) * (np.ptp(xs) + 1))
 
     (cs, area_s), (cd, area_d) = box(source), box(target)
     return Similarity(cs, cd, float(np.sqrt(area_d / area_s)), 0.0)

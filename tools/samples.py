@@ -301,7 +301,7 @@ def turned_glyph(
     big = text_parts(text, (px, px), font, margin=0.05) > 0
     ys, xs = np.nonzero(big)
     cy, cx = ys.mean(), xs.mean()
-    zoom = height * n / (ys.ptp() + 1)
+    zoom = height * n / (np.ptp(ys) + 1)
     th = np.radians(angle)
     rot = np.array([[np.cos(th), -np.sin(th)], [np.sin(th), np.cos(th)]])
     # Output pixel o (canvas) reads the big glyph at c_big + R^-1 (o - c_out) / zoom.
