@@ -29,9 +29,11 @@ def dither_frame(binary: np.ndarray, blend: np.ndarray, threshold: float) -> np.
     at 0.5 is exactly the binary labelling: dithering softens edges, never moves them.
     """
     frame = binary.astype(np.float32)
-    e = boundary(binary)
+    # Flat indices of the few boundary pixels: one scan of the mask, not one per use.
+    e = np.flatnonzero(boundary(binary))
     # The labelling split the blend at `threshold`, not at 0.5: shifting the blend by
     # that much keeps soft edges consistent with it.
-    soft = blend[e] - np.float32(threshold - 0.5)
-    frame[e] = np.where(binary[e], np.clip(soft, 0.5, 1.0), np.clip(soft, 0.0, OUTSIDE))
+    soft = blend.ravel()[e] - np.float32(threshold - 0.5)
+    inside = binary.ravel()[e]
+    frame.ravel()[e] = np.where(inside, np.clip(soft, 0.5, 1.0), np.clip(soft, 0.0, OUTSIDE))
     return frame

@@ -11,6 +11,8 @@ from pathlib import Path
 
 import numpy as np
 
+from .boxes import box_around
+
 PILLOW_HINT = "needs Pillow and matplotlib: pip install pillow matplotlib (or run `make setup`)"
 
 
@@ -32,6 +34,19 @@ def to_uint8(image: np.ndarray) -> np.ndarray:
         return a
     if a.dtype == bool:
         return a.astype(np.uint8) * 255
+    if a.ndim != 2:
+        return _quantised(a)
+    # A title fills a small part of its canvas: only the box of non-zero values is
+    # converted (the rest is 0 either way), which is most of the cost of writing 4K frames.
+    box = box_around([a != 0])
+    out = np.zeros(a.shape, np.uint8)
+    if box is not None:
+        out[box] = _quantised(a[box])
+    return out
+
+
+def _quantised(a: np.ndarray) -> np.ndarray:
+    """[0, 1] values as rounded 0..255 uint8 (out-of-range values clipped)."""
     return np.round(np.clip(a.astype(np.float64), 0.0, 1.0) * 255.0).astype(np.uint8)
 
 

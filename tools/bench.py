@@ -1,8 +1,9 @@
-"""Benchmark: time of each stage, peak memory, and the baselines, per canvas size and shape.
+"""Benchmark: stage times, peak memory and the targets of the streaming issue, per case.
 
-Run ``python -m tools.bench`` (or ``make bench``). Each case runs in a fresh process so
-its peak resident memory is its own. Needs the dev tools (Pillow for the PNG timing
-and for text shapes).
+Run ``python -m tools.bench`` (or ``make bench``). Every case morphs a title-shaped pair
+("Earth" -> "Mover") and writes all its frames through ``MorphResult.frame(i)``, in a
+fresh process so that its peak resident memory is its own. Needs the dev tools (Pillow
+and matplotlib's fonts for the text). Exits 1 when a target is missed.
 """
 
 from __future__ import annotations
@@ -17,128 +18,207 @@ import time
 from pathlib import Path
 
 STAGES = ("fcm", "flows", "transport", "pacing", "denoise", "frames")
-SIZES = ((256, 24), (512, 24), (1024, 48))
-SHAPES = ("Hi-OK", "disk-split", "disk-annulus")
-# The targets of the core engine issue, checked and printed with each run.
-TARGET_RATIO_SDF = 10.0
-TARGET_PEAK_MIB = 1536
-TARGET_SMALL_SECONDS = 0.5
+# (width, height, frames): every case of the issue.
+CASES = (
+    (256, 256, 24),
+    (512, 288, 48),
+    (1024, 576, 48),
+    (1024, 1024, 48),
+    (1920, 1080, 48),
+    (1920, 1080, 72),
+    (3840, 2160, 24),
+    (1024, 1024, 240),
+    (3840, 2160, 120),
+)
+WORDS = ("Earth", "Mover")
+# The targets: preview speed against sdf_morph, the middle size's seconds, the 4K peak
+# memory and its time per frame-megapixel against the 1024² case.
+PREVIEW, PREVIEW_RATIO_SDF = (256, 256, 24), 8.0
+MIDDLE, MIDDLE_SECONDS = (512, 288, 48), 0.5
+LARGE, LARGE_PEAK_MIB, LARGE_RATIO = (3840, 2160, 120), 2048, 1.5
+REFERENCE = (1024, 1024, 48)
+# A smaller canvas (same frames) may not cost more than a larger one; this much is noise.
+NOISE = 1.1
+# Cases up to this many canvas voxels are timed twice (the faster run counts): a first
+# run also pays the operating system for fresh memory pages.
+REPEAT_VOXELS = 100_000_000
 
 
-def _timed(fn):
-    """(seconds, result) of one call of fn."""
+def title_pair(width: int, height: int):
+    """The two words as masks on a width x height canvas, laid out on one line."""
+    from tools.samples import glyphs
+
+    a, b = WORDS
+    size = (height, width)
+    return glyphs(a, size, "sans-bold", fit=[b]), glyphs(b, size, "sans-bold", fit=[a])
+
+
+def _run(source, target, frames: int, out: Path):
+    """Morph and write every frame (8-bit, raw) through frame(i); (seconds, result)."""
+    import core
+    from core.imaging import to_uint8
+
     t0 = time.perf_counter()
-    result = fn()
-    return time.perf_counter() - t0, result
+    m = core.morph(source, target, frames)
+    t1 = time.perf_counter()
+    with open(out, "wb") as f:
+        for i in range(len(m)):
+            to_uint8(m.frame(i)).tofile(f)
+    m.timings["frames"] = time.perf_counter() - t1
+    return time.perf_counter() - t0, m
 
 
-def _case(size: int, frames: int, shape: str, queue: mp.Queue) -> None:
+def _case(width: int, height: int, frames: int, queue: mp.Queue) -> None:
     """Run one case in this (fresh) process and put its figures on the queue."""
     import numpy as np
 
     import core
-    from core.imaging import save_png
-    from tools.samples import pairs
 
-    source, target = pairs()[shape].masks(size)
+    source, target = title_pair(width, height)
     warm = np.zeros((32, 32), bool)
     warm[8:24, 8:24] = True
     core.morph(warm, warm, 3, clusters=8)  # imports and first-call costs stay out
-    base = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
-    # The process's high-water mark right after the first morph is the morph's peak.
-    first_total, first = _timed(lambda: core.morph(source, target, frames))
-    peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
-    del first
-    # Each method's faster of two runs counts: a first run at a size also pays the
-    # operating system for fresh memory pages, which is not the method's own cost.
-    again_total, m = _timed(lambda: core.morph(source, target, frames))
-    total = min(first_total, again_total)
-    sdf = min(_timed(lambda: core.sdf_morph(source, target, frames))[0] for _ in range(2))
-    t0 = time.perf_counter()
-    for i in range(len(m)):
-        m.frame(i)
-    m.timings["frames"] = time.perf_counter() - t0
-    total += m.timings["frames"]
     with tempfile.TemporaryDirectory() as tmp:
-        t0 = time.perf_counter()
-        for i in range(len(m)):
-            save_png(Path(tmp) / f"frame_{i + 1:04d}.png", m.frame(i))
-        png = time.perf_counter() - t0
+        out = Path(tmp) / "frames.raw"
+        total, m = _run(source, target, frames, out)
+        # The process's high-water mark right after the first run is the case's peak.
+        peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+        timings = dict(m.timings)
+        del m
+        if width * height * frames <= REPEAT_VOXELS:
+            again, m = _run(source, target, frames, out)
+            if again < total:
+                total, timings = again, dict(m.timings)
+    try:
+        sdf = min(_timed_sdf(source, target, frames) for _ in range(2))
+    except ValueError:  # beyond sdf_morph's own canvas budget
+        sdf = None
     queue.put(
         {
-            "size": size,
-            "frames": frames,
-            "shape": shape,
+            "case": [width, height, frames],
             "total": total,
             "sdf": sdf,
-            "png": png,
-            "peak_mib": peak / 1024,
-            "base_mib": base / 1024,
-            **{k: float(m.timings.get(k, np.nan)) for k in STAGES},
+            "peak_mib": peak,
+            "per_mpx": total / (width * height * frames / 1e6),
+            **{k: float(timings.get(k, float("nan"))) for k in STAGES},
         }
     )
 
 
-def run_case(size: int, frames: int, shape: str) -> dict:
-    """Return the figures of one case, measured in a fresh process."""
+def _timed_sdf(source, target, frames: int) -> float:
+    import core
+
+    t0 = time.perf_counter()
+    core.sdf_morph(source, target, frames)
+    return time.perf_counter() - t0
+
+
+def run_case(width: int, height: int, frames: int) -> dict:
+    """The figures of one case, measured in a fresh process (an error is kept as text)."""
     ctx = mp.get_context("spawn")
     queue = ctx.Queue()
-    proc = ctx.Process(target=_case, args=(size, frames, shape, queue))
+    proc = ctx.Process(target=_case, args=(width, height, frames, queue))
     proc.start()
-    row = queue.get()
     proc.join()
-    return row
+    if queue.empty():
+        return {"case": [width, height, frames], "error": f"exit code {proc.exitcode}"}
+    return queue.get()
+
+
+def missed(rows: list[dict]) -> list[str]:
+    """The targets that `rows` miss, one sentence each (targets whose cases did not run
+    are not judged)."""
+    by = {tuple(r["case"]): r for r in rows}
+    out = [f"{_name(r['case'])}: failed ({r['error']})" for r in rows if "error" in r]
+    ok = {k: r for k, r in by.items() if "error" not in r}
+    if PREVIEW in ok and ok[PREVIEW]["sdf"]:
+        ratio = ok[PREVIEW]["total"] / ok[PREVIEW]["sdf"]
+        if ratio > PREVIEW_RATIO_SDF:
+            out.append(f"{_name(PREVIEW)}: {ratio:.1f} x sdf_morph > {PREVIEW_RATIO_SDF:g}")
+    if MIDDLE in ok and ok[MIDDLE]["total"] > MIDDLE_SECONDS:
+        out.append(f"{_name(MIDDLE)}: {ok[MIDDLE]['total']:.2f} s > {MIDDLE_SECONDS:g} s")
+    if LARGE in ok:
+        if ok[LARGE]["peak_mib"] > LARGE_PEAK_MIB:
+            out.append(f"{_name(LARGE)}: peak {ok[LARGE]['peak_mib']:.0f} MiB > {LARGE_PEAK_MIB}")
+        if REFERENCE in ok:
+            ratio = ok[LARGE]["per_mpx"] / ok[REFERENCE]["per_mpx"]
+            if ratio > LARGE_RATIO:
+                out.append(
+                    f"{_name(LARGE)}: {ratio:.2f} x the time per frame-megapixel of "
+                    f"{_name(REFERENCE)} > {LARGE_RATIO:g}"
+                )
+    for frames in sorted({k[2] for k in ok}):
+        same = sorted((k for k in ok if k[2] == frames), key=lambda k: k[0] * k[1])
+        for small, large in zip(same, same[1:], strict=False):
+            if ok[small]["total"] > NOISE * ok[large]["total"]:
+                out.append(
+                    f"{_name(small)} costs more than {_name(large)}: "
+                    f"{ok[small]['total']:.2f} s > {ok[large]['total']:.2f} s"
+                )
+    return out
+
+
+def _name(case) -> str:
+    w, h, t = case
+    return f"{w}x{h}x{t}"
+
+
+def _row(r: dict) -> str:
+    name = f"{_name(r['case']):>15}"
+    if "error" in r:
+        return f"{name}  failed: {r['error']}"
+    sdf = r["sdf"]
+    return (
+        name
+        + "".join(f"{r[k]:>10.3f}" for k in STAGES)
+        + f"{r['total']:>8.2f}{r['peak_mib']:>10.0f}"
+        + (f"{sdf:>8.3f}{r['total'] / sdf:>7.1f}" if sdf else f"{'-':>8}{'-':>7}")
+        + f"{r['per_mpx'] * 1000:>9.1f}"
+    )
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Print the benchmark table; exit 1 if a target of the engine issue is missed."""
+    """Print the benchmark table; exit 1 if a target of the streaming issue is missed."""
     ap = argparse.ArgumentParser(prog="python -m tools.bench", description=__doc__.split("\n")[0])
     ap.add_argument(
-        "--sizes",
-        default=",".join(f"{s}x{f}" for s, f in SIZES),
-        help="comma-separated SIDExFRAMES, e.g. 256x24,1024x48",
+        "--cases",
+        default=",".join(_name(c) for c in CASES),
+        help="comma-separated WxHxFRAMES (default: every case of the issue)",
     )
-    ap.add_argument("--shapes", default=",".join(SHAPES), help="names from tools.samples.pairs()")
     ap.add_argument("--json", type=Path, help="also write the rows as JSON here")
     args = ap.parse_args(argv)
-    sizes = [tuple(int(v) for v in s.split("x")) for s in args.sizes.split(",")]
+    try:
+        cases = [tuple(int(v) for v in c.split("x")) for c in args.cases.split(",")]
+        if any(len(c) != 3 for c in cases):
+            raise ValueError
+    except ValueError:
+        ap.error(f"--cases wants WxHxFRAMES items such as 512x288x48, got {args.cases!r}")
     head = (
-        f"{'canvas':>11} {'shape':<13}"
+        f"{'case':>15}"
         + "".join(f"{k:>10}" for k in STAGES)
-        + f"{'total':>8}{'peak MiB':>10}{'sdf':>8}{'png':>8}{'x sdf':>7}{'x png':>7}"
+        + f"{'total':>8}{'peak MiB':>10}{'sdf':>8}{'x sdf':>7}{'ms/fMpx':>9}"
     )
-    print(head)
-    rows, missed = [], []
-    for size, frames in sizes:
-        for shape in args.shapes.split(","):
-            r = run_case(size, frames, shape)
-            rows.append(r)
-            print(
-                f"{size:>5}²x{frames:<4} {shape:<13}"
-                + "".join(f"{r[k]:>10.3f}" for k in STAGES)
-                + f"{r['total']:>8.2f}{r['peak_mib']:>10.0f}{r['sdf']:>8.2f}{r['png']:>8.2f}"
-                + f"{r['total'] / r['sdf']:>7.1f}{r['total'] / r['png']:>7.2f}",
-                flush=True,
-            )
-            if size >= 1024 and r["total"] > TARGET_RATIO_SDF * r["sdf"]:
-                missed.append(f"{size}² {shape}: {r['total'] / r['sdf']:.1f}x sdf_morph")
-            if size >= 1024 and r["peak_mib"] > TARGET_PEAK_MIB:
-                missed.append(f"{size}² {shape}: peak {r['peak_mib']:.0f} MiB")
-            if size <= 256 and r["total"] > TARGET_SMALL_SECONDS:
-                missed.append(f"{size}² {shape}: {r['total']:.2f} s")
+    print(head, flush=True)
+    rows = []
+    for case in cases:
+        rows.append(run_case(*case))
+        print(_row(rows[-1]), flush=True)
     print(
-        "seconds per stage; peak = the process's peak resident memory; "
-        "x sdf / x png = total over sdf_morph / over writing the PNG frames"
+        "seconds per stage (frames: making and writing every frame through frame(i)); "
+        "total = morph + frames; peak = the process's peak resident memory; x sdf = total "
+        "over sdf_morph ('-': beyond its canvas budget); ms/fMpx = total per frame-megapixel"
     )
+    by = {tuple(r["case"]): r for r in rows if "error" not in r}
+    if LARGE in by and REFERENCE in by:
+        ratio = by[LARGE]["per_mpx"] / by[REFERENCE]["per_mpx"]
+        print(f"{_name(LARGE)} per frame-megapixel: {ratio:.2f} x {_name(REFERENCE)}")
     if args.json:
         args.json.write_text(json.dumps(rows, indent=1))
-    if missed:
-        print("targets missed: " + "; ".join(missed))
+    bad = missed(rows)
+    if bad:
+        print("targets missed: " + "; ".join(bad))
         return 1
-    print(
-        f"targets met: 1024² <= {TARGET_RATIO_SDF:g}x sdf_morph and <= {TARGET_PEAK_MIB} MiB, "
-        f"256² <= {TARGET_SMALL_SECONDS} s"
-    )
+    print("targets met (of the cases run)")
     return 0
 
 
