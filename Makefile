@@ -42,6 +42,8 @@ test-blender: setup
 test-blender42: setup42
 	$(PY42) -m pytest -q -m blender
 
+# Every case of the streaming issue (256² x 24 .. 3840 x 2160 x 120): stage times, peak
+# memory, ratios; fails if a target is missed.
 bench: setup
 	$(PY) -m tools.bench
 
