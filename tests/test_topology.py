@@ -1,0 +1,59 @@
+"""The pipeline removes exactly what the metrics count: one meaning per topology word."""
+
+import numpy as np
+import pytest
+
+from core import topology
+from core.despeckle import despeckle, remove_popups
+from core.flows import enclosed_nor
+from tools import metrics
+
+N = 128
+
+
+def _box(y0: int, y1: int, x0: int, x1: int) -> np.ndarray:
+    """A filled rectangle on an N x N canvas."""
+    m = np.zeros((N, N), bool)
+    m[y0:y1, x0:x1] = True
+    return m
+
+
+@pytest.mark.parametrize(
+    ("dy", "dx", "pops"),
+    [(0, 4, False), (0, 5, True), (2, 2, False), (2, 3, True)],
+    ids=["beside-in-reach", "beside-beyond", "corner-in-reach", "corner-beyond"],
+)
+def test_a_pop_up_is_the_same_piece_for_the_pipeline_and_the_metrics(dy, dx, pops):
+    n = 512
+    assert topology.popup_radius(n) == 4  # L/128
+    body = np.zeros((n, n), bool)
+    body[100:200, 100:200] = True
+    # A blob from dy rows below and dx columns right of the body's corner pixel (199, 199):
+    # at most 4 steps to the 4 neighbours away is within reach; (2, 3) is 5 steps though
+    # only 3.6 px away, where a Euclidean reach would disagree with the pipeline.
+    blob = np.zeros_like(body)
+    blob[199 + dy : 204 + dy, 199 + dx : 204 + dx] = True
+    frames = np.stack([body, body | blob, body | blob])
+    fixed = np.array([True, False, True])
+    removed = not remove_popups(frames, fixed, topology.popup_radius(n), 100)[1][blob].any()
+    assert metrics.popups(frames[:2]) == int(pops)
+    assert removed == pops
+
+
+def test_holes_and_specks_have_one_definition():
+    ring = _box(20, 100, 20, 100) & ~_box(40, 80, 40, 80)
+    ring[60, 20:40] = False  # a 4-connected slit to the hole: not enclosed any more
+    assert not topology.holes(ring).any() and not enclosed_nor(ring, ring).any()
+    ring[60, 20] = True  # closed again: a hole, for the metrics and the flows' NOR term
+    hole = topology.holes(ring)
+    assert hole.sum() == 40 * 40 + 19
+    assert np.array_equal(enclosed_nor(ring, ring), hole)
+    assert metrics.hole_counts(ring[None]).tolist() == [1]
+    # A speck below speck_size in every frame is removed, and the metrics call it a speck.
+    body, dot = _box(20, 60, 20, 60), _box(90, 92, 90, 92)
+    speck = topology.speck_size(body, body)
+    assert dot.sum() < speck
+    frames = np.stack([body, body | dot, body | dot, body])
+    fixed = np.array([True, False, False, True])
+    assert metrics.specks(frames, speck) == 1
+    assert metrics.specks(despeckle(frames, fixed, speck), speck) == 0
