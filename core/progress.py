@@ -5,8 +5,9 @@ from __future__ import annotations
 import time
 from collections.abc import Callable
 
-# Fraction of the work done at the end of each stage, for progress reports.
-STAGES = {"fcm": 0.1, "flows": 0.15, "transport": 0.35, "pacing": 0.55, "denoise": 0.75}
+# Fraction of the work done at the end of each stage, for progress reports. The canvas
+# frames are made afterwards, one at a time, by whoever writes them.
+STAGES = {"fcm": 0.13, "flows": 0.2, "transport": 0.47, "pacing": 0.73, "denoise": 1.0}
 
 
 class CancelledError(Exception):
