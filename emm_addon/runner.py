@@ -113,15 +113,18 @@ class MorphTask:
             return True
 
     def _write_some(self, budget: float) -> bool:
-        frames = self._result.frames
-        total = len(frames)
+        # Frames are made one at a time (MorphResult.frame), so memory does not grow with
+        # the number of frames times the canvas.
+        result = self._result
+        total = len(result)
         if self._writer is None:
-            self._writer = FrameWriter(frames.shape[2], frames.shape[1])
+            h, w = result.shape
+            self._writer = FrameWriter(w, h)
         t_end = time.monotonic() + budget
         while self._next < total:
             self._writer.write(
                 self._staging / frame_name(self._next),
-                frames[self._next],
+                result.frame(self._next),
                 self.job.colors[self._next],
             )
             self._next += 1
