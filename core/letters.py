@@ -24,6 +24,7 @@ from .parts import check_parts
 from .progress import CancelledError
 from .result import Flows, MorphResult
 from .similarity import Similarity, filled, fit, warp
+from .topology import FOUR, holes, speck_size
 
 # A group whose source, once moved, overlaps its target this much is carried by the
 # move alone (and the two cross-fade inside it).
@@ -234,7 +235,7 @@ def _compose(s, d, labels_s, labels_d, groups, alphas, stagger, options, progres
         raise CancelledError("the morph was cancelled")
 
     result = MorphResult(
-        frames=_Composite(morphs, s, d, alphas),
+        frames=_Composite(morphs, s, d, alphas, speck_size(s, d, options["min_feature"])),
         binary=None,
         blend=None,
         alphas=alphas,
@@ -248,9 +249,12 @@ def _compose(s, d, labels_s, labels_d, groups, alphas, stagger, options, progres
 class _Composite:
     """The title's frames made one at a time: every group's frame laid over the canvas."""
 
-    def __init__(self, morphs: list[_GroupMorph], s: np.ndarray, d: np.ndarray, alphas):
+    def __init__(
+        self, morphs: list[_GroupMorph], s: np.ndarray, d: np.ndarray, alphas, speck: float
+    ):
         self.morphs, self.s, self.d, self.alphas = morphs, s, d, alphas
         self.shape = s.shape
+        self.speck = speck
 
     def __len__(self) -> int:
         return len(self.alphas)
@@ -265,13 +269,29 @@ class _Composite:
         for gm in self.morphs:
             image, origin = (gm.blend_of if blend else gm.frame_of)(i)
             _paste(out, image, origin)
-        return out
+        return out if blend else _clean(out, self.speck)
 
     def frame(self, i: int) -> np.ndarray:
         return self._render(i, False)
 
     def blend(self, i: int) -> np.ndarray:
         return self._render(i, True)
+
+
+def _clean(frame: np.ndarray, speck: float) -> np.ndarray:
+    """The frame with its holes smaller than a speck filled.
+
+    Each group's morph removed its own pinholes, in its own frame; carried to the canvas
+    (a residual morphed large and shown small) or laid over another group, a hole can
+    shrink below the title's speck size, and it is filled here. (Small pieces are left:
+    dropping one in a frame where it is small makes it pop up where it is not.)
+    """
+    gaps, m = ndimage.label(holes(frame >= 0.5), FOUR)
+    if m:
+        tiny = np.bincount(gaps.ravel(), minlength=m + 1) < speck
+        tiny[0] = False
+        frame[tiny[gaps]] = 1.0
+    return frame
 
 
 def _morph_group(

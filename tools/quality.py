@@ -32,16 +32,13 @@ from .samples import pairs
 KNOWN_MISSES = {
     ("disk-split", "perimeter_ratio"): 1.6,
     ("disk-split", "wobble"): 2.93,
-    ("8-i", "pinholes"): 2,
     ("8-i", "perimeter_ratio"): 1.28,
     ("8-i", "wobble"): 2.36,
     ("8-i", "shatter"): 4,
     ("percent-and", "shatter"): 4,
     ("EMM-OK", "shatter"): 7,
     ("EMM-OK", "thin"): 0.06,
-    ("lemon-melon", "pinholes"): 2,
     ("blender-morph", "area_error"): 0.14,
-    ("blender-morph", "pinholes"): 2,
     ("blender-morph", "hole_changes"): 18,
     ("blender-morph", "thin"): 0.25,
     ("earth-moon", "shatter"): 5,
@@ -49,11 +46,9 @@ KNOWN_MISSES = {
     ("summer-fall", "shatter"): 10,
     ("deer-mirror", "shatter"): 5,
     ("deer-mirror", "thin"): 0.4,
-    ("divide-at", "pinholes"): 2,
     ("divide-at", "hole_changes"): 6,
     ("divide-at", "wobble"): 2.22,
     ("divide-at", "shatter"): 4,
-    ("dot-B", "pinholes"): 2,
     ("dot-B", "perimeter_ratio"): 1.52,
 }
 # Bounds that are floors: a miss is held to a figure it must stay above.
