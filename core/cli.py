@@ -22,6 +22,7 @@ import numpy as np
 
 from .imaging import contact_sheet, pick_columns, require_pillow, save_png, to_uint8
 from .outline import write_svg
+from .pairing import PAIRINGS
 from .pipeline import PACINGS
 
 
@@ -159,6 +160,18 @@ def parser() -> argparse.ArgumentParser:
         help="even: re-time frames so the outline moves evenly (default); linear: the paper's",
     )
     morph.add_argument("--seed", type=int, help="FCM seed (same seed, same frames)")
+    morph.add_argument(
+        "--correspondence",
+        dest="pairing",
+        choices=PAIRINGS,
+        help="auto: letter by letter (the silhouettes' pieces, dots joined; default); "
+        "whole: the shapes as one",
+    )
+    morph.add_argument(
+        "--stagger",
+        type=float,
+        help="0 to below 1: letters start one after another in reading order (default 0)",
+    )
     return ap
 
 
@@ -166,7 +179,7 @@ def run(args: argparse.Namespace) -> str:
     """Do what the parsed arguments say; return the summary line. Raises CliError."""
     from . import morph, sdf_morph
 
-    names = ("clusters", "nor_weight", "smoothness", "pacing", "seed")
+    names = ("clusters", "nor_weight", "smoothness", "pacing", "seed", "pairing", "stagger")
     settings = {k: getattr(args, k) for k in names}
     settings = {k: v for k, v in settings.items() if v is not None}
     if args.sdf and settings:

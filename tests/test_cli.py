@@ -188,6 +188,29 @@ def test_pacing_is_passed_to_the_morph(tmp_path, pngs):
     assert "--pacing: invalid choice: 'fast'" in bad.stderr and not (tmp_path / "o").exists()
 
 
+def test_correspondence_and_stagger_are_passed_to_the_morph(tmp_path):
+    # Two dots that trade places: letter by letter each is carried to the other's place,
+    # staggered the left one leaves first; as one shape the pair morphs in place.
+    a = samples.disk(N, 0.1, (0.5, 0.2)) | samples.disk(N, 0.14, (0.5, 0.75))
+    b = samples.disk(N, 0.14, (0.5, 0.25)) | samples.disk(N, 0.1, (0.5, 0.8))
+    src, dst = write(tmp_path / "a.png", a), write(tmp_path / "b.png", b)
+    runs = {}
+    for name, flags in {
+        "auto": ["--correspondence", "auto"],
+        "whole": ["--correspondence", "whole"],
+        "stagger": ["--stagger", "0.5"],
+    }.items():
+        r = cli(src, dst, "-o", tmp_path / name, "--frames", "5", "--clusters", "20", *flags)
+        assert r.returncode == 0, r.stderr
+        runs[name] = np.stack([read(p) for p in sorted((tmp_path / name).glob("*.png"))])
+    assert not np.array_equal(runs["auto"], runs["whole"])
+    assert not np.array_equal(runs["auto"], runs["stagger"])
+    for run in runs.values():
+        assert np.array_equal(run[0] >= 128, a) and np.array_equal(run[-1] >= 128, b)
+    bad = cli(src, dst, "-o", tmp_path / "o", "--stagger", "1")
+    assert bad.returncode == 2 and "stagger" in bad.stderr and "Traceback" not in bad.stderr
+
+
 def test_bad_arguments_exit_2(tmp_path, pngs):
     r = cli(*pngs)  # no -o
     assert r.returncode == 2 and "Traceback" not in r.stderr and "-o" in r.stderr
