@@ -1,5 +1,6 @@
 """Every bound of the title-grade and per-letter issues at 256 px (1024 px: make quality)."""
 
+import numpy as np
 import pytest
 
 import core
@@ -71,6 +72,22 @@ def test_the_distant_split_cannot_meet_the_perimeter_bound_once_torn():
     assert torn and torn[0] <= 2  # the halves part at once: their mass moves from frame 1
     first = torn[0]
     assert q.isoperimetric_floor(m.binary[first]) > q.BOUNDS["perimeter_ratio"] * lin[first]
+
+
+def test_the_distant_split_cannot_meet_the_wobble_bound_once_torn():
+    # Why its wobble is a known miss too. A closed outline turns by at least 2 pi
+    # (Fenchel), so two pieces turn by at least 4 pi; smooth ends (a disk, two disks)
+    # turn by 2 pi and 4 pi, so the bound allows 1.3 x 2 pi (1 + alpha), below 4 pi until
+    # alpha = 2 / 1.3 - 1 = 0.54. Our halves part at once, from frame 1.
+    s, d = PAIRS["disk-split"].masks(SIZE)
+    m = core.morph(s, d, FRAMES)
+    torn = [i for i in range(1, FRAMES - 1) if len(q.piece_sizes(m.binary[i])) == 2]
+    first = torn[0]
+    assert first <= 2
+    assert 4 * np.pi > q.LETTER_BOUNDS["wobble"] * 2 * np.pi * (1 + m.alphas[first])
+    # ... and ours, measured as the bound measures them, break it there.
+    lin = (1 - m.alphas[first]) * q.turning(s) + m.alphas[first] * q.turning(d)
+    assert q.turning(m.binary[first]) > q.LETTER_BOUNDS["wobble"] * lin
 
 
 def test_isoperimetric_floor_of_a_disk_is_its_perimeter():

@@ -25,7 +25,9 @@ from .samples import pairs
 # The bounds EMM does not meet yet, and the figure each is held to (256 px; a regression
 # guard, not a goal). A disk torn in two distant halves: two pieces of half the area have
 # at least sqrt(2) times the disk's perimeter, which the bound allows only from alpha 0.55
-# (see `isoperimetric_floor` and the README): geometric, accepted. The per-letter misses
+# (see `isoperimetric_floor` and the README): geometric, accepted; its wobble likewise
+# (two closed outlines turn by at least 4 pi, which the bound allows only from alpha
+# 0.54; tests/test_quality_bounds.py checks both on our frames). The per-letter misses
 # (issue 11, still open) are residual morphs between unrelated letters: pieces split off
 # mid-way (shatter), thin strokes thinned by the blend's blur (thin), and letters carried
 # across others on straight lines, which stack and open or close counters (blender-morph).
