@@ -205,6 +205,29 @@ def _ink_box(text: str, font: str) -> tuple[float, float, float, float]:
     return tuple(float(v) for v in _font(font, _REF_PX).getbbox(text, anchor="ls"))
 
 
+def _layout(text, size, font, margin, fit, align="centre"):
+    """Where `text` goes on the canvas: (h, w, the font at its size, baseline origin x, y).
+
+    fit: texts (or (text, font) pairs) laid out together with this one: all of them get
+    the same font size and baseline. Each text is centred horizontally on its own ink
+    (align "left": all start at one place); vertically the common ink band is centred.
+    """
+    if not text or not text.strip():
+        raise ValueError("text must contain at least one visible character")
+    h, w = _shape(size)
+    items = [(text, font)] + [(t, font) if isinstance(t, str) else tuple(t) for t in fit or ()]
+    boxes = [_ink_box(t, f) for t, f in items]
+    width = max(b[2] - b[0] for b in boxes)
+    top, bottom = min(b[1] for b in boxes), max(b[3] for b in boxes)
+    scale = min(w * (1 - 2 * margin) / width, h * (1 - 2 * margin) / (bottom - top))
+    if align == "left":
+        left = min(b[0] for b in boxes)
+        ox = w / 2 - scale * (left + left + width) / 2
+    else:
+        ox = w / 2 - scale * (boxes[0][0] + boxes[0][2]) / 2
+    return h, w, _font(font, _REF_PX * scale), ox, h / 2 - scale * (top + bottom) / 2
+
+
 def glyphs(
     text: str,
     size: Size,
@@ -219,21 +242,10 @@ def glyphs(
     the same font size and baseline, so a pair of words morphs on a shared line. Each
     text is centred horizontally on its own ink; vertically the common ink band is centred.
     """
-    if not text or not text.strip():
-        raise ValueError("text must contain at least one visible character")
-    h, w = _shape(size)
-    items = [(text, font)] + [(t, font) if isinstance(t, str) else tuple(t) for t in fit or ()]
-    boxes = [_ink_box(t, f) for t, f in items]
-    width = max(b[2] - b[0] for b in boxes)
-    top, bottom = min(b[1] for b in boxes), max(b[3] for b in boxes)
-    scale = min(w * (1 - 2 * margin) / width, h * (1 - 2 * margin) / (bottom - top))
+    h, w, face, ox, oy = _layout(text, size, font, margin, fit)
     pil = require_pillow()
     img = pil.Image.new("L", (w, h), 0)
-    x0, _, x1, _ = boxes[0]
-    origin = (w / 2 - scale * (x0 + x1) / 2, h / 2 - scale * (top + bottom) / 2)
-    pil.ImageDraw.Draw(img).text(
-        origin, text, fill=255, font=_font(font, _REF_PX * scale), anchor="ls"
-    )
+    pil.ImageDraw.Draw(img).text((ox, oy), text, fill=255, font=face, anchor="ls")
     mask = np.asarray(img) >= 128
     if not mask.any():
         raise ValueError(f"{text!r} renders to no pixel on a {w}x{h} canvas")
@@ -256,23 +268,8 @@ def text_parts(
     pixel two share. align "left": every text of `fit` starts at the same place (letters
     kept from one text to the next stay where they were).
     """
-    if not text or not text.strip():
-        raise ValueError("text must contain at least one visible character")
-    h, w = _shape(size)
-    items = [(text, font)] + [(t, font) if isinstance(t, str) else tuple(t) for t in fit or ()]
-    boxes = [_ink_box(t, f) for t, f in items]
-    width = max(b[2] - b[0] for b in boxes)
-    top, bottom = min(b[1] for b in boxes), max(b[3] for b in boxes)
-    scale = min(w * (1 - 2 * margin) / width, h * (1 - 2 * margin) / (bottom - top))
+    h, w, face, ox, oy = _layout(text, size, font, margin, fit, align)
     pil = require_pillow()
-    face = _font(font, _REF_PX * scale)
-    x0, _, x1, _ = boxes[0]
-    if align == "left":
-        left = min(b[0] for b in boxes)
-        ox = w / 2 - scale * (left + left + width) / 2
-    else:
-        ox = w / 2 - scale * (x0 + x1) / 2
-    oy = h / 2 - scale * (top + bottom) / 2
     labels = np.zeros((h, w), np.int32)
     k = 0
     for i, ch in enumerate(text):
