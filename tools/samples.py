@@ -358,11 +358,17 @@ def _word_pair(name: str, a: str, b: str, font: str, align: str = "centre", kept
     """Two words, one part per letter; `kept`: the letters that should not move at all
     ("same"), or travel as themselves ("moved")."""
 
-    def labels(size: Size) -> tuple[np.ndarray, np.ndarray]:
+    @lru_cache(maxsize=4)
+    def _labels(size: Size) -> tuple[np.ndarray, np.ndarray]:
         return (
             text_parts(a, size, font, fit=[b], align=align),
             text_parts(b, size, font, fit=[a], align=align),
         )
+
+    def labels(size: Size) -> tuple[np.ndarray, np.ndarray]:
+        # Copies of the cached renders: the ideal asks for them once per frame.
+        la, lb = _labels(size)
+        return la.copy(), lb.copy()
 
     ideal = None
     if kept == "same":
@@ -375,12 +381,13 @@ def _word_pair(name: str, a: str, b: str, font: str, align: str = "centre", kept
         # Every letter travels on a straight line to its twin: its own pixels, moved by
         # alpha times the move of its centre (resampled as a signed distance, so a
         # fraction of a pixel moves the outline by as much).
-        def ideal(size: Size, alpha: float) -> np.ndarray:
+        @lru_cache(maxsize=4)
+        def letters(size: Size) -> list[tuple[np.ndarray, np.ndarray]]:
+            """Each source letter's signed distance and its move to its twin."""
             from scipy import ndimage
 
-            la, lb = labels(size)
-            out = np.zeros(la.shape, bool)
-            used: set[int] = set()
+            la, lb = _labels(size)
+            out, used = [], set()
             chars_a = [c for c in a if not c.isspace()]
             chars_b = [c for c in b if not c.isspace()]
             for i, ch in enumerate(chars_a):
@@ -389,8 +396,15 @@ def _word_pair(name: str, a: str, b: str, font: str, align: str = "centre", kept
                 ma, mb = la == i + 1, lb == j + 1
                 move = np.subtract(ndimage.center_of_mass(mb), ndimage.center_of_mass(ma))
                 dist = ndimage.distance_transform_edt(~ma) - ndimage.distance_transform_edt(ma)
-                moved = ndimage.shift(dist, alpha * move, order=1, mode="nearest")
-                out |= moved < 0
+                out.append((dist, move))
+            return out
+
+        def ideal(size: Size, alpha: float) -> np.ndarray:
+            from scipy import ndimage
+
+            out = np.zeros(_shape(size), bool)
+            for dist, move in letters(size):
+                out |= ndimage.shift(dist, alpha * move, order=1, mode="nearest") < 0
             return out
 
     desc = f"{a!r} -> {b!r} ({font}, one part per letter)"
