@@ -19,9 +19,9 @@ its module (with register()/unregister()) to the list.
 
 from __future__ import annotations
 
-from . import checks, cli, operators, props, sequencer, ui
+from . import checks, cli, operators, props, sequencer, strip_props, ui
 
-MODULES = [props, operators, ui, sequencer, cli, checks]
+MODULES = [props, operators, ui, strip_props, sequencer, cli, checks]
 
 
 def register() -> None:

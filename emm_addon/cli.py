@@ -14,10 +14,8 @@ from dataclasses import replace
 
 import bpy
 
-from . import options, sequencer, transition
-from . import plane as result_plane
-from .operators import user_error
-from .runner import MorphTask
+from . import compat, options, plane, strip_result, strip_transition, transition
+from .bake import run_headless, user_error
 from .settings import ROWS, Settings
 
 COMMAND = "emm"
@@ -38,7 +36,7 @@ def _parser() -> argparse.ArgumentParser:
     rebake.add_argument("--result", required=True, help="name of the result plane")
     for q in (bake, rebake):
         q.add_argument("--no-save", action="store_true", help="do not save the .blend after")
-    sequencer.add_cli_parser(sub)
+    _add_sequencer_parser(sub)
     return p
 
 
@@ -100,21 +98,40 @@ def error_line(exc: BaseException) -> str:
     return f"emm: error: {msg[:1].upper() + msg[1:]}"
 
 
-def _bake(args) -> None:
+def _bake(args):
+    """Plan ``bake`` or ``rebake``; return (plan, back end)."""
     context = bpy.context
     if args.action == "bake":
         src, tgt = transition.find_inputs(context, args.source, args.target)
-        plan = transition.plan(context, src, tgt, _bake_settings(args))
-    else:
-        plan = transition.plan_rebake(context, transition.result_of(context, args.result))
-    task = MorphTask(plan.job)
-    task.run(progress=_Progress())
-    plan.check_alive()
-    task.commit()
-    plane = result_plane.apply(context, plan)
-    if plan.warning:
-        print(f"emm: warning: {plan.warning}", flush=True)
-    print(f"emm: baked {plane.name!r}: {plan.settings.length} frames in {plan.folder_path}")
+        return transition.plan(context, src, tgt, _bake_settings(args)), plane
+    result = transition.result_of(context, args.result)
+    return transition.plan_rebake(context, result), plane
+
+
+def _add_sequencer_parser(sub) -> None:
+    p = sub.add_parser("sequencer", help="morph one sequencer strip into another, then save")
+    p.add_argument("--first", help="strip shown before (default: the selection)")
+    p.add_argument("--second", help="strip shown after (default: the selection)")
+    p.add_argument("--name", help="name of the morph strip (default First_to_Second)")
+    p.add_argument(
+        "--rebake", metavar="STRIP", help="bake this morph strip again (with the options given)"
+    )
+    options.add_flags(p, ROWS, options.STRIP)
+    p.add_argument("--no-save", action="store_true", help="do not save the .blend after")
+
+
+def _sequencer(args):
+    """Plan ``sequencer`` (a new morph, or --rebake); return (plan, back end)."""
+    context = bpy.context
+    given = options.given_flags(args, ROWS, options.STRIP)
+    if args.rebake:
+        result = strip_transition.result_of(context, args.rebake)
+        return strip_transition.plan_rebake(context, result, given), strip_result
+    scene = compat.sequencer_scene(context)
+    first, second = strip_transition.find_strips(scene, args.first or "", args.second or "")
+    settings = {**strip_transition.values(scene.emm_sequencer), **given}
+    name = strip_transition.unique_name(scene, args.name) if args.name else ""
+    return strip_transition.plan(context, first, second, settings, name=name), strip_result
 
 
 def _run(argv: list[str]) -> int:
@@ -124,10 +141,11 @@ def _run(argv: list[str]) -> int:
         return int(exc.code or 0)
     if not args.no_save:
         check_can_save()
-    if args.action == "sequencer":
-        sequencer.run_cli(args, progress=_Progress())
-    else:
-        _bake(args)
+    plan, backend = (_sequencer if args.action == "sequencer" else _bake)(args)
+    result = run_headless(plan, backend, progress=_Progress())
+    if plan.warning:
+        print(f"emm: warning: {plan.warning}", flush=True)
+    print(f"emm: {backend.summary(plan, result)}", flush=True)
     if not args.no_save:
         try:
             bpy.ops.wm.save_mainfile()

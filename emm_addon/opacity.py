@@ -22,7 +22,7 @@ def alpha_fcurve(scene, strip):
 
 def record_of(strip, uid: str):
     """The record on `strip` of the morph with id `uid`, or None."""
-    return next((r for r in strip.emm.hidden if uid and r.morph == uid), None)
+    return next((r for r in strip.emm_hidden if uid and r.morph == uid), None)
 
 
 def record_frames(strip, record) -> set[float]:
@@ -34,7 +34,7 @@ def record_frames(strip, record) -> set[float]:
 def morph_frames(strip) -> set[float]:
     """The frames of every key that morphs put on the strip's opacity."""
     frames: set[float] = set()
-    for record in strip.emm.hidden:
+    for record in strip.emm_hidden:
         frames |= record_frames(strip, record)
     return frames
 
@@ -56,7 +56,7 @@ def check_free(scene, strip, span: Span) -> None:
 
 def _intervals(strip) -> list[tuple[int, int]]:
     """The union of the records' frames [start, end), merged where they touch or overlap."""
-    spans = sorted((round(r.start), round(r.end)) for r in strip.emm.hidden)
+    spans = sorted((round(r.start), round(r.end)) for r in strip.emm_hidden)
     out: list[list[int]] = []
     for a, b in spans:
         if out and a <= out[-1][1]:
@@ -68,7 +68,7 @@ def _intervals(strip) -> list[tuple[int, int]]:
 
 def _sync(scene, strip, old: set[float]) -> None:
     """Take out the morph keys at `old`, then key the strip hidden over its records."""
-    records = list(strip.emm.hidden)
+    records = list(strip.emm_hidden)
     static = records[0].static if records else strip.blend_alpha
     fc = alpha_fcurve(scene, strip)
     if fc is not None:
@@ -109,7 +109,7 @@ def _sync(scene, strip, old: set[float]) -> None:
 def hide(scene, strip, span: Span, uid: str, role: str) -> None:
     """Record that morph `uid` hides `strip` over `span`, and re-key the strip."""
     old = morph_frames(strip)
-    records = strip.emm.hidden
+    records = strip.emm_hidden
     static = records[0].static if len(records) else strip.blend_alpha
     record = records.add()
     record.morph, record.role = uid, role
@@ -122,7 +122,7 @@ def unhide(scene, strip, record) -> None:
     """Drop `record` from `strip` and re-key the strip from the records left."""
     old = morph_frames(strip)
     static = record.static
-    hidden = strip.emm.hidden
+    hidden = strip.emm_hidden
     hidden.remove(next(i for i, r in enumerate(hidden) if r == record))
     _sync(scene, strip, old)
     if not len(hidden):

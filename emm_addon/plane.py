@@ -154,6 +154,17 @@ def apply(context, plan_) -> bpy.types.Object:
     return plane
 
 
+def summary(plan_, plane: bpy.types.Object) -> str:
+    """What a bake made, for its report and the command line."""
+    return f"baked {plan_.settings.length} frames of {plane.name!r} into {plan_.folder_path}"
+
+
+def activate(context, plane: bpy.types.Object) -> None:
+    """Make the result plane the active object (where there is a view layer)."""
+    if getattr(context, "view_layer", None) is not None:
+        context.view_layer.objects.active = plane
+
+
 def remove(plane: bpy.types.Object) -> None:
     """Delete a result (plane, its own material, image, collection) and re-key its titles."""
     pg = plane.emm

@@ -1,4 +1,8 @@
-"""EMM_PG_settings: the bake settings, on the scene (next bake) and on each result (re-bake).
+"""The 3D transition's settings and records, one PropertyGroup per role.
+
+- EMM_PG_object_defaults (``Scene.emm_settings``): the next bake's inputs and settings.
+- EMM_PG_object_result (``Object.emm``): a result plane's settings and what it was baked from.
+- EMM_PG_title (``Object.emm_title``): a title's own visibility, kept for Remove.
 
 The settings themselves are made from the options table (options.py).
 """
@@ -56,8 +60,8 @@ def add_options(cls: type, role: str) -> type:
     return cls
 
 
-class EMM_PG_settings(bpy.types.PropertyGroup):
-    """Settings of one Earth Mover's Morphing transition."""
+class EMM_PG_object_defaults(bpy.types.PropertyGroup):
+    """The next 3D transition: its source and target (picked in the panel) and settings."""
 
     source: PointerProperty(
         name="Source",
@@ -71,8 +75,14 @@ class EMM_PG_settings(bpy.types.PropertyGroup):
         poll=_is_shape,
         description="The object shown after the transition",
     )
-    # Set on results only.
+
+
+class EMM_PG_object_result(bpy.types.PropertyGroup):
+    """A result plane: its settings (for a re-bake) and what it was baked from."""
+
     is_result: BoolProperty(default=False, options={"HIDDEN"})
+    source: PointerProperty(type=bpy.types.Object, options={"HIDDEN"})
+    target: PointerProperty(type=bpy.types.Object, options={"HIDDEN"})
     folder: StringProperty(
         name="Frames",
         default="",
@@ -87,26 +97,33 @@ class EMM_PG_settings(bpy.types.PropertyGroup):
     uid: StringProperty(default="", options={"HIDDEN"})
     # The material the bake made (a re-bake refuses one the user put in its place).
     material: PointerProperty(type=bpy.types.Material, options={"HIDDEN"})
-    # Set on titles: their visibility before the first morph that keyed them.
-    title_kept: BoolProperty(default=False, options={"HIDDEN"})
-    title_hide_viewport: BoolProperty(default=False, options={"HIDDEN"})
-    title_hide_render: BoolProperty(default=False, options={"HIDDEN"})
 
 
-add_options(EMM_PG_settings, options.OBJECT)
-CLASSES = (EMM_PG_settings,)
+class EMM_PG_title(bpy.types.PropertyGroup):
+    """On a title (a source or target): its visibility before the first morph keyed it."""
+
+    kept: BoolProperty(default=False, options={"HIDDEN"})
+    hide_viewport: BoolProperty(default=False, options={"HIDDEN"})
+    hide_render: BoolProperty(default=False, options={"HIDDEN"})
+
+
+add_options(EMM_PG_object_defaults, options.OBJECT)
+add_options(EMM_PG_object_result, options.OBJECT)
+CLASSES = (EMM_PG_object_defaults, EMM_PG_object_result, EMM_PG_title)
 
 
 def register() -> None:
-    """Register the settings and attach them to scenes (next bake) and objects (results)."""
+    """Register the groups and attach them: scenes (next bake), objects (results, titles)."""
     for cls in CLASSES:
         bpy.utils.register_class(cls)
-    bpy.types.Scene.emm_settings = PointerProperty(type=EMM_PG_settings)
-    bpy.types.Object.emm = PointerProperty(type=EMM_PG_settings)
+    bpy.types.Scene.emm_settings = PointerProperty(type=EMM_PG_object_defaults)
+    bpy.types.Object.emm = PointerProperty(type=EMM_PG_object_result)
+    bpy.types.Object.emm_title = PointerProperty(type=EMM_PG_title)
 
 
 def unregister() -> None:
     """Undo register()."""
+    del bpy.types.Object.emm_title
     del bpy.types.Object.emm
     del bpy.types.Scene.emm_settings
     for cls in reversed(CLASSES):

@@ -52,7 +52,7 @@ def check_title(obj: bpy.types.Object, role: str) -> None:
             f"on it would not be saved; make it local or a library override "
             f"(Object > Library Override > Make) and bake that"
         )
-    if not obj.emm.title_kept and _vis_fcurves(obj):
+    if not obj.emm_title.kept and _vis_fcurves(obj):
         raise VisibilityError(
             f"the {role} {obj.name!r} has keys of its own on its visibility, which the "
             f"morph keys itself; delete those keys (Viewport and Render toggles) first"
@@ -101,19 +101,19 @@ def sync(obj: bpy.types.Object | None) -> None:
     """Rebuild `obj`'s visibility keys from every result using it (none: as before)."""
     if obj is None:
         return
-    pg = obj.emm
+    own = obj.emm_title
     keys = derived_keys(obj)
-    if keys and not pg.title_kept:
-        pg.title_kept = True
-        pg.title_hide_viewport, pg.title_hide_render = obj.hide_viewport, obj.hide_render
-    base = {"hide_viewport": pg.title_hide_viewport, "hide_render": pg.title_hide_render}
+    if keys and not own.kept:
+        own.kept = True
+        own.hide_viewport, own.hide_render = obj.hide_viewport, obj.hide_render
+    base = {"hide_viewport": own.hide_viewport, "hide_render": own.hide_render}
     _own_action(obj)
     compat.remove_fcurves(obj, set(VIS_PATHS))
     if not keys:
         _drop_empty_animation(obj)
-        if pg.title_kept:
+        if own.kept:
             obj.hide_viewport, obj.hide_render = base["hide_viewport"], base["hide_render"]
-            pg.title_kept = False
+            own.kept = False
         return
     key_object(obj, [(f, {p: h or base[p] for p in VIS_PATHS}) for f, h in keys])
 

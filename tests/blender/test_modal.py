@@ -10,10 +10,11 @@ SCENARIO = """
 import os
 from pathlib import Path
 load_addon()
-from emm_src.emm_addon import operators
+from emm_src.emm_addon import bake, operators, plane
 tmp = Path(os.environ["EMM_TMP"])
 
-class Bake(operators._PlaneBake):
+class Bake(bake.BakeOperator):
+    backend = plane
     # The operator's code on a plain object (Blender creates operator instances itself).
     settings = operators.EMM_OT_bake.settings
     make_plan = operators.EMM_OT_bake.make_plan

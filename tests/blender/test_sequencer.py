@@ -17,7 +17,7 @@ HELPERS = """
 import os
 from pathlib import Path
 load_addon()
-from emm_src.emm_addon import compat, sequencer, strips as strip_io
+from emm_src.emm_addon import compat, sequencer, strip_transition, strips as strip_io
 tmp = Path(os.environ["EMM_TMP"])
 W, H = 128, 72
 
@@ -547,7 +547,7 @@ out["orphan_keys"] = [len(keys(scene, a)), len(keys(scene, b))]
 for name in ("Intro", "Outro"):
     bpy.ops.emm.sequencer_release(strip=name)
 out["released"] = {"keys": [keys(scene, a), keys(scene, b)],
-                   "records": [len(a.emm.hidden), len(b.emm.hidden)]}
+                   "records": [len(a.emm_hidden), len(b.emm_hidden)]}
 try:
     bpy.ops.emm.sequencer_release(strip="Outro")
     out["release_again"] = ""
@@ -805,10 +805,10 @@ cut = compat.all_strips(bpy.context.scene)["Cut"]
 before = [cut.emm.easing, cut.emm.pacing]
 rc = cli.execute(["sequencer", "--rebake", "Cut", "--easing", "EASE_IN", "--pacing", "linear"])
 cut = compat.all_strips(bpy.context.scene)["Cut"]
-options = sequencer.plan_rebake(bpy.context, cut).job.morph_options
+options = strip_transition.plan_rebake(bpy.context, cut).job.morph_options
 # A morph strip made before pacing existed holds no value for it: it re-bakes even.
 cut.emm.property_unset("pacing")
-old = sequencer.plan_rebake(bpy.context, cut).job.morph_options
+old = strip_transition.plan_rebake(bpy.context, cut).job.morph_options
 emit({"rc": rc, "easing": [before[0], cut.emm.easing], "pacing": [before[1], options["pacing"]],
       "old_pacing": [cut.emm.pacing, old["pacing"]],
       "files": len(list(Path(bpy.path.abspath(cut.directory)).iterdir()))})
@@ -840,9 +840,8 @@ emit(out)
 
 def test_command_line_morph_then_a_plain_blender_renders_it(blender):
     assert blender(HEADLESS, name="headless") == {"rc": 0}
-    assert "emm: morphed 'Title1' into 'Title2': strip 'Cut' on channel 2, frames 17-24" in (
-        blender.stdout
-    )
+    line = "emm: morphed 'Title1' into 'Title2' over frames 17 to 24: strip 'Cut' on channel 2"
+    assert line in blender.stdout
     assert "emm: saved" in blender.stdout
     r = blender(FARM_RENDER, name="farm_render")
     assert r["addon"] is False
@@ -925,7 +924,7 @@ out["bc"] = sorted(bpy.ops.emm.sequencer_morph(first="B", second="C"))
 ab, bc = compat.all_strips(scene)["A_to_B"], compat.all_strips(scene)["B_to_C"]
 out["channels"] = [ab.channel, bc.channel]
 out["b_keys"] = [k[0] for k in keys(scene, b)]
-out["b_records"] = sorted(r.role for r in b.emm.hidden)
+out["b_records"] = sorted(r.role for r in b.emm_hidden)
 # Settings edited on the result strip are what a re-bake uses.
 from PIL import Image
 folder = Path(bpy.path.abspath(ab.directory))
@@ -938,7 +937,7 @@ out["easing"] = ab.emm.easing
 # Removing one morph leaves the other's keys on the shared strip.
 bpy.ops.emm.sequencer_remove(result="A_to_B")
 out["b_keys_after"] = [k[0] for k in keys(scene, b)]
-out["b_records_after"] = [r.role for r in b.emm.hidden]
+out["b_records_after"] = [r.role for r in b.emm_hidden]
 out["bc_still"] = compat.all_strips(scene).get("B_to_C") is not None
 emit(out)
 """
@@ -962,14 +961,15 @@ def test_a_strip_between_two_morphs(blender):
 MODAL = (
     HELPERS
     + """
-from emm_src.emm_addon import operators
+from emm_src.emm_addon import bake, strip_result
 
 class Event:
     # The two fields modal() reads from Blender's event.
     def __init__(self, type, value="NOTHING"):
         self.type, self.value = type, value
 
-class Morph(sequencer._SeqBake):
+class Morph(bake.BakeOperator):
+    backend = strip_result
     # The operator's code on a plain object (Blender creates operator instances itself).
     make_plan = sequencer.EMM_OT_sequencer_morph.make_plan
     def __init__(self):

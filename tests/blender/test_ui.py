@@ -71,7 +71,7 @@ DEFAULTS = """
 import numpy as np
 load_addon()
 from emm_src import core
-from emm_src.emm_addon import cli, sequencer, transition
+from emm_src.emm_addon import cli, strip_transition, transition
 from emm_src.emm_addon.runner import MorphTask
 from emm_src.emm_addon.settings import Settings
 new_file()
@@ -87,7 +87,7 @@ task.abandon()
 library = core.morph(plan.job.source, plan.job.target, plan.job.alphas)
 out["object"] = bool(np.array_equal(task.result.frames, library.frames))
 # The sequencer's untouched settings hand core.morph the same keywords.
-values = sequencer._values(bpy.context.scene.emm_sequencer)
+values = strip_transition.values(bpy.context.scene.emm_sequencer)
 out["strip"] = {k: values[k] == v for k, v in plan.job.morph_options.items()}
 # Every core option reaches the command line: flags flip each one away from its default.
 flipped = {"--clusters": "37", "--nor-weight": "3.5", "--smoothness": "0.75",

@@ -19,7 +19,7 @@ from bscene import (
 )
 
 load_addon()
-from emm_src.emm_addon import checks, operators  # noqa: E402
+from emm_src.emm_addon import bake, checks, operators, plane  # noqa: E402
 from emm_src.emm_addon.runner import MorphJob, MorphTask  # noqa: E402
 
 tmp = Path(os.environ["EMM_TMP"])
@@ -34,7 +34,8 @@ def hashes(folder):
     return {p.name: hashlib.sha1(p.read_bytes()).hexdigest() for p in sorted(folder.iterdir())}
 
 
-class Bake(operators._PlaneBake):
+class Bake(bake.BakeOperator):
+    backend = plane
     """The bake operator's code on a plain object, driven as the window manager would."""
 
     settings = operators.EMM_OT_bake.settings

@@ -1,0 +1,113 @@
+"""The sequencer transition's result: an image strip over the two, and their opacity keys.
+
+``apply()`` adds (or updates) the morph strip and hides the inputs over the transition
+with constant keys on their opacity (opacity.py derives them from every morph); Remove
+takes them out again. The user's strips are never trimmed or deleted.
+"""
+
+from __future__ import annotations
+
+import uuid
+
+from . import compat, opacity
+from .opacity import record_of
+from .pngio import frame_name
+from .strip_transition import Plan, inputs_of, twins
+
+
+def _release_inputs(scene, result) -> None:
+    """Undo the hiding of the inputs of `result` (those still in the scene)."""
+    for strip in inputs_of(scene, result).values():
+        opacity.unhide(scene, strip, record_of(strip, result.emm.uid))
+
+
+def _set_frames(strip, plan_: Plan) -> None:
+    """Point the image strip at the plan's frames, one element per frame."""
+    n = plan_.span.length
+    strip.directory = plan_.folder_path.rstrip("/\\") + "/"
+    while len(strip.elements) > n:
+        strip.elements.pop(len(strip.elements) - 1)
+    for i, element in enumerate(strip.elements):
+        element.filename = frame_name(i)
+    for i in range(len(strip.elements), n):
+        strip.elements.append(frame_name(i))
+    strip.frame_offset_start = 0
+    strip.frame_offset_end = 0
+    strip.frame_start = plan_.span.start
+    strip.channel = plan_.channel
+    # The images cover only the box: place them 1:1 where it lies in the frame.
+    t = strip.transform
+    t.scale_x = t.scale_y = 1.0
+    t.rotation = 0.0
+    t.origin = (0.5, 0.5)
+    t.offset_x, t.offset_y = plan_.box.offset()
+    # Whole-pixel offsets keep 100 % exact; bilinear keeps reduced render sizes smooth.
+    t.filter = "BILINEAR"
+    c = strip.crop
+    c.min_x = c.max_x = c.min_y = c.max_y = 0
+
+
+def apply(context, plan_: Plan):
+    """Add the result strip (or update the re-baked one) and hide the inputs."""
+    scene = plan_.scene
+    everything = compat.all_strips(scene)
+    first, second = everything[plan_.first], everything[plan_.second]
+    result = everything[plan_.result_name] if plan_.result_name else None
+    if result is not None:
+        if plan_.independent:
+            result.emm.uid = ""  # the records on the inputs stay the original's
+        else:
+            _release_inputs(scene, result)
+        _set_frames(result, plan_)
+        result.invalidate_cache("RAW")
+        strip = result
+    else:
+        strip = compat.sequencer_strips(scene).new_image(
+            name=plan_.name,
+            filepath=str(plan_.job.folder / frame_name(0)),
+            channel=plan_.channel,
+            frame_start=plan_.span.start,
+            fit_method="ORIGINAL",
+        )
+        _set_frames(strip, plan_)
+    strip.blend_type = "ALPHA_OVER"
+    strip.blend_alpha = 1.0
+    pg = strip.emm
+    for k, v in plan_.values.items():
+        setattr(pg, k, v)
+    pg.is_result = True
+    pg.first, pg.second = first.name, second.name
+    pg.folder = plan_.folder_path
+    pg.start, pg.end = plan_.span.start, plan_.span.end
+    pg.size = (plan_.box.W, plan_.box.H)
+    if not pg.uid:
+        pg.uid = uuid.uuid4().hex
+    opacity.hide(scene, first, plan_.span, pg.uid, "first")
+    opacity.hide(scene, second, plan_.span, pg.uid, "second")
+    for s in (first, second, strip):
+        s.invalidate_cache("COMPOSITE")
+    scene.frame_set(scene.frame_current)
+    return strip
+
+
+def remove(context, result) -> None:
+    """Delete a result strip and its keys on the inputs; the frames stay on disk."""
+    scene = compat.sequencer_scene(context)
+    if not twins(scene, result):  # a copy's inputs stay hidden by the original
+        _release_inputs(scene, result)
+    compat.sequencer_strips(scene).remove(result)
+    scene.frame_set(scene.frame_current)
+
+
+def summary(plan_: Plan, strip) -> str:
+    """What a morph made, for its report and the command line."""
+    return (
+        f"morphed {plan_.first!r} into {plan_.second!r} over frames {plan_.span.start} to "
+        f"{plan_.span.end - 1}: strip {strip.name!r} on channel {strip.channel}, "
+        f"{plan_.span.length} frames in {plan_.folder_path}"
+    )
+
+
+def activate(context, strip) -> None:
+    """Make the morph strip the sequencer's active strip."""
+    strip.id_data.sequence_editor.active_strip = strip

@@ -1,0 +1,258 @@
+"""The sequencer transition's input and plan: which two strips, where the morph goes.
+
+Everything is checked and both inputs are read (each strip rendered alone) in
+``plan()`` before anything changes; ``strip_result.apply()`` builds the result after.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import bpy
+import numpy as np
+
+from . import compat, crop, easing, folders, opacity, overlap, strips
+from .opacity import record_of
+from .runner import MorphJob
+from .settings import ROWS, STRIP_ROWS, Settings
+from .transition import InputError, frames_folder
+
+MAX_CHANNEL = 128
+MAX_NAME = 61  # bytes of a strip name (a char[64] that starts with a 2-letter code)
+
+
+@dataclass
+class Plan:
+    """A checked sequencer morph: where it goes and the job that computes it."""
+
+    scene: bpy.types.Scene
+    first: str
+    second: str
+    values: dict
+    name: str
+    span: overlap.Span
+    channel: int
+    box: crop.Box  # the part of the frame the morph's images cover
+    job: MorphJob
+    folder_path: str
+    warning: str = ""
+    result_name: str = ""  # the morph strip a re-bake updates
+    independent: bool = False  # a copy of another morph strip: it gets an id of its own
+
+    def check_alive(self) -> None:
+        """Raise InputError if a strip of the plan was deleted or renamed (during a bake)."""
+        everything = compat.all_strips(self.scene)
+        names = [self.first, self.second] + ([self.result_name] if self.result_name else [])
+        if any(everything.get(n) is None for n in names):
+            raise InputError(
+                "a strip of the morph was deleted or renamed during the bake; nothing was "
+                "changed: bake again"
+            )
+
+
+def values(pg) -> dict:
+    """The settings of a sequencer morph (scene defaults or a result strip) as a dict."""
+    return {o.name: getattr(pg, o.name) for o in STRIP_ROWS}
+
+
+def _strip(scene, name: str, role: str):
+    strip = compat.all_strips(scene).get(name) if name else None
+    if strip is None:
+        raise InputError(f"there is no strip named {name!r} to use as the {role}")
+    return strip
+
+
+def find_strips(scene, first: str = "", second: str = "") -> tuple:
+    """The two input strips, named or selected, ordered by start (the later one is the target)."""
+    if scene.sequence_editor is None:
+        raise InputError("the scene has no sequencer strips; add two strips first")
+    if first or second:
+        if not (first and second):
+            raise InputError("give both a first and a second strip")
+        pair = [_strip(scene, first, "first strip"), _strip(scene, second, "second strip")]
+        if pair[0] == pair[1]:
+            raise InputError("the first and the second strip must be two different strips")
+    else:
+        # Sound strips come along when movies are selected; they never take part.
+        pair = [s for s in compat.sequencer_strips(scene) if s.select and s.type != "SOUND"]
+        if len(pair) != 2:
+            raise InputError(
+                f"select exactly two overlapping or touching strips (sound strips aside); "
+                f"{len(pair)} {'is' if len(pair) == 1 else 'are'} selected"
+            )
+    pair.sort(key=lambda s: (s.frame_final_start, s.channel))
+    return pair[0], pair[1]
+
+
+def _free_channel(scene, span: overlap.Span, above: int, ignore=None) -> int:
+    """The lowest channel above `above` with no strip over the span's frames, not muted
+    or locked (a muted channel would render nothing of the morph)."""
+    busy = {
+        s.channel
+        for s in compat.sequencer_strips(scene)
+        if s != ignore and s.frame_final_start < span.end and s.frame_final_end > span.start
+    }
+    channels = getattr(scene.sequence_editor, "channels", None)
+    if channels is not None:
+        busy |= {i for i in range(1, len(channels)) if channels[i].mute or channels[i].lock}
+    for ch in range(above + 1, MAX_CHANNEL + 1):
+        if ch not in busy:
+            return ch
+    raise InputError(f"there is no free channel above channel {above} for the morph strip")
+
+
+def inputs_of(scene, result) -> dict:
+    """{'first': strip, 'second': strip} hidden by `result` (found by id, so renames are fine)."""
+    found = {}
+    for strip in compat.all_strips(scene):
+        record = record_of(strip, result.emm.uid)
+        if record is not None:
+            found[record.role] = strip
+    return found
+
+
+def orphans(scene, strip) -> list:
+    """Records on `strip` of morphs whose strip is gone (deleted by hand)."""
+    alive = {s.emm.uid for s in compat.all_strips(scene) if s.emm.is_result}
+    return [r for r in strip.emm_hidden if r.morph not in alive]
+
+
+def unique_name(scene, base: str) -> str:
+    """A strip name not used in the scene (it also names the frames' folder)."""
+    # Blender cuts strip names at 61 bytes; cut first so the folder keeps the same name.
+    base = bpy.path.clean_name(base).encode()[:MAX_NAME].decode(errors="ignore")
+    taken = compat.all_strips(scene)
+    # A renamed morph strip keeps its folder: a new morph must not write into it.
+    folders_in_use = {
+        s.emm.folder.rstrip("/\\").rsplit("/", 1)[-1] for s in taken if s.emm.is_result
+    }
+    name, i = base, 1
+    while taken.get(name) is not None or name in folders_in_use:
+        i += 1
+        suffix = f"_{i}"
+        name = base.encode()[: MAX_NAME - len(suffix)].decode(errors="ignore") + suffix
+    return name
+
+
+def plan(context, first, second, values: dict, name: str = "", result=None) -> Plan:
+    """Check the two strips, read both silhouettes, and prepare the job; change nothing."""
+    scene = compat.sequencer_scene(context)
+    top = compat.sequencer_strips(scene)
+    for role, strip in (("first", first), ("second", second)):
+        if strip.emm.is_result:
+            raise InputError(f"the {role} strip {strip.name!r} is itself a morph result")
+        if strip.name not in top:
+            raise InputError(
+                f"the {role} strip {strip.name!r} is inside a meta strip; morph strips at "
+                f"the top level of the sequencer (ungroup the meta strip first)"
+            )
+        strips.check_input(strip, role)
+        _check_shown(scene, strip, role)
+    try:
+        span = overlap.span(
+            (first.frame_final_start, first.frame_final_end),
+            (second.frame_final_start, second.frame_final_end),
+            values["length"],
+            (first.name, second.name),
+        )
+    except overlap.SpanError as exc:
+        raise InputError(str(exc)) from None
+    if second.frame_final_end < first.frame_final_end:
+        raise InputError(
+            f"{second.name!r} ends before {first.name!r} does, so {first.name!r} would show "
+            f"again after the morph; end {first.name!r} where {second.name!r} ends (or later "
+            f"than it)"
+        )
+    for strip in (first, second):
+        opacity.check_free(scene, strip, span)
+    channel = _free_channel(scene, span, max(first.channel, second.channel), ignore=result)
+    a = strips.silhouette(scene, first, span.first_frame, "first")
+    b = strips.silhouette(scene, second, span.second_frame, "second")
+    for role, strip, sil in (("first", first, a), ("second", second, b)):
+        count = int(sil.mask.sum())
+        if count < values["clusters"]:
+            raise InputError(
+                f"the {role} strip {strip.name!r} covers only {count} pixels, fewer than the "
+                f"{values['clusters']} clusters: raise the render resolution or lower the clusters"
+            )
+    alphas = easing.alphas(span.length, values["easing"])
+    colors = (1 - alphas)[:, None] * a.color + alphas[:, None] * b.color
+    if not name:
+        name = unique_name(scene, f"{first.name}_to_{second.name}")
+    folder, folder_path, warning = frames_folder(Settings(output_dir=values["output_dir"]), name)
+    folders.check_final(folder)
+    morph_options = {o.name: values[o.name] for o in ROWS if o.core}
+    box = crop.frame_box(a.mask, b.mask)
+    job = MorphJob(
+        source=box.take(a.mask),
+        target=box.take(b.mask),
+        alphas=alphas,
+        colors=colors.astype(np.float64),
+        folder=folder,
+        morph_options=morph_options,
+    )
+    return Plan(
+        scene=scene,
+        first=first.name,
+        second=second.name,
+        values=values,
+        name=name,
+        span=span,
+        channel=channel,
+        box=box,
+        job=job,
+        folder_path=folder_path,
+        warning=warning,
+        result_name=result.name if result is not None else "",
+    )
+
+
+def _check_shown(scene, strip, role: str) -> None:
+    """Refuse a muted strip, or one on a muted channel: the cut does not show it."""
+    channels = getattr(scene.sequence_editor, "channels", None)
+    muted_channel = channels is not None and channels[strip.channel].mute
+    if strip.mute or muted_channel:
+        where = "is muted" if strip.mute else f"is on the muted channel {strip.channel}"
+        raise InputError(
+            f"the {role} strip {strip.name!r} {where}, so the cut does not show it; "
+            f"unmute it to morph it"
+        )
+
+
+def result_of(context, name: str = ""):
+    """The named result strip, else the active strip if it is one."""
+    scene = compat.sequencer_scene(context)
+    ed = scene.sequence_editor
+    if name:
+        strip = compat.all_strips(scene).get(name)
+    else:
+        strip = ed.active_strip if ed is not None else None
+    if strip is None or not strip.emm.is_result:
+        what = f"{name!r} is not" if name else "the active strip is not"
+        raise InputError(f"{what} a sequencer morph; select the morph's image strip")
+    return strip
+
+
+def plan_rebake(context, result, overrides: dict | None = None) -> Plan:
+    """Plan a re-bake of a result strip from its settings (with `overrides`) and its inputs."""
+    scene = compat.sequencer_scene(context)
+    pg = result.emm
+    found = inputs_of(scene, result)
+    first, second = found.get("first"), found.get("second")
+    if first is None or second is None:
+        gone = pg.first if first is None else pg.second
+        raise InputError(
+            f"the strip {gone!r} that {result.name!r} morphs was deleted; remove this "
+            f"morph and make a new one"
+        )
+    first, second = sorted((first, second), key=lambda s: (s.frame_final_start, s.channel))
+    settings = {**values(pg), **(overrides or {})}
+    plan_ = plan(context, first, second, settings, name=result.name, result=result)
+    plan_.independent = bool(twins(scene, result))
+    return plan_
+
+
+def twins(scene, result) -> list:
+    """Other morph strips with the same id as `result` (a copy of it, or its original)."""
+    uid = result.emm.uid
+    return [s for s in compat.all_strips(scene) if s != result and uid and s.emm.uid == uid]
