@@ -1,36 +1,44 @@
-"""Earth Mover's Morphing inside Blender: two titles in, a keyed image-sequence plane out.
+"""Earth Mover's Morphing inside Blender: two titles in, a keyed image plane or strip out.
 
-Modules, and what a new feature (e.g. a sequencer transition) can reuse:
+Modules, by what they do:
 
+- ``options``: every setting of both transitions, described once (no bpy).
+- ``easing``, ``raster``, ``overlap``, ``crop``, ``folders``: bpy-free helpers (frame
+  alphas, triangles to masks, sequencer timing, the frame box, frame folders); they import
+  without Blender, so ``make test-core`` tests them.
 - ``compat``: Blender 4.2 / 5.0 differences (actions, materials, EEVEE id, strips).
-- ``raster``: triangles -> boolean masks on one canvas in a plane (numpy only).
-- ``geometry``: evaluated triangles, plane and colour of an object (bpy).
-- ``runner``: MorphTask, core.morph in a thread with progress and cancel, frames
-  written on the main thread, folder swapped in atomically at the end.
-- ``pngio``, ``folders``: RGBA PNG frames via bpy images; output folders and the swap.
-- ``easing``, ``settings``: frame alphas; the bake settings as plain values.
-- ``transition``: the 3D-viewport transition (inputs, plan, result plane, Remove).
-- ``props``, ``operators``, ``ui``, ``cli``: the Blender-facing parts.
-- ``sequencer`` (with ``strips``, ``overlap``): the Video Sequencer transition.
+- ``bake``: the skeleton every bake runs through (modal progress and Esc, reports, the
+  command line, plan -> frames -> check -> swap -> apply); ``runner``: core.morph in a
+  thread, frames written on the main thread into a staging folder.
+- 3D viewport back end: ``transition`` (inputs and plan), ``plane`` (the result),
+  ``visibility`` (the titles' keys, derived from all results), ``props``, ``operators``,
+  ``ui``.
+- Sequencer back end: ``strip_transition``, ``strip_result``, ``opacity``, ``strips``
+  (solo renders), ``strip_props``, ``sequencer`` (operators, panel, menus).
+- ``cli``: ``-c emm ...``; ``checks``: missing frames, before rendering and in panels.
 
-Modules register in the order of MODULES and unregister in reverse; a new feature adds
-its module (with register()/unregister()) to the list.
+The Blender-facing modules are imported by register() only, in the order of MODULES, and
+unregistered in reverse; a new feature adds its module (with register()/unregister()).
 """
 
 from __future__ import annotations
 
-from . import checks, cli, operators, props, sequencer, strip_props, ui
+import importlib
 
-MODULES = [props, operators, ui, strip_props, sequencer, cli, checks]
+MODULES = ("props", "operators", "ui", "strip_props", "sequencer", "cli", "checks")
+
+
+def _modules() -> list:
+    return [importlib.import_module(f".{name}", __name__) for name in MODULES]
 
 
 def register() -> None:
     """Register every module of the add-on."""
-    for module in MODULES:
+    for module in _modules():
         module.register()
 
 
 def unregister() -> None:
     """Undo register()."""
-    for module in reversed(MODULES):
+    for module in reversed(_modules()):
         module.unregister()

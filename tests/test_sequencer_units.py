@@ -1,19 +1,11 @@
-"""Where a sequencer morph lies in time (emm_addon/overlap.py), loaded without bpy."""
+"""Where a sequencer morph lies in time (emm_addon/overlap.py), imported without bpy."""
 
 from __future__ import annotations
-
-import importlib.util
-import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
 
-_path = Path(__file__).resolve().parents[2] / "emm_addon" / "overlap.py"
-_spec = importlib.util.spec_from_file_location("emm_unit_overlap", _path)
-overlap = importlib.util.module_from_spec(_spec)
-sys.modules[_spec.name] = overlap
-_spec.loader.exec_module(overlap)
+from emm_addon import crop, overlap
 
 
 def test_overlap_decides_the_span_and_ignores_the_length():
@@ -59,13 +51,6 @@ def test_impossible_spans_say_why(first, second, length, words):
     with pytest.raises(overlap.SpanError) as exc:
         overlap.span(first, second, length)
     assert words in str(exc.value)
-
-
-_cpath = _path.parent / "crop.py"
-_cspec = importlib.util.spec_from_file_location("emm_unit_crop", _cpath)
-crop = importlib.util.module_from_spec(_cspec)
-sys.modules[_cspec.name] = crop
-_cspec.loader.exec_module(crop)
 
 
 def _masks(H, W, boxes):

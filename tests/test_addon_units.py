@@ -1,29 +1,12 @@
-"""The add-on's Blender-free helpers (easing, raster, folders), loaded without bpy."""
+"""The add-on's Blender-free helpers (easing, raster, folders), imported without bpy."""
 
 from __future__ import annotations
-
-import importlib.util
-import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
 
-ADDON = Path(__file__).resolve().parents[2] / "emm_addon"
-
-
-def _load(name: str):
-    """Import emm_addon/<name>.py on its own (the package's __init__ needs bpy)."""
-    spec = importlib.util.spec_from_file_location(f"emm_unit_{name}", ADDON / f"{name}.py")
-    mod = importlib.util.module_from_spec(spec)
-    sys.modules[spec.name] = mod
-    spec.loader.exec_module(mod)
-    return mod
-
-
-easing = _load("easing")
-raster = _load("raster")
-folders = _load("folders")
+# The bpy-free helpers import without Blender (emm_addon's __init__ imports bpy lazily).
+from emm_addon import easing, folders, raster
 
 
 @pytest.mark.parametrize("kind", easing.EASINGS)
