@@ -62,3 +62,11 @@ def test_a_copied_morph_strip_rebakes_on_its_own(seq):
 
 def test_a_renamed_morph_strip_keeps_its_folder(seq):
     assert seq["renamed"] == [["G_to_H_2", "Intro"], True]
+
+
+def test_a_strip_deleted_during_a_modal_morph_leaves_nothing(seq):
+    assert seq["doomed_start"] == ["RUNNING_MODAL"]
+    r = seq["doomed"]
+    assert r["result"] == ["CANCELLED"]
+    assert r["report"][0] == "ERROR" and "deleted or renamed during the bake" in r["report"][1]
+    assert r["strips"] and r["j_keys"] == [] and not r["folder"]

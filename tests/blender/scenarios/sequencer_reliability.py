@@ -5,10 +5,10 @@ import os
 from pathlib import Path
 
 import bpy
-from bscene import emit, load_addon, load_png, new_file
+from bscene import Event, emit, load_addon, load_png, new_file
 
 load_addon()
-from emm_src.emm_addon import compat  # noqa: E402
+from emm_src.emm_addon import bake, compat, sequencer, strip_result  # noqa: E402
 from emm_src.emm_addon import strips as strip_io  # noqa: E402
 
 tmp = Path(os.environ["EMM_TMP"])
@@ -167,4 +167,41 @@ out["renamed"] = [
     sorted(s.name for s in strips if s.emm.is_result),
     hashes(orig.directory) == frames,
 ]
+
+
+# The second strip deleted while a modal morph runs: nothing of the morph stays.
+class Morph(bake.BakeOperator):
+    """The morph operator's code on a plain object, driven as the window manager would."""
+
+    backend = strip_result
+    make_plan = sequencer.EMM_OT_sequencer_morph.make_plan
+
+    def __init__(self, first, second):
+        self.first, self.second, self.transition_name, self.length = first, second, "", 24
+        self.reports = []
+
+    def is_set(self, name):
+        return False  # as an operator called without a length
+
+    def report(self, kind, message):
+        self.reports.append([sorted(kind)[0], message])
+
+
+j = text_strip("J", "UP", 1, 160, 20)
+k = text_strip("K", "DN", 2, 170, 20)
+names = sorted(s.name for s in strips)
+op = Morph("J", "K")
+out["doomed_start"] = sorted(op.start_modal(bpy.context))
+strips.remove(k)
+result = {"RUNNING_MODAL"}
+while result == {"RUNNING_MODAL"}:
+    result = op.modal(bpy.context, Event("TIMER"))
+    op._task._thread.join(0.01)
+out["doomed"] = {
+    "result": sorted(result),
+    "report": op.reports[-1],
+    "strips": sorted(s.name for s in strips) == sorted(n for n in names if n != "K"),
+    "j_keys": keys(j),
+    "folder": (tmp / "emm" / "J_to_K").exists(),
+}
 emit(out)
