@@ -12,12 +12,12 @@ import uuid
 from . import compat, opacity
 from .opacity import record_of
 from .pngio import frame_name
-from .strip_transition import Plan, inputs_of, twins
+from .strip_transition import Plan, hidden_by, twins
 
 
 def _release_inputs(scene, result) -> None:
-    """Undo the hiding of the inputs of `result` (those still in the scene)."""
-    for strip in inputs_of(scene, result).values():
+    """Undo the hiding of the inputs of `result` (those still in the scene, copies too)."""
+    for strip in hidden_by(scene, result):
         opacity.unhide(scene, strip, record_of(strip, result.emm.uid))
 
 

@@ -101,13 +101,17 @@ def _free_channel(scene, span: overlap.Span, above: int, ignore=None) -> int:
     raise InputError(f"there is no free channel above channel {above} for the morph strip")
 
 
+def hidden_by(scene, result) -> list:
+    """Every strip that holds a record of `result` (found by id, so renames are fine)."""
+    return [s for s in compat.all_strips(scene) if record_of(s, result.emm.uid) is not None]
+
+
 def inputs_of(scene, result) -> dict:
-    """{'first': strip, 'second': strip} hidden by `result` (found by id, so renames are fine)."""
-    found = {}
-    for strip in compat.all_strips(scene):
-        record = record_of(strip, result.emm.uid)
-        if record is not None:
-            found[record.role] = strip
+    """{'first': [strips], 'second': [strips]} hidden by `result` (a copy of an input
+    strip, Shift+D, carries its record too)."""
+    found: dict[str, list] = {"first": [], "second": []}
+    for strip in hidden_by(scene, result):
+        found.setdefault(record_of(strip, result.emm.uid).role, []).append(strip)
     return found
 
 
@@ -238,7 +242,14 @@ def plan_rebake(context, result, overrides: dict | None = None) -> Plan:
     scene = compat.sequencer_scene(context)
     pg = result.emm
     found = inputs_of(scene, result)
-    first, second = found.get("first"), found.get("second")
+    for role, holders in found.items():
+        if len(holders) > 1:
+            names = " and ".join(repr(s.name) for s in holders)
+            raise InputError(
+                f"{names} both count as the {role} strip of {result.name!r} (one is a copy); "
+                f"delete the copy, or remove this morph and make a new one"
+            )
+    first, second = (found[r][0] if found[r] else None for r in ("first", "second"))
     if first is None or second is None:
         gone = pg.first if first is None else pg.second
         raise InputError(

@@ -70,3 +70,10 @@ def test_a_strip_deleted_during_a_modal_morph_leaves_nothing(seq):
     assert r["result"] == ["CANCELLED"]
     assert r["report"][0] == "ERROR" and "deleted or renamed during the bake" in r["report"][1]
     assert r["strips"] and r["j_keys"] == [] and not r["folder"]
+
+
+def test_a_copied_input_strip_is_named_on_rebake_and_released_on_remove(seq):
+    msg, unchanged = seq["copied_input"]
+    assert msg is not None and "'P' and 'P2' both count as the first strip" in msg, msg
+    assert unchanged
+    assert seq["copied_input_removed"] == [0, 0, [], []]

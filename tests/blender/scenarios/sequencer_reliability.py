@@ -169,6 +169,27 @@ out["renamed"] = [
 ]
 
 
+# A copy of an input strip (Shift+D copies its record of the morph): re-bake says which
+# two strips claim the role; Remove releases both.
+scene.frame_end = 300
+p = text_strip("P", "AB", 1, 200, 30)
+q = text_strip("Q", "CD", 2, 220, 30)
+bpy.ops.emm.sequencer_morph(first="P", second="Q")
+p2 = text_strip("P2", "AB", 4, 200, 30)
+for record in p.emm_hidden:
+    copied = p2.emm_hidden.add()
+    for attr in ("morph", "role", "start", "end", "origin", "static"):
+        setattr(copied, attr, getattr(record, attr))
+names = sorted(s.name for s in strips)
+try:
+    bpy.ops.emm.sequencer_rebake(result="P_to_Q")
+    out["copied_input"] = [None, False]
+except RuntimeError as exc:
+    out["copied_input"] = [str(exc), sorted(s.name for s in strips) == names]
+bpy.ops.emm.sequencer_remove(result="P_to_Q")
+out["copied_input_removed"] = [len(p.emm_hidden), len(p2.emm_hidden), keys(p), keys(q)]
+
+
 # The second strip deleted while a modal morph runs: nothing of the morph stays.
 class Morph(bake.BakeOperator):
     """The morph operator's code on a plain object, driven as the window manager would."""
