@@ -45,7 +45,9 @@ class BlenderRun:
         name: str = "scenario",
     ):
         script = self.tmp / f"{name}.py"
-        prelude = f"import sys\nsys.path.insert(0, {str(HERE)!r})\nfrom bscene import *  # noqa\n"
+        # bscene and the scenarios' shared helpers (scenarios/seq_helpers.py) import by name.
+        paths = [str(HERE), str(HERE / "scenarios")]
+        prelude = f"import sys\nsys.path[:0] = {paths!r}\nfrom bscene import *  # noqa\n"
         # bpy 4.2 can crash while tearing down its GPU context at exit (EGL); a scenario that
         # got to its end has passed, so leave without the teardown.
         epilogue = "\nsys.stdout.flush()\nsys.stderr.flush()\nimport os\nos._exit(0)\n"

@@ -1,0 +1,30 @@
+"""An unsaved edit: frames in a temporary folder, and a long name that fits."""
+
+import tempfile
+from pathlib import Path
+
+import bpy
+from bscene import emit, new_file
+from seq_helpers import H, W, compat, text_strip
+
+new_file()
+scene = bpy.context.scene
+scene.render.resolution_x, scene.render.resolution_y = W, H
+scene.sequence_editor_create()
+scene.emm_sequencer.clusters = 60
+long = "A" * 40
+text_strip(long, "EMM", 1, 1, 20, (1.0, 0.0, 0.0))
+text_strip("B" * 40, "OK", 2, 11, 20, (0.0, 0.0, 1.0))
+ret = bpy.ops.emm.sequencer_morph(first=long, second="B" * 40)
+m = next(s for s in compat.sequencer_strips(scene) if s.emm.is_result)
+folder = Path(m.directory)
+emit(
+    {
+        "ret": sorted(ret),
+        "name": m.name,
+        "dir": m.directory,
+        "folder_name": folder.name,
+        "temp": str(Path(tempfile.gettempdir())),
+        "files": len(list(folder.iterdir())),
+    }
+)
