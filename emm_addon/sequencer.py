@@ -21,7 +21,7 @@ from .strip_transition import (
     unique_name,
     values,
 )
-from .ui import draw_options
+from .ui import MISSING, draw_options, draw_result
 
 # -- operators ----------------------------------------------------------------------------
 
@@ -209,17 +209,11 @@ class EMM_PT_sequencer(bpy.types.Panel):
             box.operator("emm.sequencer_release", icon="HIDE_OFF")
         if active is not None and active.emm.is_result:
             pg = active.emm
-            col = layout.column(align=True)
-            col.label(text=f"{pg.first} \u2192 {pg.second}")
-            col.label(text=pg.folder, icon="FILE_FOLDER")
-            if checks.last_problem("strip", active.name):
-                col.label(text="Frames missing on disk: copy them back or re-bake", icon="ERROR")
+            problems = [MISSING] if checks.last_problem("strip", active.name) else []
             if tuple(pg.size) != render_size(scene):
-                col.label(text="The render size changed: re-bake", icon="ERROR")
-            draw_settings(layout, pg)
-            row = layout.row(align=True)
-            row.operator("emm.sequencer_rebake", icon="FILE_REFRESH")
-            row.operator("emm.sequencer_remove", icon="TRASH")
+                problems.append("The render size changed: re-bake")
+            ops = (("emm.sequencer_rebake", "FILE_REFRESH"), ("emm.sequencer_remove", "TRASH"))
+            draw_result(layout, pg, options.STRIP, f"{pg.first} \u2192 {pg.second}", problems, ops)
             layout.separator()
         layout.label(text="Select two strips (the later one is the target)", icon="INFO")
         draw_settings(layout, scene.emm_sequencer)

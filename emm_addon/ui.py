@@ -21,6 +21,22 @@ def draw_options(layout, pg, role: str, skip: tuple[str, ...] = ()) -> None:
         col.prop(pg, opt.name)
 
 
+def draw_result(layout, pg, role: str, inputs: str, problems: list[str], ops: tuple) -> None:
+    """A result's panel: what it morphs, its frames (and what is wrong), settings, operators."""
+    col = layout.column(align=True)
+    col.label(text=inputs)
+    col.label(text=pg.folder, icon="FILE_FOLDER")
+    for problem in problems:
+        col.label(text=problem, icon="ERROR")
+    draw_options(layout, pg, role, skip=("inputs",))
+    row = layout.row(align=True)
+    for idname, icon in ops:
+        row.operator(idname, icon=icon)
+
+
+MISSING = "Frames missing on disk: copy them back or re-bake"
+
+
 def draw_settings(layout, pg, with_objects: bool) -> None:
     """Draw the settings of an EMM_PG_settings (shared by the new-bake and the result panels)."""
     if with_objects:
@@ -69,16 +85,10 @@ class EMM_PT_result(bpy.types.Panel):
         layout.use_property_split = True
         layout.use_property_decorate = False
         pg = context.active_object.emm
-        col = layout.column(align=True)
         names = (getattr(pg.source, "name", "?"), getattr(pg.target, "name", "?"))
-        col.label(text=" \u2192 ".join(names))
-        col.label(text=pg.folder, icon="FILE_FOLDER")
-        if checks.last_problem("object", context.active_object.name):
-            col.label(text="Frames missing on disk: copy them back or re-bake", icon="ERROR")
-        draw_settings(layout, pg, with_objects=False)
-        row = layout.row(align=True)
-        row.operator("emm.rebake", icon="FILE_REFRESH")
-        row.operator("emm.remove", icon="TRASH")
+        problems = [MISSING] if checks.last_problem("object", context.active_object.name) else []
+        ops = (("emm.rebake", "FILE_REFRESH"), ("emm.remove", "TRASH"))
+        draw_result(layout, pg, options.OBJECT, " \u2192 ".join(names), problems, ops)
 
 
 class EMM_MT_morph(bpy.types.Menu):
