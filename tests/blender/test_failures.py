@@ -65,3 +65,7 @@ def test_missing_frames_are_counted_from_the_baked_length(failures):
 def test_linked_titles_are_refused(failures):
     refused(failures["linked"], "is linked from")
     assert "library override" in failures["linked"]["message"]
+
+
+def test_a_title_with_visibility_keys_of_its_own_is_refused(failures):
+    refused(failures["users_visibility_keys"], "has keys of its own on its visibility")

@@ -97,6 +97,13 @@ out["deleted_during"] = {
     "folder": (tmp / "emm" / "Gone").exists(),
 }
 
+# A title whose visibility the user keyed is refused: the morph keys it itself.
+own = text("Blinking", "GH")
+own.hide_render = True
+own.keyframe_insert("hide_render", frame=3)
+attempt("users_visibility_keys", lambda: bpy.ops.emm.bake(source="Blinking", target="B"))
+bpy.data.objects.remove(own)
+
 # 14: the type refusal's grammar.
 empty = bpy.data.objects.new("Instance", None)
 bpy.context.scene.collection.objects.link(empty)
