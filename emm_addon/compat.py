@@ -4,9 +4,7 @@ from __future__ import annotations
 
 import bpy
 
-# Blender's frame range (MINAFRAME / MAXAFRAME in DNA_scene_types.h).
-MIN_FRAME = -1048574
-MAX_FRAME = 1048574
+from .options import MAX_FRAME, MIN_FRAME  # noqa: F401 -- Blender's frame range
 
 
 def eevee_engine_id() -> str:

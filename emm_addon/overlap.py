@@ -7,8 +7,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-MIN_LENGTH = 2
-MAX_LENGTH = 1000
+from .options import MAX_LENGTH, MIN_LENGTH
 
 
 class SpanError(Exception):

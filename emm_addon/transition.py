@@ -17,14 +17,11 @@ import bpy
 import numpy as np
 
 from . import compat, easing, folders, geometry, raster, visibility
+from .options import MAX_LENGTH, MAX_RESOLUTION, MIN_RESOLUTION
 from .plane import COLLECTION_PREFIX, texture_node
 from .props import SHAPE_TYPES
 from .runner import MorphJob
 from .settings import Settings
-
-MAX_LENGTH = 1000
-# The range of the Pixels setting, also for the command line's --resolution.
-MIN_RESOLUTION, MAX_RESOLUTION = 16, 8192
 
 
 class InputError(Exception):
