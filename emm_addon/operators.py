@@ -128,5 +128,14 @@ class EMM_OT_remove(_OnResult, bpy.types.Operator):
 
 CLASSES = (EMM_OT_bake, EMM_OT_rebake, EMM_OT_remove)
 
-# Blender registers them in order and unregisters them in reverse.
-register, unregister = bpy.utils.register_classes_factory(CLASSES)
+
+def register() -> None:
+    """Register the operators in order."""
+    for cls in CLASSES:
+        bpy.utils.register_class(cls)
+
+
+def unregister() -> None:
+    """Undo register()."""
+    for cls in reversed(CLASSES):
+        bpy.utils.unregister_class(cls)

@@ -111,16 +111,17 @@ def draw_object_menu(self, context) -> None:
 
 
 CLASSES = (EMM_PT_bake, EMM_PT_result, EMM_MT_morph)
-_register_classes, _unregister_classes = bpy.utils.register_classes_factory(CLASSES)
 
 
 def register() -> None:
     """Register the panels and the menu (in order), and hook the menu into Object."""
-    _register_classes()
+    for cls in CLASSES:
+        bpy.utils.register_class(cls)
     bpy.types.VIEW3D_MT_object.append(draw_object_menu)
 
 
 def unregister() -> None:
     """Undo register()."""
     bpy.types.VIEW3D_MT_object.remove(draw_object_menu)
-    _unregister_classes()
+    for cls in reversed(CLASSES):
+        bpy.utils.unregister_class(cls)
