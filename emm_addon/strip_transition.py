@@ -14,7 +14,7 @@ import numpy as np
 from . import compat, crop, easing, folders, opacity, overlap, strips
 from .opacity import record_of
 from .runner import MorphJob
-from .settings import ROWS, STRIP_ROWS, Settings
+from .settings import ROWS, STRIP_ROWS
 from .transition import InputError, frames_folder
 
 MAX_CHANNEL = 128
@@ -183,7 +183,7 @@ def plan(context, first, second, values: dict, name: str = "", result=None) -> P
     colors = (1 - alphas)[:, None] * a.color + alphas[:, None] * b.color
     if not name:
         name = unique_name(scene, f"{first.name}_to_{second.name}")
-    folder, folder_path, warning = frames_folder(Settings(output_dir=values["output_dir"]), name)
+    folder, folder_path, warning = frames_folder(values["output_dir"], name)
     folders.check_final(folder)
     morph_options = {o.name: values[o.name] for o in ROWS if o.core}
     box = crop.frame_box(a.mask, b.mask)

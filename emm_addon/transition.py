@@ -232,15 +232,15 @@ def transition_name(src, tgt, settings: Settings, exclude=None) -> str:
     base = bpy.path.clean_name(base)
     names, paths = _taken(exclude)
     name, i = base, 1
-    while name in names or str(frames_folder(settings, name)[0]) in paths:
+    while name in names or str(frames_folder(settings.output_dir, name)[0]) in paths:
         i += 1
         name = f"{base}_{i}"
     return name
 
 
-def frames_folder(settings: Settings, name: str) -> tuple[Path, str, str]:
+def frames_folder(output_dir: str, name: str) -> tuple[Path, str, str]:
     """(absolute folder, Blender path of it, warning) for the frames of transition `name`."""
-    out = settings.output_dir or "//"
+    out = output_dir or "//"
     if not out.startswith("//") and not os.path.isabs(out):
         # A bare relative folder means beside the .blend, not the process's directory.
         out = "//" + out
@@ -313,7 +313,7 @@ def plan(context, src, tgt, settings: Settings, name: str | None = None, plane=N
     colors = (1 - alphas)[:, None] * c0 + alphas[:, None] * c1
     if name is None:
         name = transition_name(src, tgt, settings)
-    folder, folder_path, warning = frames_folder(settings, name)
+    folder, folder_path, warning = frames_folder(settings.output_dir, name)
     folders.check_final(folder)
     job = MorphJob(
         source=mask_s,
