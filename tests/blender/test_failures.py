@@ -65,6 +65,9 @@ def test_missing_frames_are_counted_from_the_baked_length(failures):
 def test_linked_titles_are_refused(failures):
     refused(failures["linked"], "is linked from")
     assert "library override" in failures["linked"]["message"]
+    # The advice works: overrides bake, and their keys survive saving and reopening.
+    assert failures["override_bake"] == ["FINISHED"]
+    assert failures["override_keys_saved"] == [0.0, 10.0]  # first keys: source 0, target 10
 
 
 def test_a_title_with_visibility_keys_of_its_own_is_refused(failures):

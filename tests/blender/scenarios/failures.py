@@ -170,4 +170,14 @@ for obj in dst.objects:
     bpy.context.scene.collection.objects.link(obj)
 settings()
 attempt("linked", lambda: bpy.ops.emm.bake(source="LinkA", target="LinkB"))
+# What the sentence says to do works: library overrides bake, and their keys are saved.
+overrides = [obj.override_create(remap_local_usages=True) for obj in list(dst.objects)]
+out["override_bake"] = sorted(bpy.ops.emm.bake(source="LinkA", target="LinkB"))
+bpy.ops.wm.save_mainfile()
+bpy.ops.wm.open_mainfile(filepath=str(tmp / "linking.blend"))
+out["override_keys_saved"] = sorted(
+    fcurve_keys(o, "hide_render")[0][0]
+    for o in bpy.data.objects
+    if o.library is None and o.override_library is not None
+)
 emit(out)
