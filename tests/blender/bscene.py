@@ -198,6 +198,35 @@ class Event:
         self.type, self.value = type, value
 
 
+def driven(operator: type, **props):
+    """The code of a bake operator on a plain object, to drive its modal() by hand.
+
+    Blender's event loop does not run in the bpy module and Blender makes operator
+    instances itself, so the tests call start_modal() and modal() on this stand-in, with
+    the given properties; every other property counts as not set by the caller.
+    """
+    from emm_src.emm_addon import bake
+
+    class Driven(bake.BakeOperator):
+        backend = operator.backend
+        make_plan = operator.make_plan
+        settings = getattr(operator, "settings", None)
+
+        def __init__(self) -> None:
+            defaults = {"transition_name": "", "start": 1, "length": 24}
+            for key, value in {**defaults, **props}.items():
+                setattr(self, key, value)
+            self.reports = []
+
+        def is_set(self, name: str) -> bool:
+            return False
+
+        def report(self, kind, message) -> None:
+            self.reports.append([sorted(kind)[0], message])
+
+    return Driven()
+
+
 def fcurve_keys(obj, path: str) -> list:
     """[(frame, value, interpolation)] of the object's F-curve on `path`."""
     from emm_src.emm_addon import compat

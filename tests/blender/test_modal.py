@@ -10,23 +10,11 @@ SCENARIO = """
 import os
 from pathlib import Path
 load_addon()
-from emm_src.emm_addon import bake, operators, plane
+from emm_src.emm_addon import operators
 tmp = Path(os.environ["EMM_TMP"])
 
-class Bake(bake.BakeOperator):
-    backend = plane
-    # The operator's code on a plain object (Blender creates operator instances itself).
-    settings = operators.EMM_OT_bake.settings
-    make_plan = operators.EMM_OT_bake.make_plan
-    def __init__(self, source, target):
-        self.source, self.target = source, target
-        self.start, self.length = 1, 24
-        self.transition_name = ""
-        self.reports = []
-    def is_set(self, name):
-        return False  # as an operator called without start or length
-    def report(self, kind, message):
-        self.reports.append([sorted(kind)[0], message])
+def Bake(source, target):
+    return driven(operators.EMM_OT_bake, source=source, target=target)
 
 new_file()
 text("Title1", "EMM"); text("Title2", "OK")

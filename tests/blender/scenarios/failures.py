@@ -8,6 +8,7 @@ import bpy
 import numpy as np
 from bscene import (
     Event,
+    driven,
     emit,
     fcurve_keys,
     fingerprint,
@@ -19,7 +20,7 @@ from bscene import (
 )
 
 load_addon()
-from emm_src.emm_addon import bake, checks, operators, plane  # noqa: E402
+from emm_src.emm_addon import checks, operators  # noqa: E402
 from emm_src.emm_addon.runner import MorphJob, MorphTask  # noqa: E402
 
 tmp = Path(os.environ["EMM_TMP"])
@@ -34,24 +35,9 @@ def hashes(folder):
     return {p.name: hashlib.sha1(p.read_bytes()).hexdigest() for p in sorted(folder.iterdir())}
 
 
-class Bake(bake.BakeOperator):
-    backend = plane
-    """The bake operator's code on a plain object, driven as the window manager would."""
-
-    settings = operators.EMM_OT_bake.settings
-    make_plan = operators.EMM_OT_bake.make_plan
-
-    def __init__(self, source, target, name=""):
-        self.source, self.target = source, target
-        self.start, self.length = 1, 24
-        self.transition_name = name
-        self.reports = []
-
-    def is_set(self, name):
-        return False  # as an operator called without start or length
-
-    def report(self, kind, message):
-        self.reports.append([sorted(kind)[0], message])
+def bake_op(source, target, name=""):
+    """The bake operator, driven by hand."""
+    return driven(operators.EMM_OT_bake, source=source, target=target, transition_name=name)
 
 
 # 13: a refused, a failed and a cancelled first bake leave no emm/ folder behind.
@@ -73,7 +59,7 @@ try:
 except ValueError as exc:
     out["failed_error"] = str(exc)
 out["failed_left"] = (tmp / "emm").exists()
-op = Bake("A", "B")
+op = bake_op("A", "B")
 op.start_modal(bpy.context)
 op.modal(bpy.context, Event("ESC", "PRESS"))
 out["cancelled"] = [op.reports, (tmp / "emm").exists()]
@@ -81,7 +67,7 @@ out["cancelled"] = [op.reports, (tmp / "emm").exists()]
 # 7: the target deleted while a modal bake runs: nothing of the result stays.
 before = fingerprint(tmp)
 doomed = text("Doomed", "EF")
-op = Bake("A", "Doomed", name="Gone")
+op = bake_op("A", "Doomed", name="Gone")
 op.start_modal(bpy.context)
 bpy.data.objects.remove(doomed)
 result = {"RUNNING_MODAL"}

@@ -1,31 +1,13 @@
 """The modal sequencer morph: Esc while computing, timer steps until done."""
 
 import bpy
-from bscene import emit
-from seq_helpers import bake, compat, edit, keys, sequencer, strip_result, text_strip, tmp
+from bscene import Event, driven, emit
+from seq_helpers import compat, edit, keys, sequencer, text_strip, tmp
 
 
-class Event:
-    # The two fields modal() reads from Blender's event.
-    def __init__(self, type, value="NOTHING"):
-        self.type, self.value = type, value
-
-
-class Morph(bake.BakeOperator):
-    backend = strip_result
-    # The operator's code on a plain object (Blender creates operator instances itself).
-    make_plan = sequencer.EMM_OT_sequencer_morph.make_plan
-
-    def __init__(self):
-        self.first, self.second, self.transition_name = "Title1", "Title2", ""
-        self.length = 24
-        self.reports = []
-
-    def is_set(self, name):
-        return False  # as an operator called without start or length
-
-    def report(self, kind, message):
-        self.reports.append([sorted(kind)[0], message])
+def Morph():
+    """The morph operator, driven by hand."""
+    return driven(sequencer.EMM_OT_sequencer_morph, first="Title1", second="Title2")
 
 
 scene = edit("modal")

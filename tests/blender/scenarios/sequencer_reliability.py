@@ -5,10 +5,10 @@ import os
 from pathlib import Path
 
 import bpy
-from bscene import Event, emit, load_addon, load_png, new_file
+from bscene import Event, driven, emit, load_addon, load_png, new_file
 
 load_addon()
-from emm_src.emm_addon import bake, compat, sequencer, strip_result  # noqa: E402
+from emm_src.emm_addon import compat, sequencer  # noqa: E402
 from emm_src.emm_addon import strips as strip_io  # noqa: E402
 
 tmp = Path(os.environ["EMM_TMP"])
@@ -191,27 +191,10 @@ out["copied_input_removed"] = [len(p.emm_hidden), len(p2.emm_hidden), keys(p), k
 
 
 # The second strip deleted while a modal morph runs: nothing of the morph stays.
-class Morph(bake.BakeOperator):
-    """The morph operator's code on a plain object, driven as the window manager would."""
-
-    backend = strip_result
-    make_plan = sequencer.EMM_OT_sequencer_morph.make_plan
-
-    def __init__(self, first, second):
-        self.first, self.second, self.transition_name, self.length = first, second, "", 24
-        self.reports = []
-
-    def is_set(self, name):
-        return False  # as an operator called without a length
-
-    def report(self, kind, message):
-        self.reports.append([sorted(kind)[0], message])
-
-
 j = text_strip("J", "UP", 1, 160, 20)
 k = text_strip("K", "DN", 2, 170, 20)
 names = sorted(s.name for s in strips)
-op = Morph("J", "K")
+op = driven(sequencer.EMM_OT_sequencer_morph, first="J", second="K")
 out["doomed_start"] = sorted(op.start_modal(bpy.context))
 strips.remove(k)
 result = {"RUNNING_MODAL"}
