@@ -8,6 +8,7 @@ import bpy
 import numpy as np
 from bscene import (
     Event,
+    driven,
     emit,
     fcurve_keys,
     fingerprint,
@@ -34,23 +35,9 @@ def hashes(folder):
     return {p.name: hashlib.sha1(p.read_bytes()).hexdigest() for p in sorted(folder.iterdir())}
 
 
-class Bake(operators._PlaneBake):
-    """The bake operator's code on a plain object, driven as the window manager would."""
-
-    settings = operators.EMM_OT_bake.settings
-    make_plan = operators.EMM_OT_bake.make_plan
-
-    def __init__(self, source, target, name=""):
-        self.source, self.target = source, target
-        self.start, self.length = 1, 24
-        self.transition_name = name
-        self.reports = []
-
-    def is_set(self, name):
-        return False  # as an operator called without start or length
-
-    def report(self, kind, message):
-        self.reports.append([sorted(kind)[0], message])
+def bake_op(source, target, name=""):
+    """The bake operator, driven by hand."""
+    return driven(operators.EMM_OT_bake, source=source, target=target, transition_name=name)
 
 
 # 13: a refused, a failed and a cancelled first bake leave no emm/ folder behind.
@@ -72,7 +59,7 @@ try:
 except ValueError as exc:
     out["failed_error"] = str(exc)
 out["failed_left"] = (tmp / "emm").exists()
-op = Bake("A", "B")
+op = bake_op("A", "B")
 op.start_modal(bpy.context)
 op.modal(bpy.context, Event("ESC", "PRESS"))
 out["cancelled"] = [op.reports, (tmp / "emm").exists()]
@@ -80,7 +67,7 @@ out["cancelled"] = [op.reports, (tmp / "emm").exists()]
 # 7: the target deleted while a modal bake runs: nothing of the result stays.
 before = fingerprint(tmp)
 doomed = text("Doomed", "EF")
-op = Bake("A", "Doomed", name="Gone")
+op = bake_op("A", "Doomed", name="Gone")
 op.start_modal(bpy.context)
 bpy.data.objects.remove(doomed)
 result = {"RUNNING_MODAL"}
@@ -95,6 +82,13 @@ out["deleted_during"] = {
     "unchanged": after == before,
     "folder": (tmp / "emm" / "Gone").exists(),
 }
+
+# A title whose visibility the user keyed is refused: the morph keys it itself.
+own = text("Blinking", "GH")
+own.hide_render = True
+own.keyframe_insert("hide_render", frame=3)
+attempt("users_visibility_keys", lambda: bpy.ops.emm.bake(source="Blinking", target="B"))
+bpy.data.objects.remove(own)
 
 # 14: the type refusal's grammar.
 empty = bpy.data.objects.new("Instance", None)
@@ -162,4 +156,14 @@ for obj in dst.objects:
     bpy.context.scene.collection.objects.link(obj)
 settings()
 attempt("linked", lambda: bpy.ops.emm.bake(source="LinkA", target="LinkB"))
+# What the sentence says to do works: library overrides bake, and their keys are saved.
+overrides = [obj.override_create(remap_local_usages=True) for obj in list(dst.objects)]
+out["override_bake"] = sorted(bpy.ops.emm.bake(source="LinkA", target="LinkB"))
+bpy.ops.wm.save_mainfile()
+bpy.ops.wm.open_mainfile(filepath=str(tmp / "linking.blend"))
+out["override_keys_saved"] = sorted(
+    fcurve_keys(o, "hide_render")[0][0]
+    for o in bpy.data.objects
+    if o.library is None and o.override_library is not None
+)
 emit(out)

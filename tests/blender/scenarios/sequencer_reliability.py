@@ -5,10 +5,10 @@ import os
 from pathlib import Path
 
 import bpy
-from bscene import emit, load_addon, load_png, new_file
+from bscene import Event, driven, emit, load_addon, load_png, new_file
 
 load_addon()
-from emm_src.emm_addon import compat  # noqa: E402
+from emm_src.emm_addon import compat, sequencer  # noqa: E402
 from emm_src.emm_addon import strips as strip_io  # noqa: E402
 
 tmp = Path(os.environ["EMM_TMP"])
@@ -167,4 +167,45 @@ out["renamed"] = [
     sorted(s.name for s in strips if s.emm.is_result),
     hashes(orig.directory) == frames,
 ]
+
+
+# A copy of an input strip (Shift+D copies its record of the morph): re-bake says which
+# two strips claim the role; Remove releases both.
+scene.frame_end = 300
+p = text_strip("P", "AB", 1, 200, 30)
+q = text_strip("Q", "CD", 2, 220, 30)
+bpy.ops.emm.sequencer_morph(first="P", second="Q")
+p2 = text_strip("P2", "AB", 4, 200, 30)
+for record in p.emm_hidden:
+    copied = p2.emm_hidden.add()
+    for attr in ("morph", "role", "start", "end", "origin", "static"):
+        setattr(copied, attr, getattr(record, attr))
+names = sorted(s.name for s in strips)
+try:
+    bpy.ops.emm.sequencer_rebake(result="P_to_Q")
+    out["copied_input"] = [None, False]
+except RuntimeError as exc:
+    out["copied_input"] = [str(exc), sorted(s.name for s in strips) == names]
+bpy.ops.emm.sequencer_remove(result="P_to_Q")
+out["copied_input_removed"] = [len(p.emm_hidden), len(p2.emm_hidden), keys(p), keys(q)]
+
+
+# The second strip deleted while a modal morph runs: nothing of the morph stays.
+j = text_strip("J", "UP", 1, 160, 20)
+k = text_strip("K", "DN", 2, 170, 20)
+names = sorted(s.name for s in strips)
+op = driven(sequencer.EMM_OT_sequencer_morph, first="J", second="K")
+out["doomed_start"] = sorted(op.start_modal(bpy.context))
+strips.remove(k)
+result = {"RUNNING_MODAL"}
+while result == {"RUNNING_MODAL"}:
+    result = op.modal(bpy.context, Event("TIMER"))
+    op._task._thread.join(0.01)
+out["doomed"] = {
+    "result": sorted(result),
+    "report": op.reports[-1],
+    "strips": sorted(s.name for s in strips) == sorted(n for n in names if n != "K"),
+    "j_keys": keys(j),
+    "folder": (tmp / "emm" / "J_to_K").exists(),
+}
 emit(out)
