@@ -59,8 +59,9 @@ def outlines(
     disk; parts thinner than twice the inset vanish), for geometry whose bevel grows the
     outline back by as much.
     """
+    frame = _as_frame(frame)
     if inset > 0:
-        frame, level = inside_distance(np.asarray(frame) >= level), inset
+        frame, level = inside_distance(frame >= level), inset
     traced = _trace(frame, level)
     if tolerance <= 0:
         return [ring for ring, _, _ in traced]
@@ -86,13 +87,19 @@ def trace(frame: np.ndarray, level: float = LEVEL) -> list[np.ndarray]:
     return [ring for ring, _, _ in _trace(frame, level)]
 
 
-def _trace(frame: np.ndarray, level: float) -> list[tuple[np.ndarray, np.ndarray, np.ndarray]]:
-    """Rings of the level set, each with the inside and outside pixel centre of every vertex."""
+def _as_frame(frame: np.ndarray) -> np.ndarray:
+    """The frame as float64 (H, W); ValueError with a sentence if it is not one."""
     frame = np.asarray(frame, np.float64)
     if frame.ndim != 2:
         raise ValueError(f"a frame is a 2-D array (H, W); got shape {frame.shape}")
     if not np.isfinite(frame).all():
         raise ValueError("the frame has NaN or infinite values; give coverage values in [0, 1]")
+    return frame
+
+
+def _trace(frame: np.ndarray, level: float) -> list[tuple[np.ndarray, np.ndarray, np.ndarray]]:
+    """Rings of the level set, each with the inside and outside pixel centre of every vertex."""
+    frame = _as_frame(frame)
     # Pad with outside so that shapes touching the border close along the canvas edge.
     p = np.pad(frame, 1, constant_values=0.0 if level > 0 else level - 1.0)
     inside = p >= level
@@ -197,46 +204,42 @@ def simplify(
     far = int(np.argmax(((ring - ring[0]) ** 2).sum(axis=1)))
     keep = np.zeros(n, bool)
     keep[0] = keep[far] = True
-    closed = np.concatenate([ring, ring[:1]])
+    # Plain 1-D coordinate arrays: the loop runs once per kept vertex, on short spans,
+    # where numpy's per-call cost dominates.
+    xs, ys = np.append(ring[:, 0], ring[0, 0]), np.append(ring[:, 1], ring[0, 1])
     if guarded:
-        ins = np.concatenate([inside, inside[:1]])
-        outs = np.concatenate([outside, outside[:1]])
+        ix, iy = np.append(inside[:, 0], inside[0, 0]), np.append(inside[:, 1], inside[0, 1])
+        ox, oy = np.append(outside[:, 0], outside[0, 0]), np.append(outside[:, 1], outside[0, 1])
+    tol2 = tolerance * tolerance
     for lo, hi in ((0, far), (far, n)):
         stack = [(lo, hi)]
         while stack:
             i, j = stack.pop()
             if j - i < 2:
                 continue
-            a, b = closed[i], closed[j]
-            dist = _distance_to_segment(closed[i + 1 : j], a, b)
-            k = int(np.argmax(dist))
-            split = dist[k] > tolerance
+            ax, ay = xs[i], ys[i]
+            dx, dy = xs[j] - ax, ys[j] - ay
+            px, py = xs[i + 1 : j] - ax, ys[i + 1 : j] - ay
+            length2 = dx * dx + dy * dy
+            # Squared distances to the segment (to its ends beyond them).
+            t = ((px * dx + py * dy) / length2).clip(0.0, 1.0) if length2 > 0 else 0.0
+            ex, ey = px - t * dx, py - t * dy
+            dist2 = ex * ex + ey * ey
+            k = int(dist2.argmax())
+            split = dist2[k] > tol2
             if not split and guarded:
-                wrong = (_side(ins[i + 1 : j], a, b) <= 0) | (_side(outs[i + 1 : j], a, b) >= 0)
+                # Cross products: positive to the right of a->b on screen (y down).
+                side_in = dx * (iy[i + 1 : j] - ay) - dy * (ix[i + 1 : j] - ax)
+                side_out = dx * (oy[i + 1 : j] - ay) - dy * (ox[i + 1 : j] - ax)
+                wrong = (side_in <= 0) | (side_out >= 0)
                 if wrong.any():
-                    split, k = True, int(np.argmax(np.where(wrong, dist, -1.0)))
+                    split, k = True, int(np.where(wrong, dist2, -1.0).argmax())
             if split:
                 m = i + 1 + k
                 keep[m % n] = True
                 stack += [(i, m), (m, j)]
     out = ring[keep]
     return out if len(out) >= 3 else ring
-
-
-def _side(pts: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Positive for points (N, 2) to the right of a->b on screen (y down), negative left."""
-    d = b - a
-    return d[0] * (pts[:, 1] - a[1]) - d[1] * (pts[:, 0] - a[0])
-
-
-def _distance_to_segment(pts: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Distances of points (N, 2) to the segment a-b."""
-    d = b - a
-    length2 = float(d @ d)
-    if length2 == 0:
-        return np.sqrt(((pts - a) ** 2).sum(axis=1))
-    t = np.clip(((pts - a) @ d) / length2, 0.0, 1.0)
-    return np.sqrt(((pts - a - t[:, None] * d) ** 2).sum(axis=1))
 
 
 def signed_area(ring: np.ndarray) -> float:

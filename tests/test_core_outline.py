@@ -195,5 +195,6 @@ def test_an_empty_frame_writes_an_svg_with_an_empty_path(tmp_path):
     ],
 )
 def test_bad_frames_are_refused_with_a_sentence(frame, words):
-    with pytest.raises(ValueError, match=words):
-        outline.outlines(frame)
+    for inset in (0.0, 2.0):
+        with pytest.raises(ValueError, match=words):
+            outline.outlines(frame, inset=inset)
