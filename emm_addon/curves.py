@@ -3,8 +3,9 @@
 Each frame's outlines (``core.outline``, canvas pixels: x right, y down) become POLY
 splines of one filled 2-D curve; Blender fills them even-odd (holes open) and extrudes
 and bevels them natively. A bevel grows an outline by its depth, so the outlines are
-traced shrunk by it first (``frame_outlines``): the bevelled frame then has the
-silhouette of the morph, as the bevelled title has the silhouette the morph started from.
+traced shrunk by it first (``frame_outlines``; a fifth more, see INSET_MARGIN): the
+bevelled frame then has the silhouette of the morph, as the bevelled title has the
+silhouette the morph started from.
 Shrinking the traced outline exactly (an erosion), rather than with the curve's own
 offset, matters: Blender offsets each point along its normal, which folds the outline
 over itself wherever it bends more sharply than the bevel is deep.
@@ -31,6 +32,12 @@ from ..core import outline
 from . import raster, visibility
 from .visibility import VIS_PATHS
 
+# Shrinking by exactly the bevel's depth rounds every inner corner to the bevel's radius,
+# and growing it back by that radius meets in a point there: a crease down the wall.
+# Shrinking a fifth more leaves a small fillet instead, for a silhouette a fifth of the
+# bevel's depth inside the morph's (1 px at the default resolution and bevel).
+INSET_MARGIN = 1.2
+
 
 @dataclass(frozen=True)
 class Look:
@@ -44,8 +51,9 @@ class Look:
     materials: tuple[bpy.types.Material | None, ...] = ()
 
     def inset_pixels(self, canvas: raster.Canvas) -> float:
-        """How far (canvas pixels) the bevel grows an outline, so much to shrink it first."""
-        return self.bevel_depth * (self.scale[0] + self.scale[1]) / 2 / canvas.pixel
+        """How far (canvas pixels) to shrink an outline that the bevel will grow again."""
+        grow = self.bevel_depth * (self.scale[0] + self.scale[1]) / 2 / canvas.pixel
+        return INSET_MARGIN * grow
 
 
 def look_of(obj: bpy.types.Object) -> Look:
