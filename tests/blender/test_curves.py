@@ -8,7 +8,10 @@ saved file renders the same in a Blender without the add-on (Cycles, Workbench, 
 
 from __future__ import annotations
 
+import numpy as np
 import pytest
+
+from core import outline
 
 LENGTH = 10
 START = 5
@@ -93,10 +96,10 @@ def view(angle, res):
     cam.data.ortho_scale = max(c.width, c.height) * c.pixel * (1.0 if angle == 0 else 1.05)
     scene.render.resolution_x, scene.render.resolution_y = res
 
-def shot(name, frame, *only):
+def shot(name, frame, *only, engine="CYCLES"):
     # Titles have no keys here: hide them by hand; frame objects follow their keys.
     src.hide_render, tgt.hide_render = src not in only, tgt not in only
-    return render(tmp / f"{{name}}.png", frame, "CYCLES")
+    return render(tmp / f"{{name}}.png", frame, engine)
 
 after = {START} + {LENGTH} + 3  # a frame without any frame object
 facts = {{"shown": shown, "static": static, "canvas": [c.width, c.height]}}
@@ -105,6 +108,11 @@ front = shot("front_mid", {START} + {MID})
 labels = result.frames[{MID}] >= 0.5
 sil = front[..., 3] >= 0.5
 facts["front_iou"] = float((sil & labels).sum() / (sil | labels).sum())
+facts["labels"] = labels.tolist()
+# 2048 px wide: 16 render pixels to a morph pixel, where a pixel staircase would show.
+view(0, (2048, round(2048 * c.height / c.width)))
+shot("front_2048", {START} + {MID}, engine="BLENDER_WORKBENCH")
+view(0, (c.width, c.height))
 # Colour: green over red of the lit pixels, frame by frame, against the colours asked for.
 facts["green_red"] = []
 for i in (0, {MID}, {LENGTH} - 1):
@@ -192,6 +200,41 @@ def test_front_view_of_the_mid_frame_is_the_morphs_labelling(built):
     assert facts["front_iou"] >= 0.9, facts["front_iou"]
 
 
+def _stair_corners(mask: np.ndarray, step: int) -> int:
+    """Turns of over 40 degrees between two edges shorter than 1.5 steps: a staircase's.
+
+    The outline is simplified within a quarter step first, so the render's own pixels
+    (aliasing) do not count, only steps of `step` pixels.
+    """
+    count = 0
+    for ring in outline.trace(mask.astype(float)):
+        ring = outline.simplify(ring, step / 4)
+        d0 = ring - np.roll(ring, 1, axis=0)
+        d1 = np.roll(ring, -1, axis=0) - ring
+        short = (np.hypot(*d0.T) < 1.5 * step) & (np.hypot(*d1.T) < 1.5 * step)
+        cross, dot = d0[:, 0] * d1[:, 1] - d0[:, 1] * d1[:, 0], (d0 * d1).sum(axis=1)
+        count += int((short & (np.abs(np.arctan2(cross, dot)) > np.radians(40))).sum())
+    return count
+
+
+def test_no_staircase_of_the_morphs_pixels_at_2048_px(built):
+    from PIL import Image
+
+    facts, run = built
+    labels = np.array(facts["labels"])
+    with Image.open(run.tmp / "front_2048.png") as img:
+        render = np.asarray(img)[..., 3] >= 128
+    step = render.shape[1] // labels.shape[1]
+    assert step >= 8
+    # What the morph's pixels look like blown up: square steps (the image plane up
+    # close), or the steps cut at 45 degrees (outlines traced from the hard labels).
+    blocky = np.kron(labels, np.ones((step, step), bool))
+    chamfered = outline.fill([r * step for r in outline.trace(labels.astype(float))], blocky.shape)
+    assert _stair_corners(blocky, step) >= 30 and _stair_corners(chamfered, step) >= 20
+    # The geometry, rendered: its outline is vector, from the soft frame.
+    assert _stair_corners(render, step) <= 3
+
+
 def test_the_colour_goes_from_the_sources_to_the_targets_as_on_the_plane(built):
     facts, _ = built
     (first, want_first), (mid, want_mid), (last, want_last) = facts["green_red"]
@@ -220,8 +263,6 @@ def test_at_a_grazing_angle_the_mid_frame_is_solid_and_its_walls_lit(built):
 
 
 def test_the_saved_file_renders_the_morph_without_the_add_on(built):
-    import numpy as np
-
     _, run = built
     facts = run(FARM, name="farm")
     from PIL import Image
@@ -288,8 +329,6 @@ emit(facts)
 
 
 def test_nested_outlines_fill_even_odd_where_the_plane_shows_the_pixels(blender):
-    import numpy as np
-
     facts = blender(NESTED, name="nested")
     labels = np.array(facts["labels"])
     for frame in ("1", "2", "3"):
