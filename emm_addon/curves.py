@@ -47,6 +47,7 @@ class Look:
     bevel_depth: float = 0.0
     bevel_resolution: int = 4
     bevel_mode: str = "ROUND"
+    fill_mode: str = "BOTH"  # which caps: 'BOTH', 'FRONT', 'BACK' or 'NONE' (walls only)
     scale: tuple[float, float, float] = (1.0, 1.0, 1.0)  # the title's object scale
     materials: tuple[bpy.types.Material | None, ...] = ()
 
@@ -69,6 +70,8 @@ def look_of(obj: bpy.types.Object) -> Look:
         bevel_resolution=cu.bevel_resolution,
         # An object bevel or a custom profile needs data this copy does not carry.
         bevel_mode="ROUND" if cu.bevel_mode == "OBJECT" else cu.bevel_mode,
+        # 3-D curves' modes have no 2-D meaning: give them both caps, as text has.
+        fill_mode=cu.fill_mode if cu.fill_mode in {"BOTH", "FRONT", "BACK", "NONE"} else "BOTH",
         scale=scale,
         materials=materials,
     )
@@ -99,7 +102,7 @@ def curve_data(
     """A filled 2-D curve of the rings, extruded and bevelled as `look` says."""
     cu = bpy.data.curves.new(name, "CURVE")
     cu.dimensions = "2D"
-    cu.fill_mode = "BOTH"
+    cu.fill_mode = look.fill_mode
     cu.extrude = look.extrude
     cu.bevel_mode = look.bevel_mode
     cu.bevel_depth = look.bevel_depth

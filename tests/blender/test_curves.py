@@ -135,6 +135,10 @@ src.hide_render = tgt.hide_render = False
 now = fingerprint()["objects"]
 facts["titles"] = [[now[n], titles_before[n]] for n in ("Src", "Tgt")]
 facts["types"] = sorted({{o.type for o in objs}})
+facts["fill_modes"] = sorted({{o.data.fill_mode for o in objs}})
+tgt.data.fill_mode = "FRONT"
+facts["front_only"] = curves.look_of(tgt).fill_mode
+tgt.data.fill_mode = "BOTH"
 facts["spline_types"] = sorted({{s.type for o in objs for s in o.data.splines}})
 facts["materials"] = sorted({{m.name for o in objs for m in o.data.materials}})
 src.hide_render = tgt.hide_render = True  # so the farm render below shows the morph alone
@@ -190,6 +194,7 @@ def test_exactly_one_frame_object_shows_on_each_frame_of_the_transition(built):
 def test_frame_objects_are_plain_filled_curves_with_the_source_material(built):
     facts, _ = built
     assert facts["types"] == ["CURVE"] and facts["spline_types"] == ["POLY"]
+    assert facts["fill_modes"] == ["BOTH"] and facts["front_only"] == "FRONT"  # the title's
     assert facts["materials"] == ["EMM T geometry"]
     for now, before in facts["titles"]:
         assert now == before
