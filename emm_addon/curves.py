@@ -48,6 +48,10 @@ class Look:
     bevel_resolution: int = 4
     bevel_mode: str = "ROUND"
     fill_mode: str = "BOTH"  # which caps: 'BOTH', 'FRONT', 'BACK' or 'NONE' (walls only)
+    # bevel_mode 'PROFILE': the custom profile's points (x, y, handle 1, handle 2) and its
+    # use_clip, use_sample_straight_edges, use_sample_even_lengths.
+    profile: tuple[tuple[float, float, str, str], ...] = ()
+    profile_flags: tuple[bool, bool, bool] = (True, False, False)
     scale: tuple[float, float, float] = (1.0, 1.0, 1.0)  # the title's object scale
     materials: tuple[bpy.types.Material | None, ...] = ()
 
@@ -68,13 +72,44 @@ def look_of(obj: bpy.types.Object) -> Look:
         extrude=cu.extrude,
         bevel_depth=cu.bevel_depth,
         bevel_resolution=cu.bevel_resolution,
-        # An object bevel or a custom profile needs data this copy does not carry.
+        # An object bevel needs an object this copy does not make.
         bevel_mode="ROUND" if cu.bevel_mode == "OBJECT" else cu.bevel_mode,
         # 3-D curves' modes have no 2-D meaning: give them both caps, as text has.
         fill_mode=cu.fill_mode if cu.fill_mode in {"BOTH", "FRONT", "BACK", "NONE"} else "BOTH",
         scale=scale,
         materials=materials,
+        **_profile_of(cu),
     )
+
+
+def _profile_of(cu: bpy.types.Curve) -> dict:
+    """The custom bevel profile of a curve as Look's fields (none without one)."""
+    if cu.bevel_mode != "PROFILE":
+        return {}
+    prof = cu.bevel_profile
+    return {
+        "profile": tuple((*p.location, p.handle_type_1, p.handle_type_2) for p in prof.points),
+        "profile_flags": (
+            prof.use_clip,
+            prof.use_sample_straight_edges,
+            prof.use_sample_even_lengths,
+        ),
+    }
+
+
+def _set_profile(profile: bpy.types.CurveProfile, look: Look) -> None:
+    """Give a new curve's profile the title's points (a new one has just its two ends)."""
+    points = look.profile
+    for x, y, h1, h2 in points[1:-1]:
+        # Set the handles on the point add() returns: later adds may reorder the list.
+        p = profile.points.add(x, y)
+        p.handle_type_1, p.handle_type_2 = h1, h2
+    for p, (x, y, h1, h2) in ((profile.points[0], points[0]), (profile.points[-1], points[-1])):
+        p.location, p.handle_type_1, p.handle_type_2 = (x, y), h1, h2
+    profile.use_clip, profile.use_sample_straight_edges, profile.use_sample_even_lengths = (
+        look.profile_flags
+    )
+    profile.update()
 
 
 def frame_matrix(canvas: raster.Canvas, scale: Sequence[float] = (1.0, 1.0, 1.0)) -> Matrix:
@@ -107,6 +142,8 @@ def curve_data(
     cu.bevel_mode = look.bevel_mode
     cu.bevel_depth = look.bevel_depth
     cu.bevel_resolution = look.bevel_resolution
+    if look.bevel_mode == "PROFILE" and len(look.profile) >= 2:
+        _set_profile(cu.bevel_profile, look)
     # The outlines come shrunk by the bevel (frame_outlines); the title's own offset is
     # already part of its silhouette, so of the morph's.
     cu.offset = 0.0

@@ -329,6 +329,22 @@ for frame, scale, parent in (
             direction = (inv.to_3x3() @ Vector(-canvas.normal)).normalized()
             hits[i, j] = ev.ray_cast(start, direction)[0]
     facts[str(frame)] = [hits.tolist(), len(obj.data.splines)]
+
+# A title bevelled with a custom profile: the frames get the same profile.
+title = bpy.data.objects.new("Title", bpy.data.curves.new("Title", "FONT"))
+title.data.body, title.data.extrude, title.data.bevel_depth = "A", 0.05, 0.02
+title.data.bevel_mode = "PROFILE"
+prof = title.data.bevel_profile
+prof.points.add(0.8, 0.6).handle_type_1 = "VECTOR"
+prof.points.add(0.3, 0.9)
+prof.update()
+(obj,) = curves.build([rings], canvas, curves.look_of(title), coll, 4, "P")
+
+def points(profile):
+    return [[*map(lambda v: round(v, 4), p.location), p.handle_type_1, p.handle_type_2]
+            for p in profile.points]
+
+facts["profiles"] = [points(prof), points(obj.data.bevel_profile), obj.data.bevel_mode]
 emit(facts)
 """
 
@@ -340,3 +356,6 @@ def test_nested_outlines_fill_even_odd_where_the_plane_shows_the_pixels(blender)
         hits, splines = np.array(facts[frame][0]), facts[frame][1]
         assert splines == 4  # the disk, its hole, the island in the hole, the box
         assert (hits != labels).sum() <= 2, (frame, (hits != labels).sum())
+    title, frame, mode = facts["profiles"]
+    assert len(title) == 4 and "VECTOR" in title[1] + title[2]
+    assert frame == title and mode == "PROFILE"
