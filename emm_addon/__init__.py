@@ -12,6 +12,8 @@ Modules, and what a new feature (e.g. a sequencer transition) can reuse:
 - ``pngio``, ``folders``: RGBA PNG frames via bpy images; output folders and the swap.
 - ``easing``, ``settings``: frame alphas; the bake settings as plain values.
 - ``transition``: the 3D-viewport transition (inputs, plan, result plane, Remove).
+- ``curves``: the morph as geometry, one extruded, bevelled 2-D curve per frame keyed
+  visible on its frame (``core.outline`` traces the frames; no operator uses it yet).
 - ``props``, ``operators``, ``ui``, ``cli``: the Blender-facing parts.
 - ``sequencer`` (with ``strips``, ``overlap``): the Video Sequencer transition.
 
