@@ -205,6 +205,29 @@ def _ink_box(text: str, font: str) -> tuple[float, float, float, float]:
     return tuple(float(v) for v in _font(font, _REF_PX).getbbox(text, anchor="ls"))
 
 
+def _layout(text, size, font, margin, fit, align="centre"):
+    """Where `text` goes on the canvas: (h, w, the font at its size, baseline origin x, y).
+
+    fit: texts (or (text, font) pairs) laid out together with this one: all of them get
+    the same font size and baseline. Each text is centred horizontally on its own ink
+    (align "left": all start at one place); vertically the common ink band is centred.
+    """
+    if not text or not text.strip():
+        raise ValueError("text must contain at least one visible character")
+    h, w = _shape(size)
+    items = [(text, font)] + [(t, font) if isinstance(t, str) else tuple(t) for t in fit or ()]
+    boxes = [_ink_box(t, f) for t, f in items]
+    width = max(b[2] - b[0] for b in boxes)
+    top, bottom = min(b[1] for b in boxes), max(b[3] for b in boxes)
+    scale = min(w * (1 - 2 * margin) / width, h * (1 - 2 * margin) / (bottom - top))
+    if align == "left":
+        left = min(b[0] for b in boxes)
+        ox = w / 2 - scale * (left + left + width) / 2
+    else:
+        ox = w / 2 - scale * (boxes[0][0] + boxes[0][2]) / 2
+    return h, w, _font(font, _REF_PX * scale), ox, h / 2 - scale * (top + bottom) / 2
+
+
 def glyphs(
     text: str,
     size: Size,
@@ -219,21 +242,10 @@ def glyphs(
     the same font size and baseline, so a pair of words morphs on a shared line. Each
     text is centred horizontally on its own ink; vertically the common ink band is centred.
     """
-    if not text or not text.strip():
-        raise ValueError("text must contain at least one visible character")
-    h, w = _shape(size)
-    items = [(text, font)] + [(t, font) if isinstance(t, str) else tuple(t) for t in fit or ()]
-    boxes = [_ink_box(t, f) for t, f in items]
-    width = max(b[2] - b[0] for b in boxes)
-    top, bottom = min(b[1] for b in boxes), max(b[3] for b in boxes)
-    scale = min(w * (1 - 2 * margin) / width, h * (1 - 2 * margin) / (bottom - top))
+    h, w, face, ox, oy = _layout(text, size, font, margin, fit)
     pil = require_pillow()
     img = pil.Image.new("L", (w, h), 0)
-    x0, _, x1, _ = boxes[0]
-    origin = (w / 2 - scale * (x0 + x1) / 2, h / 2 - scale * (top + bottom) / 2)
-    pil.ImageDraw.Draw(img).text(
-        origin, text, fill=255, font=_font(font, _REF_PX * scale), anchor="ls"
-    )
+    pil.ImageDraw.Draw(img).text((ox, oy), text, fill=255, font=face, anchor="ls")
     mask = np.asarray(img) >= 128
     if not mask.any():
         raise ValueError(f"{text!r} renders to no pixel on a {w}x{h} canvas")
@@ -256,23 +268,8 @@ def text_parts(
     pixel two share. align "left": every text of `fit` starts at the same place (letters
     kept from one text to the next stay where they were).
     """
-    if not text or not text.strip():
-        raise ValueError("text must contain at least one visible character")
-    h, w = _shape(size)
-    items = [(text, font)] + [(t, font) if isinstance(t, str) else tuple(t) for t in fit or ()]
-    boxes = [_ink_box(t, f) for t, f in items]
-    width = max(b[2] - b[0] for b in boxes)
-    top, bottom = min(b[1] for b in boxes), max(b[3] for b in boxes)
-    scale = min(w * (1 - 2 * margin) / width, h * (1 - 2 * margin) / (bottom - top))
+    h, w, face, ox, oy = _layout(text, size, font, margin, fit, align)
     pil = require_pillow()
-    face = _font(font, _REF_PX * scale)
-    x0, _, x1, _ = boxes[0]
-    if align == "left":
-        left = min(b[0] for b in boxes)
-        ox = w / 2 - scale * (left + left + width) / 2
-    else:
-        ox = w / 2 - scale * (x0 + x1) / 2
-    oy = h / 2 - scale * (top + bottom) / 2
     labels = np.zeros((h, w), np.int32)
     k = 0
     for i, ch in enumerate(text):
@@ -361,11 +358,17 @@ def _word_pair(name: str, a: str, b: str, font: str, align: str = "centre", kept
     """Two words, one part per letter; `kept`: the letters that should not move at all
     ("same"), or travel as themselves ("moved")."""
 
-    def labels(size: Size) -> tuple[np.ndarray, np.ndarray]:
+    @lru_cache(maxsize=4)
+    def _labels(size: Size) -> tuple[np.ndarray, np.ndarray]:
         return (
             text_parts(a, size, font, fit=[b], align=align),
             text_parts(b, size, font, fit=[a], align=align),
         )
+
+    def labels(size: Size) -> tuple[np.ndarray, np.ndarray]:
+        # Copies of the cached renders: the ideal asks for them once per frame.
+        la, lb = _labels(size)
+        return la.copy(), lb.copy()
 
     ideal = None
     if kept == "same":
@@ -378,12 +381,13 @@ def _word_pair(name: str, a: str, b: str, font: str, align: str = "centre", kept
         # Every letter travels on a straight line to its twin: its own pixels, moved by
         # alpha times the move of its centre (resampled as a signed distance, so a
         # fraction of a pixel moves the outline by as much).
-        def ideal(size: Size, alpha: float) -> np.ndarray:
+        @lru_cache(maxsize=4)
+        def letters(size: Size) -> list[tuple[np.ndarray, np.ndarray]]:
+            """Each source letter's signed distance and its move to its twin."""
             from scipy import ndimage
 
-            la, lb = labels(size)
-            out = np.zeros(la.shape, bool)
-            used: set[int] = set()
+            la, lb = _labels(size)
+            out, used = [], set()
             chars_a = [c for c in a if not c.isspace()]
             chars_b = [c for c in b if not c.isspace()]
             for i, ch in enumerate(chars_a):
@@ -392,8 +396,15 @@ def _word_pair(name: str, a: str, b: str, font: str, align: str = "centre", kept
                 ma, mb = la == i + 1, lb == j + 1
                 move = np.subtract(ndimage.center_of_mass(mb), ndimage.center_of_mass(ma))
                 dist = ndimage.distance_transform_edt(~ma) - ndimage.distance_transform_edt(ma)
-                moved = ndimage.shift(dist, alpha * move, order=1, mode="nearest")
-                out |= moved < 0
+                out.append((dist, move))
+            return out
+
+        def ideal(size: Size, alpha: float) -> np.ndarray:
+            from scipy import ndimage
+
+            out = np.zeros(_shape(size), bool)
+            for dist, move in letters(size):
+                out |= ndimage.shift(dist, alpha * move, order=1, mode="nearest") < 0
             return out
 
     desc = f"{a!r} -> {b!r} ({font}, one part per letter)"
