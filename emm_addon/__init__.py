@@ -17,6 +17,8 @@ Modules, by what they do:
   (solo renders), ``strip_props``, ``sequencer`` (operators, panel, menus).
 - ``parts``: part labels of an object on the bake's canvas (one per character, spline
   island or mesh piece) for per-letter morphs.
+- ``curves``: the morph as geometry, one extruded, bevelled 2-D curve per frame keyed
+  visible on its frame (``core.outline`` traces the frames; no operator uses it yet).
 - ``cli``: ``-c emm ...``; ``checks``: missing frames, before rendering and in panels.
 
 The Blender-facing modules are imported by register() only, in the order of MODULES, and

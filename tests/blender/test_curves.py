@@ -8,7 +8,10 @@ saved file renders the same in a Blender without the add-on (Cycles, Workbench, 
 
 from __future__ import annotations
 
+import numpy as np
 import pytest
+
+from core import outline
 
 LENGTH = 10
 START = 5
@@ -93,10 +96,10 @@ def view(angle, res):
     cam.data.ortho_scale = max(c.width, c.height) * c.pixel * (1.0 if angle == 0 else 1.05)
     scene.render.resolution_x, scene.render.resolution_y = res
 
-def shot(name, frame, *only):
+def shot(name, frame, *only, engine="CYCLES"):
     # Titles have no keys here: hide them by hand; frame objects follow their keys.
     src.hide_render, tgt.hide_render = src not in only, tgt not in only
-    return render(tmp / f"{{name}}.png", frame, "CYCLES")
+    return render(tmp / f"{{name}}.png", frame, engine)
 
 after = {START} + {LENGTH} + 3  # a frame without any frame object
 facts = {{"shown": shown, "static": static, "canvas": [c.width, c.height]}}
@@ -105,6 +108,11 @@ front = shot("front_mid", {START} + {MID})
 labels = result.frames[{MID}] >= 0.5
 sil = front[..., 3] >= 0.5
 facts["front_iou"] = float((sil & labels).sum() / (sil | labels).sum())
+facts["labels"] = labels.tolist()
+# 2048 px wide: 16 render pixels to a morph pixel, where a pixel staircase would show.
+view(0, (2048, round(2048 * c.height / c.width)))
+shot("front_2048", {START} + {MID}, engine="BLENDER_WORKBENCH")
+view(0, (c.width, c.height))
 # Colour: green over red of the lit pixels, frame by frame, against the colours asked for.
 facts["green_red"] = []
 for i in (0, {MID}, {LENGTH} - 1):
@@ -127,6 +135,10 @@ src.hide_render = tgt.hide_render = False
 now = fingerprint()["objects"]
 facts["titles"] = [[now[n], titles_before[n]] for n in ("Src", "Tgt")]
 facts["types"] = sorted({{o.type for o in objs}})
+facts["fill_modes"] = sorted({{o.data.fill_mode for o in objs}})
+tgt.data.fill_mode = "FRONT"
+facts["front_only"] = curves.look_of(tgt).fill_mode
+tgt.data.fill_mode = "BOTH"
 facts["spline_types"] = sorted({{s.type for o in objs for s in o.data.splines}})
 facts["materials"] = sorted({{m.name for o in objs for m in o.data.materials}})
 src.hide_render = tgt.hide_render = True  # so the farm render below shows the morph alone
@@ -182,6 +194,7 @@ def test_exactly_one_frame_object_shows_on_each_frame_of_the_transition(built):
 def test_frame_objects_are_plain_filled_curves_with_the_source_material(built):
     facts, _ = built
     assert facts["types"] == ["CURVE"] and facts["spline_types"] == ["POLY"]
+    assert facts["fill_modes"] == ["BOTH"] and facts["front_only"] == "FRONT"  # the title's
     assert facts["materials"] == ["EMM T geometry"]
     for now, before in facts["titles"]:
         assert now == before
@@ -190,6 +203,41 @@ def test_frame_objects_are_plain_filled_curves_with_the_source_material(built):
 def test_front_view_of_the_mid_frame_is_the_morphs_labelling(built):
     facts, _ = built
     assert facts["front_iou"] >= 0.9, facts["front_iou"]
+
+
+def _stair_corners(mask: np.ndarray, step: int) -> int:
+    """Turns of over 40 degrees between two edges shorter than 1.5 steps: a staircase's.
+
+    The outline is simplified within a quarter step first, so the render's own pixels
+    (aliasing) do not count, only steps of `step` pixels.
+    """
+    count = 0
+    for ring in outline.trace(mask.astype(float)):
+        ring = outline.simplify(ring, step / 4)
+        d0 = ring - np.roll(ring, 1, axis=0)
+        d1 = np.roll(ring, -1, axis=0) - ring
+        short = (np.hypot(*d0.T) < 1.5 * step) & (np.hypot(*d1.T) < 1.5 * step)
+        cross, dot = d0[:, 0] * d1[:, 1] - d0[:, 1] * d1[:, 0], (d0 * d1).sum(axis=1)
+        count += int((short & (np.abs(np.arctan2(cross, dot)) > np.radians(40))).sum())
+    return count
+
+
+def test_no_staircase_of_the_morphs_pixels_at_2048_px(built):
+    from PIL import Image
+
+    facts, run = built
+    labels = np.array(facts["labels"])
+    with Image.open(run.tmp / "front_2048.png") as img:
+        render = np.asarray(img)[..., 3] >= 128
+    step = render.shape[1] // labels.shape[1]
+    assert step >= 8
+    # What the morph's pixels look like blown up: square steps (the image plane up
+    # close), or the steps cut at 45 degrees (outlines traced from the hard labels).
+    blocky = np.kron(labels, np.ones((step, step), bool))
+    chamfered = outline.fill([r * step for r in outline.trace(labels.astype(float))], blocky.shape)
+    assert _stair_corners(blocky, step) >= 30 and _stair_corners(chamfered, step) >= 20
+    # The geometry, rendered: its outline is vector, from the soft frame.
+    assert _stair_corners(render, step) <= 3
 
 
 def test_the_colour_goes_from_the_sources_to_the_targets_as_on_the_plane(built):
@@ -220,8 +268,6 @@ def test_at_a_grazing_angle_the_mid_frame_is_solid_and_its_walls_lit(built):
 
 
 def test_the_saved_file_renders_the_morph_without_the_add_on(built):
-    import numpy as np
-
     _, run = built
     facts = run(FARM, name="farm")
     from PIL import Image
@@ -283,16 +329,33 @@ for frame, scale, parent in (
             direction = (inv.to_3x3() @ Vector(-canvas.normal)).normalized()
             hits[i, j] = ev.ray_cast(start, direction)[0]
     facts[str(frame)] = [hits.tolist(), len(obj.data.splines)]
+
+# A title bevelled with a custom profile: the frames get the same profile.
+title = bpy.data.objects.new("Title", bpy.data.curves.new("Title", "FONT"))
+title.data.body, title.data.extrude, title.data.bevel_depth = "A", 0.05, 0.02
+title.data.bevel_mode = "PROFILE"
+prof = title.data.bevel_profile
+prof.points.add(0.8, 0.6).handle_type_1 = "VECTOR"
+prof.points.add(0.3, 0.9)
+prof.update()
+(obj,) = curves.build([rings], canvas, curves.look_of(title), coll, 4, "P")
+
+def points(profile):
+    return [[*map(lambda v: round(v, 4), p.location), p.handle_type_1, p.handle_type_2]
+            for p in profile.points]
+
+facts["profiles"] = [points(prof), points(obj.data.bevel_profile), obj.data.bevel_mode]
 emit(facts)
 """
 
 
 def test_nested_outlines_fill_even_odd_where_the_plane_shows_the_pixels(blender):
-    import numpy as np
-
     facts = blender(NESTED, name="nested")
     labels = np.array(facts["labels"])
     for frame in ("1", "2", "3"):
         hits, splines = np.array(facts[frame][0]), facts[frame][1]
         assert splines == 4  # the disk, its hole, the island in the hole, the box
         assert (hits != labels).sum() <= 2, (frame, (hits != labels).sum())
+    title, frame, mode = facts["profiles"]
+    assert len(title) == 4 and "VECTOR" in title[1] + title[2]
+    assert frame == title and mode == "PROFILE"
