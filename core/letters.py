@@ -12,7 +12,7 @@ turns keeps its shape. The groups' frames are laid over each other on the canvas
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 from scipy import ndimage
@@ -46,6 +46,7 @@ class _GroupMorph:
     frame_of: Callable[[int], tuple[np.ndarray, tuple[int, int]]]  # title frame -> image, origin
     blend_of: Callable[[int], tuple[np.ndarray, tuple[int, int]]]
     flows: Flows | None = None
+    timings: dict[str, float] = field(default_factory=dict)  # the residual morph's stages
 
 
 def _box(mask: np.ndarray, margin: int) -> tuple[int, int, int, int]:
@@ -240,7 +241,8 @@ def _compose(s, d, labels_s, labels_d, groups, alphas, stagger, options, progres
         blend=None,
         alphas=alphas,
         flows=_joined_flows(morphs, weights),
-        timings={},
+        # Seconds per stage, summed over the groups' morphs (carried groups take none).
+        timings=_summed([gm.timings for gm in morphs]),
     )
     result.groups = [(g.source, g.target) for g in groups]
     return result
@@ -276,6 +278,15 @@ class _Composite:
 
     def blend(self, i: int) -> np.ndarray:
         return self._render(i, True)
+
+
+def _summed(timings: list[dict[str, float]]) -> dict[str, float]:
+    """Every stage's seconds added up over the groups."""
+    out: dict[str, float] = {}
+    for t in timings:
+        for k, v in t.items():
+            out[k] = out.get(k, 0.0) + v
+    return out
 
 
 def _clean(frame: np.ndarray, speck: float) -> np.ndarray:
@@ -390,6 +401,7 @@ def _morph_group(
         frame_of=lambda i: carry(lambda: result.frames, i),
         blend_of=lambda i: carry(lambda: result.blend, i),
         flows=_to_canvas(result.flows, ref_origin, sim, to_target),
+        timings=result.timings,
     )
 
 
