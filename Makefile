@@ -7,7 +7,7 @@ PY42   := $(VENV42)/bin/python
 PIP_FLAGS := --disable-pip-version-check -q
 
 .PHONY: setup setup42 demo test test-core test-blender test-blender42 bench quality \
-        lint format wheels extension clean
+        lint format wheels extension docs clean
 
 # Blender 5.0.1 (main) environment: bpy, the core's dependencies, test and CLI tools.
 $(VENV)/.stamp: requirements/core.txt requirements/dev.txt requirements/blender50.txt
@@ -27,6 +27,12 @@ setup42: $(VENV42)/.stamp
 # The main job: a real title transition, baked headless and rendered to out/.
 demo: extension
 	$(PY) scripts/demo.py --out out
+
+# The README's pictures: the core's from the library, docs/blender-transition.png from the
+# demo baked twice (Correspondence Letters and Whole).
+docs: extension
+	$(PY) scripts/demo.py --out out --whole
+	$(PY) scripts/docs_images.py --demo out/demo
 
 # The whole test suite: core and Blender 5.0, then the Blender tests again on 4.2 LTS.
 test: setup setup42 lint

@@ -1,6 +1,10 @@
 """The main job, end to end: build the extension, make a .blend with two titles, bake it
 headless with the installed extension's `emm` command, render the transition to out/.
 
+The bake uses Correspondence Letters (the default). With --whole the same titles are also
+baked with Correspondence Whole, in a copy of the .blend, and its transition rendered to
+out/demo/whole/frames/, for the README's picture of the two side by side.
+
 Each Blender step runs in its own Python (bpy keeps global state), as separate `blender`
 runs would: `-c emm bake ...` for the bake, `-a` for the render.
 """
@@ -121,16 +125,26 @@ bpy.ops.wm.open_mainfile(filepath={blend!r})
 cli = importlib.import_module({module!r} + ".emm_addon.cli")
 code = cli.execute(["bake", "--source", {source!r}, "--target", {target!r},
                     "--start", "{start}", "--length", "{length}", "--shader", "EMISSION",
-                    "--easing", "EASE_IN_OUT", "--resolution", "{resolution}"])
+                    "--easing", "EASE_IN_OUT", "--resolution", "{resolution}",
+                    "--correspondence", {correspondence!r}])
 if code:
     raise SystemExit(code)
 """
 
-# What `blender -b demo.blend -a` does: no add-on needed to render.
+# What `blender -b demo.blend -s FIRST -e LAST -a` does: no add-on needed to render.
 RENDER = """
 bpy.ops.wm.open_mainfile(filepath={blend!r})
+bpy.context.scene.frame_start, bpy.context.scene.frame_end = {first}, {last}
 bpy.ops.render.render(animation=True)
 """
+
+
+def bake_and_render(work: Path, fmt: dict, label: str) -> None:
+    """Bake the .blend in `work` with the installed extension, then render it to work/frames."""
+    # A private user folder, so the demo never touches the user's own Blender setup.
+    env = {"BLENDER_USER_RESOURCES": str(work / "blender_user")}
+    blender(f"bake headless with the installed extension ({label})", BAKE.format(**fmt), env=env)
+    blender(f"render the transition ({label})", RENDER.format(**fmt))
 
 
 def contact_sheet(frames: list[Path], dest: Path, columns: int = 6, width: int = 1440) -> None:
@@ -157,6 +171,12 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--dist", type=Path, default=ROOT / "dist")
     p.add_argument("--size", default="960x540", help="render size WIDTHxHEIGHT")
     p.add_argument("--resolution", type=int, default=1024, help="long side of the morph frames")
+    p.add_argument(
+        "--whole",
+        action="store_true",
+        help="also bake with Correspondence Whole and render its transition to "
+        "OUT/demo/whole/frames (for scripts/docs_images.py)",
+    )
     args = p.parse_args(argv)
     width, height = (int(x) for x in args.size.lower().split("x"))
     out = args.out.resolve()
@@ -179,12 +199,15 @@ def main(argv: list[str] | None = None) -> int:
         start=START,
         length=LENGTH,
         resolution=args.resolution,
+        correspondence="auto",
+        first=1,
     )
     blender("make the demo .blend", MAKE_BLEND.format(**fmt))
-    # A private user folder, so the demo never touches the user's own Blender setup.
-    env = {"BLENDER_USER_RESOURCES": str(work / "blender_user")}
-    blender("bake headless with the installed extension", BAKE.format(**fmt), env=env)
-    blender("render the transition", RENDER.format(**fmt))
+    if args.whole:
+        # Copied before the bake, so the Whole bake starts from the same unbaked titles.
+        (work / "whole").mkdir()
+        shutil.copy(blend, work / "whole" / "demo.blend")
+    bake_and_render(work, fmt, "Letters")
     frames = sorted((work / "frames").glob("*.png"))
     if len(frames) != LAST:
         raise SystemExit(f"demo: expected {LAST} rendered frames, found {len(frames)}")
@@ -216,6 +239,18 @@ def main(argv: list[str] | None = None) -> int:
         print(f"demo: video {mp4}", flush=True)
     else:
         print("demo: no ffmpeg on this system, so no MP4 (the PNG frames are the result)")
+    if args.whole:
+        whole = work / "whole"
+        # Only the transition's frames: before and after it both bakes show the titles.
+        span = dict(first=START, last=START + LENGTH - 1)
+        blend_whole = str(whole / "demo.blend")
+        bake_and_render(
+            whole, {**fmt, **span, "blend": blend_whole, "correspondence": "whole"}, "Whole"
+        )
+        count = len(list((whole / "frames").glob("*.png")))
+        if count != LENGTH:
+            raise SystemExit(f"demo: expected {LENGTH} Whole frames, found {count}")
+        print(f"demo: {count} Whole frames in {whole / 'frames'}", flush=True)
     return 0
 
 

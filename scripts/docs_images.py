@@ -1,9 +1,10 @@
 """Re-make the README's pictures of the core morph: docs/paper-cases.png, docs/before-after.png.
 
-Usage: python scripts/docs_images.py [--demo out/demo/frames]
+Usage: python scripts/docs_images.py [--demo out/demo]
 
-With --demo (the rendered frames of `make demo`) it also re-makes
-docs/blender-transition.png. Needs the dev tools (Pillow, matplotlib's fonts).
+With --demo (the folder of `scripts/demo.py --whole`, which `make docs` runs) it also
+re-makes docs/blender-transition.png: the demo's transition baked with Correspondence
+Letters above the same titles baked with Whole. Needs the dev tools (Pillow).
 """
 
 from __future__ import annotations
@@ -11,6 +12,8 @@ from __future__ import annotations
 import argparse
 import sys
 from pathlib import Path
+
+import numpy as np
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
@@ -36,7 +39,9 @@ CASES = (
     ("A-B", "A > B"),
     ("B-C", "B > C"),
 )
-DEMO_FRAMES = (1, 19, 24, 28, 32, 37, 42, 60)
+# The middle of the demo's transition (frames 13-48, eased): where Letters and Whole differ.
+DEMO_FRAMES = (24, 28, 31, 34, 38)
+DEMO_ROWS = (("Letters", "frames"), ("Whole", "whole/frames"))
 
 
 def alpha_labels(result) -> list[str]:
@@ -72,27 +77,58 @@ def before_after(size: int = 192) -> None:
     save_png(DOCS / "before-after.png", sheet)
 
 
-def blender_transition(frames: Path, width: int = 240) -> None:
-    """Eight rendered frames of the demo, 4 x 2, labelled with their frame numbers."""
+def blender_transition(demo: Path, width: int = 360) -> None:
+    """The demo's middle frames, Letters above Whole, cropped to the titles and labelled."""
     pil = require_pillow()
-    files = sorted(frames.glob("*.png"))
-    cells = []
-    for n in DEMO_FRAMES:
-        im = pil.Image.open(files[n - 1]).convert("RGB")
-        im = im.resize((width, round(width * im.height / im.width)))
-        pil.ImageDraw.Draw(im).text((4, 2), f"frame {n}", fill=(170, 170, 170))
-        cells.append(im)
-    w, h = cells[0].size
-    sheet = pil.Image.new("RGB", (w * 4, h * 2))
-    for i, cell in enumerate(cells):
-        sheet.paste(cell, ((i % 4) * w, (i // 4) * h))
+    rows = []
+    for label, folder in DEMO_ROWS:
+        files = [demo / folder / f"{n:04d}.png" for n in DEMO_FRAMES]
+        missing = [f for f in files if not f.is_file()]
+        if missing:
+            raise SystemExit(
+                f"docs_images: no {missing[0]}: run `make docs` (or scripts/demo.py --whole) "
+                "to render both bakes of the demo first"
+            )
+        rows.append((label, [pil.Image.open(f).convert("RGB") for f in files]))
+    box = _titles_box([im for _, ims in rows for im in ims])
+    font = pil.ImageFont.load_default(size=20)
+    cw = width
+    ch = round(cw * (box[3] - box[1]) / (box[2] - box[0]))
+    left, top, gap = 96, 30, 4
+    sheet = pil.Image.new(
+        "RGB", (left + len(DEMO_FRAMES) * (cw + gap), top + len(rows) * (ch + gap)), (16, 16, 19)
+    )
+    draw = pil.ImageDraw.Draw(sheet)
+    for c, n in enumerate(DEMO_FRAMES):
+        draw.text((left + c * (cw + gap) + 4, 4), f"frame {n}", fill=(170, 170, 170), font=font)
+    for r, (label, ims) in enumerate(rows):
+        y = top + r * (ch + gap)
+        draw.text((8, y + ch // 2 - 12), label, fill=(230, 230, 230), font=font)
+        for c, im in enumerate(ims):
+            cell = im.crop(box).resize((cw, ch), pil.Image.LANCZOS)
+            sheet.paste(cell, (left + c * (cw + gap), y))
     sheet.save(DOCS / "blender-transition.png")
+
+
+def _titles_box(images: list, margin: int = 12) -> tuple[int, int, int, int]:
+    """The box (left, top, right, bottom) holding every image's non-background pixels."""
+    stack = np.stack([np.asarray(im, np.int16) for im in images])
+    # The world colour is the corner pixel; the titles differ from it by far more than noise.
+    ink = (np.abs(stack - stack[:, :1, :1]).max(axis=3) > 40).any(axis=0)
+    ys, xs = np.nonzero(ink)
+    h, w = ink.shape
+    return (
+        max(0, xs.min() - margin),
+        max(0, ys.min() - margin),
+        min(w, xs.max() + 1 + margin),
+        min(h, ys.max() + 1 + margin),
+    )
 
 
 def main() -> int:
     """Write the pictures."""
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("--demo", type=Path, help="rendered frames of make demo (out/demo/frames)")
+    ap.add_argument("--demo", type=Path, help="folder of scripts/demo.py --whole (out/demo)")
     args = ap.parse_args()
     paper_cases()
     before_after()
