@@ -19,6 +19,7 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 import core  # noqa: E402
+import core.pipeline  # noqa: E402
 from core.imaging import contact_sheet, require_pillow, save_png  # noqa: E402
 from tools.samples import pairs  # noqa: E402
 
@@ -66,7 +67,9 @@ def before_after(size: int = 192) -> None:
     """Hi -> OK by the paper's steps alone, by this project, and by sdf_morph."""
     s, d = pairs()["Hi-OK"].masks(size)
     ours = core.morph(s, d, 24)
-    rows = [core.morph(s, d, 24, **LITERAL).frames, ours.frames, core.sdf_morph(s, d, 24).frames]
+    # The paper's steps on the two words as one shape: no letters, no similarity.
+    literal = core.pipeline.morph(s, d, 24, **LITERAL)
+    rows = [literal.frames, ours.frames, core.sdf_morph(s, d, 24).frames]
     sheet = contact_sheet(
         rows,
         ["paper, literal", "this project", "SDF baseline"],
