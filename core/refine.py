@@ -17,7 +17,10 @@ from .grid import WorkGrid
 # How far past its frame's threshold the cut moves a voxel it overrules (see edge_field).
 EDGE_MARGIN = np.float32(0.05)
 # Gaussian width (working pixels) that rounds the edges the cut decided (see edge_field).
-EDGE_SMOOTHING = 0.6
+# 0.6 left a ripple at the working pixel's scale on every outline of a coarse grid (at
+# 1024 px disk -> annulus turned 2.0 x its ends' interpolation); 1.0 removes it (1.1 x)
+# and moves the area by under 1 %.
+EDGE_SMOOTHING = 1.0
 
 
 def edge_field(
