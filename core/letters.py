@@ -29,6 +29,8 @@ from .topology import FOUR, holes, speck_size
 # A group whose source, once moved, overlaps its target this much is carried by the
 # move alone (and the two cross-fade inside it).
 CARRY_IOU = 0.85
+# A group's similarity must raise its IoU by this much over the IoU in place to be used.
+MOVE_GAIN = 0.15
 # Below these a group's move is too small to be worth resampling: it morphs in place.
 MIN_SHIFT = 0.05  # of the group's size (square root of its filled area)
 MIN_SCALE = 0.05  # |log scale|
@@ -182,7 +184,7 @@ def morph(
     groups = pair(labels_s, labels_d, pairing)
     if len(groups) == 1 and stagger == 0:
         sim, iou = fit(s, d)
-        if _in_place(sim, s):
+        if _in_place(sim, s, iou, d):
             # One group that does not move: the plain morph, bit for bit.
             result = pipeline.morph(s, d, alphas, progress=progress, **options)
             result.groups = [(groups[0].source, groups[0].target)]
@@ -190,11 +192,21 @@ def morph(
     return _compose(s, d, labels_s, labels_d, groups, alphas, stagger, options, progress)
 
 
-def _in_place(sim: Similarity, mask: np.ndarray) -> bool:
-    """True when a group's move is too small to be worth carrying it by."""
-    size = np.sqrt(filled(mask).sum())
+def _in_place(sim: Similarity, source: np.ndarray, fitted: float, target: np.ndarray) -> bool:
+    """True when a group is better morphed where it is than carried by its similarity.
+
+    The move must be more than a few per cent of the group's size, and it must explain
+    the change: laid on the target by it, the source overlaps the target clearly more
+    than where it stands (IoU `fitted` against the IoU in place). Two unrelated letters
+    of one size (a Q with its tail and an S) have boxes of other sizes; shrinking one
+    by that ratio explains nothing and only adds motion.
+    """
+    size = np.sqrt(filled(source).sum())
     shift = np.hypot(*np.subtract(sim.c_to, sim.c_from))
-    return shift < MIN_SHIFT * size and abs(np.log(sim.scale)) < MIN_SCALE and sim.angle == 0
+    small = shift < MIN_SHIFT * size and abs(np.log(sim.scale)) < MIN_SCALE and sim.angle == 0
+    union = np.count_nonzero(source | target)
+    here = np.count_nonzero(source & target) / union if union else 1.0
+    return small or fitted < here + MOVE_GAIN
 
 
 class _Report:
@@ -330,7 +342,7 @@ def _morph_group(
     soft_s, soft_d = gs.astype(np.float32), gd.astype(np.float32)
     if iou >= CARRY_IOU:
         return _carried(group, times, sim, gs, gd, soft_s, soft_d, margin, progress)
-    if _in_place(sim, gs):
+    if _in_place(sim, crop_s, iou, crop_d):
         sim = Similarity(sim.c_from, sim.c_from)
     # The residual is morphed in the frame of the larger shape, so neither end loses
     # detail to being shrunk before the morph.
