@@ -124,6 +124,17 @@ def test_a_shape_that_does_not_move_morphs_as_before():
     assert a.groups == [((1,), (1,))]
 
 
+def test_unrelated_letters_of_one_size_morph_in_place():
+    # A Q (with its tail) and an S have boxes of other sizes; a similarity between them
+    # explains nothing, so the pair morphs where it stands, as the plain morph does.
+    s, d = pairs()["Q-S"].masks(128)
+    assert np.array_equal(core.morph(s, d, 6).frames, pipeline.morph(s, d, 6).frames)
+    # A dot that becomes a large letter is carried by its growth instead.
+    s, d = pairs()["dot-B"].masks(256)
+    grown = core.morph(s, d, 6, clusters=100)
+    assert not np.array_equal(grown.frames, pipeline.morph(s, d, 6, clusters=100).frames)
+
+
 def test_progress_covers_every_group_and_can_cancel(lemon):
     s, d, ps, pd = lemon
     seen = []
