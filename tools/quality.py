@@ -22,36 +22,44 @@ from core.imaging import contact_sheet, save_png
 from .metrics import evaluate, failures, letter_failures
 from .samples import pairs
 
-# The bounds EMM does not meet yet, and the figure each is held to (256 px; a regression
-# guard, not a goal). A disk torn in two distant halves: two pieces of half the area have
-# at least sqrt(2) times the disk's perimeter, which the bound allows only from alpha 0.55
-# (see `isoperimetric_floor` and the README): geometric, accepted; its wobble likewise
-# (two closed outlines turn by at least 4 pi, which the bound allows only from alpha
-# 0.54; tests/test_quality_bounds.py checks both on our frames). The per-letter misses
-# (issue 11, still open) are residual morphs between unrelated letters: pieces split off
-# mid-way (shatter), thin strokes thinned by the blend's blur (thin), and letters carried
-# across others on straight lines, which stack and open or close counters (blender-morph).
+# The bounds EMM does not meet yet, and the figure each is held to: the worse of 256 and
+# 1024 px, plus a margin (a regression guard, not a goal). A disk torn in two distant
+# halves: two pieces of half the area have at least sqrt(2) times the disk's perimeter,
+# which the bound allows only from alpha 0.55 (see `isoperimetric_floor` and the README):
+# geometric, accepted; its wobble likewise (two closed outlines turn by at least 4 pi,
+# which the bound allows only from alpha 0.54; tests/test_quality_bounds.py checks both).
+# The per-letter misses (issue 11, still open) are residual morphs between unrelated
+# letters: strokes torn into pieces mid-way (shatter), thin strokes thinned by the blend's
+# blur (thin), letters carried across others on straight lines, which stack and open or
+# close counters (blender-morph), and at 1024 px outlines that still ripple a little
+# (disks with holes) and letters kept in place that step a little more than sdf_morph.
 KNOWN_MISSES = {
-    ("disk-split", "perimeter_ratio"): 1.6,
+    ("disk-split", "perimeter_ratio"): 1.67,
     ("disk-split", "wobble"): 2.93,
-    ("8-i", "perimeter_ratio"): 1.28,
-    ("8-i", "wobble"): 2.36,
-    ("8-i", "shatter"): 4,
+    ("8-i", "wobble"): 2.04,
     ("percent-and", "shatter"): 4,
-    ("EMM-OK", "shatter"): 7,
-    ("EMM-OK", "thin"): 0.06,
-    ("blender-morph", "area_error"): 0.14,
+    ("EMM-OK", "shatter"): 5,
+    ("EMM-OK", "thin"): 0.2,
+    ("blender-morph", "area_error"): 0.15,
     ("blender-morph", "hole_changes"): 18,
-    ("blender-morph", "thin"): 0.25,
-    ("earth-moon", "shatter"): 5,
-    ("summer-fall", "hole_changes"): 5,
-    ("summer-fall", "shatter"): 10,
+    ("blender-morph", "thin"): 0.28,
+    ("earth-moon", "shatter"): 6,
+    ("summer-fall", "area_error"): 0.08,
+    ("summer-fall", "shatter"): 11,
     ("deer-mirror", "shatter"): 5,
-    ("deer-mirror", "thin"): 0.4,
-    ("divide-at", "hole_changes"): 6,
-    ("divide-at", "wobble"): 2.22,
-    ("divide-at", "shatter"): 4,
+    ("deer-mirror", "thin"): 0.36,
+    ("divide-at", "wobble"): 4.06,
+    ("divide-at", "shatter"): 5,
     ("dot-B", "perimeter_ratio"): 1.52,
+    ("disk-2holes", "wobble"): 1.53,
+    ("disk-3holes", "wobble"): 1.64,
+    ("disk-4holes", "wobble"): 1.57,
+    ("v1.2-v1.3", "stability"): 0.03,
+    ("2025-2026", "stability"): 0.02,
+    ("summer-fall", "hole_changes"): 5,
+    ("deer-mirror", "stability"): 0.14,
+    ("divide-at", "pinholes"): 2,
+    ("divide-at", "hole_changes"): 10,
 }
 # Bounds that are floors: a miss is held to a figure it must stay above.
 LOWER = {"thin", "rigid_iou"}
