@@ -161,10 +161,15 @@ def test_alpha_values_can_be_given_for_easing(ring):
     assert np.array_equal(shuffled.binary[::-1], e.binary)
 
 
-@pytest.mark.parametrize("name", ["A-B", "EMM-OK"])
-def test_settings_are_scale_free(name):
+@pytest.mark.parametrize(
+    ("name", "pairing", "rel"),
+    # Letter by letter each group is cut out with a margin of whole pixels and at least a
+    # few clusters, which moves its flows' cost by a few per cent between sizes.
+    [("A-B", "whole", 0.05), ("EMM-OK", "whole", 0.05), ("EMM-OK", "auto", 0.1)],
+)
+def test_settings_are_scale_free(name, pairing, rel):
     pair = pairs()[name]
-    runs = {n: core.morph(*pair.masks(n), [0.0, 0.5, 1.0]) for n in (256, 512)}
+    runs = {n: core.morph(*pair.masks(n), [0.0, 0.5, 1.0], pairing=pairing) for n in (256, 512)}
 
     def motion(m, side):
         f = m.flows
@@ -172,8 +177,8 @@ def test_settings_are_scale_free(name):
         return (f.matrix * (d**2).sum(-1)).sum(), (f.matrix * f.cost).sum()
 
     (move_a, cost_a), (move_b, cost_b) = motion(runs[256], 256), motion(runs[512], 512)
-    assert move_b == pytest.approx(move_a, rel=0.05)  # the same flows, relative to the canvas
-    assert cost_b == pytest.approx(cost_a, rel=0.05)  # NOR term included
+    assert move_b == pytest.approx(move_a, rel=rel)  # the same flows, relative to the canvas
+    assert cost_b == pytest.approx(cost_a, rel=rel)  # NOR term included
     down = runs[512].binary[1].reshape(256, 2, 256, 2).mean(axis=(1, 3)) >= 0.5
     assert q.iou(runs[256].binary[1], down) > 0.8  # thin strokes: a pixel of edge is much IoU
 
