@@ -18,7 +18,9 @@ Modules, by what they do:
 - ``parts``: part labels of an object on the bake's canvas (one per character, spline
   island or mesh piece) for per-letter morphs.
 - ``curves``: the morph as geometry, one extruded, bevelled 2-D curve per frame keyed
-  visible on its frame (``core.outline`` traces the frames; no operator uses it yet).
+  visible on its frame (``core.outline`` traces the frames, in the bake's thread);
+  ``geometry_result``: the Output Geometry back end (an Empty holding the result and
+  its frame curves, and the switch between it and the plane on re-bake).
 - ``cli``: ``-c emm ...``; ``checks``: missing frames, before rendering and in panels.
 
 The Blender-facing modules are imported by register() only, in the order of MODULES, and

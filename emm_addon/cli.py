@@ -14,7 +14,7 @@ from dataclasses import replace
 
 import bpy
 
-from . import compat, options, plane, strip_result, strip_transition, transition
+from . import compat, geometry_result, options, strip_result, strip_transition, transition
 from .bake import run_headless, user_error
 from .settings import ROWS, Settings
 
@@ -33,7 +33,13 @@ def _parser() -> argparse.ArgumentParser:
     bake.add_argument("--target", required=True, help="name of the object shown after")
     options.add_flags(bake, ROWS, options.OBJECT)
     rebake = sub.add_parser("rebake", help="bake a result again with its stored settings")
-    rebake.add_argument("--result", required=True, help="name of the result plane")
+    rebake.add_argument("--result", required=True, help="name of the result (plane or Empty)")
+    rebake.add_argument(
+        "--kind",
+        type=str.upper,
+        choices=["PLANE", "GEOMETRY"],
+        help="re-bake as this output (default: the result's own)",
+    )
     for q in (bake, rebake):
         q.add_argument("--no-save", action="store_true", help="do not save the .blend after")
     _add_sequencer_parser(sub)
@@ -103,9 +109,11 @@ def _bake(args):
     context = bpy.context
     if args.action == "bake":
         src, tgt = transition.find_inputs(context, args.source, args.target)
-        return transition.plan(context, src, tgt, _bake_settings(args)), plane
-    result = transition.result_of(context, args.result)
-    return transition.plan_rebake(context, result), plane
+        plan = transition.plan(context, src, tgt, _bake_settings(args))
+    else:
+        result = transition.result_of(context, args.result)
+        plan = transition.plan_rebake(context, result, kind=args.kind)
+    return plan, geometry_result.backend_for(plan)
 
 
 def _add_sequencer_parser(sub) -> None:

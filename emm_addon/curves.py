@@ -13,7 +13,7 @@ over itself wherever it bends more sharply than the bevel is deep.
 The objects are plain curves, keyed visible (viewport and render) on their own frame
 only, so a file renders without the add-on.
 
-Placement follows the image plane exactly (``transition._plane_matrix``): the canvas
+Placement is the image plane's (``frame_matrix``, which places both): the canvas
 centre, axes u, v and normal; the source title's scale is kept on the objects so its
 extrude and bevel mean here what they mean on the title (its offset, like its bevel's
 growth, is already part of the silhouette the morph starts from).

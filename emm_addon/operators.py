@@ -5,9 +5,9 @@ from __future__ import annotations
 from dataclasses import replace
 
 import bpy
-from bpy.props import IntProperty, StringProperty
+from bpy.props import EnumProperty, IntProperty, StringProperty
 
-from . import checks, plane, transition
+from . import checks, geometry_result, options, plane, transition
 from .bake import BakeOperator, user_error
 from .settings import Settings
 
@@ -19,6 +19,14 @@ def has_results(cls, context) -> bool:
         return True
     cls.poll_message_set("This scene has no morph result: bake one first")
     return False
+
+
+def _kind_property(description: str):
+    """The operator property `kind`: the output (Plane or Geometry), from the options table."""
+    (row,) = (o for o in options.ROWS if o.name == "kind")
+    return EnumProperty(
+        name=row.label, items=list(row.items), options={"SKIP_SAVE"}, description=description
+    )
 
 
 class EMM_OT_bake(BakeOperator, bpy.types.Operator):
@@ -61,11 +69,12 @@ class EMM_OT_bake(BakeOperator, bpy.types.Operator):
         options={"SKIP_SAVE"},
         description="Name of the transition (default: Source_to_Target)",
     )
+    kind: _kind_property("What the transition is made of (default: the panel's Output)")
 
     def settings(self, context) -> Settings:
         """The scene's settings with this call's overrides."""
         s = Settings.from_pg(context.scene.emm_settings)
-        given = {k: getattr(self, k) for k in ("start", "length") if self.is_set(k)}
+        given = {k: getattr(self, k) for k in ("start", "length", "kind") if self.is_set(k)}
         s = replace(s, **given)
         if self.transition_name:
             s = replace(s, name=self.transition_name)
@@ -75,7 +84,9 @@ class EMM_OT_bake(BakeOperator, bpy.types.Operator):
         src, tgt = transition.find_inputs(
             context, self.source, self.target, context.scene.emm_settings
         )
-        return transition.plan(context, src, tgt, self.settings(context))
+        plan = transition.plan(context, src, tgt, self.settings(context))
+        self.backend = geometry_result.backend_for(plan)
+        return plan
 
 
 class _OnResult:
@@ -100,9 +111,14 @@ class EMM_OT_rebake(_OnResult, BakeOperator, bpy.types.Operator):
     bl_label = "Re-bake Morph"
     bl_options = {"REGISTER", "UNDO"}
     backend = plane
+    kind: _kind_property("Re-bake as this output instead (default: the result's own Output)")
 
     def make_plan(self, context):
-        return transition.plan_rebake(context, transition.result_of(context, self.result))
+        result = transition.result_of(context, self.result)
+        kind = self.kind if self.is_set("kind") else None
+        plan = transition.plan_rebake(context, result, kind=kind)
+        self.backend = geometry_result.backend_for(plan)
+        return plan
 
 
 class EMM_OT_remove(_OnResult, bpy.types.Operator):
@@ -118,11 +134,10 @@ class EMM_OT_remove(_OnResult, bpy.types.Operator):
         except transition.InputError as exc:
             self.report({"ERROR"}, user_error(exc))
             return {"CANCELLED"}
-        name = result.name
-        plane.remove(result)
+        said = geometry_result.remove_result(result)
         checks.refresh_all()
         context.scene.frame_set(context.scene.frame_current)
-        self.report({"INFO"}, f"Removed {name}; its frames stay on disk")
+        self.report({"INFO"}, said)
         return {"FINISHED"}
 
 

@@ -69,6 +69,7 @@ class Option:
     group: str = "morph"  # panel column: settings of one group are drawn together
     shown_if: tuple[str, object] | None = None  # (other setting, value) it is drawn for
     role_help: dict = field(default_factory=dict)  # help that differs per transition
+    any_case: bool = False  # the flag takes the enum's identifiers in lower case too
 
     def help_for(self, role: str) -> str:
         """The help text of this setting in transition `role`."""
@@ -119,8 +120,14 @@ ROWS = (
            roles=frozenset({OBJECT}), group="look", shown_if=("use_object_colors", False)),
     Option("target_color", "color", (1.0, 1.0, 1.0), "To", "Colour at the end",
            roles=frozenset({OBJECT}), group="look", shown_if=("use_object_colors", False)),
+    Option("kind", "enum", "PLANE", "Output", "What the transition is made of",
+           roles=frozenset({OBJECT}), flag="--kind", group="output", any_case=True,
+           items=(("PLANE", "Plane", "An image-sequence plane showing the frames"),
+                  ("GEOMETRY", "Geometry", "Extruded, bevelled curves like the titles "
+                   "(one per frame; no frames on disk)"))),
     Option("output_dir", "path", DEFAULT_OUTPUT, "Folder", "Frames go to <folder>/<name>/ "
-           "('//': beside the .blend)", flag="--output", group="output"),
+           "('//': beside the .blend)", flag="--output", group="output",
+           shown_if=("kind", "PLANE")),
 )  # fmt: skip
 
 
@@ -148,6 +155,12 @@ def morph_kwargs(rows: tuple[Option, ...], values) -> dict:
     return {o.name: getattr(values, o.name) for o in rows if o.core}
 
 
+def _identifier(names: list[str]) -> Callable[[str], str]:
+    """Argument type of an enum flag taking its identifiers in any case (--kind geometry)."""
+    by_lower = {n.lower(): n for n in names}
+    return lambda text: by_lower.get(text.lower(), text)
+
+
 def add_flags(parser: argparse.ArgumentParser, rows: tuple[Option, ...], role: str) -> None:
     """Add the command-line flags of transition `role`'s settings to `parser`."""
     types = {"int": int, "float": float, "str": str, "path": str, "enum": str}
@@ -160,6 +173,8 @@ def add_flags(parser: argparse.ArgumentParser, rows: tuple[Option, ...], role: s
         else:
             kw["type"] = types[o.kind]
         if o.items:
+            if o.any_case:
+                kw["type"] = _identifier([i[0] for i in o.items])
             kw["choices"] = [i[0] for i in o.items]
             kw["help"] += "; " + ", ".join(f"{i[0]}: {i[2]}" for i in o.items)
         parser.add_argument(o.flag, **kw)

@@ -10,9 +10,8 @@ from __future__ import annotations
 import uuid
 
 import bpy
-from mathutils import Matrix
 
-from . import compat, raster, visibility
+from . import compat, curves, raster, visibility
 from .pngio import frame_name
 from .settings import Settings
 
@@ -29,15 +28,6 @@ def _plane_mesh(name: str, canvas: raster.Canvas) -> bpy.types.Mesh:
         loop.uv = co
     mesh.update()
     return mesh
-
-
-def _plane_matrix(canvas: raster.Canvas) -> Matrix:
-    m = Matrix.Identity(4)
-    for i, axis in enumerate((canvas.u, canvas.v, canvas.normal)):
-        for r in range(3):
-            m[r][i] = float(axis[r])
-    m.translation = [float(x) for x in canvas.centre]
-    return m
 
 
 def _material(name: str, image: bpy.types.Image, settings: Settings) -> bpy.types.Material:
@@ -140,7 +130,7 @@ def apply(context, plan_) -> bpy.types.Object:
         plane.active_material.diffuse_color = (*settings.source_color[:3], 1.0)
     if plan_.independent or not plane.emm.uid:
         plane.emm.uid = uuid.uuid4().hex
-    plane.matrix_world = _plane_matrix(plan_.canvas)
+    plane.matrix_world = curves.frame_matrix(plan_.canvas)
     settings.to_pg(plane.emm)
     plane.emm.name = plan_.name
     plane.emm.folder = plan_.folder_path
@@ -179,14 +169,19 @@ def remove(plane: bpy.types.Object) -> None:
     for title in titles:
         visibility.sync(title)
     # A copy (Shift+D) may share the material, image or action: only unused ones go.
-    if action is not None and action.users == 0:
-        bpy.data.actions.remove(action)
     if mesh.users == 0:
         bpy.data.meshes.remove(mesh)
     if mat is not None and mat.users == 0:
         bpy.data.materials.remove(mat)
     if image is not None and image.users == 0:
         bpy.data.images.remove(image)
-    for coll in colls:
+    drop_leftovers(action, colls)
+
+
+def drop_leftovers(action, collections) -> None:
+    """After a result object went: its action if unused, its emptied result collections."""
+    if action is not None and action.users == 0:
+        bpy.data.actions.remove(action)
+    for coll in collections:
         if coll.name.startswith(COLLECTION_PREFIX) and not coll.all_objects:
             bpy.data.collections.remove(coll)

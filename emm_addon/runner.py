@@ -1,6 +1,7 @@
 """Run a morph with progress and cancel: numpy work in a thread, Blender work on the main thread.
 
-bpy is not thread-safe, so the thread only runs ``core.morph``; frames are written by
+bpy is not thread-safe, so the thread only runs ``core.morph`` (and, for the geometry
+output, traces each frame's outlines with ``core.outline``); frames are written by
 ``poll()`` on the main thread, a few per call, so a modal operator stays responsive.
 ``run()`` does the same synchronously (command line, ``--background``).
 """
@@ -16,6 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from .. import core
+from ..core import outline
 from . import folders
 from .pngio import FrameWriter, frame_name
 
@@ -32,11 +34,21 @@ class MorphJob:
     target: np.ndarray  # bool (H, W)
     alphas: np.ndarray  # (T,) in [0, 1]
     colors: np.ndarray  # (T, 3) linear RGB of each frame
-    folder: Path  # final folder of the frames; replaced atomically
+    folder: Path | None  # final folder of the frames, replaced atomically (None: no frames)
     morph_options: dict = field(default_factory=dict)
     # int32 (H, W) part labels (one per letter) of each mask, or None: core finds pieces.
     source_parts: np.ndarray | None = None
     target_parts: np.ndarray | None = None
+    # Geometry output: trace each frame's outlines shrunk by this many pixels (a bevel
+    # grows them back) instead of writing frames; the task fills `outlines` (frame i's
+    # rings in canvas pixels) for the main thread to build from.
+    outline_inset: float | None = None
+    outlines: list | None = None
+
+    @property
+    def writes_frames(self) -> bool:
+        """True when the bake writes PNG frames (the plane), False when it traces outlines."""
+        return self.outline_inset is None
 
 
 class MorphTask:
@@ -66,8 +78,9 @@ class MorphTask:
 
     def start(self) -> None:
         """Check the folder (may raise FolderError), then start the computation thread."""
-        self._made_parent = not self.job.folder.parent.exists()
-        self._staging = folders.staging_dir(self.job.folder)
+        if self.job.writes_frames:
+            self._made_parent = not self.job.folder.parent.exists()
+            self._staging = folders.staging_dir(self.job.folder)
         self.status = "Computing the morph"
         self._thread = threading.Thread(target=self._compute, name="emm-morph", daemon=True)
         self._thread.start()
@@ -80,9 +93,11 @@ class MorphTask:
                 self.job.alphas,
                 source_parts=self.job.source_parts,
                 target_parts=self.job.target_parts,
-                progress=self._on_progress,
+                progress=self._on_progress if self.job.writes_frames else self._on_morph,
                 **self.job.morph_options,
             )
+            if not self.job.writes_frames:
+                self.job.outlines = self._trace(self._result)
         except core.CancelledError:
             pass  # poll() reports the cancel
         except BaseException as exc:  # reported on the main thread by poll()
@@ -93,6 +108,20 @@ class MorphTask:
         self._computed = fraction
         return not self._cancelled
 
+    def _on_morph(self, fraction: float) -> bool:
+        # The geometry output: the morph is the first part of the thread's work.
+        return self._on_progress(self.COMPUTE_SHARE * fraction)
+
+    def _trace(self, result) -> list:
+        """Each frame's outlines (worker thread; bpy-free), one frame at a time."""
+        outlines = []
+        total = len(result)
+        for i in range(total):
+            if not self._on_progress(self.COMPUTE_SHARE + (1 - self.COMPUTE_SHARE) * i / total):
+                raise core.CancelledError("cancelled")
+            outlines.append(outline.outlines(result.frame(i), inset=self.job.outline_inset))
+        return outlines
+
     def poll(self, budget: float = 0.1) -> bool:
         """Advance the bake for about `budget` seconds; True when finished (see .error)."""
         if self.done:
@@ -101,10 +130,14 @@ class MorphTask:
             self._finish_failed(CancelledError("the bake was cancelled; nothing was changed"))
             return True
         if self._thread is not None and self._thread.is_alive():
-            self.progress = self.COMPUTE_SHARE * self._computed
+            share = self.COMPUTE_SHARE if self.job.writes_frames else 1.0
+            self.progress = share * self._computed
             return False
         if self.error is not None:
             self._finish_failed(self.error)
+            return True
+        if not self.job.writes_frames:
+            self.progress, self.status, self.done = 1.0, "Done", True
             return True
         try:
             return self._write_some(budget)
@@ -139,6 +172,8 @@ class MorphTask:
 
     def commit(self) -> None:
         """Swap the written frames in for the old ones (the last step before the scene)."""
+        if self._staging is None:
+            return  # nothing written (the geometry output)
         try:
             folders.swap_in(self._staging, self.job.folder)
         except OSError:
@@ -153,7 +188,7 @@ class MorphTask:
             self._writer = None
         folders.discard(self._staging)
         self._staging = None
-        if self._made_parent:
+        if self._made_parent and self.job.folder is not None:
             folders.discard_parent(self.job.folder.parent)
             self._made_parent = False
 

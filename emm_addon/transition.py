@@ -16,7 +16,7 @@ from pathlib import Path
 import bpy
 import numpy as np
 
-from . import compat, easing, folders, geometry, parts, raster, visibility
+from . import compat, curves, easing, folders, geometry, parts, raster, visibility
 from .options import MAX_LENGTH, MAX_RESOLUTION, MIN_RESOLUTION
 from .plane import COLLECTION_PREFIX, texture_node
 from .props import SHAPE_TYPES
@@ -40,8 +40,9 @@ class Plan:
     job: MorphJob
     folder_path: str  # Blender path of the frames' folder ('//' relative when saved)
     warning: str = ""
-    plane: bpy.types.Object | None = None  # the result a re-bake updates
+    plane: bpy.types.Object | None = None  # the result a re-bake updates (or replaces)
     independent: bool = False  # a copy of another result that gets its own id and frames
+    look: curves.Look | None = None  # the geometry output: the source's curve settings
 
     def check_alive(self) -> None:
         """Raise InputError if an object of the plan was deleted since (e.g. during a bake)."""
@@ -313,8 +314,14 @@ def plan(context, src, tgt, settings: Settings, name: str | None = None, plane=N
     colors = (1 - alphas)[:, None] * c0 + alphas[:, None] * c1
     if name is None:
         name = transition_name(src, tgt, settings)
-    folder, folder_path, warning = frames_folder(settings.output_dir, name)
-    folders.check_final(folder)
+    look = None
+    if settings.kind == "GEOMETRY":
+        # No frames on disk: no folder to check, and nothing goes to a temporary one.
+        folder, folder_path, warning = None, "", ""
+        look = curves.look_of(src)
+    else:
+        folder, folder_path, warning = frames_folder(settings.output_dir, name)
+        folders.check_final(folder)
     # One part per character (text), spline island (curve) or piece (mesh), so that the
     # morph pairs letters and moves each on its own (core.morph's Letters correspondence).
     graph = _depsgraph(context)
@@ -327,6 +334,7 @@ def plan(context, src, tgt, settings: Settings, name: str | None = None, plane=N
         morph_options=settings.morph_options(),
         source_parts=parts.part_labels(src, graph, canvas, mask_s),
         target_parts=parts.part_labels(tgt, graph, canvas, mask_t),
+        outline_inset=None if look is None else look.inset_pixels(canvas),
     )
     return Plan(
         source=src,
@@ -338,6 +346,7 @@ def plan(context, src, tgt, settings: Settings, name: str | None = None, plane=N
         folder_path=folder_path,
         warning=warning,
         plane=plane,
+        look=look,
     )
 
 
@@ -355,7 +364,8 @@ def twins(plane: bpy.types.Object) -> list[bpy.types.Object]:
     pg = plane.emm
 
     def same(o) -> bool:
-        return bool(pg.uid and o.emm.uid == pg.uid) or o.emm.folder == pg.folder
+        # Geometry results have no folder: an empty one is nobody's.
+        return bool(pg.uid and o.emm.uid == pg.uid) or bool(pg.folder and o.emm.folder == pg.folder)
 
     return [o for o in bpy.data.objects if o != plane and o.emm.is_result and same(o)]
 
@@ -377,8 +387,8 @@ def _check_material(plane: bpy.types.Object) -> None:
         )
 
 
-def plan_rebake(context, plane: bpy.types.Object) -> Plan:
-    """Plan a re-bake of a result from the settings stored on it.
+def plan_rebake(context, plane: bpy.types.Object, kind: str | None = None) -> Plan:
+    """Plan a re-bake of a result from the settings stored on it (`kind`: another output).
 
     A copy of another result (Shift+D: same id or folder) becomes independent: it gets a
     name, a folder, a material and an id of its own, so the original keeps its frames.
@@ -392,6 +402,8 @@ def plan_rebake(context, plane: bpy.types.Object) -> Plan:
     src, tgt = pg.source, pg.target
     check_inputs(context, src, tgt)
     settings = Settings.from_pg(pg)
+    if kind is not None:
+        settings = replace(settings, kind=kind)
     if twins(plane):
         name = transition_name(src, tgt, replace(settings, name=plane.name), exclude=plane)
         p = plan(context, src, tgt, settings, name=name, plane=plane)
@@ -402,5 +414,6 @@ def plan_rebake(context, plane: bpy.types.Object) -> Plan:
         )
         p.warning = f"{note}; {p.warning}" if p.warning else note
         return p
-    _check_material(plane)
+    if plane.type == "MESH" and settings.kind == "PLANE":
+        _check_material(plane)  # a plane re-baked as geometry is replaced, material and all
     return plan(context, src, tgt, settings, name=pg.name, plane=plane)

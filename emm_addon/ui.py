@@ -14,7 +14,8 @@ def draw_options(layout, pg, role: str, skip: tuple[str, ...] = ()) -> None:
     for opt in options.for_role(ROWS, role):
         if opt.group in skip:
             continue
-        if opt.shown_if is not None and getattr(pg, opt.shown_if[0]) != opt.shown_if[1]:
+        # A transition without the other setting (the sequencer has no Output) shows it.
+        if opt.shown_if is not None and getattr(pg, *opt.shown_if) != opt.shown_if[1]:
             continue
         if opt.group != group:
             group, col = opt.group, layout.column(align=True)
@@ -25,7 +26,10 @@ def draw_result(layout, pg, role: str, inputs: str, problems: list[str], ops: tu
     """A result's panel: what it morphs, its frames (and what is wrong), settings, operators."""
     col = layout.column(align=True)
     col.label(text=inputs)
-    col.label(text=pg.folder, icon="FILE_FOLDER")
+    if pg.folder:
+        col.label(text=pg.folder, icon="FILE_FOLDER")
+    else:  # the geometry output keeps nothing on disk
+        col.label(text="Geometry: one curve object per frame", icon="OUTLINER_OB_CURVE")
     for problem in problems:
         col.label(text=problem, icon="ERROR")
     draw_options(layout, pg, role, skip=("inputs",))

@@ -54,3 +54,18 @@ def test_object_only_settings_have_no_sequencer_flag():
     options.add_flags(parser, ROWS, options.STRIP)
     with pytest.raises(SystemExit):
         parser.parse_args(["--resolution", "64"])
+
+
+def test_output_kind_flag_takes_its_identifiers_in_any_case():
+    parser = argparse.ArgumentParser()
+    options.add_flags(parser, ROWS, options.OBJECT)
+    for word in ("geometry", "GEOMETRY", "Geometry"):
+        assert options.given_flags(parser.parse_args(["--kind", word]), ROWS, "object") == {
+            "kind": "GEOMETRY"
+        }
+    with pytest.raises(SystemExit):
+        parser.parse_args(["--kind", "mesh"])
+    strip = argparse.ArgumentParser()
+    options.add_flags(strip, ROWS, options.STRIP)
+    with pytest.raises(SystemExit):  # the sequencer has no Output setting
+        strip.parse_args(["--kind", "geometry"])

@@ -94,6 +94,60 @@ def emission_material(name: str, color) -> bpy.types.Material:
     return mat
 
 
+def principled(name: str, color) -> bpy.types.Material:
+    """A lit material of `color` without specular highlights (colours measurable under light)."""
+    mat = bpy.data.materials.new(name)
+    if bpy.app.version < (5, 0, 0):
+        mat.use_nodes = True
+    bsdf = mat.node_tree.nodes["Principled BSDF"]
+    bsdf.inputs["Base Color"].default_value = (*color, 1)
+    bsdf.inputs["Specular IOR Level"].default_value = 0.0
+    return mat
+
+
+def bevelled_titles() -> tuple[bpy.types.Object, bpy.types.Object]:
+    """Two extruded (0.1), bevelled (0.02) texts "Hi" (light grey) and "OK" (orange), lit."""
+    src, tgt = text("Src", "Hi"), text("Tgt", "OK", location=(0.1, 0.0, 0.0))
+    for obj, color in ((src, (0.8, 0.8, 0.8)), (tgt, (0.8, 0.3, 0.1))):
+        obj.data.extrude, obj.data.bevel_depth = 0.1, 0.02
+        obj.data.materials.append(principled(obj.name, color))
+    bpy.context.view_layer.update()  # matrix_world follows location only after an update
+    return src, tgt
+
+
+def sun_and_camera() -> tuple[bpy.types.Object, bpy.types.Object]:
+    """A sun and the scene's orthographic camera; transparent film, no world, Standard view."""
+    scene = bpy.context.scene
+    sun = bpy.data.objects.new("Sun", bpy.data.lights.new("Sun", "SUN"))
+    sun.data.energy = 3.0
+    scene.collection.objects.link(sun)
+    cam = bpy.data.objects.new("Cam", bpy.data.cameras.new("Cam"))
+    cam.data.type = "ORTHO"
+    scene.collection.objects.link(cam)
+    scene.camera = cam
+    scene.world = None
+    scene.render.film_transparent = True
+    scene.render.resolution_percentage = 100
+    scene.view_settings.view_transform = "Standard"
+    return sun, cam
+
+
+def aim(sun, cam, base, canvas, angle: float, res) -> None:
+    """Camera and sun `angle` degrees about the canvas's x axis from its normal (`base`:
+    the frame matrix), framing the canvas; render resolution `res`."""
+    import math
+
+    from mathutils import Matrix
+
+    m = base @ Matrix.Rotation(math.radians(angle), 4, "X")
+    m.translation = base.translation + 5 * m.col[2].to_3d()
+    cam.matrix_world = sun.matrix_world = m
+    scale = 1.0 if angle == 0 else 1.05
+    cam.data.ortho_scale = max(canvas.width, canvas.height) * canvas.pixel * scale
+    scene = bpy.context.scene
+    scene.render.resolution_x, scene.render.resolution_y = res
+
+
 def settings(**kw):
     """Set the scene's bake settings (FAST unless given)."""
     pg = bpy.context.scene.emm_settings

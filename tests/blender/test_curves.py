@@ -18,8 +18,6 @@ START = 5
 MID = LENGTH // 2
 
 SCENE = f"""
-import math
-from mathutils import Matrix
 new_file()
 load_addon()
 from emm_src.core import morph
@@ -30,20 +28,7 @@ from emm_src.emm_addon.settings import Settings
 scene = bpy.context.scene
 tmp = Path(os.environ["EMM_TMP"])
 
-def principled(name, color):
-    mat = bpy.data.materials.new(name)
-    if bpy.app.version < (5, 0, 0):
-        mat.use_nodes = True
-    bsdf = mat.node_tree.nodes["Principled BSDF"]
-    bsdf.inputs["Base Color"].default_value = (*color, 1)
-    bsdf.inputs["Specular IOR Level"].default_value = 0.0  # colours measurable under light
-    return mat
-
-src, tgt = text("Src", "Hi"), text("Tgt", "OK", location=(0.1, 0.0, 0.0))
-for obj, color in ((src, (0.8, 0.8, 0.8)), (tgt, (0.8, 0.3, 0.1))):
-    obj.data.extrude, obj.data.bevel_depth = 0.1, 0.02
-    obj.data.materials.append(principled(obj.name, color))
-bpy.context.view_layer.update()  # matrix_world follows location only after an update
+src, tgt = bevelled_titles()
 titles_before = fingerprint()["objects"]
 
 plan = transition.plan(
@@ -75,26 +60,11 @@ for f in range({START} - 2, {START} + {LENGTH} + 2):
     ]
 
 c = plan.canvas
-sun = bpy.data.objects.new("Sun", bpy.data.lights.new("Sun", "SUN"))
-sun.data.energy = 3.0
-scene.collection.objects.link(sun)
-cam = bpy.data.objects.new("Cam", bpy.data.cameras.new("Cam"))
-cam.data.type = "ORTHO"
-scene.collection.objects.link(cam)
-scene.camera = cam
-scene.world = None
-scene.render.film_transparent = True
-scene.render.resolution_percentage = 100
-scene.view_settings.view_transform = "Standard"
+sun, cam = sun_and_camera()
 base = curves.frame_matrix(c)
 
 def view(angle, res):
-    # Turn the camera (and the sun with it) about the canvas's x axis, away from the normal.
-    m = base @ Matrix.Rotation(math.radians(angle), 4, "X")
-    m.translation = base.translation + 5 * m.col[2].to_3d()
-    cam.matrix_world = sun.matrix_world = m
-    cam.data.ortho_scale = max(c.width, c.height) * c.pixel * (1.0 if angle == 0 else 1.05)
-    scene.render.resolution_x, scene.render.resolution_y = res
+    aim(sun, cam, base, c, angle, res)
 
 def shot(name, frame, *only, engine="CYCLES"):
     # Titles have no keys here: hide them by hand; frame objects follow their keys.

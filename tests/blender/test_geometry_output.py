@@ -1,0 +1,276 @@
+"""Output: Geometry, baked through the operators and the command line, in real Blender.
+
+Two extruded, bevelled texts are baked with kind GEOMETRY (bpy.ops.emm.bake, then
+``-c emm bake --kind geometry``): an Empty holding the result, one curve per frame.
+Rendered with Cycles: from the front the mid frame has the plane output's silhouette,
+at a grazing angle it is solid and lit; outside the transition the renders are the
+ones from before the bake. Re-bake switches Plane <-> Geometry in one step, Remove and
+Undo leave the file as it was, and the saved file renders without the add-on.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+LENGTH = 10
+START = 5
+MID = LENGTH // 2
+BEFORE, AFTER = START - 2, START + LENGTH + 2
+
+SETUP = f"""
+new_file()
+load_addon()
+from emm_src.emm_addon import cli, curves, transition
+from emm_src.emm_addon.settings import Settings
+
+scene = bpy.context.scene
+tmp = Path(os.environ["EMM_TMP"])
+
+src, tgt = bevelled_titles()
+settings(start={START})
+# The canvas a bake makes (planning changes nothing), to aim the camera.
+c = transition.plan(bpy.context, src, tgt, Settings.from_pg(scene.emm_settings), name="x").canvas
+base = curves.frame_matrix(c)
+
+sun, cam = sun_and_camera()
+
+def view(angle, res):
+    aim(sun, cam, base, c, angle, res)
+
+FRONT, GRAZING = (0, (c.width, c.height)), (80, (256, 96))
+
+def shot(name, frame, where):
+    view(*where)
+    return render(tmp / f"{{name}}.png", frame, "CYCLES")
+
+def titles():
+    # Everything of the titles but their visibility (which the transitions key).
+    return {{
+        o.name: [o.data.body, o.data.extrude, o.data.bevel_depth, o.data.offset,
+                 [m.name for m in o.data.materials], [round(x, 6) for x in o.matrix_world.col[3]]]
+        for o in (src, tgt)
+    }}
+
+def counts():
+    # Renders add a Render Result image; every other data block counts.
+    return {{k: v for k, v in fingerprint()["counts"].items() if k != "images"}}
+
+bpy.ops.wm.save_as_mainfile(filepath=str(tmp / "scene.blend"))
+"""
+
+SCENE = (
+    SETUP
+    + f"""
+facts = {{"canvas": [c.width, c.height]}}
+# Before the bake, what the frames outside the transition will show: the source alone
+# before it, the target alone after it.
+VIEWS = (("front", FRONT), ("grazing", GRAZING))
+tgt.hide_render = True
+before = {{k: shot("before_" + k, {BEFORE}, w) for k, w in VIEWS}}
+tgt.hide_render, src.hide_render = False, True
+after = {{k: shot("after_" + k, {AFTER}, w) for k, w in VIEWS}}
+src.hide_render = False
+grazing_areas = {{
+    "src": int((before["grazing"][..., 3] >= 0.5).sum()),
+    "tgt": int((after["grazing"][..., 3] >= 0.5).sum()),
+}}
+src_light = before["grazing"][..., :3][before["grazing"][..., 3] >= 0.5].mean()
+titles_before, counts_before = titles(), counts()
+state_before = fingerprint()
+
+# Bake, then undo it: the file is as before.
+bpy.ops.ed.undo_push(message="before the bake")
+facts["bake"] = list(bpy.ops.emm.bake(source="Src", target="Tgt", kind="GEOMETRY"))
+facts["baked_counts"] = counts()
+# A script's operator call pushes no step of its own in the background: push it, as the
+# interface does after an operator with the UNDO flag.
+bpy.ops.ed.undo_push(message="Bake Morph")
+bpy.ops.ed.undo()
+facts["undone"] = [fingerprint() == state_before, counts() == counts_before]
+src, tgt = bpy.data.objects["Src"], bpy.data.objects["Tgt"]
+cam, sun, scene = bpy.data.objects["Cam"], bpy.data.objects["Sun"], bpy.context.scene
+
+facts["bake_again"] = list(bpy.ops.emm.bake(source="Src", target="Tgt", kind="GEOMETRY"))
+results = [o for o in bpy.data.objects if o.emm.is_result]
+holder = results[0]
+name = holder.name
+frames = sorted(o.name for o in holder.children)
+facts["result"] = {{
+    "count": len(results), "type": holder.type, "kind": holder.emm.kind,
+    "folder": holder.emm.folder, "frames": len(frames),
+    "curves": sorted({{(o.type, o.data.extrude, round(o.data.bevel_depth, 4))
+                       for o in holder.children}}),
+    "files": sorted(p.name for p in (tmp / "emm").rglob("*")) if (tmp / "emm").exists() else [],
+}}
+
+geometry_front = shot("geometry_front_mid", {START + MID}, FRONT)
+grazing = shot("geometry_grazing_mid", {START + MID}, GRAZING)
+cover = grazing[..., 3] >= 0.5
+rgb = grazing[..., :3][cover]
+facts["grazing"] = {{
+    **grazing_areas, "mid": int(cover.sum()),
+    "light": [float(rgb.mean()), float(src_light), float((rgb.max(axis=1) < 0.05).mean())],
+}}
+# Outside the transition: exactly the renders from before the bake.
+facts["outside"] = {{}}
+for label, frame, old in (("before", {BEFORE}, before), ("after", {AFTER}, after)):
+    for k, w in VIEWS:
+        img = shot(f"{{label}}_{{k}}_baked", frame, w)
+        facts["outside"][f"{{label}} {{k}}"] = float(np.abs(img - old[k]).max())
+facts["titles"] = titles() == titles_before
+
+# Re-bake as a plane, then as geometry again: each replaces the result in one step.
+facts["to_plane"] = list(bpy.ops.emm.rebake(result=name, kind="PLANE"))
+results = [o for o in bpy.data.objects if o.emm.is_result]
+plane = results[0]
+facts["plane"] = {{
+    "count": len(results), "type": plane.type, "kind": plane.emm.kind, "name": plane.name,
+    "curves": len(bpy.data.curves), "frames": len(list((tmp / "emm" / name).glob("*.png"))),
+}}
+plane_front = shot("plane_front_mid", {START + MID}, FRONT)
+a, b = geometry_front[..., 3] >= 0.5, plane_front[..., 3] >= 0.5
+facts["iou"] = float((a & b).sum() / (a | b).sum())
+facts["to_geometry"] = list(bpy.ops.emm.rebake(result=name, kind="GEOMETRY"))
+results = [o for o in bpy.data.objects if o.emm.is_result]
+facts["geometry_again"] = {{
+    "count": len(results), "type": results[0].type, "name": results[0].name,
+    "frames": len(results[0].children), "meshes": len(bpy.data.meshes),
+    "materials": len(bpy.data.materials),
+}}
+facts["meshes_before"] = counts_before["meshes"]
+facts["materials_before"] = counts_before["materials"]
+again = shot("geometry_again_front_mid", {START + MID}, FRONT)
+facts["again_same"] = float(np.abs(again - geometry_front).max())
+
+# Saved for a Blender without the add-on (the farm test).
+view(*FRONT)
+bpy.ops.wm.save_as_mainfile(filepath=str(tmp / "geometry.blend"))
+
+facts["remove"] = list(bpy.ops.emm.remove(result=name))
+facts["removed"] = [counts(), counts_before, titles() == titles_before,
+                    {{n: fingerprint()["objects"][n] for n in ("Src", "Tgt")}}
+                    == {{n: state_before["objects"][n] for n in ("Src", "Tgt")}}]
+emit(facts)
+"""
+)
+
+
+@pytest.fixture(scope="module")
+def baked(blender_module):
+    """The scene's facts, and the runner holding its renders and saved file."""
+    return blender_module(SCENE, name="geometry_output", timeout=600), blender_module
+
+
+def test_bake_makes_one_holder_with_a_curve_per_frame_and_writes_no_frames(baked):
+    facts, _ = baked
+    assert facts["bake"] == ["FINISHED"] and facts["bake_again"] == ["FINISHED"]
+    r = facts["result"]
+    assert r["count"] == 1 and r["type"] == "EMPTY" and r["kind"] == "GEOMETRY"
+    assert r["frames"] == LENGTH and r["folder"] == "" and r["files"] == []
+    # The titles' extrude and bevel, on every frame.
+    assert r["curves"] == [["CURVE", pytest.approx(0.1), 0.02]]
+
+
+def test_undo_after_the_bake_gives_back_the_file(baked):
+    facts, _ = baked
+    added = {k: v for k, v in facts["baked_counts"].items()}
+    assert added["objects"] > facts["removed"][1]["objects"]  # the bake did add something
+    assert facts["undone"] == [True, True]
+
+
+def test_front_silhouette_of_the_mid_frame_matches_the_planes(baked):
+    facts, _ = baked
+    assert facts["iou"] >= 0.9, facts["iou"]
+
+
+def test_at_a_grazing_angle_the_mid_frame_is_solid_and_its_walls_lit(baked):
+    facts, _ = baked
+    g = facts["grazing"]
+    mean = (g["src"] + g["tgt"]) / 2
+    assert g["mid"] >= 0.7 * mean, g
+    brightness, src_brightness, black = g["light"]
+    assert brightness >= 0.6 * src_brightness and black <= 0.1, g
+
+
+def test_outside_the_transition_the_renders_are_as_before_and_titles_untouched(baked):
+    facts, _ = baked
+    for where, diff in facts["outside"].items():
+        assert diff == 0.0, (where, diff)
+    assert facts["titles"]
+
+
+def test_rebake_switches_between_plane_and_geometry_in_one_step(baked):
+    facts, _ = baked
+    assert facts["to_plane"] == ["FINISHED"] and facts["to_geometry"] == ["FINISHED"]
+    p = facts["plane"]
+    assert p["count"] == 1 and p["type"] == "MESH" and p["kind"] == "PLANE"
+    assert p["curves"] == 2 and p["frames"] == LENGTH  # the titles' curves only
+    g = facts["geometry_again"]
+    assert g["count"] == 1 and g["type"] == "EMPTY" and g["name"] == p["name"]
+    assert g["frames"] == LENGTH and g["meshes"] == facts["meshes_before"]
+    assert g["materials"] == facts["materials_before"] + 1  # the one blend material
+    assert facts["again_same"] <= 0.02
+
+
+def test_remove_leaves_the_data_blocks_and_titles_as_before_the_bake(baked):
+    facts, _ = baked
+    assert facts["remove"] == ["FINISHED"]
+    after, before, titles, objects = facts["removed"]
+    assert after == before, (after, before)
+    assert titles and objects
+
+
+FARM = f"""
+# A Blender that never loaded the add-on, and the file moved to another folder (a farm).
+import shutil
+moved = Path(os.environ["EMM_TMP"]) / "farm" / "moved.blend"
+moved.parent.mkdir(exist_ok=True)
+shutil.copy(Path(os.environ["EMM_TMP"]) / "geometry.blend", moved)
+bpy.ops.wm.open_mainfile(filepath=str(moved))
+assert "emm_src" not in sys.modules
+facts = {{}}
+for key, frame in (("mid", {START + MID}), ("before", {BEFORE})):
+    img = render(Path(os.environ["EMM_TMP"]) / f"farm_{{key}}.png", frame, "CYCLES")
+    facts[key] = (img[..., 3] >= 0.5).tolist()
+emit(facts)
+"""
+
+
+def test_the_saved_file_renders_the_morph_without_the_add_on(baked):
+    from PIL import Image
+
+    _, run = baked
+    facts = run(FARM, name="farm")
+    with Image.open(run.tmp / "geometry_front_mid.png") as img:
+        before = np.asarray(img)[..., 3] >= 128
+    with Image.open(run.tmp / "before_front.png") as img:
+        source = np.asarray(img)[..., 3] >= 128
+    for got, want in ((facts["mid"], before), (facts["before"], source)):
+        got = np.array(got)
+        assert (got & want).sum() / (got | want).sum() >= 0.98
+
+
+CLI = (
+    SETUP
+    + """
+facts = {"bake": cli.execute(["bake", "--source", "Src", "--target", "Tgt", "--kind", "geometry"])}
+bpy.ops.wm.open_mainfile(filepath=str(tmp / "scene.blend"))
+results = [o for o in bpy.data.objects if o.emm.is_result]
+facts["results"] = [[o.type, o.emm.kind, len(o.children)] for o in results]
+facts["rebake"] = cli.execute(["rebake", "--result", results[0].name, "--kind", "plane"])
+bpy.ops.wm.open_mainfile(filepath=str(tmp / "scene.blend"))
+facts["rebaked"] = [[o.type, o.emm.kind] for o in bpy.data.objects if o.emm.is_result]
+facts["bad_kind"] = cli.execute(["bake", "--source", "Src", "--target", "Tgt", "--kind", "x"])
+emit(facts)
+"""
+)
+
+
+def test_command_line_bakes_geometry_and_rebakes_it_as_a_plane(blender):
+    facts = blender(CLI, name="cli")
+    assert facts["bake"] == 0
+    assert facts["results"] == [["EMPTY", "GEOMETRY", LENGTH]]
+    assert "nothing written to disk" in blender.stdout
+    assert facts["rebake"] == 0 and facts["rebaked"] == [["MESH", "PLANE"]]
+    assert facts["bad_kind"] != 0
