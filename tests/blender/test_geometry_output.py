@@ -274,3 +274,92 @@ def test_command_line_bakes_geometry_and_rebakes_it_as_a_plane(blender):
     assert "nothing written to disk" in blender.stdout
     assert facts["rebake"] == 0 and facts["rebaked"] == [["MESH", "PLANE"]]
     assert facts["bad_kind"] != 0
+
+
+LIFE = f"""
+new_file()
+load_addon()
+from emm_src.emm_addon import geometry_result, operators
+tmp = Path(os.environ["EMM_TMP"])
+src, tgt = bevelled_titles()
+bpy.ops.wm.save_as_mainfile(filepath=str(tmp / "life.blend"))
+settings(kind="GEOMETRY", start={START})
+ctx = bpy.context
+out = {{}}
+
+def modal(op):
+    result = {{"RUNNING_MODAL"}}
+    while result == {{"RUNNING_MODAL"}}:
+        result = op.modal(ctx, Event("TIMER"))
+        if op._task._thread is not None:
+            op._task._thread.join(0.01)
+    return sorted(result)
+
+# Esc while the outlines are traced (after the morph): cancelled, nothing changed.
+before = fingerprint(tmp)
+op = driven(operators.EMM_OT_bake, source="Src", target="Tgt")
+op.start_modal(ctx)
+while op._task._computed < op._task.COMPUTE_SHARE:
+    op._task._thread.join(0.005)
+out["esc"] = sorted(op.modal(ctx, Event("ESC", "PRESS")))
+out["esc_unchanged"] = fingerprint(tmp) == before
+
+# The modal bake, to the end; then a second transition of the same pair later on.
+op = driven(operators.EMM_OT_bake, source="Src", target="Tgt")
+op.start_modal(ctx)
+out["modal"] = modal(op)
+out["progress"] = op._task.progress
+first = ctx.view_layer.objects.active
+settings(kind="GEOMETRY", start={START} + 30)
+bpy.ops.emm.bake(source="Src", target="Tgt")
+second = ctx.view_layer.objects.active
+out["two"] = [first.type, second.type, first.name != second.name,
+              len(geometry_result.frame_objects(first)),
+              len(geometry_result.frame_objects(second))]
+out["files"] = sorted(p.name for p in tmp.iterdir())
+
+# Re-baking one geometry result is not taken for re-baking a copy (neither has a folder).
+out["rebake"] = sorted(bpy.ops.emm.rebake(result=first.name))
+out["rebaked_names"] = [first.name, second.name, len(first.children), len(second.children)]
+
+# A user's own object parented to a result stays, in place, when the result goes.
+mine = text("Mine", "x")
+mine.parent = second
+mine.location = (0.1, 0.2, 0.3)
+ctx.view_layer.update()
+where = [round(v, 5) for v in mine.matrix_world.translation]
+
+# A copy of the holder (Shift+D) re-baked: it becomes a result of its own.
+copy = first.copy()
+first.users_collection[0].objects.link(copy)
+out["copy_rebake"] = sorted(bpy.ops.emm.rebake(result=copy.name))
+out["copy"] = [copy.name != first.name, copy.emm.uid != first.emm.uid,
+               len(geometry_result.frame_objects(copy)),
+               len(geometry_result.frame_objects(first))]
+bpy.ops.emm.remove(result=copy.name)
+out["after_copy_removed"] = [len(geometry_result.frame_objects(first)), first.emm.is_result]
+bpy.ops.emm.remove(result=second.name)
+out["mine"] = [mine.name in bpy.data.objects, mine.parent is None,
+               [round(v, 5) for v in mine.matrix_world.translation] == where]
+bpy.ops.emm.remove(result=first.name)
+bpy.data.objects.remove(mine)
+bpy.data.curves.remove(bpy.data.curves["Mine"])
+out["all_removed"] = fingerprint(tmp)["counts"] == before["counts"]
+emit(out)
+"""
+
+
+def test_modal_bake_esc_twins_copies_and_the_users_children(blender):
+    out = blender(LIFE, name="life")
+    assert out["esc"] == ["CANCELLED"] and out["esc_unchanged"]
+    assert out["modal"] == ["FINISHED"] and out["progress"] == 1.0
+    assert out["two"] == ["EMPTY", "EMPTY", True, LENGTH, LENGTH]
+    assert "emm" not in out["files"]  # geometry writes no frames folder
+    assert out["rebake"] == ["FINISHED"]
+    names = out["rebaked_names"]
+    assert names[0] != names[1] and names[2] == names[3] == LENGTH
+    assert out["copy_rebake"] == ["FINISHED"]
+    assert out["copy"] == [True, True, LENGTH, LENGTH]
+    assert out["after_copy_removed"] == [LENGTH, True]
+    assert out["mine"] == [True, True, True]
+    assert out["all_removed"]
