@@ -162,6 +162,7 @@ def curve_data(
 
 
 OWNED = "emm_geometry"  # custom property marking the materials blend_material() made
+FRAME_MARK = "emm_frame"  # custom property marking the frame objects build() made
 
 
 def blend_material(
@@ -249,6 +250,7 @@ def build(
         obj.matrix_basis = matrix
         if colors is not None:
             obj.color = (*(float(c) for c in colors[i][:3]), 1.0)
+        obj[FRAME_MARK] = True
         collection.objects.link(obj)
         # Shown on its frame only; the same constant keys as the plane's.
         visibility.key_object(

@@ -22,9 +22,9 @@ from dataclasses import replace
 import bpy
 
 from . import curves, geometry, plane, visibility
+from .curves import FRAME_MARK
 from .plane import COLLECTION_PREFIX
 
-FRAME_MARK = "emm_frame"  # custom property of the frame objects a result made
 HOLDER_SIZE = 0.25  # display size of the holder Empty (its axes are the plane's)
 
 
@@ -108,7 +108,7 @@ def apply(context, plan_) -> bpy.types.Object:
         src.active_material, geometry.object_color(src), COLLECTION_PREFIX + plan_.name
     )
     look = replace(plan_.look, materials=(blend,))
-    objects = curves.build(
+    curves.build(
         job.outlines,
         plan_.canvas,
         look,
@@ -118,8 +118,6 @@ def apply(context, plan_) -> bpy.types.Object:
         job.colors,
         parent=holder,
     )
-    for obj in objects:
-        obj[FRAME_MARK] = True
     job.outlines = None  # built: the operator need not keep them
     holder.emm.keyed_start, holder.emm.keyed_length = settings.start, settings.length
     visibility.key_plane(holder, settings.start, settings.length)

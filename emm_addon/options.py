@@ -111,7 +111,7 @@ ROWS = (
            "order: 0 all together, towards 1 one at a time", core=True, flag="--stagger",
            min=0.0, max=0.9),
     Option("shader", "enum", "PRINCIPLED", "Shading", "How the plane is lit",
-           roles=frozenset({OBJECT}), flag="--shader", group="look",
+           roles=frozenset({OBJECT}), flag="--shader", group="look", shown_if=("kind", "PLANE"),
            items=(("PRINCIPLED", "Principled", "Lit like the titles' own materials"),
                   ("EMISSION", "Flat", "Emits its colour, unaffected by lights"))),
     Option("use_object_colors", "bool", True, "Object Colours", "Take the colours from the "

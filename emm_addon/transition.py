@@ -17,6 +17,7 @@ import bpy
 import numpy as np
 
 from . import compat, curves, easing, folders, geometry, parts, raster, visibility
+from .curves import FRAME_MARK
 from .options import MAX_LENGTH, MAX_RESOLUTION, MIN_RESOLUTION
 from .plane import COLLECTION_PREFIX, texture_node
 from .props import SHAPE_TYPES
@@ -350,12 +351,19 @@ def plan(context, src, tgt, settings: Settings, name: str | None = None, plane=N
     )
 
 
+def result_for(obj: bpy.types.Object | None) -> bpy.types.Object | None:
+    """The result `obj` is (a plane, a geometry Empty) or is a frame object of, else None."""
+    if obj is not None and not obj.emm.is_result and obj.get(FRAME_MARK):
+        obj = obj.parent
+    return obj if obj is not None and obj.emm.is_result else None
+
+
 def result_of(context, name: str = "") -> bpy.types.Object:
-    """The named result plane, else the active object if it is one."""
-    obj = bpy.data.objects.get(name) if name else context.active_object
-    if obj is None or not obj.emm.is_result:
+    """The named result, else the active object's (a frame object stands for its result)."""
+    obj = result_for(bpy.data.objects.get(name) if name else context.active_object)
+    if obj is None:
         what = f"{name!r} is not" if name else "the active object is not"
-        raise InputError(f"{what} a morph result; select the transition's plane")
+        raise InputError(f"{what} a morph result; select the transition's plane or Empty")
     return obj
 
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import bpy
 
-from . import checks, options
+from . import checks, options, transition
 from .settings import ROWS
 
 
@@ -81,16 +81,17 @@ class EMM_PT_result(bpy.types.Panel):
 
     @classmethod
     def poll(cls, context) -> bool:
-        obj = context.active_object
-        return obj is not None and obj.emm.is_result
+        # A frame object of a geometry result shows its result's panel.
+        return transition.result_for(context.active_object) is not None
 
     def draw(self, context) -> None:
         layout = self.layout
         layout.use_property_split = True
         layout.use_property_decorate = False
-        pg = context.active_object.emm
+        result = transition.result_for(context.active_object)
+        pg = result.emm
         names = (getattr(pg.source, "name", "?"), getattr(pg.target, "name", "?"))
-        problems = [MISSING] if checks.last_problem("object", context.active_object.name) else []
+        problems = [MISSING] if checks.last_problem("object", result.name) else []
         ops = (("emm.rebake", "FILE_REFRESH"), ("emm.remove", "TRASH"))
         draw_result(layout, pg, options.OBJECT, " \u2192 ".join(names), problems, ops)
 

@@ -322,6 +322,14 @@ out["files"] = sorted(p.name for p in tmp.iterdir())
 out["rebake"] = sorted(bpy.ops.emm.rebake(result=first.name))
 out["rebaked_names"] = [first.name, second.name, len(first.children), len(second.children)]
 
+# A frame object stands for its result: in the panel and for the operators.
+from emm_src.emm_addon import ui
+frame = geometry_result.frame_objects(second)[0]
+ctx.view_layer.objects.active = frame
+out["by_frame"] = [ui.EMM_PT_result.poll(ctx), sorted(bpy.ops.emm.rebake(result=frame.name))]
+out["by_frame_after"] = [[o.name for o in bpy.data.objects if o.emm.is_result].count(second.name),
+                         len(geometry_result.frame_objects(second))]
+
 # A user's own object parented to a result stays, in place, when the result goes.
 mine = text("Mine", "x")
 mine.parent = second
@@ -361,5 +369,6 @@ def test_modal_bake_esc_twins_copies_and_the_users_children(blender):
     assert out["copy_rebake"] == ["FINISHED"]
     assert out["copy"] == [True, True, LENGTH, LENGTH]
     assert out["after_copy_removed"] == [LENGTH, True]
+    assert out["by_frame"] == [True, ["FINISHED"]] and out["by_frame_after"] == [1, LENGTH]
     assert out["mine"] == [True, True, True]
     assert out["all_removed"]
