@@ -177,15 +177,18 @@ def blend_material(
     """
     if material is None:
         mat = bpy.data.materials.new(name)
-        if bpy.app.version < (5, 0, 0):
-            mat.use_nodes = True
         mat.diffuse_color = (*color[:3], 1.0)
     else:
         mat = material.copy()
         mat.name = name
-        if mat.node_tree is None and bpy.app.version < (5, 0, 0):
-            mat.use_nodes = True
     mat[OWNED] = True
+    if bpy.app.version < (5, 0, 0) and not mat.use_nodes:  # 5.0: every material has nodes
+        # A material without nodes (4.2) renders its viewport colour: the default
+        # Principled that turning nodes on makes gets that colour, to be fed below.
+        mat.use_nodes = True
+        for node in mat.node_tree.nodes:
+            if node.type == "BSDF_PRINCIPLED":
+                node.inputs["Base Color"].default_value = (*color[:3], 1.0)
     tree = mat.node_tree
     sockets = [
         sock

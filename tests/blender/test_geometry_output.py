@@ -372,3 +372,55 @@ def test_modal_bake_esc_twins_copies_and_the_users_children(blender):
     assert out["by_frame"] == [True, ["FINISHED"]] and out["by_frame_after"] == [1, LENGTH]
     assert out["mine"] == [True, True, True]
     assert out["all_removed"]
+
+
+ODD = f"""
+# Titles the geometry output must not trip over: no material, a material without nodes
+# (4.2), a mesh; the bake finishes and the frames take their colour from their objects.
+new_file()
+load_addon()
+from emm_src.emm_addon import geometry_result
+import bmesh
+plain = text("Plain", "Hi")
+mesh = bpy.data.meshes.new("Sq")
+bm = bmesh.new()
+bmesh.ops.create_grid(bm, x_segments=1, y_segments=1, size=0.4)
+bm.to_mesh(mesh)
+sq = bpy.data.objects.new("Sq", mesh)
+bpy.context.scene.collection.objects.link(sq)
+flat = bpy.data.materials.new("Flat")
+flat.diffuse_color = (0.2, 0.4, 0.9, 1.0)
+if bpy.app.version < (5, 0, 0):
+    flat.use_nodes = False  # renders its viewport colour
+else:  # every material has nodes
+    flat.node_tree.nodes["Principled BSDF"].inputs["Base Color"].default_value = (0.2, 0.4, 0.9, 1)
+sq.data.materials.append(flat)
+settings(kind="GEOMETRY", start={START})
+out = {{}}
+for name, (s, t) in (("plain", ("Plain", "Sq")), ("flat", ("Sq", "Plain"))):
+    ok = sorted(bpy.ops.emm.bake(source=s, target=t))
+    holder = bpy.context.view_layer.objects.active
+    frames = geometry_result.frame_objects(holder)
+    mat = frames[0].data.materials[0]
+    linked = [n.type for n in mat.node_tree.nodes if n.type == "OBJECT_INFO" and
+              any(link.is_valid for out_ in n.outputs for link in out_.links)]
+    out[name] = [ok, len(frames), linked, frames[0].data.extrude, mat.name,
+                 [round(c, 3) for c in frames[0].color[:3]],
+                 [round(c, 3) for c in frames[-1].color[:3]]]
+out["flat_untouched"] = [flat.node_tree is None if bpy.app.version < (5, 0, 0) else True,
+                         len(flat.users_collection) if hasattr(flat, "users_collection") else 0]
+emit(out)
+"""
+
+
+def test_titles_without_material_or_nodes_and_meshes_bake_as_geometry(blender):
+    out = blender(ODD, name="odd")
+    for name, first, last in (
+        ("plain", [0.8, 0.8, 0.8], [0.2, 0.4, 0.9]),
+        ("flat", [0.2, 0.4, 0.9], [0.8, 0.8, 0.8]),
+    ):
+        ok, count, linked, extrude, _, c0, c1 = out[name]
+        assert ok == ["FINISHED"] and count == LENGTH and linked == ["OBJECT_INFO"], out[name]
+        assert extrude == 0.0  # text without extrude, or a flat mesh: flat frames
+        assert c0 == pytest.approx(first, abs=0.01) and c1 == pytest.approx(last, abs=0.01)
+    assert out["flat_untouched"][0]  # the user's own material keeps its (no) nodes
