@@ -2,9 +2,9 @@
 
     .venv/bin/python scripts/geometry_example.py [--out docs/geometry-transition.png]
 
-Two extruded, bevelled texts are planned and morphed as a bake does; each frame becomes
-an extruded, bevelled curve (emm_addon.curves) with the source's material blended to the
-target's colour. A camera 35 degrees above the titles renders a row of frames, the
+Two extruded, bevelled texts are baked with Output Geometry (``bpy.ops.emm.bake``): each
+frame is an extruded, bevelled curve with the source's material blended to the target's
+colour. A camera 35 degrees above the titles renders a row of frames, the
 titles themselves at both ends. Needs Pillow (a dev tool).
 """
 
@@ -15,7 +15,6 @@ import math
 import os
 import sys
 import tempfile
-from dataclasses import replace
 from pathlib import Path
 
 import bpy
@@ -64,24 +63,16 @@ def main() -> None:
     args = ap.parse_args()
     bpy.ops.wm.read_factory_settings(use_empty=True)
     load_addon()
-    from emm_src.core import morph
-    from emm_src.emm_addon import curves, geometry, transition
-    from emm_src.emm_addon.settings import Settings
 
     scene = bpy.context.scene
-    src = title("Source", "Title", (0.85, 0.85, 0.8))
-    tgt = title("Target", "Morph", (0.9, 0.25, 0.05))
-    plan = transition.plan(bpy.context, src, tgt, Settings(length=LENGTH), name="Example")
-    job = plan.job
-    result = morph(job.source, job.target, job.alphas, **job.morph_options)
-    look = curves.look_of(src)
-    blend = curves.blend_material(look.materials[0], geometry.object_color(src), "Example")
-    look = replace(look, materials=(blend,))
-    polygons = curves.frame_outlines(result.frames, plan.canvas, look)
-    curves.build(polygons, plan.canvas, look, scene.collection, 1, "Example", job.colors)
-    src.hide_render = tgt.hide_render = True
+    title("Source", "Title", (0.85, 0.85, 0.8))
+    title("Target", "Morph", (0.9, 0.25, 0.05))
+    # Baked as a user would: Output Geometry, through the add-on's own operator.
+    pg = scene.emm_settings
+    pg.length, pg.start = LENGTH, 1
+    bpy.ops.emm.bake(source="Source", target="Target", kind="GEOMETRY", transition_name="Example")
+    centre = bpy.data.objects["Example"].matrix_world.translation.copy()
 
-    centre = Vector(plan.canvas.centre)
     cam = bpy.data.objects.new("Camera", bpy.data.cameras.new("Camera"))
     scene.collection.objects.link(cam)
     cam.data.lens = 45
