@@ -230,8 +230,12 @@ shutil.copy(Path(os.environ["EMM_TMP"]) / "geometry.blend", moved)
 bpy.ops.wm.open_mainfile(filepath=str(moved))
 assert "emm_src" not in sys.modules
 facts = {{}}
-for key, frame in (("mid", {START + MID}), ("before", {BEFORE})):
-    img = render(Path(os.environ["EMM_TMP"]) / f"farm_{{key}}.png", frame, "CYCLES")
+eevee = "BLENDER_EEVEE" if bpy.app.version >= (5, 0, 0) else "BLENDER_EEVEE_NEXT"
+for key, frame, engine in (
+    ("mid", {START + MID}, "CYCLES"), ("before", {BEFORE}, "CYCLES"),
+    ("mid_workbench", {START + MID}, "BLENDER_WORKBENCH"), ("mid_eevee", {START + MID}, eevee),
+):
+    img = render(Path(os.environ["EMM_TMP"]) / f"farm_{{key}}.png", frame, engine)
     facts[key] = (img[..., 3] >= 0.5).tolist()
 emit(facts)
 """
@@ -246,9 +250,15 @@ def test_the_saved_file_renders_the_morph_without_the_add_on(baked):
         before = np.asarray(img)[..., 3] >= 128
     with Image.open(run.tmp / "before_front.png") as img:
         source = np.asarray(img)[..., 3] >= 128
-    for got, want in ((facts["mid"], before), (facts["before"], source)):
-        got = np.array(got)
-        assert (got & want).sum() / (got | want).sum() >= 0.98
+    for key, want in (
+        ("mid", before),
+        ("before", source),
+        ("mid_workbench", before),
+        ("mid_eevee", before),
+    ):
+        got = np.array(facts[key])
+        iou = (got & want).sum() / (got | want).sum()
+        assert iou >= 0.98, (key, iou)
 
 
 CLI = (
