@@ -107,6 +107,11 @@ def check_inputs(context, src: bpy.types.Object, tgt: bpy.types.Object) -> None:
             )
         if obj.emm.is_result:
             raise InputError(f"the {role} {obj.name!r} is itself a morph result")
+        if result_for(obj) is not None:
+            raise InputError(
+                f"the {role} {obj.name!r} is a frame of the morph result "
+                f"{result_for(obj).name!r}; pick a title of your own"
+            )
         _check_in_scene(context, obj, role)
         try:
             visibility.check_title(obj, role)

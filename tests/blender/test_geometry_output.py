@@ -337,6 +337,9 @@ from emm_src.emm_addon import ui
 frame = geometry_result.frame_objects(second)[0]
 ctx.view_layer.objects.active = frame
 out["by_frame"] = [ui.EMM_PT_result.poll(ctx), sorted(bpy.ops.emm.rebake(result=frame.name))]
+# A frame object is no title to morph.
+frame = geometry_result.frame_objects(second)[0]  # the re-bake made new ones
+out["frame_as_title"] = refusal(lambda: bpy.ops.emm.bake(source=frame.name, target="Tgt"), tmp)
 out["by_frame_after"] = [[o.name for o in bpy.data.objects if o.emm.is_result].count(second.name),
                          len(geometry_result.frame_objects(second))]
 
@@ -380,6 +383,8 @@ def test_modal_bake_esc_twins_copies_and_the_users_children(blender):
     assert out["copy"] == [True, True, LENGTH, LENGTH]
     assert out["after_copy_removed"] == [LENGTH, True]
     assert out["by_frame"] == [True, ["FINISHED"]] and out["by_frame_after"] == [1, LENGTH]
+    refused = out["frame_as_title"]
+    assert "is a frame of the morph result" in refused["message"] and refused["unchanged"]
     assert out["mine"] == [True, True, True]
     assert out["all_removed"]
 
