@@ -13,7 +13,7 @@ over itself wherever it bends more sharply than the bevel is deep.
 The objects are plain curves, keyed visible (viewport and render) on their own frame
 only, so a file renders without the add-on.
 
-Placement follows the image plane exactly (``transition._plane_matrix``): the canvas
+Placement is the image plane's (``frame_matrix``, which places both): the canvas
 centre, axes u, v and normal; the source title's scale is kept on the objects so its
 extrude and bevel mean here what they mean on the title (its offset, like its bevel's
 growth, is already part of the silhouette the morph starts from).
@@ -162,6 +162,7 @@ def curve_data(
 
 
 OWNED = "emm_geometry"  # custom property marking the materials blend_material() made
+FRAME_MARK = "emm_frame"  # custom property marking the frame objects build() made
 
 
 def blend_material(
@@ -176,15 +177,18 @@ def blend_material(
     """
     if material is None:
         mat = bpy.data.materials.new(name)
-        if bpy.app.version < (5, 0, 0):
-            mat.use_nodes = True
         mat.diffuse_color = (*color[:3], 1.0)
     else:
         mat = material.copy()
         mat.name = name
-        if mat.node_tree is None and bpy.app.version < (5, 0, 0):
-            mat.use_nodes = True
     mat[OWNED] = True
+    if bpy.app.version < (5, 0, 0) and not mat.use_nodes:  # 5.0: every material has nodes
+        # A material without nodes (4.2) renders its viewport colour: the default
+        # Principled that turning nodes on makes gets that colour, to be fed below.
+        mat.use_nodes = True
+        for node in mat.node_tree.nodes:
+            if node.type == "BSDF_PRINCIPLED":
+                node.inputs["Base Color"].default_value = (*color[:3], 1.0)
     tree = mat.node_tree
     sockets = [
         sock
@@ -249,6 +253,7 @@ def build(
         obj.matrix_basis = matrix
         if colors is not None:
             obj.color = (*(float(c) for c in colors[i][:3]), 1.0)
+        obj[FRAME_MARK] = True
         collection.objects.link(obj)
         # Shown on its frame only; the same constant keys as the plane's.
         visibility.key_object(
