@@ -1,0 +1,340 @@
+"""One group of letters morphed on its own, and the groups laid over the canvas.
+
+A group is carried by its similarity (its source and target are one shape, moved), or
+its residual — source and target laid on each other by the similarity — is morphed by
+Earth Mover's Morphing in the frame of the larger one and carried along; or, when the
+similarity explains nothing, it is morphed where it stands. `Composite` makes the title's
+frames one at a time from the groups' frames.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+from scipy import ndimage
+
+from . import pipeline
+from .pairing import Group
+from .result import Flows
+from .similarity import Similarity, filled, fit, warp
+from .topology import FOUR, holes
+
+# A group whose source, once moved, overlaps its target this much is carried by the
+# move alone (and the two cross-fade inside it).
+CARRY_IOU = 0.85
+# A group's similarity must raise its IoU by this much over the IoU in place to be used.
+MOVE_GAIN = 0.15
+# Below these a group's move is too small to be worth resampling: it morphs in place.
+MIN_SHIFT = 0.05  # of the group's size (square root of its filled area)
+MIN_SCALE = 0.05  # |log scale|
+# Fewest clusters a group's morph uses, whatever its share of the title.
+MIN_CLUSTERS = 24
+
+
+@dataclass
+class GroupMorph:
+    """One group's morph: frames in a local box, and how they reach the canvas."""
+
+    group: Group
+    times: np.ndarray  # local transport value of each of the title's frames
+    sim: Similarity  # source -> target, canvas pixels
+    frame_of: Callable[[int], tuple[np.ndarray, tuple[int, int]]]  # title frame -> image, origin
+    blend_of: Callable[[int], tuple[np.ndarray, tuple[int, int]]]
+    flows: Flows | None = None
+    timings: dict[str, float] = field(default_factory=dict)  # the residual morph's stages
+
+
+def _box(mask: np.ndarray, margin: int) -> tuple[int, int, int, int]:
+    ys, xs = np.nonzero(mask)
+    return ys.min() - margin, xs.min() - margin, ys.max() + 1 + margin, xs.max() + 1 + margin
+
+
+def _cut(mask: np.ndarray, box: tuple[int, int, int, int]) -> np.ndarray:
+    """The part of a canvas mask inside a box that may reach past the canvas (zero there)."""
+    y0, x0, y1, x1 = box
+    out = np.zeros((y1 - y0, x1 - x0), mask.dtype)
+    sy0, sx0 = max(0, y0), max(0, x0)
+    sy1, sx1 = min(mask.shape[0], y1), min(mask.shape[1], x1)
+    out[sy0 - y0 : sy1 - y0, sx0 - x0 : sx1 - x0] = mask[sy0:sy1, sx0:sx1]
+    return out
+
+
+def _paste(canvas: np.ndarray, image: np.ndarray, origin: tuple[int, int]) -> None:
+    """Lay `image` (top-left at `origin`) over `canvas`, keeping the larger value."""
+    y0, x0 = origin
+    h, w = image.shape
+    sy0, sx0 = max(0, y0), max(0, x0)
+    sy1, sx1 = min(canvas.shape[0], y0 + h), min(canvas.shape[1], x0 + w)
+    if sy1 <= sy0 or sx1 <= sx0:
+        return
+    view = canvas[sy0:sy1, sx0:sx1]
+    np.maximum(view, image[sy0 - y0 : sy1 - y0, sx0 - x0 : sx1 - x0], out=view)
+
+
+def _moved_box(mask: np.ndarray, sim: Similarity, margin: int) -> tuple[int, int, int, int]:
+    """The box of a mask's pixels after `sim`, with a margin."""
+    ys, xs = np.nonzero(mask)
+    corners = np.array(
+        [[ys.min(), xs.min()], [ys.min(), xs.max()], [ys.max(), xs.min()], [ys.max(), xs.max()]],
+        np.float64,
+    )
+    moved = sim.apply(corners)
+    lo = np.floor(moved.min(axis=0)).astype(int) - margin
+    hi = np.ceil(moved.max(axis=0)).astype(int) + 1 + margin
+    return int(lo[0]), int(lo[1]), int(hi[0]), int(hi[1])
+
+
+def _union(a: tuple, b: tuple) -> tuple[int, int, int, int]:
+    return min(a[0], b[0]), min(a[1], b[1]), max(a[2], b[2]), max(a[3], b[3])
+
+
+def in_place(sim: Similarity, source: np.ndarray, fitted: float, target: np.ndarray) -> bool:
+    """True when a group is better morphed where it is than carried by its similarity.
+
+    The move must be more than a few per cent of the group's size, and it must explain
+    the change: laid on the target by it, the source overlaps the target clearly more
+    than where it stands (IoU `fitted` against the IoU in place). Two unrelated letters
+    of one size (a Q with its tail and an S) have boxes of other sizes; shrinking one
+    by that ratio explains nothing and only adds motion.
+    """
+    size = np.sqrt(filled(source).sum())
+    shift = np.hypot(*np.subtract(sim.c_to, sim.c_from))
+    small = shift < MIN_SHIFT * size and abs(np.log(sim.scale)) < MIN_SCALE and sim.angle == 0
+    union = np.count_nonzero(source | target)
+    here = np.count_nonzero(source & target) / union if union else 1.0
+    return small or fitted < here + MOVE_GAIN
+
+
+class Composite:
+    """The title's frames made one at a time: every group's frame laid over the canvas."""
+
+    def __init__(
+        self, morphs: list[GroupMorph], s: np.ndarray, d: np.ndarray, alphas, speck: float
+    ):
+        self.morphs, self.s, self.d, self.alphas = morphs, s, d, alphas
+        self.shape = s.shape
+        self.speck = speck
+
+    def __len__(self) -> int:
+        return len(self.alphas)
+
+    def _render(self, i: int, blend: bool) -> np.ndarray:
+        # The ends are the inputs exactly.
+        if self.alphas[i] == 0.0:
+            return self.s.astype(np.float32)
+        if self.alphas[i] == 1.0:
+            return self.d.astype(np.float32)
+        out = np.zeros(self.shape, np.float32)
+        for gm in self.morphs:
+            image, origin = (gm.blend_of if blend else gm.frame_of)(i)
+            _paste(out, image, origin)
+        return out if blend else _clean(out, self.speck)
+
+    def frame(self, i: int) -> np.ndarray:
+        return self._render(i, False)
+
+    def blend(self, i: int) -> np.ndarray:
+        return self._render(i, True)
+
+
+def summed(timings: list[dict[str, float]]) -> dict[str, float]:
+    """Every stage's seconds added up over the groups."""
+    out: dict[str, float] = {}
+    for t in timings:
+        for k, v in t.items():
+            out[k] = out.get(k, 0.0) + v
+    return out
+
+
+def _clean(frame: np.ndarray, speck: float) -> np.ndarray:
+    """The frame with its holes smaller than a speck filled.
+
+    Each group's morph removed its own pinholes, in its own frame; carried to the canvas
+    (a residual morphed large and shown small) or laid over another group, a hole can
+    shrink below the title's speck size, and it is filled here. (Small pieces are left:
+    dropping one in a frame where it is small makes it pop up where it is not.)
+    """
+    gaps, m = ndimage.label(holes(frame >= 0.5), FOUR)
+    if m:
+        tiny = np.bincount(gaps.ravel(), minlength=m + 1) < speck
+        tiny[0] = False
+        frame[tiny[gaps]] = 1.0
+    return frame
+
+
+def morph_group(
+    group: Group,
+    gs: np.ndarray,
+    gd: np.ndarray,
+    times: np.ndarray,
+    share: float,
+    options: dict,
+    progress,
+) -> GroupMorph:
+    """One group's morph: carried by its similarity, or its residual morphed and carried."""
+    # Room for the blend's blur around the group, in proportion to its size.
+    margin = 2 + int(0.15 * max(s for m in (gs, gd) for s in np.ptp(np.nonzero(m), axis=1)))
+    box = _union(_box(gs, margin), _box(gd, margin))
+    crop_s, crop_d = _cut(gs, box), _cut(gd, box)
+    sim_local, iou = fit(crop_s, crop_d)
+    origin = np.array(box[:2], np.float64)
+    sim = Similarity(
+        tuple(np.asarray(sim_local.c_from) + origin),
+        tuple(np.asarray(sim_local.c_to) + origin),
+        sim_local.scale,
+        sim_local.angle,
+    )
+    soft_s, soft_d = gs.astype(np.float32), gd.astype(np.float32)
+    if iou >= CARRY_IOU:
+        return _carried(group, times, sim, gs, gd, soft_s, soft_d, margin, progress)
+    if in_place(sim, crop_s, iou, crop_d):
+        sim = Similarity(sim.c_from, sim.c_from)
+    # The residual is morphed in the frame of the larger shape, so neither end loses
+    # detail to being shrunk before the morph.
+    to_target = sim.scale >= 1.0
+    if sim.is_identity:
+        ref_box = box
+        ref_s, ref_d = crop_s, crop_d
+    elif to_target:
+        ref_box = _union(_moved_box(gs, sim, margin), _box(gd, margin))
+        shape = (ref_box[2] - ref_box[0], ref_box[3] - ref_box[1])
+        ref_s = warp(soft_s, sim, shape, ref_box[:2]) >= 0.5
+        ref_d = _cut(gd, ref_box)
+    else:
+        back = sim.inverse()
+        ref_box = _union(_box(gs, margin), _moved_box(gd, back, margin))
+        shape = (ref_box[2] - ref_box[0], ref_box[3] - ref_box[1])
+        ref_s = _cut(gs, ref_box)
+        ref_d = warp(soft_d, back, shape, ref_box[:2]) >= 0.5
+    if not ref_s.any() or not ref_d.any():
+        ref_s, ref_d = _cut(gs, ref_box), _cut(gd, ref_box)
+    unique = np.unique(times)
+    clusters = options["clusters"]
+    fewest = int(min(ref_s.sum(), ref_d.sum()))
+    opts = dict(options)
+    opts["clusters"] = int(min(fewest, max(MIN_CLUSTERS, round(clusters * share))))
+    # Both reference frames are canvas pixels (at the source or at the target).
+    length = max(gs.shape)
+    result = pipeline.morph(ref_s, ref_d, unique, progress=progress, canvas_length=length, **opts)
+    index = np.searchsorted(unique, times)
+    ref_origin = ref_box[:2]
+    area_s, area_d = float(gs.sum()), float(gd.sum())
+    area_ref_s, area_ref_d = float(ref_s.sum()), float(ref_d.sum())
+
+    def carry(stack_of, i: int) -> tuple[np.ndarray, tuple[int, int]]:
+        t = float(times[i])
+        if t == 0.0:
+            return soft_s, (0, 0)
+        if t == 1.0:
+            return soft_d, (0, 0)
+        image = stack_of()[index[i]]
+        if sim.is_identity:
+            return image, ref_origin
+        # The reference frame sits at the target (or source); T_t lays it in the canvas.
+        step = sim.at(t)
+        # The scale along the way is set so that the frame's area is the linear one: the
+        # residual's own area is linear between its ends, which need not have the ends'
+        # ratio of areas (a dot grown to a B's box is a disk, fuller than the B).
+        want = (1 - t) * area_s + t * area_d
+        have = (1 - t) * area_ref_s + t * area_ref_d
+        rel = float(np.sqrt(want / have))
+        step = replace(step, scale=rel * sim.scale if to_target else rel)
+        move = sim.inverse().then(step) if to_target else step
+        # `image` is in reference-box pixels: pixel q lies at q + origin of the frame.
+        local = Similarity(
+            tuple(np.asarray(move.c_from) - ref_origin), move.c_to, move.scale, move.angle
+        )
+        seen = image > 0.02
+        if not seen.any():
+            return np.zeros((1, 1), np.float32), (0, 0)
+        out_box = _moved_box(seen, local, 2)
+        shape = (out_box[2] - out_box[0], out_box[3] - out_box[1])
+        return warp(image, local, shape, out_box[:2]), out_box[:2]
+
+    return GroupMorph(
+        group,
+        times,
+        sim,
+        frame_of=lambda i: carry(lambda: result.frames, i),
+        blend_of=lambda i: carry(lambda: result.blend, i),
+        flows=_to_canvas(result.flows, ref_origin, sim, to_target),
+        timings=result.timings,
+    )
+
+
+# Gaussian width (pixels) that turns a carried letter's pixels into a smooth field, so
+# that its outline does not grow a staircase when the letter grows.
+CARRY_SMOOTHING = 0.7
+
+
+def _carried(group, times, sim, gs, gd, soft_s, soft_d, margin, progress) -> GroupMorph:
+    """A group that is one shape moved: carried by the similarity, its ends cross-faded.
+
+    The ends are smoothed a little, moved, and faded into each other; the outline is the
+    half level, and the edge is sharpened back to about a pixel's width.
+    """
+    back = sim.inverse()
+    sigma = CARRY_SMOOTHING
+    smooth_s = ndimage.gaussian_filter(soft_s, sigma)
+    smooth_d = ndimage.gaussian_filter(soft_d, sigma)
+
+    def frame(i: int) -> tuple[np.ndarray, tuple[int, int]]:
+        t = float(times[i])
+        if t == 0.0:
+            return soft_s, (0, 0)
+        if t == 1.0:
+            return soft_d, (0, 0)
+        step = sim.at(t)
+        to_d = back.then(step)
+        out_box = _moved_box(gs, step, margin)
+        shape = (out_box[2] - out_box[0], out_box[3] - out_box[1])
+        a = warp(smooth_s, step, shape, out_box[:2])
+        b = warp(smooth_d, to_d, shape, out_box[:2])
+        level = (1 - t) * a + t * b - 0.5
+        # A Gaussian edge of width w rises with slope 1 / (w sqrt(2 pi)) at its middle.
+        width = sigma * ((1 - t) * step.scale + t * to_d.scale)
+        return np.clip(0.5 + level * width * np.sqrt(2 * np.pi), 0.0, 1.0), out_box[:2]
+
+    if progress is not None:
+        progress(1.0)
+    centre = (np.asarray([sim.c_from]), np.asarray([sim.c_to]))
+    one = Flows(centre[0], centre[1], np.ones(1), np.ones(1), np.ones((1, 1)), np.zeros((1, 1)))
+    return GroupMorph(group, times, sim, frame_of=frame, blend_of=frame, flows=one)
+
+
+def _to_canvas(flows: Flows, origin, sim: Similarity, to_target: bool) -> Flows:
+    """A residual morph's flows with source means at the source and target means at the
+    target, in canvas pixels (the residual ran in a box of the target's or source's frame)."""
+    src = flows.source_means + np.asarray(origin, np.float64)
+    dst = flows.target_means + np.asarray(origin, np.float64)
+    if not sim.is_identity:
+        if to_target:
+            src = sim.inverse().apply(src)
+        else:
+            dst = sim.apply(dst)
+    return replace(flows, source_means=src, target_means=dst)
+
+
+def joined_flows(morphs: list[GroupMorph], weights: list[float]) -> Flows:
+    """Every group's flows as one block-diagonal transport: mass never crosses groups."""
+    share = np.asarray(weights) / sum(weights)
+    parts = [(gm.flows, w) for gm, w in zip(morphs, share, strict=True)]
+    ns = sum(f.matrix.shape[0] for f, _ in parts)
+    nt = sum(f.matrix.shape[1] for f, _ in parts)
+    matrix, cost = np.zeros((ns, nt)), np.zeros((ns, nt))
+    i = j = 0
+    for f, w in parts:
+        a, b = f.matrix.shape
+        matrix[i : i + a, j : j + b] = f.matrix * w
+        cost[i : i + a, j : j + b] = f.cost
+        i, j = i + a, j + b
+    return Flows(
+        np.vstack([f.source_means for f, _ in parts]),
+        np.vstack([f.target_means for f, _ in parts]),
+        np.concatenate([f.source_weights * w for f, w in parts]),
+        np.concatenate([f.target_weights * w for f, w in parts]),
+        matrix,
+        cost,
+    )
