@@ -73,9 +73,12 @@ def _paste(canvas: np.ndarray, image: np.ndarray, origin: tuple[int, int]) -> No
     np.maximum(view, image[sy0 - y0 : sy1 - y0, sx0 - x0 : sx1 - x0], out=view)
 
 
-def _moved_box(mask: np.ndarray, sim: Similarity, margin: int) -> tuple[int, int, int, int]:
-    """The box of a mask's pixels after `sim`, with a margin."""
+def _moved_box(
+    mask: np.ndarray, sim: Similarity, margin: int, origin: tuple[int, int] = (0, 0)
+) -> tuple[int, int, int, int]:
+    """The box of a mask's pixels after `sim`, with a margin (origin: the mask's place)."""
     ys, xs = np.nonzero(mask)
+    ys, xs = ys + origin[0], xs + origin[1]
     corners = np.array(
         [[ys.min(), xs.min()], [ys.min(), xs.max()], [ys.max(), xs.min()], [ys.max(), xs.max()]],
         np.float64,
@@ -186,9 +189,11 @@ def morph_group(
         sim_local.scale,
         sim_local.angle,
     )
-    soft_s, soft_d = gs.astype(np.float32), gd.astype(np.float32)
+    # The ends are kept as the group's box only (a 4K canvas per group would add up).
+    org = (int(box[0]), int(box[1]))
+    soft_s, soft_d = crop_s.astype(np.float32), crop_d.astype(np.float32)
     if iou >= CARRY_IOU:
-        return _carried(group, times, sim, gs, gd, soft_s, soft_d, margin, progress)
+        return _carried(group, times, sim, crop_s, org, soft_s, soft_d, margin, progress)
     if in_place(sim, crop_s, iou, crop_d):
         sim = Similarity(sim.c_from, sim.c_from)
     # The residual is morphed in the frame of the larger shape, so neither end loses
@@ -200,14 +205,14 @@ def morph_group(
     elif to_target:
         ref_box = _union(_moved_box(gs, sim, margin), _box(gd, margin))
         shape = (ref_box[2] - ref_box[0], ref_box[3] - ref_box[1])
-        ref_s = warp(soft_s, sim, shape, ref_box[:2]) >= 0.5
+        ref_s = warp(soft_s, sim, shape, ref_box[:2], org) >= 0.5
         ref_d = _cut(gd, ref_box)
     else:
         back = sim.inverse()
         ref_box = _union(_box(gs, margin), _moved_box(gd, back, margin))
         shape = (ref_box[2] - ref_box[0], ref_box[3] - ref_box[1])
         ref_s = _cut(gs, ref_box)
-        ref_d = warp(soft_d, back, shape, ref_box[:2]) >= 0.5
+        ref_d = warp(soft_d, back, shape, ref_box[:2], org) >= 0.5
     if not ref_s.any() or not ref_d.any():
         ref_s, ref_d = _cut(gs, ref_box), _cut(gd, ref_box)
     unique = np.unique(times)
@@ -223,13 +228,13 @@ def morph_group(
     area_s, area_d = float(gs.sum()), float(gd.sum())
     area_ref_s, area_ref_d = float(ref_s.sum()), float(ref_d.sum())
 
-    def carry(stack_of, i: int) -> tuple[np.ndarray, tuple[int, int]]:
+    def carry(made, i: int) -> tuple[np.ndarray, tuple[int, int]]:
         t = float(times[i])
         if t == 0.0:
-            return soft_s, (0, 0)
+            return soft_s, org
         if t == 1.0:
-            return soft_d, (0, 0)
-        image = stack_of()[index[i]]
+            return soft_d, org
+        image = made(index[i])
         if sim.is_identity:
             return image, ref_origin
         # The reference frame sits at the target (or source); T_t lays it in the canvas.
@@ -257,8 +262,10 @@ def morph_group(
         group,
         times,
         sim,
-        frame_of=lambda i: carry(lambda: result.frames, i),
-        blend_of=lambda i: carry(lambda: result.blend, i),
+        # The residual's frames are made one at a time too: a 4K title's letters would
+        # otherwise hold their whole stacks.
+        frame_of=lambda i: carry(result.frame, i),
+        blend_of=lambda i: carry(result.blend_frame, i),
         flows=_to_canvas(result.flows, ref_origin, sim, to_target),
         timings=result.timings,
     )
@@ -269,7 +276,7 @@ def morph_group(
 CARRY_SMOOTHING = 0.7
 
 
-def _carried(group, times, sim, gs, gd, soft_s, soft_d, margin, progress) -> GroupMorph:
+def _carried(group, times, sim, crop_s, org, soft_s, soft_d, margin, progress) -> GroupMorph:
     """A group that is one shape moved: carried by the similarity, its ends cross-faded.
 
     The ends are smoothed a little, moved, and faded into each other; the outline is the
@@ -283,15 +290,15 @@ def _carried(group, times, sim, gs, gd, soft_s, soft_d, margin, progress) -> Gro
     def frame(i: int) -> tuple[np.ndarray, tuple[int, int]]:
         t = float(times[i])
         if t == 0.0:
-            return soft_s, (0, 0)
+            return soft_s, org
         if t == 1.0:
-            return soft_d, (0, 0)
+            return soft_d, org
         step = sim.at(t)
         to_d = back.then(step)
-        out_box = _moved_box(gs, step, margin)
+        out_box = _moved_box(crop_s, step, margin, org)
         shape = (out_box[2] - out_box[0], out_box[3] - out_box[1])
-        a = warp(smooth_s, step, shape, out_box[:2])
-        b = warp(smooth_d, to_d, shape, out_box[:2])
+        a = warp(smooth_s, step, shape, out_box[:2], org)
+        b = warp(smooth_d, to_d, shape, out_box[:2], org)
         level = (1 - t) * a + t * b - 0.5
         # A Gaussian edge of width w rises with slope 1 / (w sqrt(2 pi)) at its middle.
         width = sigma * ((1 - t) * step.scale + t * to_d.scale)

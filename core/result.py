@@ -101,6 +101,13 @@ class MorphResult:
             return self._frames[i]
         return self._source.frame(i)
 
+    def blend_frame(self, i: int) -> np.ndarray:
+        """I_blend of frame i as float32 (H, W), made when asked for (like `frame`)."""
+        i = self._index(int(i))
+        if self._source is None or self._blend is not None:
+            return self.blend[i]
+        return self._source.blend(i)
+
     @property
     def frames(self) -> np.ndarray:
         """Every frame, float32 (T, H, W); built on first access where made on demand."""
