@@ -159,11 +159,17 @@ def _clean(frame: np.ndarray, speck: float) -> np.ndarray:
     shrink below the title's speck size, and it is filled here. (Small pieces are left:
     dropping one in a frame where it is small makes it pop up where it is not.)
     """
-    gaps, m = ndimage.label(holes(frame >= 0.5), FOUR)
+    inside = frame >= 0.5
+    rows, cols = np.flatnonzero(inside.any(axis=1)), np.flatnonzero(inside.any(axis=0))
+    if len(rows) == 0:
+        return frame
+    # Holes lie within the ink's box; what lies outside it is background on the border.
+    box = (slice(rows[0], rows[-1] + 1), slice(cols[0], cols[-1] + 1))
+    gaps, m = ndimage.label(holes(np.pad(inside[box], 1))[1:-1, 1:-1], FOUR)
     if m:
         tiny = np.bincount(gaps.ravel(), minlength=m + 1) < speck
         tiny[0] = False
-        frame[tiny[gaps]] = 1.0
+        frame[box][tiny[gaps]] = 1.0
     return frame
 
 
