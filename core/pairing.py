@@ -12,6 +12,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
+from scipy import ndimage
 
 from .parts import reading_order
 from .similarity import Similarity, _iou_at, filled
@@ -48,11 +49,18 @@ class _Part:
     area: float  # filled area
 
     @classmethod
-    def of(cls, labels: np.ndarray, ids: Sequence[int]) -> _Part:
-        mask = np.isin(labels, ids)
+    def of(cls, labels: np.ndarray, ids: Sequence[int], objects: list) -> _Part:
+        # Work in the parts' joint box only (objects: ndimage.find_objects of labels): a
+        # 4K canvas holds a title's letters in a small part of it.
+        boxes = [objects[k - 1] for k in ids]
+        y0 = min(b[0].start for b in boxes if b is not None)
+        y1 = max(b[0].stop for b in boxes if b is not None)
+        x0 = min(b[1].start for b in boxes if b is not None)
+        x1 = max(b[1].stop for b in boxes if b is not None)
+        mask = np.isin(labels[y0:y1, x0:x1], ids)
         ys, xs = np.nonzero(mask)
-        lo = (int(ys.min()), int(xs.min()))
-        crop = mask[lo[0] : ys.max() + 1, lo[1] : xs.max() + 1]
+        lo = (int(ys.min()) + y0, int(xs.min()) + x0)
+        crop = mask[ys.min() : ys.max() + 1, xs.min() : xs.max() + 1]
         full = filled(np.pad(crop, 1))[1:-1, 1:-1]
         fy, fx = np.nonzero(full)
         centre = (float(fy.mean()) + lo[0], float(fx.mean()) + lo[1])
@@ -142,8 +150,9 @@ def pair(
         )
     if pairing == "whole" or len(ids_s) == 1 or len(ids_d) == 1:
         return [Group(tuple(sorted(ids_s)), tuple(sorted(ids_d)))]
-    src = [_Part.of(source_labels, [k]) for k in ids_s]
-    dst = [_Part.of(target_labels, [k]) for k in ids_d]
+    objects_s, objects_d = ndimage.find_objects(source_labels), ndimage.find_objects(target_labels)
+    src = [_Part.of(source_labels, [k], objects_s) for k in ids_s]
+    dst = [_Part.of(target_labels, [k], objects_d) for k in ids_d]
     same = _same_pairs(src, dst)
     groups = [Group((ids_s[i],), (ids_d[j],), True) for i, j in same]
     rest_s = [i for i in range(len(src)) if i not in {a for a, _ in same}]
@@ -151,8 +160,8 @@ def pair(
     place_s, place_d = _places(src), _places(dst)
 
     def cost(a: tuple[int, ...], b: tuple[int, ...]) -> float:
-        pa = src[a[0]] if len(a) == 1 else _Part.of(source_labels, [ids_s[i] for i in a])
-        pb = dst[b[0]] if len(b) == 1 else _Part.of(target_labels, [ids_d[j] for j in b])
+        pa = src[a[0]] if len(a) == 1 else _Part.of(source_labels, [ids_s[i] for i in a], objects_s)
+        pb = dst[b[0]] if len(b) == 1 else _Part.of(target_labels, [ids_d[j] for j in b], objects_d)
         where = np.linalg.norm(place_s[list(a)].mean(0) - place_d[list(b)].mean(0))
         # Weighted by the parts it holds, so that merging is never a way to pay less.
         size = 0.5 * (len(a) + len(b))

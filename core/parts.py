@@ -47,12 +47,16 @@ def parts(mask: np.ndarray) -> np.ndarray:
 
 def reading_order(labels: np.ndarray) -> list[int]:
     """The part ids of a label image in reading order: lines top to bottom, then by x."""
-    ids = [int(k) for k in np.unique(labels) if k > 0]
+    boxes = ndimage.find_objects(labels)
+    ids = [k + 1 for k, b in enumerate(boxes) if b is not None]
     if not ids:
         return []
-    boxes = ndimage.find_objects(labels)
     spans = {k: (boxes[k - 1][0].start, boxes[k - 1][0].stop) for k in ids}
-    centres = dict(zip(ids, ndimage.center_of_mass(labels > 0, labels, ids), strict=True))
+    centres = {}
+    for k in ids:
+        # Each part's centre from its own box (not a pass over the canvas per part).
+        ys, xs = np.nonzero(labels[boxes[k - 1]] == k)
+        centres[k] = (ys.mean() + boxes[k - 1][0].start, xs.mean() + boxes[k - 1][1].start)
     lines: list[list[int]] = []
     # Parts join a line when their rows overlap it by half the smaller height: a dot
     # above its letter or a descender below the line stays on the line.
