@@ -173,6 +173,26 @@ def _clean(frame: np.ndarray, speck: float) -> np.ndarray:
     return frame
 
 
+def fit_group(gs: np.ndarray, gd: np.ndarray):
+    """The group's similarity (canvas pixels) and IoU, fitted on the box of both shapes.
+
+    Returns (sim, iou, box, source crop, target crop, margin): the box holds both shapes
+    plus room for the blend's blur, in proportion to the group's size.
+    """
+    margin = 2 + int(0.15 * max(s for m in (gs, gd) for s in np.ptp(np.nonzero(m), axis=1)))
+    box = _union(_box(gs, margin), _box(gd, margin))
+    crop_s, crop_d = _cut(gs, box), _cut(gd, box)
+    local, iou = fit(crop_s, crop_d)
+    origin = np.array(box[:2], np.float64)
+    sim = Similarity(
+        tuple(np.asarray(local.c_from) + origin),
+        tuple(np.asarray(local.c_to) + origin),
+        local.scale,
+        local.angle,
+    )
+    return sim, iou, box, crop_s, crop_d, margin
+
+
 def morph_group(
     group: Group,
     gs: np.ndarray,
@@ -183,18 +203,7 @@ def morph_group(
     progress,
 ) -> GroupMorph:
     """One group's morph: carried by its similarity, or its residual morphed and carried."""
-    # Room for the blend's blur around the group, in proportion to its size.
-    margin = 2 + int(0.15 * max(s for m in (gs, gd) for s in np.ptp(np.nonzero(m), axis=1)))
-    box = _union(_box(gs, margin), _box(gd, margin))
-    crop_s, crop_d = _cut(gs, box), _cut(gd, box)
-    sim_local, iou = fit(crop_s, crop_d)
-    origin = np.array(box[:2], np.float64)
-    sim = Similarity(
-        tuple(np.asarray(sim_local.c_from) + origin),
-        tuple(np.asarray(sim_local.c_to) + origin),
-        sim_local.scale,
-        sim_local.angle,
-    )
+    sim, iou, box, crop_s, crop_d, margin = fit_group(gs, gd)
     # The ends are kept as the group's box only (a 4K canvas per group would add up).
     org = (int(box[0]), int(box[1]))
     soft_s, soft_d = crop_s.astype(np.float32), crop_d.astype(np.float32)

@@ -16,13 +16,12 @@ from collections.abc import Callable, Sequence
 import numpy as np
 
 from . import pipeline
-from .groups import Composite, in_place, joined_flows, morph_group, summed
+from .groups import Composite, fit_group, in_place, joined_flows, morph_group, summed
 from .inputs import as_alphas, as_mask, check_pair, check_real
 from .pairing import pair
 from .parts import check_parts
 from .progress import CancelledError
 from .result import MorphResult
-from .similarity import fit
 from .topology import speck_size
 
 
@@ -76,8 +75,9 @@ def morph(
 
     Returns
     -------
-    MorphResult, with `groups` [(source ids, target ids), ...] in reading order. For a
-    group that moves, `flows` lie in the frame its residual was morphed in.
+    MorphResult, with `groups` [(source ids, target ids), ...] in reading order; `flows`
+    hold every group's flows as one block-diagonal transport, source means at the source
+    and target means at the target (a carried group is one flow between its centres).
 
     Each group (S_g, D_g) gets the similarity T(p) = c_D + s R(theta) (p - c_S) that best
     lays S_g on D_g (centres and s from the filled shapes, theta searched). If T(S_g)
@@ -114,11 +114,12 @@ def morph(
         labels_d = check_parts(target_parts, d, "target_parts")
     groups = pair(labels_s, labels_d, pairing)
     if len(groups) == 1 and stagger == 0:
-        sim, iou = fit(s, d)
-        if in_place(sim, s, iou, d):
+        # Fitted on the shapes' box, as every group is (not on a 4K canvas).
+        sim, iou, _, crop_s, crop_d, _ = fit_group(s, d)
+        if in_place(sim, crop_s, iou, crop_d):
             # One group that does not move: the plain morph, bit for bit.
             result = pipeline.morph(s, d, alphas, progress=progress, **options)
-            result.groups = [(groups[0].source, groups[0].target)]
+            result.groups = [(g.source, g.target) for g in groups]
             return result
     return _compose(s, d, labels_s, labels_d, groups, alphas, stagger, options, progress)
 
@@ -130,7 +131,6 @@ class _Report:
         self.callback = callback
         total = float(sum(weights)) or 1.0
         self.starts = np.r_[0.0, np.cumsum(weights)] / total
-        self.group = 0
 
     def for_group(self, g: int):
         if self.callback is None:

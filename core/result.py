@@ -62,6 +62,7 @@ class MorphResult:
     times: float64 (T,), how far along the flows each frame's clusters are (= alphas
         with pacing="linear").
     flows: the EMD result. timings: seconds per stage. shape: (H, W) of a frame.
+    groups: how `core.morph` paired the parts, [(source ids, target ids), ...].
     """
 
     def __init__(
@@ -82,6 +83,8 @@ class MorphResult:
         self.flows = flows
         self.timings = timings or {}
         self.times = alphas if times is None else times
+        # How core.morph paired the parts: [(source ids, target ids), ...] (None: not paired).
+        self.groups: list[tuple[tuple[int, ...], tuple[int, ...]]] | None = None
 
     @property
     def shape(self) -> tuple[int, int]:

@@ -65,7 +65,7 @@ class Similarity:
 
     @property
     def is_identity(self) -> bool:
-        """True when the map moves no point by more than a hundredth of a pixel per 100."""
+        """True when the map is the identity (to a hundredth of a pixel)."""
         shift = np.hypot(*np.subtract(self.c_to, self.c_from))
         return shift < 1e-2 and abs(self.scale - 1) < 1e-4 and abs(self.angle) < 1e-4
 
