@@ -31,6 +31,13 @@ from __future__ import annotations
 
 import importlib
 
+if "." not in __name__:
+    # Its modules import core relatively; only the extension (or the tests' emm_src) has it.
+    raise ImportError(
+        "emm_addon is a part of the extension, beside core: import it through the package "
+        "holding both (the installed extension, or emm_src.emm_addon in the tests)"
+    )
+
 MODULES = ("props", "operators", "ui", "strip_props", "sequencer", "cli", "checks")
 
 

@@ -5,8 +5,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-# The bpy-free helpers import without Blender (emm_addon's __init__ imports bpy lazily).
-from emm_addon import easing, folders, raster
+# The bpy-free helpers import without Blender (emm_addon's __init__ imports bpy lazily;
+# conftest.py imports the repository as the package emm_src, as Blender does).
+from emm_src.emm_addon import easing, folders, raster
 
 
 @pytest.mark.parametrize("kind", easing.EASINGS)

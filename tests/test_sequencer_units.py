@@ -4,8 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-
-from emm_addon import crop, overlap
+from emm_src.emm_addon import crop, overlap
 
 
 def test_overlap_decides_the_span_and_ignores_the_length():
