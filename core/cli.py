@@ -20,10 +20,9 @@ from pathlib import Path
 
 import numpy as np
 
+from . import options
 from .imaging import contact_sheet, pick_columns, require_pillow, save_png, to_uint8
 from .outline import write_svg
-from .pairing import PAIRINGS
-from .pipeline import PACINGS
 
 
 class CliError(Exception):
@@ -146,32 +145,9 @@ def parser() -> argparse.ArgumentParser:
         action="store_true",
         help="use signed-distance interpolation (the baseline) instead of Earth Mover's Morphing",
     )
-    morph = ap.add_argument_group("Earth Mover's Morphing settings (default: core's)")
-    morph.add_argument("--clusters", type=int, help="fuzzy clusters per shape, N_c")
-    morph.add_argument(
-        "--nor-weight",
-        type=float,
-        help="lambda_NOR, the cost of crossing the space outside both shapes",
-    )
-    morph.add_argument("--smoothness", type=float, help="Potts weight of the graph cut")
-    morph.add_argument(
-        "--pacing",
-        choices=PACINGS,
-        help="even: re-time frames so the outline moves evenly (default); linear: the paper's",
-    )
-    morph.add_argument("--seed", type=int, help="FCM seed (same seed, same frames)")
-    morph.add_argument(
-        "--correspondence",
-        dest="pairing",
-        choices=PAIRINGS,
-        help="auto: letter by letter (the silhouettes' pieces, dots joined; default); "
-        "whole: the shapes as one",
-    )
-    morph.add_argument(
-        "--stagger",
-        type=float,
-        help="0 to below 1: letters start one after another in reading order (default 0)",
-    )
+    # The same flags, labels, help and ranges as the Blender add-on's (core/options.py).
+    morph = ap.add_argument_group("Earth Mover's Morphing settings (the Blender add-on's too)")
+    options.add_flags(morph, options.ROWS, defaults=True)
     return ap
 
 
@@ -179,12 +155,13 @@ def run(args: argparse.Namespace) -> str:
     """Do what the parsed arguments say; return the summary line. Raises CliError."""
     from . import morph, sdf_morph
 
-    names = ("clusters", "nor_weight", "smoothness", "pacing", "seed", "pairing", "stagger")
-    settings = {k: getattr(args, k) for k in names}
-    settings = {k: v for k, v in settings.items() if v is not None}
+    try:
+        settings = options.given_flags(args, options.ROWS)
+    except options.FlagError as err:
+        raise CliError(str(err)) from None
     if args.sdf and settings:
-        names = ", ".join("--" + k.replace("_", "-") for k in settings)
-        raise CliError(f"{names}: Earth Mover's Morphing settings, not used with --sdf")
+        flags = ", ".join(o.flag for o in options.ROWS if o.name in settings)
+        raise CliError(f"{flags}: Earth Mover's Morphing settings, not used with --sdf")
     src = read_mask(args.source, "source", args.invert)
     dst = read_mask(args.target, "target", args.invert)
     if src.shape != dst.shape:

@@ -96,7 +96,8 @@ def check_can_save() -> None:
 
 def error_line(exc: BaseException) -> str:
     """The one line the command prints for `exc`."""
-    msg = user_error(exc)
+    # A flag's range error names the flag: not a failed morph.
+    msg = str(exc) if isinstance(exc, options.FlagError) else user_error(exc)
     if msg is None and isinstance(exc, CommandError):
         msg = str(exc)
     if msg is None:

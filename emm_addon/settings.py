@@ -1,6 +1,6 @@
 """The bake settings as plain values (no bpy), copied to and from the PropertyGroups.
 
-``ROWS`` is the options table (options.py) with core's defaults and pacings filled in;
+``ROWS`` is the options table (options.py, core's morph options included);
 ``Settings`` has one field per setting of the 3D transition, made from it.
 """
 
@@ -8,10 +8,9 @@ from __future__ import annotations
 
 from dataclasses import field, fields, make_dataclass
 
-from .. import core
 from . import options
 
-ROWS = options.table(core.morph, tuple(core.PACINGS))
+ROWS = options.ROWS
 OBJECT_ROWS = options.for_role(ROWS, options.OBJECT)
 STRIP_ROWS = options.for_role(ROWS, options.STRIP)
 DEFAULT_OUTPUT = options.DEFAULT_OUTPUT

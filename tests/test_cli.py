@@ -175,6 +175,29 @@ def test_core_value_errors_are_one_line(tmp_path, pngs):
     assert not (tmp_path / "o").exists()
 
 
+def test_out_of_range_settings_are_refused_by_their_flag(tmp_path, pngs):
+    # The options table's ranges, the same as the Blender add-on's, checked before any work.
+    bad = {
+        "--clusters=6000": "--clusters must be between 1 and 5000, got 6000",
+        "--stagger=0.95": "--stagger must be between 0 and 0.9, got 0.95",
+        "--smoothness=-1": "--smoothness must be at least 0, got -1",
+    }
+    for flag, message in bad.items():
+        assert_error(cli(*pngs, "-o", tmp_path / "o", flag), message)
+    assert not (tmp_path / "o").exists()
+
+
+def test_no_dither_writes_hard_edges(tmp_path, pngs):
+    greys = {}
+    for flag in ("--dither", "--no-dither"):
+        r = cli(*pngs, "-o", tmp_path / flag, "--frames", "5", "--clusters", "40", flag)
+        assert r.returncode == 0, r.stderr
+        frames = [read(p) for p in sorted((tmp_path / flag).glob("*.png"))]
+        greys[flag] = set(np.unique(np.stack(frames[1:-1])))
+    assert greys["--no-dither"] == {0, 255}
+    assert len(greys["--dither"] - {0, 255}) > 10  # soft edges: the blend's greys
+
+
 def test_pacing_is_passed_to_the_morph(tmp_path, pngs):
     runs = {}
     for pacing in ("even", "linear"):

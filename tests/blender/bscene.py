@@ -20,8 +20,8 @@ REPO = Path(os.environ.get("EMM_REPO", Path(__file__).resolve().parents[2]))
 FAST = dict(resolution=128, clusters=60, length=10)
 
 
-def load_addon():
-    """Import the repository as the package `emm_src` (as Blender would) and register it."""
+def import_addon():
+    """Import the repository as the package `emm_src` (as Blender would), not registered."""
     if "emm_src" not in sys.modules:
         spec = importlib.util.spec_from_file_location(
             "emm_src", REPO / "__init__.py", submodule_search_locations=[str(REPO)]
@@ -29,7 +29,13 @@ def load_addon():
         mod = importlib.util.module_from_spec(spec)
         sys.modules["emm_src"] = mod
         spec.loader.exec_module(mod)
-        mod.register()
+    return sys.modules["emm_src"]
+
+
+def load_addon():
+    """Import the repository as the package `emm_src` and register it (on the first call)."""
+    if "emm_src" not in sys.modules:
+        import_addon().register()
     return sys.modules["emm_src"]
 
 

@@ -54,8 +54,8 @@ def test_an_output_folder_without_slashes_lies_beside_the_blend(decisions):
 def test_the_command_line_says_one_line_for_a_zero_resolution(decisions):
     assert decisions["cli_resolution_0"] == 1
     assert (
-        "emm: error: The resolution must be between 16 and 8192 pixels, got 0"
-        in (decisions["stdout"])
+        # The flag's range (the options table's, as in the panel), named by the flag.
+        "emm: error: --resolution must be between 16 and 8192, got 0" in (decisions["stdout"])
     )
     assert "Traceback" not in decisions["stderr"]
 
