@@ -187,6 +187,27 @@ def test_out_of_range_settings_are_refused_by_their_flag(tmp_path, pngs):
     assert not (tmp_path / "o").exists()
 
 
+def test_every_earlier_flag_still_parses_into_the_same_setting():
+    # Public flags of earlier releases: a row's flag renamed in the table must keep these.
+    from core import cli as core_cli
+    from core import options
+
+    earlier = {
+        "--clusters": ("7", "clusters", 7),
+        "--nor-weight": ("2.5", "nor_weight", 2.5),
+        "--smoothness": ("0.5", "smoothness", 0.5),
+        "--pacing": ("linear", "pacing", "linear"),
+        "--seed": ("3", "seed", 3),
+        "--correspondence": ("whole", "pairing", "whole"),
+        "--stagger": ("0.25", "stagger", 0.25),
+    }
+    argv = ["a.png", "b.png", "-o", "out"]
+    for flag, (text, _, _) in earlier.items():
+        argv += [flag, text]
+    given = options.given_flags(core_cli.parser().parse_args(argv), options.ROWS)
+    assert given == {name: value for _, name, value in earlier.values()}
+
+
 def test_no_dither_writes_hard_edges(tmp_path, pngs):
     greys = {}
     for flag in ("--dither", "--no-dither"):
