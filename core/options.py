@@ -67,6 +67,9 @@ ITEM_TEXT = {
     },
 }  # fmt: skip
 
+# The largest int a Blender IntProperty holds: a larger seed could not be kept on a result.
+INT_MAX = 2**31 - 1
+
 # The defaults are morph's (filled in by _from_morph); the choices are core's names.
 _ROWS = (
     Option("clusters", "int", None, "Clusters", "Fuzzy clusters per shape: more follow finer "
@@ -79,7 +82,8 @@ _ROWS = (
            "(dithering)", flag="--dither"),
     Option("pacing", "enum", None, "Pacing", "How the frames are timed along the flows",
            flag="--pacing", items=PACINGS),
-    Option("seed", "int", None, "Seed", "Fixes the clustering", flag="--seed", min=0),
+    Option("seed", "int", None, "Seed", "Fixes the clustering", flag="--seed", min=0,
+           max=INT_MAX),
     Option("pairing", "enum", None, "Correspondence", "Which letters morph into which",
            flag="--correspondence", items=PAIRINGS),
     Option("stagger", "float", None, "Stagger", "Letters start one after another in reading "
@@ -133,13 +137,18 @@ def _identifier(names: list[str]) -> Callable[[str], str]:
     return lambda text: by_lower.get(text.lower(), text)
 
 
+def _num(value: float) -> str:
+    """A number as --help and errors write it: ints whole, floats short (0.25, 20)."""
+    return str(value) if isinstance(value, int) else f"{value:g}"
+
+
 def _range(o: Option) -> str:
     """The allowed values of a number setting in words ('' when any value is)."""
     if o.min is not None and o.max is not None:
-        return f"{o.min:g} to {o.max:g}"
+        return f"{_num(o.min)} to {_num(o.max)}"
     if o.min is not None:
-        return f"at least {o.min:g}"
-    return "" if o.max is None else f"at most {o.max:g}"
+        return f"at least {_num(o.min)}"
+    return "" if o.max is None else f"at most {_num(o.max)}"
 
 
 def _lower_first(text: str) -> str:
@@ -151,7 +160,7 @@ def flag_help(o: Option, role: str | None = None, defaults: bool = False) -> str
     """The --help text of a setting's flag: label, help, range (and default), choices."""
     notes = [_range(o)] if o.kind in ("int", "float") else []
     if defaults and o.default is not None:
-        shown = f"{o.default:g}" if o.kind in ("int", "float") else f"{o.default}"
+        shown = _num(o.default) if o.kind in ("int", "float") else f"{o.default}"
         if o.kind == "bool":
             shown = "on" if o.default else "off"
         notes.append(f"default {shown}")
@@ -202,8 +211,8 @@ def check_value(o: Option, value) -> None:
     if (o.min is not None and value < o.min) or (o.max is not None and value > o.max):
         allowed = _range(o)
         if o.min is not None and o.max is not None:
-            allowed = f"between {o.min:g} and {o.max:g}"
-        raise FlagError(f"{o.flag} must be {allowed}, got {value:g}")
+            allowed = f"between {_num(o.min)} and {_num(o.max)}"
+        raise FlagError(f"{o.flag} must be {allowed}, got {_num(value)}")
 
 
 def given_flags(

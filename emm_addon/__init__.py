@@ -2,7 +2,8 @@
 
 Modules, by what they do:
 
-- ``options``: every setting of both transitions, described once (no bpy).
+- ``options``: every setting of both transitions, described once (no bpy); the morph's
+  own rows are ``core/options.py``'s, which also make ``python -m core``'s flags.
 - ``easing``, ``raster``, ``overlap``, ``crop``, ``folders``: bpy-free helpers (frame
   alphas, triangles to masks, sequencer timing, the frame box, frame folders); they import
   without Blender, so ``make test-core`` tests them.

@@ -87,7 +87,8 @@ def test_a_row_added_to_cores_table_is_a_checked_flag_of_python_m_core(monkeypat
         (["--smoothness", "-0.5"], "--smoothness must be at least 0, got -0.5"),
         (["--nor-weight", "nan"], "--nor-weight must be a finite number, got nan"),
         (["--stagger", "0.95"], "--stagger must be between 0 and 0.9, got 0.95"),
-        (["--seed", "-1"], "--seed must be at least 0, got -1"),
+        (["--seed", "-1"], "--seed must be between 0 and 2147483647, got -1"),
+        (["--seed", "99999999999"], "--seed must be between 0 and 2147483647, got 99999999999"),
     ],
 )
 def test_out_of_range_flags_are_refused_by_name(flags, message):

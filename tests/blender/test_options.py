@@ -83,7 +83,7 @@ for action in ("bake", "sequencer"):
         cli.execute([action, "--help"])
     out[action + "_help"] = buf.getvalue()
 BAD = [["--clusters", "0"], ["--clusters", "6000"], ["--stagger", "0.95"],
-       ["--smoothness", "-1"], ["--nor-weight", "inf"], ["--seed", "-2"]]
+       ["--smoothness", "-1"], ["--nor-weight", "inf"], ["--seed", "-2"], ["--seed", "3000000000"]]
 for flags in BAD:
     err, buf = io.StringIO(), io.StringIO()
     with contextlib.redirect_stderr(err):
