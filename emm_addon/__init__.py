@@ -2,7 +2,8 @@
 
 Modules, by what they do:
 
-- ``options``: every setting of both transitions, described once (no bpy).
+- ``options``: every setting of both transitions, described once (no bpy); the morph's
+  own rows are ``core/options.py``'s, which also make ``python -m core``'s flags.
 - ``easing``, ``raster``, ``overlap``, ``crop``, ``folders``: bpy-free helpers (frame
   alphas, triangles to masks, sequencer timing, the frame box, frame folders); they import
   without Blender, so ``make test-core`` tests them.
@@ -30,6 +31,13 @@ unregistered in reverse; a new feature adds its module (with register()/unregist
 from __future__ import annotations
 
 import importlib
+
+if "." not in __name__:
+    # Its modules import core relatively; only the extension (or the tests' emm_src) has it.
+    raise ImportError(
+        "emm_addon is a part of the extension, beside core: import it through the package "
+        "holding both (the installed extension, or emm_src.emm_addon in the tests)"
+    )
 
 MODULES = ("props", "operators", "ui", "strip_props", "sequencer", "cli", "checks")
 
