@@ -16,6 +16,14 @@ from .result import Flows
 BRANCH_RADIUS = 2.0
 # Width, in cluster spacings, over which the coherent displacement field is averaged.
 MOTION_SMOOTHING = 1.0
+# Thin parts kept through the blur: the blend is also smoothed this much narrower (a
+# fraction of the blur), and wherever that, times THIN_GAIN, is higher it is kept. The
+# full blur lowers a stroke thinner than itself (a leg, a serif) below the frame's
+# threshold, and the cut drops it; the narrow blur keeps it. A bulk edge is still set by
+# the full blur: the narrow one, scaled by THIN_GAIN < 1, falls below it outside the edge,
+# so outlines stay as smooth as before.
+THIN_SIGMA = 0.5
+THIN_GAIN = 0.9
 
 
 @dataclass(frozen=True)
@@ -246,6 +254,16 @@ def ramp(alpha: float) -> float:
     return float(min(1.0, 4.0 * alpha * (1.0 - alpha)))
 
 
+def _smoothed_blend(frame: np.ndarray, sigma: float) -> np.ndarray:
+    """The blend smoothed by sigma, with the parts thinner than the blur kept."""
+    # Three sigmas hold all but 0.3 % of the kernel, at 3/4 of the cost of four.
+    wide = ndimage.gaussian_filter(frame, sigma, mode="constant", truncate=3.0)
+    if THIN_GAIN <= 0:
+        return wide
+    narrow = ndimage.gaussian_filter(frame, THIN_SIGMA * sigma, mode="constant", truncate=3.0)
+    return np.maximum(wide, THIN_GAIN * np.minimum(narrow, 1.0))
+
+
 def blend_volume(
     forward: Deposits,
     backward: Deposits,
@@ -269,10 +287,7 @@ def blend_volume(
         else:
             frame = blend_frame(forward, backward, float(a), cov_s.shape)
             if sigma * ramp(float(a)) > 0:
-                # Three sigmas hold all but 0.3 % of the kernel, at 3/4 of the cost of four.
-                frame = ndimage.gaussian_filter(
-                    frame, sigma * ramp(float(a)), mode="constant", truncate=3.0
-                )
+                frame = _smoothed_blend(frame, sigma * ramp(float(a)))
             blend[i] = frame
         done((i + 1) / len(times))
     return blend
