@@ -7,6 +7,7 @@ from collections.abc import Callable, Sequence
 
 import numpy as np
 
+from .bridges import join_pieces, significant
 from .denoise import area_keeping_cut
 from .despeckle import clean
 from .fcm import histograms
@@ -28,6 +29,17 @@ from .topology import popup_radius, speck_size
 from .transport import blend_volume, both_ways
 
 __all__ = ["PACINGS", "morph"]
+
+# Pieces of at least this fraction of min_feature's speck size count when torn pieces are
+# joined (0.4 x the default 0.5 % is the 0.2 % the shatter metric counts), or of the mean
+# end area when min_feature is 0.
+JOIN_FRACTION = 0.4
+JOIN_FLOOR = 0.002
+JOIN_ROUNDS = 2
+# Pieces a frame may have beyond the larger end's before it is joined: one stroke may
+# come apart for a while where the flows part (a Q's tail leaving its bowl for the S's
+# spine), and joining it would only move the join from frame to frame; more is shattering.
+JOIN_SLACK = 1
 
 
 def morph(
@@ -65,8 +77,10 @@ def morph(
 
     of the forward-moved source and the backward-moved target. One graph cut over
     :math:`(\alpha, y, x)` (eq. (9)-(11), see `core.denoise.graph_cut`) binarises the
-    blend with each frame's area held at :math:`(1 - \alpha)|S| + \alpha|D|`, and the
-    boundary pixels are dithered with the blend (eq. (12)). The expensive steps run on a
+    blend with each frame's area held at :math:`(1 - \alpha)|S| + \alpha|D|`; a frame
+    torn into more pieces than the larger end has is joined back along the blend's
+    ridges and cut again (`core.bridges`, not in the paper), and the boundary pixels are
+    dithered with the blend (eq. (12)). The expensive steps run on a
     working grid of about 6 pixels per cluster spacing; only the last one works in canvas
     pixels, one frame at a time (`MorphResult.frame`).
 
@@ -165,8 +179,10 @@ def morph(
             fwd, bwd, times, (cov_s, cov_d), sigma, lambda done: report(lo + (hi - lo) * done)
         )
 
-    def cut(vol: np.ndarray, **kwargs) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        return area_keeping_cut(vol, areas, fixed, ends, opt["smoothness"], **kwargs)
+    def cut(
+        vol: np.ndarray, keep: np.ndarray = fixed, kept: np.ndarray = ends, **kwargs
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        return area_keeping_cut(vol, areas, keep, kept, opt["smoothness"], **kwargs)
 
     vol, times, aim = volume(a_sorted, "flows", "transport"), a_sorted, None
     clock.lap("transport")
@@ -180,10 +196,28 @@ def morph(
     report(STAGES["pacing"])
     clock.lap("pacing")
 
-    labels, thresholds, _ = cut(vol, aim=aim)
-    if opt["min_feature"] > 0:
-        speck = speck_size(s, d, opt["min_feature"]) / grid.factor**2
-        labels = clean(labels, fixed, speck, popup_radius(length, grid.factor))
+    speck = speck_size(s, d, opt["min_feature"]) / grid.factor**2
+    reach = popup_radius(length, grid.factor)
+
+    def labelling(vol: np.ndarray, keep: np.ndarray, kept: np.ndarray):
+        labels, thresholds, _ = cut(vol, keep, kept, aim=aim)
+        return (clean(labels, keep, speck, reach) if speck > 0 else labels), thresholds
+
+    labels, thresholds = labelling(vol, fixed, ends)
+    # Strokes torn into pieces mid-way are joined back along the blend's ridges (see
+    # core.bridges). The bridges are then inside for sure and the torn frames are cut
+    # again, the others held, so each torn frame's area is taken from the rest of its
+    # outline, evenly.
+    least = speck_size(s, d, JOIN_FRACTION * opt["min_feature"] or JOIN_FLOOR) / grid.factor**2
+    allowed = JOIN_SLACK + max(significant(cov_s >= 0.5, least), significant(cov_d >= 0.5, least))
+    for _ in range(JOIN_ROUNDS):
+        joined = join_pieces(labels, vol, thresholds, fixed, allowed, least)
+        torn = (joined != labels).any(axis=(1, 2))
+        if not torn.any():
+            break
+        vol = np.where(joined & ~labels, np.maximum(vol, np.float32(1.0)), vol)
+        labels, again = labelling(vol, ~torn, labels[~torn])
+        thresholds = np.where(torn, again, thresholds)
     field = edge_field(vol, labels, thresholds, grid.factor)
     clock.lap("denoise")
     report(1.0)

@@ -1,0 +1,77 @@
+"""Pieces torn off mid-way are joined back along the blend (core.bridges)."""
+
+import numpy as np
+
+import core
+from core import bridges
+from core.topology import holes, pieces
+from tools import metrics as q
+from tools.samples import pairs
+
+
+def _torn_stroke(gap: int = 6):
+    """A bar with a gap, and a blend that still joins its halves along a curved ridge."""
+    h, w = 40, 80
+    mask = np.zeros((h, w), bool)
+    mask[18:23, 5:35] = True
+    mask[18:23, 35 + gap : 75] = True
+    # The blend: 1 on the bar, a dimmer arc (0.3) over the gap, 0 elsewhere.
+    blend = mask.astype(np.float32)
+    for x in range(35, 35 + gap):
+        y = 20 - int(round(4 * np.sin(np.pi * (x - 34) / (gap + 1))))
+        blend[y - 1 : y + 2, x] = 0.3
+    # The straight way across is dimmer still, but within reach of the lowest level.
+    blend[20, 35 : 35 + gap] = 0.2
+    return mask, blend
+
+
+def test_a_torn_stroke_is_joined_along_the_blends_ridge():
+    mask, blend = _torn_stroke()
+    labels = np.stack([mask, mask, mask])
+    fixed = np.array([True, False, True])
+    out = bridges.join_pieces(labels, blend[None].repeat(3, 0), np.full(3, 0.5), fixed, 1, 10)
+    assert pieces(out[1])[1] == 1
+    # The bridge follows the ridge (the arc over the gap), not the straight way through
+    # the dimmer blend, and is about as thick as the strokes it joins.
+    mid = 35 + 6 // 2
+    assert out[1][16, mid] and not out[1][20, mid]
+    assert 2 <= out[1][:, mid].sum() <= 5
+    assert not holes(out[1]).any()
+    # Ends are never touched; nothing else is added.
+    assert np.array_equal(out[0], mask) and np.array_equal(out[2], mask)
+    assert np.array_equal(out[1] & mask, mask)
+
+
+def test_frames_with_no_more_pieces_than_allowed_are_left_alone():
+    mask, blend = _torn_stroke()
+    labels = mask[None].repeat(3, 0)
+    fixed = np.array([True, False, True])
+    out = bridges.join_pieces(labels, blend[None].repeat(3, 0), np.full(3, 0.5), fixed, 2, 10)
+    assert np.array_equal(out, labels)
+    # Pieces smaller than `least` do not count.
+    out = bridges.join_pieces(labels, blend[None].repeat(3, 0), np.full(3, 0.5), fixed, 1, 500)
+    assert np.array_equal(out, labels)
+
+
+def test_pieces_the_blend_does_not_join_stay_apart():
+    mask, blend = _torn_stroke(gap=10)
+    blend[:, 35:45] = 0.0  # nothing of the blend between the halves
+    labels = mask[None].repeat(3, 0)
+    fixed = np.array([True, False, True])
+    out = bridges.join_pieces(labels, blend[None].repeat(3, 0), np.full(3, 0.5), fixed, 1, 10)
+    assert np.array_equal(out, labels)
+
+
+def test_a_symbol_morphed_into_another_never_shatters():
+    # ÷ (3 pieces) -> @ (1): the strokes the flows spread over the @'s arcs used to fly
+    # apart mid-way (up to 8 pieces); each frame now has at most the larger end's count.
+    pair = pairs()["divide-at"]
+    s, d = pair.masks(128)
+    m = core.morph(s, d, 12)
+    assert q.shatter(m.frames, s, d) <= 0
+    least = 0.002 * 0.5 * (s.sum() + d.sum())
+    ends = max(int((q.piece_sizes(x) >= least).sum()) for x in (s, d))
+    counts = [int((q.piece_sizes(f >= 0.5) >= least).sum()) for f in m.frames]
+    assert max(counts) <= ends
+    # The area is still the linear one: the bridges' area is taken from the outline.
+    assert q.area_error(m.binary, m.alphas, s, d) < 0.05
