@@ -65,10 +65,11 @@ def morph(
         on the pixels of part k (a letter); every inside pixel belongs to a part. None
         finds the parts (`core.parts`: connected pieces, dots joined to their letter).
     pairing : "auto" pairs parts of one shape (up to move and scale) in reading order,
-        carried as themselves, and the rest by a monotone alignment of the reading
-        orders (one to one, one to two, two to one, ...); "whole" morphs the shapes as
-        one; or a list of (source ids, target ids) groups using every part once.
-        Flows never cross groups.
+        carried as themselves unless that takes them through parts that morph (then
+        they morph with their neighbours), and the rest by a monotone alignment of the
+        reading orders (one to one, one to two, two to one, ...); "whole" morphs the
+        shapes as one; or a list of (source ids, target ids) groups using every part
+        once. Flows never cross groups.
     stagger : in [0, 1); groups start one after another in reading order, each taking
         1 - stagger of the transition (0: all together). The ends stay exact.
     Every other parameter is `core.pipeline.morph`'s, applied to each group.

@@ -1,7 +1,8 @@
 """Which parts of the source morph into which parts of the target.
 
 Parts of one shape (a letter both titles share) pair with each other in reading order and
-are carried as themselves. The rest pair by a monotone alignment of the two reading
+are carried as themselves, unless their way passes parts that morph, which they would
+slide through and stack with. The rest pair by a monotone alignment of the two reading
 orders that lets counts differ between neighbours (one to one, one to two, two to one,
 ...), so each letter's mass stays in its group and the middle of a word cannot melt.
 """
@@ -153,10 +154,6 @@ def pair(
     objects_s, objects_d = ndimage.find_objects(source_labels), ndimage.find_objects(target_labels)
     src = [_Part.of(source_labels, [k], objects_s) for k in ids_s]
     dst = [_Part.of(target_labels, [k], objects_d) for k in ids_d]
-    same = _same_pairs(src, dst)
-    groups = [Group((ids_s[i],), (ids_d[j],), True) for i, j in same]
-    rest_s = [i for i in range(len(src)) if i not in {a for a, _ in same}]
-    rest_d = [j for j in range(len(dst)) if j not in {b for _, b in same}]
     place_s, place_d = _places(src), _places(dst)
 
     def cost(a: tuple[int, ...], b: tuple[int, ...]) -> float:
@@ -167,20 +164,47 @@ def pair(
         size = 0.5 * (len(a) + len(b))
         return size * (shape_distance(pa, pb) + POSITION * where) + MERGE * (2 * size - 2)
 
-    if rest_s and rest_d:
-        aligned = _align(rest_s, rest_d, cost) or [(tuple(rest_s), tuple(rest_d))]
-        groups += [
-            Group(tuple(ids_s[i] for i in a), tuple(ids_d[j] for j in b)) for a, b in aligned
-        ]
-    else:
-        # Parts with no counterpart join the group of their nearest neighbour in
-        # reading order on their own side, which then morphs instead of moving.
-        for i in rest_s:
-            groups = _join(groups, "source", i, ids_s)
-        for j in rest_d:
-            groups = _join(groups, "target", j, ids_d)
+    same = _same_pairs(src, dst)
+    while True:
+        groups = _groups(same, len(src), len(dst), cost)
+        # A shared letter carried past letters that morph would slide through them, and
+        # the two stack: it morphs with its neighbours instead. Shared letters passing
+        # each other (an anagram) are carried: nothing else is there to meet.
+        crossed = [sum(_crosses(p, g) for g in groups if not g.same) for p in same]
+        if not same or max(crossed) == 0:
+            break
+        del same[int(np.argmax(crossed))]
+    groups = [
+        Group(tuple(ids_s[i] for i in g.source), tuple(ids_d[j] for j in g.target), g.same)
+        for g in groups
+    ]
     rank_s = {k: r for r, k in enumerate(ids_s)}
     return sorted(groups, key=lambda g: min(rank_s[k] for k in g.source))
+
+
+def _groups(same: list[tuple[int, int]], n: int, m: int, cost) -> list[Group]:
+    """Groups of part indices: the same-shape pairs, and the rest aligned monotonically."""
+    groups = [Group((i,), (j,), True) for i, j in same]
+    rest_s = [i for i in range(n) if i not in {a for a, _ in same}]
+    rest_d = [j for j in range(m) if j not in {b for _, b in same}]
+    if rest_s and rest_d:
+        aligned = _align(rest_s, rest_d, cost) or [(tuple(rest_s), tuple(rest_d))]
+        return groups + [Group(a, b) for a, b in aligned]
+    # Parts with no counterpart join the group of their nearest neighbour in reading
+    # order on their own side, which then morphs instead of moving.
+    for i in rest_s:
+        groups = _join(groups, "source", i, list(range(n)))
+    for j in rest_d:
+        groups = _join(groups, "target", j, list(range(m)))
+    return groups
+
+
+def _crosses(pair: tuple[int, int], group: Group) -> bool:
+    """Whether a carried pair (reading-order indices) passes a group on its way."""
+    i, j = pair
+    before_s, after_s = i < min(group.source), i > max(group.source)
+    before_d, after_d = j < min(group.target), j > max(group.target)
+    return (before_s and after_d) or (after_s and before_d)
 
 
 def _join(groups: list[Group], side: str, index: int, order: list[int]) -> list[Group]:

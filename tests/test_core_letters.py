@@ -66,6 +66,24 @@ def test_shared_letters_pair_with_their_twins_and_travel_as_themselves(lemon):
     assert q.iou(m.binary[3], ideal) > 0.95
 
 
+def test_a_shared_letter_is_not_carried_through_letters_that_morph():
+    # BLENDER -> MORPH: the R is the one letter both share, but carried from the end of
+    # BLENDER to the middle of MORPH it would slide through the D and E on their way to
+    # P and H, and the letters would stack. It morphs with its neighbours instead: every
+    # group keeps its place in reading order on both sides.
+    pair = pairs()["blender-morph"]
+    ps, pd = pair.parts(SIZE)
+    groups = core.pairing.pair(ps, pd)
+    assert not any(g.same for g in groups)
+    firsts_s = [min(g.source) for g in groups]
+    firsts_d = [min(g.target) for g in groups]
+    assert firsts_s == sorted(firsts_s) and firsts_d == sorted(firsts_d)
+    # The area is kept mid-way (letters stacking lost up to 13 % of it).
+    s, d = pair.masks(SIZE)
+    m = core.morph(s, d, 9, source_parts=ps, target_parts=pd)
+    assert q.area_error(m.binary, m.alphas, s, d) < 0.05
+
+
 def test_flows_never_leave_their_group():
     pair = pairs()["earth-moon"]
     s, d = pair.masks(SIZE)
