@@ -90,6 +90,24 @@ def test_the_distant_split_cannot_meet_the_wobble_bound_once_torn():
     assert q.turning(m.binary[first]) > q.LETTER_BOUNDS["wobble"] * lin
 
 
+def test_a_dot_grown_into_a_letter_cannot_meet_the_perimeter_bound_at_first():
+    # Why dot -> B's perimeter is a known miss: its area grows linearly, so at the first
+    # step it is already 4 % of a B; no shape of that area (even 5 % less, as the area
+    # bound allows) has as little edge as the bound asks, which interpolates the dot's
+    # tiny perimeter: a disk of that area needs more (isoperimetric inequality).
+    s, d = PAIRS["dot-B"].masks(SIZE)
+    a = np.linspace(0.0, 1.0, FRAMES)
+    lin = (1 - a) * q.perimeter(s) + a * q.perimeter(d)
+    least_area = (1 - q.BOUNDS["area_error"]) * ((1 - a) * s.sum() + a * d.sum())
+    floor = 2 * np.sqrt(np.pi * least_area)
+    assert floor[1] > q.BOUNDS["perimeter_ratio"] * lin[1]
+    # ... and ours stays within a few per cent of that floor's ratio there.
+    ps, pd = PAIRS["dot-B"].parts(SIZE)
+    m = core.morph(s, d, FRAMES, source_parts=ps, target_parts=pd)
+    ours = q.perimeter(m.binary[1]) / lin[1]
+    assert ours < 1.1 * floor[1] / lin[1]
+
+
 def test_isoperimetric_floor_of_a_disk_is_its_perimeter():
     disk = PAIRS["disk-pinch"].masks(512)[0]
     assert q.isoperimetric_floor(disk) == pytest.approx(q.perimeter(disk), rel=0.02)
