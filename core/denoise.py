@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import maxflow
 import numpy as np
-from scipy import ndimage
 
 # The Potts weight between frames, relative to within a frame. Frames next to an end
 # shape are close to it; a full weight would snap them onto it (a held frame).
@@ -40,11 +39,20 @@ def band_of(labels: np.ndarray, radius: int, free: np.ndarray) -> np.ndarray:
         d = labels[tuple(a)] != labels[tuple(b)]
         change[tuple(a)] |= d
         change[tuple(b)] |= d
-    band = np.zeros_like(change)
-    size = 2 * radius + 1
-    for i in np.flatnonzero(free):
-        if change[i].any():
-            band[i] = ndimage.maximum_filter(change[i], size=size)
+    change[~free] = False
+    # Grown within frames by shifted ORs (a square of side 2 radius + 1, as a maximum
+    # filter would give), over the whole volume at once: no per-frame Python loop.
+    band = change
+    for _ in range(radius):
+        for axis in (1, 2):
+            a = [slice(None)] * 3
+            b = [slice(None)] * 3
+            a[axis] = slice(1, None)
+            b[axis] = slice(None, -1)
+            grown = band.copy()
+            grown[tuple(a)] |= band[tuple(b)]
+            grown[tuple(b)] |= band[tuple(a)]
+            band = grown
     return band
 
 
@@ -102,44 +110,44 @@ def graph_cut(
     nodes = np.flatnonzero(band)
     if len(nodes) == 0:
         return labels
-    flat_blend = blend.reshape(-1)
+    n = len(nodes)
     flat_labels = labels.reshape(-1)
-    diff = 2.0 * (flat_blend[nodes] - thresholds[nodes // (h * w)])
+    diff = 2.0 * (blend.reshape(-1)[nodes] - thresholds[nodes // (h * w)])
     cost0 = np.maximum(diff, 0.0)  # choosing "outside" where the blend says inside
     cost1 = np.maximum(-diff, 0.0)
-    coord = (nodes // (h * w), (nodes // w) % h, nodes % w)
-    size = (t, h, w)
-    strides = (h * w, w, 1)
-    graph = maxflow.Graph[float](len(nodes), 3 * len(nodes))
-    graph.add_nodes(len(nodes))
+    # The volume padded by one voxel on every side, so that every node's six neighbours
+    # exist: a pad voxel has no label (-1) and no node, and costs nothing.
+    ph, pw = h + 2, w + 2
+    pad_of = (nodes // (h * w) + 1) * (ph * pw) + ((nodes // w) % h + 1) * pw + nodes % w + 1
+    label_of = np.full((t + 2, ph, pw), -1, np.int8)
+    label_of[1:-1, 1:-1, 1:-1] = labels
+    label_of = label_of.reshape(-1)
     # Graph node of every voxel (-1: not in the band), for looking up neighbours.
-    node_of = np.full(t * h * w, -1, np.int32)
-    node_of[nodes] = np.arange(len(nodes), dtype=np.int32)
-    for axis, weight in ((0, weight_t), (1, weight_xy), (2, weight_xy)):
-        for step in (1, -1):
-            ok = (coord[axis] + step >= 0) & (coord[axis] + step < size[axis])
-            src = np.flatnonzero(ok)
-            nb = nodes[src] + step * strides[axis]
+    node_of = np.full(label_of.shape, -1, np.int32)
+    ids = np.arange(n, dtype=np.int32)
+    node_of[pad_of] = ids
+    graph = maxflow.Graph[float](n, 3 * n)
+    graph.add_nodes(n)
+    for stride, weight in ((ph * pw, weight_t), (pw, weight_xy), (1, weight_xy)):
+        for step in (stride, -stride):
+            nb = pad_of + step
             pos_c = node_of[nb]
-            inside = pos_c >= 0
-            if step == 1:
+            outside = pos_c < 0
+            if step > 0:
+                inside = ~outside
+                count = int(np.count_nonzero(inside))
                 graph.add_edges(
-                    src[inside].astype(np.int32),
-                    pos_c[inside].astype(np.int32),
-                    np.full(inside.sum(), weight),
-                    np.full(inside.sum(), weight),
+                    ids[inside], pos_c[inside], np.full(count, weight), np.full(count, weight)
                 )
             # A neighbour outside the band has a known label: disagreeing with it
             # costs the Potts weight, which becomes part of this node's data term.
-            out_src = src[~inside]
-            out_lab = flat_labels[nb[~inside]]
-            n = len(nodes)
-            cost0 += weight * np.bincount(out_src[out_lab], minlength=n)
-            cost1 += weight * np.bincount(out_src[~out_lab], minlength=n)
+            lab = label_of[nb]
+            cost0 += weight * (outside & (lab == 1))
+            cost1 += weight * (outside & (lab == 0))
     # Label 1 is the source segment: a node that ends in the sink pays its source edge.
-    graph.add_grid_tedges(np.arange(len(nodes), dtype=np.int32), cost0, cost1)
+    graph.add_grid_tedges(ids, cost0, cost1)
     graph.maxflow()
-    sink = graph.get_grid_segments(np.arange(len(nodes), dtype=np.int32))
+    sink = graph.get_grid_segments(ids)
     out = flat_labels.copy()
     out[nodes] = ~sink
     return out.reshape(t, h, w)
