@@ -169,17 +169,22 @@ def _bilinear(
     y0 = y0.astype(np.intp)
     x0 = x0.astype(np.intp)
     wt = dep.weight * np.float32(gain)
+    # The corner weights (wt * wy) * wx, each row's product made once.
+    top, bottom = wt * (1 - fy), wt * fy
+    left, right = 1 - fx, fx
+    base = y0 * w + x0
+    rows = ((y0 >= 0) & (y0 < h), (y0 >= -1) & (y0 < h - 1))
+    cols = ((x0 >= 0) & (x0 < w), (x0 >= -1) & (x0 < w - 1))
     idx, wts = [], []
     for oy, ox, wy, wx in (
-        (0, 0, 1 - fy, 1 - fx),
-        (0, 1, 1 - fy, fx),
-        (1, 0, fy, 1 - fx),
-        (1, 1, fy, fx),
+        (0, 0, top, left),
+        (0, 1, top, right),
+        (1, 0, bottom, left),
+        (1, 1, bottom, right),
     ):
-        yy, xx = y0 + oy, x0 + ox
-        ok = (yy >= 0) & (yy < h) & (xx >= 0) & (xx < w)
-        idx.append((yy * w + xx)[ok])
-        wts.append((wt * wy * wx)[ok])
+        ok = rows[oy] & cols[ox]
+        idx.append((base + (oy * w + ox))[ok])
+        wts.append((wy * wx)[ok])
     return np.concatenate(idx), np.concatenate(wts)
 
 
