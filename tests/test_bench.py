@@ -7,14 +7,14 @@ def test_bench_prints_stages_memory_and_ratios(capsys):
     code = bench.main(["--cases", "128x72x6,256x144x6"])
     out = capsys.readouterr().out
     head, *rest = out.splitlines()
-    for column in (*bench.STAGES, "total", "peak MiB", "sdf", "x sdf", "ms/fMpx"):
+    for column in (*bench.STAGES, "letters", "total", "peak MiB", "sdf", "x sdf", "ms/fMpx"):
         assert column in head
     rows = [r for r in rest if r.split()[0] in ("128x72x6", "256x144x6")]
     assert len(rows) == 2
     for row in rows:
         values = [float(v) for v in row.split()[1:]]
-        assert len(values) == len(bench.STAGES) + 5 and all(v >= 0 for v in values)
-        assert values[len(bench.STAGES)] > 0 and values[len(bench.STAGES) + 1] > 50  # s, MiB
+        assert len(values) == len(bench.STAGES) + 6 and all(v >= 0 for v in values)
+        assert values[len(bench.STAGES) + 1] > 0 and values[len(bench.STAGES) + 2] > 50  # s, MiB
     assert code == (1 if "targets missed" in out else 0)
 
 

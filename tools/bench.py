@@ -101,6 +101,8 @@ def _case(width: int, height: int, frames: int, queue: mp.Queue) -> None:
             "peak_mib": peak,
             "per_mpx": total / (width * height * frames / 1e6),
             **{k: float(timings.get(k, float("nan"))) for k in STAGES},
+            # Finding, pairing, fitting and carrying the letters: what no stage counts.
+            "letters": total - sum(float(timings.get(k, 0.0)) for k in STAGES),
         }
     )
 
@@ -171,6 +173,7 @@ def _row(r: dict) -> str:
     return (
         name
         + "".join(f"{r[k]:>10.3f}" for k in STAGES)
+        + f"{r['letters']:>9.3f}"
         + f"{r['total']:>8.2f}{r['peak_mib']:>10.0f}"
         + (f"{sdf:>8.3f}{r['total'] / sdf:>7.1f}" if sdf else f"{'-':>8}{'-':>7}")
         + f"{r['per_mpx'] * 1000:>9.1f}"
@@ -196,6 +199,7 @@ def main(argv: list[str] | None = None) -> int:
     head = (
         f"{'case':>15}"
         + "".join(f"{k:>10}" for k in STAGES)
+        + f"{'letters':>9}"
         + f"{'total':>8}{'peak MiB':>10}{'sdf':>8}{'x sdf':>7}{'ms/fMpx':>9}"
     )
     print(head, flush=True)
@@ -204,7 +208,8 @@ def main(argv: list[str] | None = None) -> int:
         rows.append(run_case(*case))
         print(_row(rows[-1]), flush=True)
     print(
-        "seconds per stage (frames: making and writing every frame through frame(i)); "
+        "seconds per stage (frames: making and writing every frame through frame(i); "
+        "letters: finding, pairing and fitting the letters, which no stage counts); "
         "total = morph + frames; peak = the process's peak resident memory; x sdf = total "
         "over sdf_morph ('-': beyond its canvas budget); ms/fMpx = total per frame-megapixel"
     )
