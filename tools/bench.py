@@ -39,9 +39,11 @@ LARGE, LARGE_PEAK_MIB, LARGE_RATIO = (3840, 2160, 120), 2048, 1.5
 REFERENCE = (1024, 1024, 48)
 # A smaller canvas (same frames) may not cost more than a larger one; this much is noise.
 NOISE = 1.1
-# Cases up to this many canvas voxels are timed twice (the faster run counts): a first
-# run also pays the operating system for fresh memory pages.
+# Cases up to this many canvas voxels are timed RUNS times (the fastest run counts): a
+# first run also pays the operating system for fresh memory pages, and on a shared
+# machine another job may take a core for a while.
 REPEAT_VOXELS = 100_000_000
+RUNS = 3
 
 
 def title_pair(width: int, height: int):
@@ -85,12 +87,12 @@ def _case(width: int, height: int, frames: int, queue: mp.Queue) -> None:
         peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
         timings = dict(m.timings)
         del m
-        if width * height * frames <= REPEAT_VOXELS:
+        for _ in range(RUNS - 1 if width * height * frames <= REPEAT_VOXELS else 0):
             again, m = _run(source, target, frames, out)
             if again < total:
                 total, timings = again, dict(m.timings)
     try:
-        sdf = min(_timed_sdf(source, target, frames) for _ in range(2))
+        sdf = min(_timed_sdf(source, target, frames) for _ in range(RUNS))
     except ValueError:  # beyond sdf_morph's own canvas budget
         sdf = None
     queue.put(
