@@ -39,9 +39,11 @@ LARGE, LARGE_PEAK_MIB, LARGE_RATIO = (3840, 2160, 120), 2048, 1.5
 REFERENCE = (1024, 1024, 48)
 # A smaller canvas (same frames) may not cost more than a larger one; this much is noise.
 NOISE = 1.1
-# Cases up to this many canvas voxels are timed twice (the faster run counts): a first
-# run also pays the operating system for fresh memory pages.
+# Cases up to this many canvas voxels are timed RUNS times (the fastest run counts): a
+# first run also pays the operating system for fresh memory pages, and on a shared
+# machine another job may take a core for a while.
 REPEAT_VOXELS = 100_000_000
+RUNS = 3
 
 
 def title_pair(width: int, height: int):
@@ -85,12 +87,12 @@ def _case(width: int, height: int, frames: int, queue: mp.Queue) -> None:
         peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
         timings = dict(m.timings)
         del m
-        if width * height * frames <= REPEAT_VOXELS:
+        for _ in range(RUNS - 1 if width * height * frames <= REPEAT_VOXELS else 0):
             again, m = _run(source, target, frames, out)
             if again < total:
                 total, timings = again, dict(m.timings)
     try:
-        sdf = min(_timed_sdf(source, target, frames) for _ in range(2))
+        sdf = min(_timed_sdf(source, target, frames) for _ in range(RUNS))
     except ValueError:  # beyond sdf_morph's own canvas budget
         sdf = None
     queue.put(
@@ -101,6 +103,8 @@ def _case(width: int, height: int, frames: int, queue: mp.Queue) -> None:
             "peak_mib": peak,
             "per_mpx": total / (width * height * frames / 1e6),
             **{k: float(timings.get(k, float("nan"))) for k in STAGES},
+            # Finding, pairing, fitting and carrying the letters: what no stage counts.
+            "letters": total - sum(float(timings.get(k, 0.0)) for k in STAGES),
         }
     )
 
@@ -171,6 +175,7 @@ def _row(r: dict) -> str:
     return (
         name
         + "".join(f"{r[k]:>10.3f}" for k in STAGES)
+        + f"{r['letters']:>9.3f}"
         + f"{r['total']:>8.2f}{r['peak_mib']:>10.0f}"
         + (f"{sdf:>8.3f}{r['total'] / sdf:>7.1f}" if sdf else f"{'-':>8}{'-':>7}")
         + f"{r['per_mpx'] * 1000:>9.1f}"
@@ -196,6 +201,7 @@ def main(argv: list[str] | None = None) -> int:
     head = (
         f"{'case':>15}"
         + "".join(f"{k:>10}" for k in STAGES)
+        + f"{'letters':>9}"
         + f"{'total':>8}{'peak MiB':>10}{'sdf':>8}{'x sdf':>7}{'ms/fMpx':>9}"
     )
     print(head, flush=True)
@@ -204,7 +210,8 @@ def main(argv: list[str] | None = None) -> int:
         rows.append(run_case(*case))
         print(_row(rows[-1]), flush=True)
     print(
-        "seconds per stage (frames: making and writing every frame through frame(i)); "
+        "seconds per stage (frames: making and writing every frame through frame(i); "
+        "letters: finding, pairing and fitting the letters, which no stage counts); "
         "total = morph + frames; peak = the process's peak resident memory; x sdf = total "
         "over sdf_morph ('-': beyond its canvas budget); ms/fMpx = total per frame-megapixel"
     )
