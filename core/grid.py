@@ -16,12 +16,8 @@ import numpy as np
 from .boxes import box_around
 from .result import Flows
 
-# Clusters are about this many working pixels apart, and never more than the most that a
-# coarser grid (factor >= 2) leaves: round(spacing / 6) alone would keep the canvas as the
-# working grid up to 9 pixels per spacing, with 2.25 times the voxels of 6 (a 512 x 288
-# title cost more than the same title at 1024 x 576).
+# Clusters are about this many working pixels apart.
 WORK_SPACING = 6.0
-MAX_WORK_SPACING = 7.5
 
 
 @dataclass(frozen=True)
@@ -90,7 +86,7 @@ def work_grid(source: np.ndarray, target: np.ndarray, clusters: int, blur: float
     blocks are the whole canvas's blocks.
     """
     spacing = float(np.sqrt(min(source.sum(), target.sum()) / clusters))
-    factor = max(1, round(spacing / WORK_SPACING), int(np.ceil(spacing / MAX_WORK_SPACING)))
+    factor = max(1, round(spacing / WORK_SPACING))
     rows, cols = box_around([source, target], 4 * blur * spacing + 3 * factor + 2, factor)
     return WorkGrid(
         factor, (rows.stop - rows.start, cols.stop - cols.start), spacing, (rows.start, cols.start)
