@@ -158,6 +158,9 @@ def _compose(s, d, labels_s, labels_d, groups, alphas, stagger, options, progres
         opts["min_feature"] = min(
             0.25, options["min_feature"] * (total_s + total_d) / weights[rank]
         )
+        # The title's one spare piece (see pipeline.morph) is not given to every letter:
+        # five letters each torn once would be a title in five more pieces.
+        opts["spare_pieces"] = 1 if len(groups) == 1 else 0
         morphs.append(morph_group(g, gs, gd, times, share, opts, report.for_group(rank)))
     if progress is not None and progress(1.0) is False:
         raise CancelledError("the morph was cancelled")

@@ -36,10 +36,6 @@ __all__ = ["PACINGS", "morph"]
 JOIN_FRACTION = 0.4
 JOIN_FLOOR = 0.002
 JOIN_ROUNDS = 2
-# Pieces a frame may have beyond the larger end's before it is joined: one stroke may
-# come apart for a while where the flows part (a Q's tail leaving its bowl for the S's
-# spine), and joining it would only move the join from frame to frame; more is shattering.
-JOIN_SLACK = 1
 
 
 def morph(
@@ -60,6 +56,7 @@ def morph(
     pacing: str = "even",
     progress: Callable[[float], bool | None] | None = None,
     canvas_length: float | None = None,
+    spare_pieces: int = 1,
 ) -> MorphResult:
     r"""Morph silhouette `source` into `target` by Earth Mover's Morphing.
 
@@ -115,6 +112,10 @@ def morph(
         silhouette by about equal steps from frame to frame (a neck breaking or a hole
         opening no longer jumps); "linear" moves them at constant speed, alpha being the
         transport time, as in the paper. Either way a frame's area follows its alpha.
+    spare_pieces: pieces a frame may have beyond the larger end's before its torn pieces
+        are joined back. One stroke may come apart for a while where the flows part (a
+        Q's tail leaving its bowl for the S's spine): joining it there only moves the
+        join from frame to frame. A letter of a title gets none (the title has one).
     canvas_length: the long side of the canvas the masks were cut from (default: theirs),
         which the NOR lengths and the pop-up reach are fractions of.
     progress: called now and then with the fraction of the work done (0 to 1); if it
@@ -209,7 +210,7 @@ def morph(
     # again, the others held, so each torn frame's area is taken from the rest of its
     # outline, evenly.
     least = speck_size(s, d, JOIN_FRACTION * opt["min_feature"] or JOIN_FLOOR) / grid.factor**2
-    allowed = JOIN_SLACK + max(significant(cov_s >= 0.5, least), significant(cov_d >= 0.5, least))
+    allowed = spare_pieces + max(significant(cov_s >= 0.5, least), significant(cov_d >= 0.5, least))
     for _ in range(JOIN_ROUNDS):
         joined = join_pieces(labels, vol, thresholds, fixed, allowed, least)
         torn = (joined != labels).any(axis=(1, 2))

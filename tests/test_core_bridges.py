@@ -2,8 +2,7 @@
 
 import numpy as np
 
-import core
-from core import bridges
+from core import bridges, pipeline
 from core.topology import holes, pieces
 from tools import metrics as q
 from tools.samples import pairs
@@ -64,14 +63,18 @@ def test_pieces_the_blend_does_not_join_stay_apart():
 
 def test_a_symbol_morphed_into_another_never_shatters():
     # ÷ (3 pieces) -> @ (1): the strokes the flows spread over the @'s arcs used to fly
-    # apart mid-way (up to 8 pieces); each frame now has at most the larger end's count.
+    # apart mid-way (up to 8 pieces); now a frame has at most one piece beyond the larger
+    # end's count, and none beyond when no spare piece is given.
     pair = pairs()["divide-at"]
     s, d = pair.masks(128)
-    m = core.morph(s, d, 12)
-    assert q.shatter(m.frames, s, d) <= 0
     least = 0.002 * 0.5 * (s.sum() + d.sum())
     ends = max(int((q.piece_sizes(x) >= least).sum()) for x in (s, d))
-    counts = [int((q.piece_sizes(f >= 0.5) >= least).sum()) for f in m.frames]
-    assert max(counts) <= ends
-    # The area is still the linear one: the bridges' area is taken from the outline.
-    assert q.area_error(m.binary, m.alphas, s, d) < 0.05
+    for spare in (1, 0):
+        m = pipeline.morph(s, d, 12, spare_pieces=spare)
+        counts = [int((q.piece_sizes(f >= 0.5) >= least).sum()) for f in m.frames]
+        assert max(counts) <= ends + spare
+        # The area is still the linear one: the bridges' area is taken from the outline.
+        assert q.area_error(m.binary, m.alphas, s, d) < 0.05
+    # The pieces were torn: without the joins, the same morph has more.
+    torn = pipeline.morph(s, d, 12, spare_pieces=100)
+    assert max(int((q.piece_sizes(f >= 0.5) >= least).sum()) for f in torn.frames) > ends + 1

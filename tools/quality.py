@@ -27,39 +27,37 @@ from .samples import pairs
 # halves: two pieces of half the area have at least sqrt(2) times the disk's perimeter,
 # which the bound allows only from alpha 0.55 (see `isoperimetric_floor` and the README):
 # geometric, accepted; its wobble likewise (two closed outlines turn by at least 4 pi,
-# which the bound allows only from alpha 0.54; tests/test_quality_bounds.py checks both).
-# The per-letter misses (issue 11, still open) are residual morphs between unrelated
-# letters: strokes torn into pieces mid-way (shatter), thin strokes thinned by the blend's
-# blur (thin), letters carried across others on straight lines, which stack and open or
-# close counters (blender-morph), and at 1024 px outlines that still ripple a little
-# (disks with holes) and letters kept in place that step a little more than sdf_morph.
+# which the bound allows only from alpha 0.54). A dot grown into a B is 4 % of a B at
+# the first step, and no shape of that area has as little edge as the bound asks:
+# geometric too (tests/test_quality_bounds.py checks all three). The per-letter misses
+# (issue 11, still open) are residual morphs between unrelated letters: thin strokes
+# still thinned (EMM -> OK, BLENDER -> MORPH at 1024), ragged outlines where much mass
+# converges (8 -> i, ÷ -> @), counters opening and closing as unrelated letters morph
+# (BLENDER -> MORPH, Summer -> Fall, ÷ -> @), a join that moves from one side of a
+# torn stroke to the other in one frame (2 -> 3 in v1.2 -> v1.3 at 1024: a larger step),
+# the deer's antler lost mid-way at 1024 and back (a pop-up), and at 1024 px outlines
+# that still ripple a little on the holed disks.
 KNOWN_MISSES = {
-    ("disk-split", "perimeter_ratio"): 1.67,
-    ("disk-split", "wobble"): 2.93,
-    ("8-i", "wobble"): 2.04,
-    ("percent-and", "shatter"): 4,
-    ("EMM-OK", "shatter"): 5,
-    ("EMM-OK", "thin"): 0.2,
-    ("blender-morph", "area_error"): 0.15,
-    ("blender-morph", "hole_changes"): 18,
-    ("blender-morph", "thin"): 0.28,
-    ("earth-moon", "shatter"): 6,
-    ("summer-fall", "area_error"): 0.08,
-    ("summer-fall", "shatter"): 11,
-    ("deer-mirror", "shatter"): 5,
-    ("deer-mirror", "thin"): 0.36,
-    ("divide-at", "wobble"): 4.06,
-    ("divide-at", "shatter"): 5,
-    ("dot-B", "perimeter_ratio"): 1.52,
-    ("disk-2holes", "wobble"): 1.53,
-    ("disk-3holes", "wobble"): 1.64,
-    ("disk-4holes", "wobble"): 1.57,
-    ("v1.2-v1.3", "stability"): 0.03,
-    ("2025-2026", "stability"): 0.02,
-    ("summer-fall", "hole_changes"): 5,
-    ("deer-mirror", "stability"): 0.14,
-    ("divide-at", "pinholes"): 2,
-    ("divide-at", "hole_changes"): 10,
+    ("disk-split", "perimeter_ratio"): 1.6,
+    ("disk-split", "wobble"): 2.6,
+    ("dot-B", "perimeter_ratio"): 1.42,
+    ("8-i", "wobble"): 1.95,
+    ("EMM-OK", "thin"): 0.27,
+    ("blender-morph", "hole_changes"): 8,
+    ("blender-morph", "thin"): 0.4,
+    ("summer-fall", "area_error"): 0.07,
+    ("summer-fall", "hole_changes"): 7,
+    ("deer-mirror", "popups"): 1,
+    ("deer-mirror", "stability"): 0.12,
+    ("divide-at", "wobble"): 4.45,
+    ("divide-at", "perimeter_ratio"): 1.2,
+    ("divide-at", "hole_changes"): 8,
+    ("disk-2holes", "wobble"): 1.5,
+    ("disk-3holes", "wobble"): 1.45,
+    ("disk-4holes", "wobble"): 1.6,
+    ("a-a", "stability"): 0.056,
+    ("v1.2-v1.3", "stability"): 0.045,
+    ("2025-2026", "stability"): 0.018,
 }
 # Bounds that are floors: a miss is held to a figure it must stay above.
 LOWER = {"thin", "rigid_iou"}
