@@ -326,6 +326,39 @@ def _carried(group, times, sim, crop_s, org, soft_s, soft_d, margin, progress) -
     return GroupMorph(group, times, sim, frame_of=frame, blend_of=frame, flows=one)
 
 
+def grown(group: Group, times: np.ndarray, part: np.ndarray, appear: bool) -> GroupMorph:
+    """A part with no counterpart: it grows from nothing at its centre (or shrinks away).
+
+    Its area is linear in the group's transport value, as a morph's is: scale sqrt(t).
+    """
+    margin = 2
+    box = _box(part, margin)
+    crop = _cut(part, box)
+    org = (int(box[0]), int(box[1]))
+    soft = crop.astype(np.float32)
+    sigma = CARRY_SMOOTHING
+    smooth = ndimage.gaussian_filter(soft, sigma)
+    ys, xs = np.nonzero(crop)
+    centre = (float(ys.mean()) + org[0], float(xs.mean()) + org[1])
+    nothing = np.zeros((1, 1), np.float32), (0, 0)
+
+    def frame(i: int) -> tuple[np.ndarray, tuple[int, int]]:
+        share = float(times[i]) if appear else 1.0 - float(times[i])
+        if share >= 1.0:
+            return soft, org
+        if share <= 0.0:
+            return nothing
+        step = Similarity(centre, centre, float(np.sqrt(share)))
+        out_box = _moved_box(crop, step, margin, org)
+        shape = (out_box[2] - out_box[0], out_box[3] - out_box[1])
+        level = warp(smooth, step, shape, out_box[:2], org) - 0.5
+        # Sharpened back to about a pixel's edge, as a carried letter is.
+        width = max(sigma * step.scale, 1.0 / np.sqrt(2 * np.pi))
+        return np.clip(0.5 + level * width * np.sqrt(2 * np.pi), 0.0, 1.0), out_box[:2]
+
+    return GroupMorph(group, times, Similarity(centre, centre), frame_of=frame, blend_of=frame)
+
+
 def _to_canvas(flows: Flows, origin, sim: Similarity, to_target: bool) -> Flows:
     """A residual morph's flows with source means at the source and target means at the
     target, in canvas pixels (the residual ran in a box of the target's or source's frame)."""
@@ -341,8 +374,10 @@ def _to_canvas(flows: Flows, origin, sim: Similarity, to_target: bool) -> Flows:
 
 def joined_flows(morphs: list[GroupMorph], weights: list[float]) -> Flows:
     """Every group's flows as one block-diagonal transport: mass never crosses groups."""
-    share = np.asarray(weights) / sum(weights)
-    parts = [(gm.flows, w) for gm, w in zip(morphs, share, strict=True)]
+    # Parts that grow from nothing or shrink away move no mass.
+    kept = [(gm.flows, w) for gm, w in zip(morphs, weights, strict=True) if gm.flows is not None]
+    total = sum(w for _, w in kept)
+    parts = [(f, w / total) for f, w in kept]
     ns = sum(f.matrix.shape[0] for f, _ in parts)
     nt = sum(f.matrix.shape[1] for f, _ in parts)
     matrix, cost = np.zeros((ns, nt)), np.zeros((ns, nt))

@@ -16,7 +16,7 @@ from collections.abc import Callable, Sequence
 import numpy as np
 
 from . import pipeline
-from .groups import Composite, fit_group, in_place, joined_flows, morph_group, summed
+from .groups import Composite, fit_group, grown, in_place, joined_flows, morph_group, summed
 from .inputs import as_alphas, as_mask, check_pair, check_real
 from .pairing import pair
 from .parts import check_parts
@@ -67,16 +67,18 @@ def morph(
     pairing : "auto" pairs parts of one shape (up to move and scale) in reading order,
         carried as themselves unless that takes them through parts that morph (then
         they morph with their neighbours), and the rest by a monotone alignment of the
-        reading orders (one to one, one to two, two to one, ...); "whole" morphs the
-        shapes as one; or a list of (source ids, target ids) groups using every part
-        once. Flows never cross groups.
+        reading orders (one to one, one to two, two to one, ...); when every part of
+        one side is carried, the other side's extra parts grow from nothing (or shrink
+        away) where they stand. "whole" morphs the shapes as one; or a list of
+        (source ids, target ids) groups using every part once. Flows never cross groups.
     stagger : in [0, 1); groups start one after another in reading order, each taking
         1 - stagger of the transition (0: all together). The ends stay exact.
     Every other parameter is `core.pipeline.morph`'s, applied to each group.
 
     Returns
     -------
-    MorphResult, with `groups` [(source ids, target ids), ...] in reading order; `flows`
+    MorphResult, with `groups` [(source ids, target ids), ...] in reading order (one side
+    empty for a part that grows from nothing or shrinks away); `flows`
     hold every group's flows as one block-diagonal transport, source means at the source
     and target means at the target (a carried group is one flow between its centres).
 
@@ -161,6 +163,9 @@ def _compose(s, d, labels_s, labels_d, groups, alphas, stagger, options, progres
         # The title's one spare piece (see pipeline.morph) is not given to every letter:
         # five letters each torn once would be a title in five more pieces.
         opts["spare_pieces"] = 1 if len(groups) == 1 else 0
+        if not g.source or not g.target:
+            morphs.append(grown(g, times, gd if g.target else gs, appear=bool(g.target)))
+            continue
         morphs.append(morph_group(g, gs, gd, times, share, opts, report.for_group(rank)))
     if progress is not None and progress(1.0) is False:
         raise CancelledError("the morph was cancelled")

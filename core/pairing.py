@@ -178,8 +178,7 @@ def pair(
         Group(tuple(ids_s[i] for i in g.source), tuple(ids_d[j] for j in g.target), g.same)
         for g in groups
     ]
-    rank_s = {k: r for r, k in enumerate(ids_s)}
-    return sorted(groups, key=lambda g: min(rank_s[k] for k in g.source))
+    return sorted(groups, key=_reading_key(groups, ids_s, ids_d))
 
 
 def _groups(same: list[tuple[int, int]], n: int, m: int, cost) -> list[Group]:
@@ -190,38 +189,47 @@ def _groups(same: list[tuple[int, int]], n: int, m: int, cost) -> list[Group]:
     if rest_s and rest_d:
         aligned = _align(rest_s, rest_d, cost) or [(tuple(rest_s), tuple(rest_d))]
         return groups + [Group(a, b) for a, b in aligned]
-    # Parts with no counterpart join the group of their nearest neighbour in reading
-    # order on their own side, which then morphs instead of moving.
-    for i in rest_s:
-        groups = _join(groups, "source", i, list(range(n)))
-    for j in rest_d:
-        groups = _join(groups, "target", j, list(range(m)))
+    # Every part of one side is a letter of the other, moved: the rest of the other side
+    # has nothing to morph from. Each such part grows from nothing where it stands (or
+    # shrinks away), so the kept letters beside it stay as they are ("Design" ->
+    # "Designer": the n is kept, the e and r grow).
+    groups += [Group((i,), ()) for i in rest_s] + [Group((), (j,)) for j in rest_d]
     return groups
 
 
+def _reading_key(groups: list[Group], ids_s: list[int], ids_d: list[int]):
+    """Sort key of groups in the reading order of their sources; a part that grows from
+    nothing comes right after the group whose target precedes it."""
+    rank_s = {k: r for r, k in enumerate(ids_s)}
+    rank_d = {k: r for r, k in enumerate(ids_d)}
+
+    def key(g: Group) -> float:
+        if g.source:
+            return float(min(rank_s[k] for k in g.source))
+        j = min(rank_d[k] for k in g.target)
+        before = [min(rank_s[k] for k in h.source) for h in groups if h.source and h.target
+                  and min(rank_d[k] for k in h.target) < j]  # fmt: skip
+        return max(before, default=-1) + 0.5 + j * 1e-3
+
+    return key
+
+
+def _side(k: int, ids: tuple[int, ...]) -> int:
+    """-1, 0 or 1: part k lies before a group's parts, among them, or after them."""
+    return -1 if k < min(ids) else (1 if k > max(ids) else 0)
+
+
 def _crosses(pair: tuple[int, int], group: Group) -> bool:
-    """Whether a carried pair (reading-order indices) passes a group on its way."""
+    """Whether a carried pair (reading-order indices) passes a group that morphs.
+
+    It does if it lies on another side of the group in the target than in the source:
+    past it, or into its span (the mass of "g" -> "s t p" passes a carried "o" that
+    lands between the t and the p).
+    """
+    if not group.source or not group.target:
+        return False  # a part growing or shrinking where it stands does not move
     i, j = pair
-    before_s, after_s = i < min(group.source), i > max(group.source)
-    before_d, after_d = j < min(group.target), j > max(group.target)
-    return (before_s and after_d) or (after_s and before_d)
-
-
-def _join(groups: list[Group], side: str, index: int, order: list[int]) -> list[Group]:
-    """Put a lone part (its place in reading order) into the group nearest to it there."""
-    rank = {k: r for r, k in enumerate(order)}
-
-    def gap(g: Group) -> int:
-        ids = g.source if side == "source" else g.target
-        return min(abs(rank[k] - index) for k in ids)
-
-    near = min(groups, key=gap)
-    part = order[index]
-    if side == "source":
-        grown = Group(tuple(sorted((*near.source, part))), near.target)
-    else:
-        grown = Group(near.source, tuple(sorted((*near.target, part))))
-    return [grown if g is near else g for g in groups]
+    return _side(i, group.source) != _side(j, group.target)
 
 
 def check_groups(groups: Sequence, ids_s: list[int], ids_d: list[int]) -> list[Group]:

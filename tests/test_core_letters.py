@@ -84,6 +84,38 @@ def test_a_shared_letter_is_not_carried_through_letters_that_morph():
     assert q.area_error(m.binary, m.alphas, s, d) < 0.05
 
 
+def test_letters_with_no_counterpart_grow_beside_the_kept_ones():
+    # Design -> Designer: every letter of Design is kept; the e and r have nothing to
+    # morph from, so they grow from nothing where they stand and the kept n stays an n
+    # (it used to be paired with "ner" and torn apart).
+    size = (108, 192)
+    ps = text_parts("Design", size, "serif", fit=["Designer"], align="left")
+    pd = text_parts("Designer", size, "serif", fit=["Design"], align="left")
+    s, d = ps > 0, pd > 0
+    m = core.morph(s, d, 9, source_parts=ps, target_parts=pd)
+    assert m.groups[:6] == [((k,), (k,)) for k in range(1, 7)]
+    assert sorted(m.groups[6:]) == [((), (7,)), ((), (8,))]
+    kept = ps > 0
+    new = (pd == 7) | (pd == 8)
+    for i, a in enumerate(m.alphas):
+        frame = m.binary[i]
+        assert q.iou(frame & ~ndimage.binary_dilation(new, iterations=2), kept) > 0.97
+        grown = (frame & ndimage.binary_dilation(new, iterations=2)).sum()
+        assert grown == pytest.approx(a * new.sum(), abs=0.06 * new.sum() + 4)
+    assert m.flows.matrix.sum() == pytest.approx(1.0)
+
+
+def test_a_shared_letter_landing_inside_a_morphing_group_is_not_carried():
+    # go -> stop: carrying the o would put it between the t and the p that the g's group
+    # morphs into, and the g's mass would pass through it.
+    size = (108, 192)
+    ps = text_parts("go", size, "serif-bold", fit=["stop"])
+    pd = text_parts("stop", size, "serif-bold", fit=["go"])
+    groups = core.pairing.pair(ps, pd)
+    assert not any(g.same for g in groups)
+    assert [g.source for g in groups] == sorted(g.source for g in groups)
+
+
 def test_flows_never_leave_their_group():
     pair = pairs()["earth-moon"]
     s, d = pair.masks(SIZE)
