@@ -413,3 +413,15 @@ def test_evaluate_on_a_cropped_canvas_agrees_with_the_full_frames():
     assert m["popups"] == q.popups(r.binary)
     assert m["perimeter_ratio"] == pytest.approx(q.perimeter_ratio(r.binary, r.alphas, s, d))
     assert m["stability"] == pytest.approx(q.stability(r.binary))
+
+
+def test_letters_kept_in_place_are_found_past_a_space():
+    # Labels count only the characters that draw: in "v 1.2" -> "v 1.3" the kept letters
+    # are labels 1, 2 and 3 (v, 1, .), not the text's indices 0, 2 and 3.
+    pytest.importorskip("PIL")
+    pair = samples._word_pair("spaced", "v 1.2", "v 1.3", "sans", align="left", kept="same")
+    size = (64, 160)
+    la, lb = pair.labels(size)
+    want = np.isin(la, [1, 2, 3]) & np.isin(lb, [1, 2, 3])
+    assert want.any()
+    assert np.array_equal(pair.ideal(size, 0.5), want)

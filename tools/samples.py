@@ -375,8 +375,11 @@ def _word_pair(name: str, a: str, b: str, font: str, align: str = "centre", kept
         # The letters both texts have at one place stay: their pixels are the ideal.
         def ideal(size: Size, alpha: float) -> np.ndarray:
             la, lb = labels(size)
-            keep = [i + 1 for i in range(min(len(a), len(b))) if a[i] == b[i]]
-            return np.isin(la, keep) & np.isin(lb, keep)
+            # Labels count the characters that draw (not spaces), in each text.
+            at = [i for i in range(min(len(a), len(b))) if a[i] == b[i] and not a[i].isspace()]
+            keep_a = [sum(not c.isspace() for c in a[:i]) + 1 for i in at]
+            keep_b = [sum(not c.isspace() for c in b[:i]) + 1 for i in at]
+            return np.isin(la, keep_a) & np.isin(lb, keep_b)
     elif kept == "moved":
         # Every letter travels on a straight line to its twin: its own pixels, moved by
         # alpha times the move of its centre (resampled as a signed distance, so a
