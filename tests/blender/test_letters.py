@@ -57,6 +57,20 @@ out["stagger"] = {"stored": bpy.data.objects["LEMON_stagger"].emm.stagger,
                   "left_moved": int((early[:, left] ^ start[:, left]).sum()),
                   "middle_moved": int((early[:, middle] ^ start[:, middle]).sum()),
                   "middle_moved_together": int((together[1][:, middle] ^ start[:, middle]).sum())}
+
+# Design -> Designer (both left-aligned at one place): every letter of Design is kept, so
+# e and r grow from nothing beside it, and the kept letters stay as they are.
+text("Title3", "Design"), text("Title4", "Designer")
+pg.stagger, pg.name = 0.0, "Design_auto"
+bpy.ops.emm.bake(source="Title3", target="Title4")
+files = sorted((tmp / "emm" / "Design_auto").iterdir())
+frames = [alpha(p) for p in files]
+first, last = frames[0], frames[-1]
+near = ndimage.binary_dilation(first, iterations=2)
+new = last & ~near
+kept_iou = [float((f & near & first).sum() / max(1, ((f & near) | first).sum())) for f in frames]
+out["design"] = {"kept_iou": kept_iou,
+                 "grown": [int((f & ~near).sum()) for f in frames], "new": int(new.sum())}
 emit(out)
 """
 
@@ -89,3 +103,14 @@ def test_stagger_starts_the_first_letter_before_the_third(letters):
     assert s["stored"] == pytest.approx(0.6)
     assert s["left_moved"] > 0 and s["middle_moved"] == 0
     assert s["middle_moved_together"] > 0
+
+
+def test_extra_letters_grow_beside_the_kept_ones(letters):
+    # Design -> Designer: the six kept letters stay put all the way (they used to be
+    # torn when the n was paired with "ner"), and e and r grow from nothing, steadily.
+    d = letters["design"]
+    assert min(d["kept_iou"]) > 0.95
+    grown = d["grown"]
+    assert grown[0] == 0 and grown[-1] == pytest.approx(d["new"], rel=0.05)
+    assert all(b >= a for a, b in zip(grown, grown[1:], strict=False))  # only growing
+    assert 0 < grown[len(grown) // 2] < d["new"]
