@@ -160,9 +160,6 @@ def _compose(s, d, labels_s, labels_d, groups, alphas, stagger, options, progres
         opts["min_feature"] = min(
             0.25, options["min_feature"] * (total_s + total_d) / weights[rank]
         )
-        # The title's one spare piece (see pipeline.morph) is not given to every letter:
-        # five letters each torn once would be a title in five more pieces.
-        opts["spare_pieces"] = 1 if len(groups) == 1 else 0
         if not g.source or not g.target:
             morphs.append(grown(g, times, gd if g.target else gs, appear=bool(g.target)))
             continue

@@ -56,7 +56,7 @@ def morph(
     pacing: str = "even",
     progress: Callable[[float], bool | None] | None = None,
     canvas_length: float | None = None,
-    spare_pieces: int = 1,
+    spare_pieces: int = 0,
 ) -> MorphResult:
     r"""Morph silhouette `source` into `target` by Earth Mover's Morphing.
 
@@ -113,9 +113,10 @@ def morph(
         opening no longer jumps); "linear" moves them at constant speed, alpha being the
         transport time, as in the paper. Either way a frame's area follows its alpha.
     spare_pieces: pieces a frame may have beyond the larger end's before its torn pieces
-        are joined back. One stroke may come apart for a while where the flows part (a
-        Q's tail leaving its bowl for the S's spine): joining it there only moves the
-        join from frame to frame. A letter of a title gets none (the title has one).
+        are joined back. 0 (default): a leg or a stroke never comes off. With 1, one
+        stroke may come apart for a while where the flows part (a Q's tail leaving its
+        bowl for the S's spine), where a join can only move from frame to frame (a
+        larger step when it does).
     canvas_length: the long side of the canvas the masks were cut from (default: theirs),
         which the NOR lengths and the pop-up reach are fractions of.
     progress: called now and then with the fraction of the work done (0 to 1); if it
