@@ -22,6 +22,22 @@ def pieces(mask):
     sizes = np.bincount(ndimage.label(mask, np.ones((3, 3)))[0].ravel())[1:]
     return int((sizes >= 0.002 * mask.sum()).sum())
 
+def letters_kept(mask, letters):
+    # Pieces of a frame that are one of the source's letters, moved (IoU > 0.9 once
+    # laid on it by their centres).
+    lab, n = ndimage.label(mask, np.ones((3, 3)))
+    kept = 0
+    for k in range(1, n + 1):
+        piece = lab == k
+        c = np.array(ndimage.center_of_mass(piece))
+        for letter in letters:
+            move = np.round(np.array(ndimage.center_of_mass(letter)) - c).astype(int)
+            moved = np.roll(piece, tuple(move), axis=(0, 1))
+            if (moved & letter).sum() > 0.9 * (moved | letter).sum():
+                kept += 1
+                break
+    return kept
+
 new_file()
 a, b = text("Title1", "LEMON"), text("Title2", "MELON")
 bpy.ops.wm.save_as_mainfile(filepath=str(tmp / "letters.blend"))
@@ -38,7 +54,10 @@ for pairing in ("auto", "whole"):
     folder = tmp / "emm" / name
     files = sorted(folder.iterdir())
     runs[pairing] = [alpha(p) for p in files]
+    lab, n = ndimage.label(runs[pairing][0], np.ones((3, 3)))
+    source_letters = [lab == k for k in range(1, n + 1)]
     out[pairing] = {"pieces": [pieces(m) for m in runs[pairing]],
+                    "kept": [letters_kept(m, source_letters) for m in runs[pairing]],
                     "stored": bpy.data.objects[name].emm.pairing}
 out["differ"] = int(sum((x ^ y).sum() for x, y in zip(runs["auto"], runs["whole"])))
 
@@ -87,12 +106,14 @@ def test_letters_is_the_default_and_text_gives_one_part_per_character(letters):
 
 def test_letters_keep_the_word_in_pieces_and_whole_melts_it(letters):
     # LEMON -> MELON: every letter is carried to its twin, so no frame has more pieces
-    # than the five letters; the whole-word morph breaks the word into more.
+    # than the five letters, and on the way the pieces are the letters themselves; the
+    # whole-word morph moves mass from letter to letter, and its pieces are not.
     auto, whole = letters["auto"], letters["whole"]
     assert auto["stored"] == "auto" and whole["stored"] == "whole"
     assert auto["pieces"][0] == auto["pieces"][-1] == 5
     assert max(auto["pieces"]) <= 5
-    assert max(whole["pieces"]) > 5
+    inner = slice(1, -1)
+    assert sum(auto["kept"][inner]) > sum(whole["kept"][inner]) + 5
     assert letters["differ"] > 0
 
 
