@@ -11,11 +11,20 @@ takes k - 1 bridges, so no hole is made.
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import numpy as np
 from scipy import ndimage
 
-from .topology import EIGHT, pieces
+from .topology import EIGHT, pieces, speck_size
 
+# Pieces of at least this fraction of min_feature's speck size count when torn pieces are
+# joined (0.4 x the default 0.5 % is the 0.2 % the shatter metric counts), or of the mean
+# end area when min_feature is 0.
+JOIN_FRACTION = 0.4
+JOIN_FLOOR = 0.002
+# Joins and cuts again at most this often (a second cut may tear a frame elsewhere).
+JOIN_ROUNDS = 2
 # The levels, as fractions of a frame's threshold, at which torn pieces are looked for
 # joins, highest first: a join is taken at the highest level that has one.
 LEVELS = np.linspace(0.95, 0.25, 15)
@@ -27,6 +36,38 @@ def significant(mask: np.ndarray, least: float) -> int:
     """Number of 8-connected pieces of at least `least` pixels."""
     lab, n = pieces(mask)
     return int((np.bincount(lab.ravel(), minlength=n + 1)[1:] >= least).sum())
+
+
+def torn_piece_size(source: np.ndarray, target: np.ndarray, min_feature: float) -> float:
+    """Pixels a piece needs to count as torn off (see JOIN_FRACTION)."""
+    return speck_size(source, target, JOIN_FRACTION * min_feature or JOIN_FLOOR)
+
+
+def join_torn(
+    labels: np.ndarray,
+    thresholds: np.ndarray,
+    blend: np.ndarray,
+    fixed: np.ndarray,
+    allowed: int,
+    least: float,
+    labelling: Callable[[np.ndarray, np.ndarray, np.ndarray], tuple[np.ndarray, np.ndarray]],
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The labelling, thresholds and blend with every torn frame joined and cut again.
+
+    labelling(blend, keep, kept) -> (labels, thresholds) is the area-keeping cut that
+    holds the frames `keep` at `kept`. The bridges are made inside for sure (blend 1)
+    and only the torn frames are cut again, so each one's area is taken from the rest
+    of its outline, evenly, and the frames around it stay as they were.
+    """
+    for _ in range(JOIN_ROUNDS):
+        joined = join_pieces(labels, blend, thresholds, fixed, allowed, least)
+        torn = (joined != labels).any(axis=(1, 2))
+        if not torn.any():
+            break
+        blend = np.where(joined & ~labels, np.maximum(blend, np.float32(1.0)), blend)
+        labels, again = labelling(blend, ~torn, labels[~torn])
+        thresholds = np.where(torn, again, thresholds)
+    return labels, thresholds, blend
 
 
 def join_pieces(

@@ -7,7 +7,7 @@ from collections.abc import Callable, Sequence
 
 import numpy as np
 
-from .bridges import join_pieces, significant
+from .bridges import join_torn, significant, torn_piece_size
 from .denoise import area_keeping_cut
 from .despeckle import clean
 from .fcm import histograms
@@ -29,13 +29,6 @@ from .topology import popup_radius, speck_size
 from .transport import blend_volume, both_ways
 
 __all__ = ["PACINGS", "morph"]
-
-# Pieces of at least this fraction of min_feature's speck size count when torn pieces are
-# joined (0.4 x the default 0.5 % is the 0.2 % the shatter metric counts), or of the mean
-# end area when min_feature is 0.
-JOIN_FRACTION = 0.4
-JOIN_FLOOR = 0.002
-JOIN_ROUNDS = 2
 
 
 def morph(
@@ -206,20 +199,10 @@ def morph(
         return (clean(labels, keep, speck, reach) if speck > 0 else labels), thresholds
 
     labels, thresholds = labelling(vol, fixed, ends)
-    # Strokes torn into pieces mid-way are joined back along the blend's ridges (see
-    # core.bridges). The bridges are then inside for sure and the torn frames are cut
-    # again, the others held, so each torn frame's area is taken from the rest of its
-    # outline, evenly.
-    least = speck_size(s, d, JOIN_FRACTION * opt["min_feature"] or JOIN_FLOOR) / grid.factor**2
+    # Strokes torn into pieces mid-way are joined back along the blend's ridges.
+    least = torn_piece_size(s, d, opt["min_feature"]) / grid.factor**2
     allowed = spare_pieces + max(significant(cov_s >= 0.5, least), significant(cov_d >= 0.5, least))
-    for _ in range(JOIN_ROUNDS):
-        joined = join_pieces(labels, vol, thresholds, fixed, allowed, least)
-        torn = (joined != labels).any(axis=(1, 2))
-        if not torn.any():
-            break
-        vol = np.where(joined & ~labels, np.maximum(vol, np.float32(1.0)), vol)
-        labels, again = labelling(vol, ~torn, labels[~torn])
-        thresholds = np.where(torn, again, thresholds)
+    labels, thresholds, vol = join_torn(labels, thresholds, vol, fixed, allowed, least, labelling)
     field = edge_field(vol, labels, thresholds, grid.factor)
     clock.lap("denoise")
     report(1.0)
