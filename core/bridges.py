@@ -16,7 +16,7 @@ from collections.abc import Callable
 import numpy as np
 from scipy import ndimage
 
-from .topology import EIGHT, pieces, speck_size
+from .topology import EIGHT, piece_sizes, pieces, speck_size
 
 # Pieces of at least this fraction of min_feature's speck size count when torn pieces are
 # joined (0.4 x the default 0.5 % is the 0.2 % the shatter metric counts), or of the mean
@@ -34,8 +34,7 @@ NECK = 0.2
 
 def significant(mask: np.ndarray, least: float) -> int:
     """Number of 8-connected pieces of at least `least` pixels."""
-    lab, n = pieces(mask)
-    return int((np.bincount(lab.ravel(), minlength=n + 1)[1:] >= least).sum())
+    return int((piece_sizes(mask) >= least).sum())
 
 
 def torn_piece_size(source: np.ndarray, target: np.ndarray, min_feature: float) -> float:

@@ -291,6 +291,14 @@ def morph_group(
 CARRY_SMOOTHING = 0.7
 
 
+def _sharpened(level: np.ndarray, width: float) -> np.ndarray:
+    """A smoothed edge (`level`: the field minus 1/2) made about a pixel wide again.
+
+    A Gaussian edge of width w rises with slope 1 / (w sqrt(2 pi)) at its middle.
+    """
+    return np.clip(0.5 + level * width * np.sqrt(2 * np.pi), 0.0, 1.0)
+
+
 def _carried(group, times, sim, crop_s, org, soft_s, soft_d, margin, progress) -> GroupMorph:
     """A group that is one shape moved: carried by the similarity, its ends cross-faded.
 
@@ -315,9 +323,8 @@ def _carried(group, times, sim, crop_s, org, soft_s, soft_d, margin, progress) -
         a = warp(smooth_s, step, shape, out_box[:2], org)
         b = warp(smooth_d, to_d, shape, out_box[:2], org)
         level = (1 - t) * a + t * b - 0.5
-        # A Gaussian edge of width w rises with slope 1 / (w sqrt(2 pi)) at its middle.
         width = sigma * ((1 - t) * step.scale + t * to_d.scale)
-        return np.clip(0.5 + level * width * np.sqrt(2 * np.pi), 0.0, 1.0), out_box[:2]
+        return _sharpened(level, width), out_box[:2]
 
     if progress is not None:
         progress(1.0)
@@ -352,9 +359,9 @@ def grown(group: Group, times: np.ndarray, part: np.ndarray, appear: bool) -> Gr
         out_box = _moved_box(crop, step, margin, org)
         shape = (out_box[2] - out_box[0], out_box[3] - out_box[1])
         level = warp(smooth, step, shape, out_box[:2], org) - 0.5
-        # Sharpened back to about a pixel's edge, as a carried letter is.
+        # Never softened: a tiny letter's edge is already under a pixel wide.
         width = max(sigma * step.scale, 1.0 / np.sqrt(2 * np.pi))
-        return np.clip(0.5 + level * width * np.sqrt(2 * np.pi), 0.0, 1.0), out_box[:2]
+        return _sharpened(level, width), out_box[:2]
 
     return GroupMorph(group, times, Similarity(centre, centre), frame_of=frame, blend_of=frame)
 

@@ -263,8 +263,6 @@ def _smoothed_blend(frame: np.ndarray, sigma: float) -> np.ndarray:
     """The blend smoothed by sigma, with the parts thinner than the blur kept."""
     # Three sigmas hold all but 0.3 % of the kernel, at 3/4 of the cost of four.
     wide = ndimage.gaussian_filter(frame, sigma, mode="constant", truncate=3.0)
-    if THIN_GAIN <= 0:
-        return wide
     narrow = ndimage.gaussian_filter(frame, THIN_SIGMA * sigma, mode="constant", truncate=3.0)
     return np.maximum(wide, THIN_GAIN * np.minimum(narrow, 1.0))
 
