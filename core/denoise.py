@@ -12,6 +12,13 @@ TEMPORAL_WEIGHT = 0.3
 # this fraction of the linear interpolation.
 AREA_TOLERANCE = 0.01
 AREA_PASSES = 3
+# The in-frame Potts term also links diagonal neighbours, weighted as Boykov and
+# Kolmogorov's Cauchy-Crofton rule gives (w ~ angle share / edge length): with 4
+# neighbours alone a 45-degree edge costs 41 % more than an axis one, which squares off
+# small holes and flattens round outlines. The weights are scaled so that an axis-aligned
+# edge costs what it did.
+AXIS_SHARE = 1.0 / (1.0 + np.sqrt(2.0))
+DIAGONAL_SHARE = AXIS_SHARE / np.sqrt(2.0)
 
 
 def thresholds_for_area(blend: np.ndarray, areas: np.ndarray) -> np.ndarray:
@@ -69,11 +76,13 @@ def graph_cut(
 
     .. math::
         E(L) = \sum_v D_v(L_v)
-             + w_{xy} \sum_{(u,v) \in N_{xy}} [L_u \ne L_v]
+             + w_{xy} \sum_{(u,v) \in N_{xy}} c_{uv} [L_u \ne L_v]
              + w_t \sum_{(u,v) \in N_t} [L_u \ne L_v]
 
-    over the voxels v = (t, y, x), where :math:`N_{xy}` are the 4-neighbours within a frame
-    and :math:`N_t` the same pixel in consecutive frames (a 6-neighbourhood), with the
+    over the voxels v = (t, y, x), where :math:`N_{xy}` are the 8-neighbours within a frame
+    (:math:`c_{uv}` = AXIS_SHARE or DIAGONAL_SHARE, so that an edge costs its length at
+    every angle; the paper's 6-neighbourhood has only the 4 axis ones) and :math:`N_t`
+    the same pixel in consecutive frames, with the
     data term of eq. (10), typo corrected (as printed it charges I for label 1):
 
     .. math::
@@ -115,7 +124,7 @@ def graph_cut(
     diff = 2.0 * (blend.reshape(-1)[nodes] - thresholds[nodes // (h * w)])
     cost0 = np.maximum(diff, 0.0)  # choosing "outside" where the blend says inside
     cost1 = np.maximum(-diff, 0.0)
-    # The volume padded by one voxel on every side, so that every node's six neighbours
+    # The volume padded by one voxel on every side, so that every node's ten neighbours
     # exist: a pad voxel has no label (-1) and no node, and costs nothing.
     ph, pw = h + 2, w + 2
     pad_of = (nodes // (h * w) + 1) * (ph * pw) + ((nodes // w) % h + 1) * pw + nodes % w + 1
@@ -126,9 +135,11 @@ def graph_cut(
     node_of = np.full(label_of.shape, -1, np.int32)
     ids = np.arange(n, dtype=np.int32)
     node_of[pad_of] = ids
-    graph = maxflow.Graph[float](n, 3 * n)
+    graph = maxflow.Graph[float](n, 5 * n)
     graph.add_nodes(n)
-    for stride, weight in ((ph * pw, weight_t), (pw, weight_xy), (1, weight_xy)):
+    w_axis, w_diag = weight_xy * AXIS_SHARE, weight_xy * DIAGONAL_SHARE
+    steps = ((ph * pw, weight_t), (pw, w_axis), (1, w_axis), (pw + 1, w_diag), (pw - 1, w_diag))
+    for stride, weight in steps:
         for step in (stride, -stride):
             nb = pad_of + step
             pos_c = node_of[nb]

@@ -84,7 +84,7 @@ def morph(
         space that the two shapes enclose together (counters) is charged, so that
         translations and splits, which must cross open space, are not. Lengths are
         divided by the canvas's long side, so the value means the same at every size.
-    smoothness: the Potts weight of eq. (11) between 6-neighbour voxels of the graph cut,
+    smoothness: the Potts weight of eq. (11) per unit of edge length in the graph cut,
         against a data term of at most 1 per voxel; it removes pixel-scale noise.
     blur: Gaussian smoothing of the blend before the cut, in units of the cluster
         spacing sqrt(area / clusters), so it is the same at every resolution. It is

@@ -196,6 +196,36 @@ def test_pure_translation_keeps_the_shape():
     assert q.rigid_iou(m.binary, m.alphas, lambda a: p.ideal(N, a)) >= 0.93
 
 
+def _diagonal_over_axis_reach(hole: np.ndarray) -> float:
+    """How far a hole reaches along its diagonals over along its axes (a square: 1.41)."""
+    cy, cx = ndimage.center_of_mass(hole)
+    ys, xs = np.nonzero(hole)
+    r, a = np.hypot(ys - cy, xs - cx), np.arctan2(ys - cy, xs - cx)
+
+    def reach(angles):
+        return np.mean([r[np.abs(np.angle(np.exp(1j * (a - t)))) < 0.2].max() for t in angles])
+
+    quarter = np.arange(4) * np.pi / 2
+    return reach(quarter + np.pi / 4) / reach(quarter)
+
+
+def test_a_hole_opens_round_not_square():
+    # With only 4 neighbours in the Potts term a 45-degree edge costs 41 % more than an
+    # axis one, and a hole opening on a coarse working grid came out a rounded square
+    # (diagonal reach 1.06-1.13 x the axis reach at 512 px).
+    n = 512
+    s, d = disk(n), annulus(n, 0.3, 0.1)
+    m = core.morph(s, d, 12)
+    ratios = []
+    for i in range(1, 11):
+        inside = m.frame(i) >= 0.5
+        hole = ndimage.binary_fill_holes(inside) & ~inside
+        if hole.sum() >= 30:
+            ratios.append(_diagonal_over_axis_reach(hole))
+    assert len(ratios) >= 8
+    assert all(abs(r - 1) < 0.04 for r in ratios), ratios
+
+
 def test_banded_cut_equals_the_full_volume_cut():
     s, d = pairs()["A-B"].masks(64)
     m = core.morph(s, d, 8, clusters=60)
