@@ -4,8 +4,9 @@ A title's keys are never edited one transition at a time: whenever a result is b
 re-baked or removed, the keys of its two titles are rebuilt from all the results that
 still use them (found by object pointer, so renames do not matter) and from the title's
 own visibility before the first morph, kept once on the title. Two identical
-transitions, chains (A -> B -> C) and copies of a result therefore always agree, and
-removing the last morph of a title gives back exactly what the user had.
+transitions, chains (A -> B -> C), a title morphed away twice (A -> B, later A -> C)
+and copies of a result therefore always agree, and removing the last morph of a title
+gives back exactly what the user had.
 """
 
 from __future__ import annotations
@@ -19,16 +20,6 @@ VIS_PATHS = ("hide_viewport", "hide_render")
 
 class VisibilityError(Exception):
     """A title whose visibility the morph cannot key; the message says what to do."""
-
-
-def key_frames(start: int, length: int) -> dict[str, list[tuple[int, bool]]]:
-    """(frame, hidden) keys of a transition: source before, plane during, target after."""
-    s, e = start, start + length
-    return {
-        "source": [(s - 1, False), (s, True)],
-        "plane": [(s - 1, True), (s, False), (e, True)],
-        "target": [(e - 1, True), (e, False)],
-    }
 
 
 def results_using(obj: bpy.types.Object) -> list[bpy.types.Object]:
@@ -59,16 +50,52 @@ def check_title(obj: bpy.types.Object, role: str) -> None:
         )
 
 
-def derived_keys(obj: bpy.types.Object) -> list[tuple[int, bool]]:
-    """(frame, hidden) keys of `obj` from all results that use it; hidden wins a tie."""
-    keys: dict[int, bool] = {}
+def _spans(obj: bpy.types.Object) -> list[tuple[int, int, bool]]:
+    """(first, last frame, `obj` is the source) of each transition of a result using `obj`."""
+    out = []
     for r in results_using(obj):
-        frames = key_frames(r.emm.keyed_start, r.emm.keyed_length)
-        for role in ("source", "target"):
-            if getattr(r.emm, role) != obj:
-                continue
-            for frame, hidden in frames[role]:
-                keys[frame] = keys.get(frame, False) or hidden
+        s, e = r.emm.keyed_start, r.emm.keyed_start + r.emm.keyed_length
+        out += [(s, e - 1, role == "source") for role in ("source", "target")
+                if getattr(r.emm, role) == obj]  # fmt: skip
+    return out
+
+
+def hidden_at(spans: list[tuple[int, int, bool]], frame: int) -> bool:
+    """Whether a title with these transitions is hidden at `frame` (it is never shown
+    while a morph that made it go away is still in force).
+
+    During a transition (any of them: hidden wins) the plane shows the title instead.
+    Elsewhere the transition that ended last decides: a source stays gone after its
+    morph, a target stays shown, until the title's next transition; before its first
+    one a title is what that one expects (a source shown, a target not yet there).
+    """
+    if any(first <= frame <= last for first, last, _ in spans):
+        return True
+    ended = [(last, is_source) for first, last, is_source in spans if last < frame]
+    if ended:
+        last = max(x for x, _ in ended)
+        return any(is_source for x, is_source in ended if x == last)
+    first = min(f for f, _, _ in spans)
+    return not any(is_source for f, _, is_source in spans if f == first)
+
+
+def derived_keys(obj: bpy.types.Object) -> list[tuple[int, bool]]:
+    """(frame, hidden) keys of `obj` from all results that use it (see hidden_at)."""
+    spans = _spans(obj)
+    if not spans:
+        return []
+    # The state only changes where a transition starts or the frame after one ends.
+    edges = sorted({f for first, last, _ in spans for f in (first, last + 1)})
+    keys: dict[int, bool] = {}
+    before = hidden_at(spans, edges[0] - 1)
+    for frame in edges:
+        now = hidden_at(spans, frame)
+        if now != before:
+            # A pair of keys, so each change reads as "until here, from here" in the editor.
+            keys[frame - 1], keys[frame] = before, now
+        before = now
+    if not keys:  # hidden (or shown) throughout: one key holds it
+        keys[edges[0]] = before
     return sorted(keys.items())
 
 
@@ -152,5 +179,5 @@ def key_plane(plane: bpy.types.Object, start: int, length: int) -> None:
     """Show the result plane over its transition only."""
     _own_action(plane)
     compat.remove_fcurves(plane, set(VIS_PATHS))
-    keys = key_frames(start, length)["plane"]
+    keys = [(start - 1, True), (start, False), (start + length, True)]
     key_object(plane, [(f, dict.fromkeys(VIS_PATHS, h)) for f, h in keys])
