@@ -12,8 +12,8 @@ Modules, by what they do:
   command line, plan -> frames -> check -> swap -> apply); ``runner``: core.morph in a
   thread, frames written on the main thread into a staging folder.
 - 3D viewport back end: ``transition`` (inputs and plan), ``plane`` (the result),
-  ``visibility`` (the titles' keys, derived from all results), ``props``, ``operators``,
-  ``ui``.
+  ``visibility`` (the titles' keys, derived from all results), ``stale_keys`` (the same
+  after a result is deleted outside the add-on), ``props``, ``operators``, ``ui``.
 - Sequencer back end: ``strip_transition``, ``strip_result``, ``opacity``, ``strips``
   (solo renders), ``strip_props``, ``sequencer`` (operators, panel, menus).
 - ``parts``: part labels of an object on the bake's canvas (one per character, spline
@@ -39,7 +39,7 @@ if "." not in __name__:
         "holding both (the installed extension, or emm_src.emm_addon in the tests)"
     )
 
-MODULES = ("props", "operators", "ui", "strip_props", "sequencer", "cli", "checks")
+MODULES = ("props", "operators", "ui", "strip_props", "sequencer", "cli", "checks", "stale_keys")
 
 
 def _modules() -> list:

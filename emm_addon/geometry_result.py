@@ -121,8 +121,7 @@ def apply(context, plan_) -> bpy.types.Object:
     job.outlines = None  # built: the operator need not keep them
     holder.emm.keyed_start, holder.emm.keyed_length = settings.start, settings.length
     visibility.key_plane(holder, settings.start, settings.length)
-    for title in (plan_.source, plan_.target):
-        visibility.sync(title)
+    visibility.sync_all((plan_.source, plan_.target))
     scene.frame_set(scene.frame_current)
     return holder
 
@@ -153,8 +152,7 @@ def remove(holder: bpy.types.Object) -> None:
     action = holder.animation_data.action if holder.animation_data is not None else None
     colls = list(holder.users_collection)
     bpy.data.objects.remove(holder)
-    for title in titles:
-        visibility.sync(title)
+    visibility.sync_all(titles)
     plane.drop_leftovers(action, colls)
 
 

@@ -137,8 +137,7 @@ def apply(context, plan_) -> bpy.types.Object:
     _set_sequence(plane, plan_)
     plane.emm.keyed_start, plane.emm.keyed_length = settings.start, settings.length
     visibility.key_plane(plane, settings.start, settings.length)
-    for title in (src, tgt):
-        visibility.sync(title)
+    visibility.sync_all((src, tgt))
     # Show the state of the current frame now that the keys are in.
     scene.frame_set(scene.frame_current)
     return plane
@@ -166,8 +165,7 @@ def remove(plane: bpy.types.Object) -> None:
     action = plane.animation_data.action if plane.animation_data is not None else None
     colls = list(plane.users_collection)
     bpy.data.objects.remove(plane)
-    for title in titles:
-        visibility.sync(title)
+    visibility.sync_all(titles)
     # A copy (Shift+D) may share the material, image or action: only unused ones go.
     if mesh.users == 0:
         bpy.data.meshes.remove(mesh)

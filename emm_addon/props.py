@@ -103,6 +103,9 @@ class EMM_PG_title(bpy.types.PropertyGroup):
     """On a title (a source or target): its visibility before the first morph keyed it."""
 
     kept: BoolProperty(default=False, options={"HIDDEN"})
+    # The transitions the keys were derived from: when the results that use the title
+    # say otherwise (one was deleted with X), the keys are derived again.
+    keyed_by: StringProperty(default="", options={"HIDDEN"})
     hide_viewport: BoolProperty(default=False, options={"HIDDEN"})
     hide_render: BoolProperty(default=False, options={"HIDDEN"})
 

@@ -22,13 +22,26 @@ class VisibilityError(Exception):
     """A title whose visibility the morph cannot key; the message says what to do."""
 
 
-def results_using(obj: bpy.types.Object) -> list[bpy.types.Object]:
-    """Every morph result in the file whose source or target is `obj`."""
-    return [
-        r
-        for r in bpy.data.objects
-        if r.emm.is_result and obj is not None and obj in (r.emm.source, r.emm.target)
-    ]
+Span = tuple[int, int, bool]  # first and last frame of a transition, the title is its source
+
+
+def _all_spans() -> dict[int, list[Span]]:
+    """The transitions of every title (by pointer), from every result in the file."""
+    out: dict[int, list[Span]] = {}
+    for r in bpy.data.objects:
+        if not r.emm.is_result:
+            continue
+        s, e = r.emm.keyed_start, r.emm.keyed_start + r.emm.keyed_length
+        for role in ("source", "target"):
+            title = getattr(r.emm, role)
+            if title is not None:
+                out.setdefault(title.as_pointer(), []).append((s, e - 1, role == "source"))
+    return out
+
+
+def _signature(spans: list[Span]) -> str:
+    """The transitions a title's keys were made from, as text kept on the title."""
+    return ";".join(f"{a}:{b}:{'s' if src else 't'}" for a, b, src in sorted(set(spans)))
 
 
 def _vis_fcurves(obj: bpy.types.Object) -> list:
@@ -50,17 +63,7 @@ def check_title(obj: bpy.types.Object, role: str) -> None:
         )
 
 
-def _spans(obj: bpy.types.Object) -> list[tuple[int, int, bool]]:
-    """(first, last frame, `obj` is the source) of each transition of a result using `obj`."""
-    out = []
-    for r in results_using(obj):
-        s, e = r.emm.keyed_start, r.emm.keyed_start + r.emm.keyed_length
-        out += [(s, e - 1, role == "source") for role in ("source", "target")
-                if getattr(r.emm, role) == obj]  # fmt: skip
-    return out
-
-
-def hidden_at(spans: list[tuple[int, int, bool]], frame: int) -> bool:
+def hidden_at(spans: list[Span], frame: int) -> bool:
     """Whether a title with these transitions is hidden at `frame` (it is never shown
     while a morph that made it go away is still in force).
 
@@ -79,9 +82,8 @@ def hidden_at(spans: list[tuple[int, int, bool]], frame: int) -> bool:
     return not any(is_source for f, _, is_source in spans if f == first)
 
 
-def derived_keys(obj: bpy.types.Object) -> list[tuple[int, bool]]:
-    """(frame, hidden) keys of `obj` from all results that use it (see hidden_at)."""
-    spans = _spans(obj)
+def derived_keys(spans: list[Span]) -> list[tuple[int, bool]]:
+    """(frame, hidden) keys of a title with these transitions (see hidden_at)."""
     if not spans:
         return []
     # The state only changes where a transition starts or the frame after one ends.
@@ -124,18 +126,21 @@ def _own_action(obj: bpy.types.Object) -> None:
             anim.action_slot = next(s for s in anim.action.slots if s.handle == handle)
 
 
-def sync(obj: bpy.types.Object | None) -> None:
+def sync(obj: bpy.types.Object | None, spans: list[Span] | None = None) -> None:
     """Rebuild `obj`'s visibility keys from every result using it (none: as before)."""
     if obj is None:
         return
+    if spans is None:
+        spans = _all_spans().get(obj.as_pointer(), [])
     own = obj.emm_title
-    keys = derived_keys(obj)
+    keys = derived_keys(spans)
     if keys and not own.kept:
         own.kept = True
         own.hide_viewport, own.hide_render = obj.hide_viewport, obj.hide_render
     base = {"hide_viewport": own.hide_viewport, "hide_render": own.hide_render}
     _own_action(obj)
     compat.remove_fcurves(obj, set(VIS_PATHS))
+    own.keyed_by = _signature(spans)
     if not keys:
         _drop_empty_animation(obj)
         if own.kept:
@@ -143,6 +148,27 @@ def sync(obj: bpy.types.Object | None) -> None:
             own.kept = False
         return
     key_object(obj, [(f, {p: h or base[p] for p in VIS_PATHS}) for f, h in keys])
+
+
+def stale_titles() -> list[tuple[bpy.types.Object, list[Span]]]:
+    """Titles whose keys were made from other results than use them now, with their
+    transitions (a result deleted with X, a copy of a keyed title)."""
+    spans = _all_spans()
+    out = []
+    for obj in bpy.data.objects:
+        if obj.emm_title.kept and obj.library is None:
+            now = spans.get(obj.as_pointer(), [])
+            if obj.emm_title.keyed_by != _signature(now):
+                out.append((obj, now))
+    return out
+
+
+def sync_all(titles=()) -> None:
+    """Rebuild the keys of `titles`, and of every title whose results changed since."""
+    for title in titles:
+        sync(title)
+    for title, spans in stale_titles():
+        sync(title, spans)
 
 
 def _fcurve(owner, path: str):

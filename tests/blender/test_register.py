@@ -9,6 +9,10 @@ def state():
         "ops": [hasattr(bpy.types, c) for c in ("EMM_OT_bake", "EMM_OT_rebake", "EMM_OT_remove")],
         "panels": [hasattr(bpy.types, c) for c in ("EMM_PT_bake", "EMM_PT_result", "EMM_MT_morph")],
         "props": [hasattr(bpy.types.Scene, "emm_settings"), hasattr(bpy.types.Object, "emm")],
+        "handlers": sorted(f"{name}:{h.__name__}" for name in dir(bpy.app.handlers)
+                           if isinstance(getattr(bpy.app.handlers, name), list)
+                           for h in getattr(bpy.app.handlers, name)
+                           if getattr(h, "__module__", "").startswith("emm_src")),
     }
 out = {"registered": state()}
 # Every operator the add-on registers can be called by its idname and has a tooltip.
@@ -33,9 +37,27 @@ emit(out)
 
 def test_register_unregister(blender):
     r = blender(SCENARIO, name="register")
-    everything = {"ops": [True] * 3, "panels": [True] * 3, "props": [True] * 2}
+    handlers = [
+        "depsgraph_update_post:_on_update",  # stale keys after a result is deleted with X
+        "load_post:_on_load",  # missing frames
+        "load_post:_on_load_or_undo",
+        "redo_post:_on_load_or_undo",
+        "render_init:warn_before_render",
+        "undo_post:_on_load_or_undo",
+    ]
+    everything = {
+        "ops": [True] * 3,
+        "panels": [True] * 3,
+        "props": [True] * 2,
+        "handlers": handlers,
+    }
     assert r["registered"] == everything
-    assert r["unregistered"] == {"ops": [False] * 3, "panels": [False] * 3, "props": [False] * 2}
+    assert r["unregistered"] == {
+        "ops": [False] * 3,
+        "panels": [False] * 3,
+        "props": [False] * 2,
+        "handlers": [],
+    }
     assert r["again"] == everything
     assert len(r["callable"]) >= 7  # the 3D viewport's three and the sequencer's four
     assert all(ok == [True, True] for ok in r["callable"].values()), r["callable"]

@@ -63,10 +63,17 @@ def test_a_renamed_collection_does_not_hand_out_its_results_name(twins):
     assert twins["renamed"]["first_frames_same"]
 
 
-def test_a_linked_duplicate_of_a_keyed_title_gets_its_own_keys(twins):
+def test_a_linked_duplicate_of_a_keyed_title_starts_without_the_morphs_keys(twins):
+    r = twins["linked_title"]
+    assert r["dup_keys"] == [] and not r["dup_kept"] and r["original_keys"]
+    assert r["shown"] == {"0": ["A", "A.001"], "45": ["A.001"]}  # A is morphed at 40
+
+
+def test_a_title_sharing_its_action_gets_its_own_when_baked(twins):
     r = twins["linked_title"]
     assert r["shared_before"] and r["own_action"] and r["original_keys_same"]
     assert r["copy_keys"] == [[59.0, 0.0, K], [60.0, 1.0, K]]
+    assert r["other_curves"] == ["location"]
 
 
 def test_there_and_back_shows_the_first_title_again(twins):

@@ -8,6 +8,8 @@ import bpy
 from bscene import emit, fcurve_keys, load_addon, new_file, settings, text
 
 load_addon()
+from emm_src.emm_addon import compat  # noqa: E402
+
 tmp = Path(os.environ["EMM_TMP"])
 out = {}
 
@@ -125,17 +127,29 @@ out["renamed"] = {
     "first_frames_same": hashes(folder) == before,
 }
 
-# A linked duplicate (Alt+D) of a keyed title shares its action: baking the copy gives it
-# an action of its own, and the original's keys stay.
+# A linked duplicate (Alt+D) of a keyed title starts without the morph's keys (no morph
+# uses it), and the original's stay.
 a = bpy.data.objects["A"]
 keys_a = fcurve_keys(a, "hide_render")
 twin_a = duplicate(a, frame=0, linked=True)
-shared = twin_a.animation_data.action == a.animation_data.action
+copied = {
+    "dup_keys": fcurve_keys(twin_a, "hide_render"),
+    "dup_kept": twin_a.emm_title.kept,
+    "original_keys": fcurve_keys(a, "hide_render") == keys_a,
+    "shown": shown([a.name, twin_a.name], (0, 45)),
+}
+# A title that shares its action with another object (location keys of its own): baking
+# it gives it an action of its own, and the other object's animation stays as it was.
 twin_a.location.y = 3
+twin_a.keyframe_insert("location", frame=1)
+other = duplicate(twin_a, frame=0, linked=True)
+shared = twin_a.animation_data.action == other.animation_data.action
 bpy.ops.emm.bake(source=twin_a.name, target="C", start=60, length=10)
 out["linked_title"] = {
+    **copied,
     "shared_before": shared,
-    "own_action": twin_a.animation_data.action != a.animation_data.action,
+    "own_action": twin_a.animation_data.action != other.animation_data.action,
+    "other_curves": sorted({fc.data_path for fc in compat.action_fcurves(other)}),
     "original_keys_same": fcurve_keys(a, "hide_render") == keys_a,
     "copy_keys": fcurve_keys(twin_a, "hide_render"),
 }

@@ -1,0 +1,138 @@
+"""A result deleted outside the add-on (X, the Outliner, a script) takes its keys with it."""
+
+from __future__ import annotations
+
+import pytest
+
+K = "CONSTANT"
+
+SCENARIO = """
+import os
+from pathlib import Path
+load_addon()
+from emm_src.emm_addon import stale_keys
+tmp = Path(os.environ["EMM_TMP"])
+new_file()
+for name, body in (("A", "AB"), ("B", "CD"), ("C", "EF")):
+    text(name, body)
+bpy.ops.wm.save_as_mainfile(filepath=str(tmp / "deleted.blend"))
+settings()
+
+def state():
+    scene = bpy.context.scene  # Undo and opening a file replace the scene
+    objs = bpy.data.objects
+    out = {n: {"render": fcurve_keys(objs[n], "hide_render"),
+               "viewport": fcurve_keys(objs[n], "hide_viewport"),
+               "kept": objs[n].emm_title.kept, "anim": objs[n].animation_data is not None}
+           for n in "ABC"}
+    shown = {}
+    for f in (0, 5, 15, 25, 35):
+        scene.frame_set(f)
+        shown[f] = sorted(o.name for o in objs if not o.hide_render and not o.hide_viewport)
+    out["shown"] = shown
+    out["results"] = sorted(o.name for o in objs if o.emm.is_result)
+    return out
+
+def delete_with_x(name, frame):
+    bpy.context.scene.frame_set(frame)  # where the plane shows: a hidden one cannot be selected
+    for o in bpy.context.view_layer.objects:
+        o.select_set(o.name == name)
+    bpy.context.view_layer.objects.active = bpy.data.objects[name]
+    assert bpy.ops.object.delete() == {"FINISHED"}
+    bpy.context.view_layer.update()
+
+out = {}
+bpy.ops.emm.bake(source="A", target="B", start=1, length=10)
+out["one"] = state()
+bpy.ops.emm.bake(source="B", target="C", start=20, length=10)
+out["two"] = state()
+
+# X on the second plane: B and C end as they were with the first morph only.
+bpy.ops.ed.undo_push(message="Bake Morph")
+delete_with_x("B_to_C", 25)
+out["deleted"] = state()
+# A script's operator call pushes no step of its own in the background: push it, as the
+# interface does after Delete.
+bpy.ops.ed.undo_push(message="Delete")
+bpy.ops.ed.undo()
+out["undone"] = state()
+bpy.ops.ed.redo()
+out["redone"] = state()
+
+# bpy.data.objects.remove, then the next depsgraph update.
+bpy.data.objects.remove(bpy.data.objects["A_to_B"])
+bpy.context.view_layer.update()
+out["all_deleted"] = state()
+
+# Without the handler, the next add-on action puts them right. (The deleted results'
+# emptied collections stay, so these get names of their own.)
+bpy.ops.emm.bake(source="A", target="B", start=1, length=10, transition_name="First")
+bpy.ops.emm.bake(source="B", target="C", start=20, length=10, transition_name="Second")
+stale_keys.unregister()
+bpy.data.objects.remove(bpy.data.objects["Second"])
+bpy.context.view_layer.update()
+out["unhandled"] = state()
+bpy.ops.emm.rebake(result="First")
+out["after_rebake"] = state()
+
+# A file saved with stale keys is put right when it is opened.
+bpy.ops.emm.bake(source="B", target="C", start=20, length=10, transition_name="Third")
+bpy.data.objects.remove(bpy.data.objects["Third"])
+bpy.ops.wm.save_mainfile()
+stale_keys.register()
+bpy.ops.wm.open_mainfile(filepath=str(tmp / "deleted.blend"))
+out["reopened"] = state()
+emit(out)
+"""
+
+
+@pytest.fixture(scope="module")
+def deleted(blender_module):
+    """A -> B at 1, B -> C at 20; planes deleted by X, by a script, Undo and Redo."""
+    return blender_module(SCENARIO, name="deleted")
+
+
+def test_x_on_a_result_gives_its_titles_back_as_before_it(deleted):
+    one, two, gone = deleted["one"], deleted["two"], deleted["deleted"]
+    assert two["B"]["render"] == [[10.0, 1.0, K], [11.0, 0.0, K], [19.0, 0.0, K], [20.0, 1.0, K]]
+    assert gone["results"] == ["A_to_B"]
+    for title in "ABC":
+        assert gone[title] == one[title], title
+    assert gone["C"] == {"render": [], "viewport": [], "kept": False, "anim": False}
+    assert gone["shown"] == {
+        "0": ["A", "C"],
+        "5": ["A_to_B", "C"],
+        "15": ["B", "C"],
+        "25": ["B", "C"],
+        "35": ["B", "C"],
+    }
+
+
+def test_undo_brings_the_result_back_with_its_keys_and_redo_deletes_them_again(deleted):
+    assert deleted["undone"] == deleted["two"]
+    assert deleted["undone"]["shown"]["25"] == ["B_to_C"]
+    assert deleted["redone"] == deleted["deleted"]
+
+
+def test_a_result_removed_by_a_script_leaves_no_keys(deleted):
+    r = deleted["all_deleted"]
+    assert r["results"] == []
+    for title in "ABC":
+        assert r[title] == {"render": [], "viewport": [], "kept": False, "anim": False}, title
+    assert r["shown"]["5"] == ["A", "B", "C"]
+
+
+def test_the_next_bake_re_derives_keys_a_deleted_result_left(deleted):
+    stale = deleted["unhandled"]
+    assert stale["results"] == ["First"]
+    assert stale["C"]["render"] != []  # nothing ran: the deleted morph's keys are still there
+    after = deleted["after_rebake"]
+    for title in "ABC":
+        assert after[title] == deleted["one"][title], title
+
+
+def test_opening_a_file_saved_with_stale_keys_re_derives_them(deleted):
+    r = deleted["reopened"]
+    assert r["results"] == ["First"]
+    for title in "ABC":
+        assert r[title] == deleted["one"][title], title
