@@ -22,7 +22,9 @@ Modules, by what they do:
   visible on its frame (``core.outline`` traces the frames, in the bake's thread);
   ``geometry_result``: the Output Geometry back end (an Empty holding the result and
   its frame curves, and the switch between it and the plane on re-bake).
-- ``cli``: ``-c emm ...``; ``checks``: missing frames, before rendering and in panels.
+- ``cli``: ``-c emm ...``; ``checks``: missing frames, before rendering and in panels;
+  ``temp_frames``: deleting the temporary frame folders (unsaved files) results left;
+  ``handlers``: installing the application handlers of those.
 
 The Blender-facing modules are imported by register() only, in the order of MODULES, and
 unregistered in reverse; a new feature adds its module (with register()/unregister()).
@@ -39,7 +41,17 @@ if "." not in __name__:
         "holding both (the installed extension, or emm_src.emm_addon in the tests)"
     )
 
-MODULES = ("props", "operators", "ui", "strip_props", "sequencer", "cli", "checks", "stale_keys")
+MODULES = (
+    "props",
+    "operators",
+    "ui",
+    "strip_props",
+    "sequencer",
+    "cli",
+    "checks",
+    "stale_keys",
+    "temp_frames",
+)
 
 
 def _modules() -> list:

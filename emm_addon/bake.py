@@ -17,7 +17,7 @@ from collections.abc import Callable
 
 import bpy
 
-from . import checks
+from . import checks, temp_frames
 from .folders import FolderError
 from .runner import CancelledError, MorphTask
 from .transition import InputError
@@ -89,6 +89,7 @@ class BakeOperator:
             task.abandon()
             return self._fail(exc)
         result = self.backend.apply(context, self._plan)
+        _release_previous(self._plan)
         checks.refresh_all()
         self.backend.activate(context, result)
         if self._plan.warning:
@@ -179,5 +180,12 @@ def run_headless(plan, backend, progress: Callable[[float, str], None] | None = 
         task.abandon()
         raise
     result = backend.apply(bpy.context, plan)
+    _release_previous(plan)
     checks.refresh_all()
     return result
+
+
+def _release_previous(plan) -> None:
+    """A re-bake whose frames went elsewhere frees the folder it had (temporary ones)."""
+    if plan.previous_folder and plan.previous_folder != plan.folder_path:
+        temp_frames.release(plan.previous_folder)

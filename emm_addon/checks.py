@@ -16,7 +16,7 @@ from pathlib import Path
 import bpy
 from bpy.app.handlers import persistent
 
-from . import compat
+from . import compat, handlers
 from .folders import missing_frames
 from .pngio import frame_name
 
@@ -101,10 +101,7 @@ HANDLERS = (("render_init", warn_before_render), ("load_post", _on_load))
 
 def register() -> None:
     """Install the pre-render and on-load checks, and the timer that repeats them."""
-    for name, handler in HANDLERS:
-        handlers = getattr(bpy.app.handlers, name)
-        if handler not in handlers:
-            handlers.append(handler)
+    handlers.add(HANDLERS)
     if not bpy.app.background and not bpy.app.timers.is_registered(_tick):
         bpy.app.timers.register(_tick, first_interval=REFRESH_SECONDS, persistent=True)
 
@@ -113,7 +110,4 @@ def unregister() -> None:
     """Remove the checks and the timer."""
     if bpy.app.timers.is_registered(_tick):
         bpy.app.timers.unregister(_tick)
-    for name, handler in HANDLERS:
-        handlers = getattr(bpy.app.handlers, name)
-        if handler in handlers:
-            handlers.remove(handler)
+    handlers.remove(HANDLERS)

@@ -6,11 +6,15 @@ import contextlib
 import os
 import re
 import shutil
+import tempfile
 import uuid
 from pathlib import Path
 
 # What a folder of frames may hold: the frames (emm_0001.png ...), nothing of the user's.
 FRAME_FILE = re.compile(r"emm_\d{4,}\.png")
+# The folder a bake in an unsaved file makes in the system's temporary folder, one per
+# bake (two unsaved files may both have a "Title1_to_Title2"); its frames go inside.
+TEMP_HOLDER = re.compile(r"emm-unsaved-[0-9a-f]{8}")
 
 
 class FolderError(Exception):
@@ -32,6 +36,29 @@ def check_final(final: Path) -> None:
                 f"({theirs[0]!r}…), which a bake would replace; move them, or give the "
                 f"transition another name"
             )
+
+
+def temp_folder(name: str) -> Path:
+    """A new temporary frames folder for the transition `name` (not created yet)."""
+    return Path(tempfile.gettempdir()) / f"emm-unsaved-{uuid.uuid4().hex[:8]}" / name
+
+
+def is_temp(folder: Path) -> bool:
+    """True for a frames folder temp_folder() made: emm-unsaved-<id>/<name> in the temp folder."""
+    holder = folder.parent
+    return holder.parent == Path(tempfile.gettempdir()) and bool(TEMP_HOLDER.fullmatch(holder.name))
+
+
+def discard_temp(folder: Path) -> bool:
+    """Delete a temporary frames folder and its emm-unsaved holder, if temp_folder() made
+    it and it holds frames only (a file someone put there keeps it); True if deleted."""
+    if not is_temp(folder) or not folder.is_dir():
+        return False
+    if any(not FRAME_FILE.fullmatch(p.name) for p in folder.iterdir()):
+        return False
+    shutil.rmtree(folder, ignore_errors=True)
+    discard_parent(folder.parent)
+    return not folder.exists()
 
 
 def discard_parent(parent: Path) -> None:

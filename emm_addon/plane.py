@@ -11,7 +11,7 @@ import uuid
 
 import bpy
 
-from . import compat, curves, raster, visibility
+from . import compat, curves, raster, temp_frames, visibility
 from .pngio import frame_name
 from .settings import Settings
 
@@ -164,8 +164,10 @@ def remove(plane: bpy.types.Object) -> None:
     mesh = plane.data
     action = plane.animation_data.action if plane.animation_data is not None else None
     colls = list(plane.users_collection)
+    folder = pg.folder
     bpy.data.objects.remove(plane)
     visibility.sync_all(titles)
+    temp_frames.release(folder)
     # A copy (Shift+D) may share the material, image or action: only unused ones go.
     if mesh.users == 0:
         bpy.data.meshes.remove(mesh)

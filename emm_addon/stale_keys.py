@@ -13,7 +13,7 @@ from __future__ import annotations
 import bpy
 from bpy.app.handlers import persistent
 
-from . import visibility
+from . import handlers, visibility
 
 _seen: int | None = None  # the object count the last check saw
 
@@ -47,15 +47,9 @@ def register() -> None:
     """Install the handlers that re-derive stale keys."""
     global _seen
     _seen = None
-    for name, handler in HANDLERS:
-        handlers = getattr(bpy.app.handlers, name)
-        if handler not in handlers:
-            handlers.append(handler)
+    handlers.add(HANDLERS)
 
 
 def unregister() -> None:
     """Remove the handlers."""
-    for name, handler in HANDLERS:
-        handlers = getattr(bpy.app.handlers, name)
-        if handler in handlers:
-            handlers.remove(handler)
+    handlers.remove(HANDLERS)

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import uuid
 
-from . import compat, opacity
+from . import compat, opacity, temp_frames
 from .opacity import record_of
 from .pngio import frame_name
 from .strip_transition import Plan, hidden_by, twins
@@ -95,7 +95,9 @@ def remove(context, result) -> None:
     scene = compat.sequencer_scene(context)
     if not twins(scene, result):  # a copy's inputs stay hidden by the original
         _release_inputs(scene, result)
+    folder = result.emm.folder
     compat.sequencer_strips(scene).remove(result)
+    temp_frames.release(folder)
     scene.frame_set(scene.frame_current)
 
 

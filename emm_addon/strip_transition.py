@@ -38,6 +38,7 @@ class Plan:
     warning: str = ""
     result_name: str = ""  # the morph strip a re-bake updates
     independent: bool = False  # a copy of another morph strip: it gets an id of its own
+    previous_folder: str = ""  # where the re-baked strip's frames were (freed if unused)
 
     def check_alive(self) -> None:
         """Raise InputError if a strip of the plan was deleted or renamed (during a bake)."""
@@ -138,8 +139,13 @@ def unique_name(scene, base: str) -> str:
     return name
 
 
-def plan(context, first, second, values: dict, name: str = "", result=None) -> Plan:
-    """Check the two strips, read both silhouettes, and prepare the job; change nothing."""
+def plan(
+    context, first, second, values: dict, name: str = "", result=None, reuse: str = ""
+) -> Plan:
+    """Check the two strips, read both silhouettes, and prepare the job; change nothing.
+
+    `reuse`: the re-baked strip's temporary folder, written over (transition.frames_folder).
+    """
     scene = compat.sequencer_scene(context)
     top = compat.sequencer_strips(scene)
     for role, strip in (("first", first), ("second", second)):
@@ -183,7 +189,7 @@ def plan(context, first, second, values: dict, name: str = "", result=None) -> P
     colors = (1 - alphas)[:, None] * a.color + alphas[:, None] * b.color
     if not name:
         name = unique_name(scene, f"{first.name}_to_{second.name}")
-    folder, folder_path, warning = frames_folder(values["output_dir"], name)
+    folder, folder_path, warning = frames_folder(values["output_dir"], name, reuse)
     folders.check_final(folder)
     morph_options = {o.name: values[o.name] for o in ROWS if o.core}
     box = crop.frame_box(a.mask, b.mask)
@@ -258,8 +264,12 @@ def plan_rebake(context, result, overrides: dict | None = None) -> Plan:
         )
     first, second = sorted((first, second), key=lambda s: (s.frame_final_start, s.channel))
     settings = {**values(pg), **(overrides or {})}
-    plan_ = plan(context, first, second, settings, name=result.name, result=result)
-    plan_.independent = bool(twins(scene, result))
+    independent = bool(twins(scene, result))
+    # A copy shares the original's folder: only a result of its own writes over it.
+    reuse = "" if independent else pg.folder
+    plan_ = plan(context, first, second, settings, name=result.name, result=result, reuse=reuse)
+    plan_.independent = independent
+    plan_.previous_folder = pg.folder
     return plan_
 
 

@@ -8,8 +8,6 @@ builds the result afterwards.
 from __future__ import annotations
 
 import os
-import tempfile
-import uuid
 from dataclasses import dataclass, replace
 from pathlib import Path
 
@@ -43,6 +41,7 @@ class Plan:
     warning: str = ""
     plane: bpy.types.Object | None = None  # the result a re-bake updates (or replaces)
     independent: bool = False  # a copy of another result that gets its own id and frames
+    previous_folder: str = ""  # where the re-baked result's frames were (freed if unused)
     look: curves.Look | None = None  # the geometry output: the source's curve settings
 
     def check_alive(self) -> None:
@@ -245,15 +244,19 @@ def transition_name(src, tgt, settings: Settings, exclude=None) -> str:
     return name
 
 
-def frames_folder(output_dir: str, name: str) -> tuple[Path, str, str]:
-    """(absolute folder, Blender path of it, warning) for the frames of transition `name`."""
+def frames_folder(output_dir: str, name: str, reuse: str = "") -> tuple[Path, str, str]:
+    """(absolute folder, Blender path of it, warning) for the frames of transition `name`.
+
+    `reuse`: the folder a re-baked result had; a temporary one (unsaved file) is used
+    again, so re-bakes replace its frames instead of leaving folders behind.
+    """
     out = output_dir or "//"
     if not out.startswith("//") and not os.path.isabs(out):
         # A bare relative folder means beside the .blend, not the process's directory.
         out = "//" + out
     if out.startswith("//") and not bpy.data.filepath:
-        # One folder per bake: two unsaved files may both have a "Title1_to_Title2".
-        folder = Path(tempfile.gettempdir()) / f"emm-unsaved-{uuid.uuid4().hex[:8]}" / name
+        old = Path(reuse) if reuse else None
+        folder = old if old is not None and folders.is_temp(old) else folders.temp_folder(name)
         return (
             folder,
             str(folder),
@@ -267,11 +270,13 @@ def frames_folder(output_dir: str, name: str) -> tuple[Path, str, str]:
     return Path(bpy.path.abspath(base + name)), base + name, ""
 
 
-def plan(context, src, tgt, settings: Settings, name: str | None = None, plane=None) -> Plan:
+def plan(
+    context, src, tgt, settings: Settings, name: str | None = None, plane=None, reuse: str = ""
+) -> Plan:
     """Check everything and rasterize both objects onto one canvas in the source's plane.
 
     The source is read at the start frame and the target at the last frame of the
-    transition, where each meets the morph.
+    transition, where each meets the morph. `reuse`: see frames_folder().
     """
     check_timing(settings)
     tris_s = _shape_triangles(src, "source", context, settings.start)
@@ -326,7 +331,7 @@ def plan(context, src, tgt, settings: Settings, name: str | None = None, plane=N
         folder, folder_path, warning = None, "", ""
         look = curves.look_of(src)
     else:
-        folder, folder_path, warning = frames_folder(settings.output_dir, name)
+        folder, folder_path, warning = frames_folder(settings.output_dir, name, reuse)
         folders.check_final(folder)
     # One part per character (text), spline island (curve) or piece (mesh), so that the
     # morph pairs letters and moves each on its own (core.morph's Letters correspondence).
@@ -421,6 +426,7 @@ def plan_rebake(context, plane: bpy.types.Object, kind: str | None = None) -> Pl
         name = transition_name(src, tgt, replace(settings, name=plane.name), exclude=plane)
         p = plan(context, src, tgt, settings, name=name, plane=plane)
         p.independent = True
+        p.previous_folder = pg.folder
         note = (
             f"{plane.name!r} shared its frames with another result (a copy?); it now has "
             f"its own, in {p.folder_path}"
@@ -429,4 +435,6 @@ def plan_rebake(context, plane: bpy.types.Object, kind: str | None = None) -> Pl
         return p
     if plane.type == "MESH" and settings.kind == "PLANE":
         _check_material(plane)  # a plane re-baked as geometry is replaced, material and all
-    return plan(context, src, tgt, settings, name=pg.name, plane=plane)
+    p = plan(context, src, tgt, settings, name=pg.name, plane=plane, reuse=pg.folder)
+    p.previous_folder = pg.folder
+    return p

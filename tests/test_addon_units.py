@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import tempfile
+
 import numpy as np
 import pytest
 
@@ -71,6 +73,25 @@ def test_swap_in_replaces_atomically(tmp_path):
     assert sorted(p.name for p in final.parent.iterdir()) == ["T"]
     with pytest.raises(folders.FolderError, match="does not exist"):
         folders.staging_dir(tmp_path / "no" / "such" / "x")
+
+
+def test_only_the_addons_own_temporary_frame_folders_are_discarded(tmp_path, monkeypatch):
+    monkeypatch.setattr(tempfile, "tempdir", str(tmp_path))
+    made = folders.temp_folder("T")
+    assert made.parent.parent == tmp_path and folders.is_temp(made)
+    made.mkdir(parents=True)
+    (made / "emm_0001.png").write_bytes(b"1")
+    assert folders.discard_temp(made) and not made.parent.exists()
+    # Frames the add-on did not make there, or a file of someone's beside them, stay.
+    lookalike = tmp_path / "emm-unsaved-nothex!" / "T"
+    mine = folders.temp_folder("T")
+    for folder in (lookalike, mine):
+        folder.mkdir(parents=True)
+        (folder / "emm_0001.png").write_bytes(b"1")
+    (mine / "notes.txt").write_text("mine")
+    assert not folders.is_temp(lookalike) and not folders.is_temp(tmp_path / "emm" / "T")
+    assert not folders.discard_temp(lookalike) and not folders.discard_temp(mine)
+    assert (lookalike / "emm_0001.png").exists() and (mine / "notes.txt").exists()
 
 
 def test_raster_many_small_triangles_fill_like_one_square():

@@ -41,9 +41,12 @@ def test_register_unregister(blender):
         "depsgraph_update_post:_on_update",  # stale keys after a result is deleted with X
         "load_post:_on_load",  # missing frames
         "load_post:_on_load_or_undo",
+        "load_pre:_on_close",  # temporary frame folders results left
         "redo_post:_on_load_or_undo",
+        "redo_post:_on_undo",
         "render_init:warn_before_render",
         "undo_post:_on_load_or_undo",
+        "undo_post:_on_undo",
     ]
     everything = {
         "ops": [True] * 3,

@@ -353,7 +353,7 @@ def test_command_line_morph_then_a_plain_blender_renders_it(blender):
 UNSAVED = (SCENARIOS / "seq_unsaved.py").read_text()
 
 
-def test_unsaved_file_uses_a_temporary_folder_and_long_names_fit(blender):
+def test_unsaved_file_uses_a_temporary_folder_and_long_names_fit_and_are_cleaned(blender):
     r = blender(UNSAVED, name="unsaved")
     assert r["ret"] == ["FINISHED"]
     assert len(r["name"].encode()) == 61 and r["name"].startswith("A" * 40 + "_to_B")
@@ -361,6 +361,10 @@ def test_unsaved_file_uses_a_temporary_folder_and_long_names_fit(blender):
     assert Path(r["dir"]).is_absolute() and r["dir"].startswith(r["temp"])
     assert r["files"] == 10
     assert "not saved" in blender.stdout
+    assert r["rebake"] == ["FINISHED"] and r["rebake_dir"] == r["dir"]
+    assert r["rebake_holder"] == [r["folder_name"]]
+    assert r["removed_kept"]  # Undo may still bring the strip back
+    assert r["closed"] == [False, False]
 
 
 def test_renamed_inputs_still_rebake(life):

@@ -1,4 +1,5 @@
-"""An unsaved edit: frames in a temporary folder, and a long name that fits."""
+"""An unsaved edit: frames in a temporary folder, and a long name that fits; a re-bake
+writes over that folder, and it is deleted when the file is closed after Remove."""
 
 import tempfile
 from pathlib import Path
@@ -18,13 +19,20 @@ text_strip("B" * 40, "OK", 2, 11, 20, (0.0, 0.0, 1.0))
 ret = bpy.ops.emm.sequencer_morph(first=long, second="B" * 40)
 m = next(s for s in compat.sequencer_strips(scene) if s.emm.is_result)
 folder = Path(m.directory)
-emit(
-    {
-        "ret": sorted(ret),
-        "name": m.name,
-        "dir": m.directory,
-        "folder_name": folder.name,
-        "temp": str(Path(tempfile.gettempdir())),
-        "files": len(list(folder.iterdir())),
-    }
-)
+out = {
+    "ret": sorted(ret),
+    "name": m.name,
+    "dir": m.directory,
+    "folder_name": folder.name,
+    "temp": str(Path(tempfile.gettempdir())),
+    "files": len(list(folder.iterdir())),
+}
+m.emm.seed = 4
+out["rebake"] = sorted(bpy.ops.emm.sequencer_rebake(result=m.name))
+out["rebake_dir"] = m.directory
+out["rebake_holder"] = sorted(p.name for p in folder.parent.iterdir())
+bpy.ops.emm.sequencer_remove(result=m.name)
+out["removed_kept"] = folder.is_dir()
+new_file()
+out["closed"] = [folder.exists(), folder.parent.exists()]
+emit(out)
