@@ -7,11 +7,12 @@ Everything is checked and both inputs are read (each strip rendered alone) in
 from __future__ import annotations
 
 from dataclasses import dataclass
+from types import SimpleNamespace
 
 import bpy
 import numpy as np
 
-from . import compat, crop, easing, folders, opacity, overlap, strips
+from . import compat, crop, easing, folders, opacity, options, overlap, strips
 from .opacity import record_of
 from .runner import MorphJob
 from .settings import ROWS, STRIP_ROWS
@@ -191,7 +192,7 @@ def plan(
         name = unique_name(scene, f"{first.name}_to_{second.name}")
     folder, folder_path, warning = frames_folder(values["output_dir"], name, reuse)
     folders.check_final(folder)
-    morph_options = {o.name: values[o.name] for o in ROWS if o.core}
+    morph_options = options.morph_kwargs(ROWS, SimpleNamespace(**values))
     box = crop.frame_box(a.mask, b.mask)
     job = MorphJob(
         source=box.take(a.mask),

@@ -131,3 +131,31 @@ def test_the_three_command_lines_show_and_check_the_morph_flags_alike(blender):
         assert emm_out.splitlines() == [f"emm: error: {message}"] * 2, flags
     assert r["errors"]["--clusters 0"][1] == "error: --clusters must be between 1 and 5000, got 0\n"
     assert r["objects"] == ["A", "B"]
+
+
+# Both transitions make core.morph's keywords with the one helper of the table: a change
+# there (here: a seed put in) reaches the 3D plan and the sequencer plan alike.
+ONE_HELPER = """
+from seq_helpers import edit, strip_transition, text_strip
+from emm_src.emm_addon import options, transition
+from emm_src.emm_addon.settings import Settings
+scene = edit("one_helper")
+text_strip("First", "EMM", 1, 1, 20, (1.0, 0.0, 0.0))
+text_strip("Second", "OK", 2, 11, 20, (0.0, 0.0, 1.0))
+a, b = text("A", "EMM"), text("B", "OK")
+settings()
+made = options.morph_kwargs
+options.morph_kwargs = lambda rows, values: {**made(rows, values), "seed": 7}
+first, second = strip_transition.find_strips(scene, "First", "Second")
+values = strip_transition.values(scene.emm_sequencer)
+strip = strip_transition.plan(bpy.context, first, second, values).job.morph_options
+plane = transition.plan(bpy.context, a, b, Settings.from_pg(scene.emm_settings))
+options.morph_kwargs = made
+emit({"strip": strip, "object": plane.job.morph_options, "seed": values["seed"]})
+"""
+
+
+def test_both_transitions_hand_core_the_keywords_of_one_helper(blender):
+    r = blender(ONE_HELPER, name="one_helper")
+    assert r["seed"] == 0 and r["strip"]["seed"] == r["object"]["seed"] == 7
+    assert r["strip"].keys() == r["object"].keys()
