@@ -7,9 +7,15 @@ own visibility before the first morph, kept once on the title. Two identical
 transitions, chains (A -> B -> C), a title morphed away twice (A -> B, later A -> C)
 and copies of a result therefore always agree, and removing the last morph of a title
 gives back exactly what the user had.
+
+Each title also keeps which transitions its keys came from (``keyed_by``); a title
+whose results say otherwise (one was deleted with X, or the title is a copy) is stale,
+and ``sync_all`` derives it again (on every bake and remove, and from stale_keys.py).
 """
 
 from __future__ import annotations
+
+from collections.abc import Iterable
 
 import bpy
 
@@ -22,7 +28,8 @@ class VisibilityError(Exception):
     """A title whose visibility the morph cannot key; the message says what to do."""
 
 
-Span = tuple[int, int, bool]  # first and last frame of a transition, the title is its source
+# (first frame, last frame, the title is its source) of one transition of a title.
+Span = tuple[int, int, bool]
 
 
 def _all_spans() -> dict[int, list[Span]]:
@@ -67,10 +74,10 @@ def hidden_at(spans: list[Span], frame: int) -> bool:
     """Whether a title with these transitions is hidden at `frame` (it is never shown
     while a morph that made it go away is still in force).
 
-    During a transition (any of them: hidden wins) the plane shows the title instead.
-    Elsewhere the transition that ended last decides: a source stays gone after its
-    morph, a target stays shown, until the title's next transition; before its first
-    one a title is what that one expects (a source shown, a target not yet there).
+    During a transition (any of them) the plane shows the title instead. Elsewhere the
+    transition that ended last decides: a source stays gone after its morph, a target
+    stays shown, until the title's next transition; before its first one a title is
+    what that one expects (a source shown, a target not yet there). Hidden wins a tie.
     """
     if any(first <= frame <= last for first, last, _ in spans):
         return True
@@ -79,7 +86,7 @@ def hidden_at(spans: list[Span], frame: int) -> bool:
         last = max(x for x, _ in ended)
         return any(is_source for x, is_source in ended if x == last)
     first = min(f for f, _, _ in spans)
-    return not any(is_source for f, _, is_source in spans if f == first)
+    return not all(is_source for f, _, is_source in spans if f == first)
 
 
 def derived_keys(spans: list[Span]) -> list[tuple[int, bool]]:
@@ -163,7 +170,7 @@ def stale_titles() -> list[tuple[bpy.types.Object, list[Span]]]:
     return out
 
 
-def sync_all(titles=()) -> None:
+def sync_all(titles: Iterable[bpy.types.Object | None] = ()) -> None:
     """Rebuild the keys of `titles`, and of every title whose results changed since."""
     for title in titles:
         sync(title)

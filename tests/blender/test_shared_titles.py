@@ -112,3 +112,41 @@ def test_the_render_shows_no_source_title_in_the_gap(shared):
     assert red[48] == red[49] == 0, red
     assert blue[48] > 100 and blue[49] == blue[48], blue
     assert red[50] > 100, red
+
+
+RULE = """
+load_addon()
+from emm_src.emm_addon.visibility import derived_keys
+S, T = True, False  # the title is the source, or the target, of a transition
+cases = {
+    "source": [(5, 14, S)],
+    "target": [(5, 14, T)],
+    "morphed_away_twice": [(1, 10, S), (50, 59, S)],
+    "there_and_back": [(1, 10, S), (20, 29, T)],
+    "overlapping_chain": [(1, 10, T), (5, 14, S)],
+    "in_twice": [(1, 10, T), (50, 59, T)],
+    "tie": [(1, 10, S), (1, 10, T)],
+}
+emit({k: derived_keys(v) for k, v in cases.items()})
+"""
+
+
+def test_the_rule_a_titles_keys_follow(blender):
+    r = blender(RULE, name="rule")
+    hidden, shown = True, False
+    assert r == {
+        "source": [[4, shown], [5, hidden]],
+        "target": [[14, hidden], [15, shown]],
+        "morphed_away_twice": [[0, shown], [1, hidden]],
+        "there_and_back": [[0, shown], [1, hidden], [29, hidden], [30, shown]],
+        "overlapping_chain": [[1, hidden]],  # the planes show it throughout
+        "in_twice": [
+            [10, hidden],
+            [11, shown],
+            [49, shown],
+            [50, hidden],
+            [59, hidden],
+            [60, shown],
+        ],
+        "tie": [[1, hidden]],
+    }
