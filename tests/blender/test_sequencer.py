@@ -363,6 +363,7 @@ def test_unsaved_file_uses_a_temporary_folder_and_long_names_fit_and_are_cleaned
     assert "not saved" in blender.stdout
     assert r["rebake"] == ["FINISHED"] and r["rebake_dir"] == r["dir"]
     assert r["rebake_holder"] == [r["folder_name"]]
+    assert r["copy"] == [["FINISHED"], True, True]
     assert r["removed_kept"]  # Undo may still bring the strip back
     assert r["closed"] == [False, False]
 

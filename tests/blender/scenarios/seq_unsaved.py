@@ -31,6 +31,21 @@ m.emm.seed = 4
 out["rebake"] = sorted(bpy.ops.emm.sequencer_rebake(result=m.name))
 out["rebake_dir"] = m.directory
 out["rebake_holder"] = sorted(p.name for p in folder.parent.iterdir())
+# A copy of the morph strip (as Shift+D makes it) shares the folder: its re-bake gets one
+# of its own and leaves the original's frames alone.
+frames = {p.name: p.read_bytes() for p in sorted(folder.iterdir())}
+copy = compat.sequencer_strips(scene).new_image("Copy", m.directory + m.elements[0].filename, 5, 11)
+for prop in m.emm.bl_rna.properties:
+    if not prop.is_readonly and prop.identifier not in {"rna_type", "hidden", "size"}:
+        setattr(copy.emm, prop.identifier, getattr(m.emm, prop.identifier))
+copy.emm.size = tuple(m.emm.size)
+copy.emm.seed = 6
+out["copy"] = [
+    sorted(bpy.ops.emm.sequencer_rebake(result="Copy")),
+    copy.directory != m.directory,
+    {p.name: p.read_bytes() for p in sorted(folder.iterdir())} == frames,
+]
+bpy.ops.emm.sequencer_remove(result="Copy")
 bpy.ops.emm.sequencer_remove(result=m.name)
 out["removed_kept"] = folder.is_dir()
 new_file()
