@@ -2,30 +2,34 @@
 
 from __future__ import annotations
 
+import numpy as np
 import pytest
+from PIL import Image
 
 K = "CONSTANT"
 
-SCENARIO = """
+RED, BLUE, GREEN = (1.0, 0.0, 0.0), (0.0, 0.0, 1.0), (0.0, 1.0, 0.0)
+
+SCENARIO = f"""
 import os
 from pathlib import Path
 load_addon()
 from emm_src.emm_addon import stale_keys
 tmp = Path(os.environ["EMM_TMP"])
 new_file()
-for name, body in (("A", "AB"), ("B", "CD"), ("C", "EF")):
-    text(name, body)
+for name, body, color in (("A", "AB", {RED}), ("B", "CD", {BLUE}), ("C", "EF", {GREEN})):
+    text(name, body, color=color)
 bpy.ops.wm.save_as_mainfile(filepath=str(tmp / "deleted.blend"))
 settings()
 
 def state():
     scene = bpy.context.scene  # Undo and opening a file replace the scene
     objs = bpy.data.objects
-    out = {n: {"render": fcurve_keys(objs[n], "hide_render"),
+    out = {{n: {{"render": fcurve_keys(objs[n], "hide_render"),
                "viewport": fcurve_keys(objs[n], "hide_viewport"),
-               "kept": objs[n].emm_title.kept, "anim": objs[n].animation_data is not None}
-           for n in "ABC"}
-    shown = {}
+               "kept": objs[n].emm_title.kept, "anim": objs[n].animation_data is not None}}
+           for n in "ABC"}}
+    shown = {{}}
     for f in (0, 5, 15, 25, 35):
         scene.frame_set(f)
         shown[f] = sorted(o.name for o in objs if not o.hide_render and not o.hide_viewport)
@@ -38,10 +42,10 @@ def delete_with_x(name, frame):
     for o in bpy.context.view_layer.objects:
         o.select_set(o.name == name)
     bpy.context.view_layer.objects.active = bpy.data.objects[name]
-    assert bpy.ops.object.delete() == {"FINISHED"}
+    assert bpy.ops.object.delete() == {{"FINISHED"}}
     bpy.context.view_layer.update()
 
-out = {}
+out = {{}}
 bpy.ops.emm.bake(source="A", target="B", start=1, length=10)
 out["one"] = state()
 bpy.ops.emm.bake(source="B", target="C", start=20, length=10)
@@ -51,6 +55,10 @@ out["two"] = state()
 bpy.ops.ed.undo_push(message="Bake Morph")
 delete_with_x("B_to_C", 25)
 out["deleted"] = state()
+# What the camera sees at frame 25, where the deleted morph was: B and C, as without it.
+camera_over(bpy.data.objects["A_to_B"], 128, 128)
+render(tmp / "deleted_25.png", 25, "BLENDER_WORKBENCH")
+bpy.data.objects.remove(bpy.data.objects["Cam"])
 # A script's operator call pushes no step of its own in the background: push it, as the
 # interface does after Delete.
 bpy.ops.ed.undo_push(message="Delete")
@@ -89,7 +97,9 @@ emit(out)
 @pytest.fixture(scope="module")
 def deleted(blender_module):
     """A -> B at 1, B -> C at 20; planes deleted by X, by a script, Undo and Redo."""
-    return blender_module(SCENARIO, name="deleted")
+    facts = blender_module(SCENARIO, name="deleted")
+    facts["tmp"] = blender_module.tmp
+    return facts
 
 
 def test_x_on_a_result_gives_its_titles_back_as_before_it(deleted):
@@ -106,6 +116,16 @@ def test_x_on_a_result_gives_its_titles_back_as_before_it(deleted):
         "25": ["B", "C"],
         "35": ["B", "C"],
     }
+
+
+def test_the_render_shows_both_titles_where_the_deleted_morph_was(deleted):
+    rgba = np.asarray(Image.open(deleted["tmp"] / "deleted_25.png").convert("RGBA")) / 255
+    seen = rgba[..., 3] > 0.5
+    near = {
+        name: int((seen & (np.abs(rgba[..., :3] - colour).max(axis=-1) < 0.2)).sum())
+        for name, colour in (("A", RED), ("B", BLUE), ("C", GREEN))
+    }
+    assert near["A"] == 0 and near["B"] > 100 and near["C"] > 100, near
 
 
 def test_undo_brings_the_result_back_with_its_keys_and_redo_deletes_them_again(deleted):
