@@ -4,11 +4,18 @@ A title's keys are never edited one transition at a time: whenever a result is b
 re-baked or removed, the keys of its two titles are rebuilt from all the results that
 still use them (found by object pointer, so renames do not matter) and from the title's
 own visibility before the first morph, kept once on the title. Two identical
-transitions, chains (A -> B -> C) and copies of a result therefore always agree, and
-removing the last morph of a title gives back exactly what the user had.
+transitions, chains (A -> B -> C), a title morphed away twice (A -> B, later A -> C)
+and copies of a result therefore always agree, and removing the last morph of a title
+gives back exactly what the user had.
+
+Each title also keeps which transitions its keys came from (``keyed_by``); a title
+whose results say otherwise (one was deleted with X, or the title is a copy) is stale,
+and ``sync_all`` derives it again (on every bake and remove, and from stale_keys.py).
 """
 
 from __future__ import annotations
+
+from collections.abc import Iterable
 
 import bpy
 
@@ -21,23 +28,27 @@ class VisibilityError(Exception):
     """A title whose visibility the morph cannot key; the message says what to do."""
 
 
-def key_frames(start: int, length: int) -> dict[str, list[tuple[int, bool]]]:
-    """(frame, hidden) keys of a transition: source before, plane during, target after."""
-    s, e = start, start + length
-    return {
-        "source": [(s - 1, False), (s, True)],
-        "plane": [(s - 1, True), (s, False), (e, True)],
-        "target": [(e - 1, True), (e, False)],
-    }
+# (first frame, last frame, the title is its source) of one transition of a title.
+Span = tuple[int, int, bool]
 
 
-def results_using(obj: bpy.types.Object) -> list[bpy.types.Object]:
-    """Every morph result in the file whose source or target is `obj`."""
-    return [
-        r
-        for r in bpy.data.objects
-        if r.emm.is_result and obj is not None and obj in (r.emm.source, r.emm.target)
-    ]
+def _all_spans() -> dict[int, list[Span]]:
+    """The transitions of every title (by pointer), from every result in the file."""
+    out: dict[int, list[Span]] = {}
+    for r in bpy.data.objects:
+        if not r.emm.is_result:
+            continue
+        s, e = r.emm.keyed_start, r.emm.keyed_start + r.emm.keyed_length
+        for role in ("source", "target"):
+            title = getattr(r.emm, role)
+            if title is not None:
+                out.setdefault(title.as_pointer(), []).append((s, e - 1, role == "source"))
+    return out
+
+
+def _signature(spans: list[Span]) -> str:
+    """The transitions a title's keys were made from, as text kept on the title."""
+    return ";".join(f"{a}:{b}:{'s' if src else 't'}" for a, b, src in sorted(set(spans)))
 
 
 def _vis_fcurves(obj: bpy.types.Object) -> list:
@@ -59,16 +70,41 @@ def check_title(obj: bpy.types.Object, role: str) -> None:
         )
 
 
-def derived_keys(obj: bpy.types.Object) -> list[tuple[int, bool]]:
-    """(frame, hidden) keys of `obj` from all results that use it; hidden wins a tie."""
+def hidden_at(spans: list[Span], frame: int) -> bool:
+    """Whether a title with these transitions is hidden at `frame` (it is never shown
+    while a morph that made it go away is still in force).
+
+    During a transition (any of them) the plane shows the title instead. Elsewhere the
+    transition that ended last decides: a source stays gone after its morph, a target
+    stays shown, until the title's next transition; before its first one a title is
+    what that one expects (a source shown, a target not yet there). Hidden wins a tie.
+    """
+    if any(first <= frame <= last for first, last, _ in spans):
+        return True
+    ended = [(last, is_source) for first, last, is_source in spans if last < frame]
+    if ended:
+        last = max(x for x, _ in ended)
+        return any(is_source for x, is_source in ended if x == last)
+    first = min(f for f, _, _ in spans)
+    return not all(is_source for f, _, is_source in spans if f == first)
+
+
+def derived_keys(spans: list[Span]) -> list[tuple[int, bool]]:
+    """(frame, hidden) keys of a title with these transitions (see hidden_at)."""
+    if not spans:
+        return []
+    # The state only changes where a transition starts or the frame after one ends.
+    edges = sorted({f for first, last, _ in spans for f in (first, last + 1)})
     keys: dict[int, bool] = {}
-    for r in results_using(obj):
-        frames = key_frames(r.emm.keyed_start, r.emm.keyed_length)
-        for role in ("source", "target"):
-            if getattr(r.emm, role) != obj:
-                continue
-            for frame, hidden in frames[role]:
-                keys[frame] = keys.get(frame, False) or hidden
+    before = hidden_at(spans, edges[0] - 1)
+    for frame in edges:
+        now = hidden_at(spans, frame)
+        if now != before:
+            # A pair of keys, so each change reads as "until here, from here" in the editor.
+            keys[frame - 1], keys[frame] = before, now
+        before = now
+    if not keys:  # hidden (or shown) throughout: one key holds it
+        keys[edges[0]] = before
     return sorted(keys.items())
 
 
@@ -97,18 +133,21 @@ def _own_action(obj: bpy.types.Object) -> None:
             anim.action_slot = next(s for s in anim.action.slots if s.handle == handle)
 
 
-def sync(obj: bpy.types.Object | None) -> None:
+def sync(obj: bpy.types.Object | None, spans: list[Span] | None = None) -> None:
     """Rebuild `obj`'s visibility keys from every result using it (none: as before)."""
     if obj is None:
         return
+    if spans is None:
+        spans = _all_spans().get(obj.as_pointer(), [])
     own = obj.emm_title
-    keys = derived_keys(obj)
+    keys = derived_keys(spans)
     if keys and not own.kept:
         own.kept = True
         own.hide_viewport, own.hide_render = obj.hide_viewport, obj.hide_render
     base = {"hide_viewport": own.hide_viewport, "hide_render": own.hide_render}
     _own_action(obj)
     compat.remove_fcurves(obj, set(VIS_PATHS))
+    own.keyed_by = _signature(spans)
     if not keys:
         _drop_empty_animation(obj)
         if own.kept:
@@ -116,6 +155,27 @@ def sync(obj: bpy.types.Object | None) -> None:
             own.kept = False
         return
     key_object(obj, [(f, {p: h or base[p] for p in VIS_PATHS}) for f, h in keys])
+
+
+def stale_titles() -> list[tuple[bpy.types.Object, list[Span]]]:
+    """Titles whose keys were made from other results than use them now, with their
+    transitions (a result deleted with X, a copy of a keyed title)."""
+    spans = _all_spans()
+    out = []
+    for obj in bpy.data.objects:
+        if obj.emm_title.kept and obj.library is None:
+            now = spans.get(obj.as_pointer(), [])
+            if obj.emm_title.keyed_by != _signature(now):
+                out.append((obj, now))
+    return out
+
+
+def sync_all(titles: Iterable[bpy.types.Object | None] = ()) -> None:
+    """Rebuild the keys of `titles`, and of every title whose results changed since."""
+    for title in titles:
+        sync(title)
+    for title, spans in stale_titles():
+        sync(title, spans)
 
 
 def _fcurve(owner, path: str):
@@ -152,5 +212,5 @@ def key_plane(plane: bpy.types.Object, start: int, length: int) -> None:
     """Show the result plane over its transition only."""
     _own_action(plane)
     compat.remove_fcurves(plane, set(VIS_PATHS))
-    keys = key_frames(start, length)["plane"]
+    keys = [(start - 1, True), (start, False), (start + length, True)]
     key_object(plane, [(f, dict.fromkeys(VIS_PATHS, h)) for f, h in keys])
