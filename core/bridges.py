@@ -16,6 +16,7 @@ from collections.abc import Callable
 import numpy as np
 from scipy import ndimage
 
+from .despeckle import fill_blinking_holes
 from .topology import EIGHT, piece_sizes, pieces, speck_size
 
 # Pieces of at least this fraction of min_feature's speck size count when torn pieces are
@@ -50,8 +51,12 @@ def join_torn(
     allowed: int,
     least: float,
     labelling: Callable[[np.ndarray, np.ndarray, np.ndarray], tuple[np.ndarray, np.ndarray]],
+    blink: float = 0.0,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """The labelling, thresholds and blend with every torn frame joined and cut again.
+
+    Holes of up to `blink` voxels that open and close mid-way are filled first
+    (`core.despeckle.fill_blinking_holes`), and those frames are cut again the same way.
 
     labelling(blend, keep, kept) -> (labels, thresholds) is the area-keeping cut that
     holds the frames `keep` at `kept`. The bridges are made inside for sure (blend 1)
@@ -59,7 +64,9 @@ def join_torn(
     of its outline, evenly, and the frames around it stay as they were.
     """
     for _ in range(JOIN_ROUNDS):
-        joined = join_pieces(labels, blend, thresholds, fixed, allowed, least)
+        joined = join_pieces(
+            fill_blinking_holes(labels, fixed, blink), blend, thresholds, fixed, allowed, least
+        )
         torn = (joined != labels).any(axis=(1, 2))
         if not torn.any():
             break

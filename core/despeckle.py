@@ -9,6 +9,8 @@ from .topology import EIGHT, FOUR, holes, near, pieces, tube
 
 # Pop-ups are removed up to this many times the speck size.
 POPUP_LIMIT = 10.0
+# Holes that open and close again mid-way are filled up to this many times the speck size.
+BLINK_LIMIT = 10.0
 
 
 def _small_parts(
@@ -64,6 +66,33 @@ def despeckle(binary: np.ndarray, fixed: np.ndarray, min_size: float) -> np.ndar
     pin = _flip_short_lived(enclosed, small, FOUR)
     out[pin] = True
     return out
+
+
+def fill_blinking_holes(binary: np.ndarray, fixed: np.ndarray, max_size: float) -> np.ndarray:
+    """The labelling with every hole (up to max_size pixels) that opens and closes again
+    mid-way filled.
+
+    A hole is followed through the frames by pixel overlap; one that reaches neither
+    end frame (the first and last of the volume) belongs to neither shape: a counter
+    that blinks while unrelated letters morph. Holes that either end has, or that open
+    or close once on the way to it, are kept. `fixed` frames are left as they are.
+    """
+    # Padded: background that the shape cuts off against the working grid's edge is
+    # outside on the canvas, not a hole.
+    enclosed = np.stack([holes(np.pad(frame, 1))[1:-1, 1:-1] for frame in binary])
+    labels, n = ndimage.label(enclosed, tube(FOUR))
+    if n == 0:
+        return binary
+    anchored = np.zeros(n + 1, bool)
+    anchored[np.unique(labels[[0, -1]])] = True
+    anchored[0] = True
+    # The largest a hole gets in any one frame: a counter bigger than that which blinks
+    # is a ring broken for a while, and filling it would take the whole letter's area.
+    per_frame = [np.bincount(frame.ravel(), minlength=n + 1) for frame in labels]
+    anchored |= np.max(per_frame, axis=0) > max_size
+    blink = ~anchored[labels]
+    blink[fixed] = False
+    return binary | blink
 
 
 def remove_popups(

@@ -9,7 +9,7 @@ import numpy as np
 
 from .bridges import join_torn, significant, torn_piece_size
 from .denoise import area_keeping_cut
-from .despeckle import clean
+from .despeckle import BLINK_LIMIT, clean
 from .fcm import histograms
 from .flows import emd_flows, enclosed_nor
 from .grid import points, work_grid
@@ -202,7 +202,10 @@ def morph(
     # Strokes torn into pieces mid-way are joined back along the blend's ridges.
     least = torn_piece_size(s, d, opt["min_feature"]) / grid.factor**2
     allowed = spare_pieces + max(significant(cov_s >= 0.5, least), significant(cov_d >= 0.5, least))
-    labels, thresholds, vol = join_torn(labels, thresholds, vol, fixed, allowed, least, labelling)
+    blink = BLINK_LIMIT * speck
+    labels, thresholds, vol = join_torn(
+        labels, thresholds, vol, fixed, allowed, least, labelling, blink
+    )
     field = edge_field(vol, labels, thresholds, grid.factor)
     clock.lap("denoise")
     report(1.0)

@@ -3,10 +3,12 @@
 import numpy as np
 import pytest
 
+import core
 from core import topology
-from core.despeckle import despeckle, remove_popups
+from core.despeckle import despeckle, fill_blinking_holes, remove_popups
 from core.flows import enclosed_nor
 from tools import metrics
+from tools.samples import pairs
 
 N = 128
 
@@ -57,3 +59,31 @@ def test_holes_and_specks_have_one_definition():
     fixed = np.array([True, False, False, True])
     assert metrics.specks(frames, speck) == 1
     assert metrics.specks(despeckle(frames, fixed, speck), speck) == 0
+
+
+def test_a_hole_that_opens_and_closes_mid_way_is_filled_and_others_are_kept():
+    y, x = np.mgrid[:40, :40]
+    disk = (y - 20) ** 2 + (x - 20) ** 2 <= 15**2
+    blink = (y - 12) ** 2 + (x - 20) ** 2 <= 2**2  # opens at frame 1, gone at frame 4
+    opens = (y - 26) ** 2 + (x - 20) ** 2 <= 3**2  # opens at frame 2 and stays: the target's
+    frames = np.stack([disk] * 6)
+    frames[1:4] &= ~blink
+    frames[2:] &= ~opens
+    fixed = np.array([True, False, False, False, False, True])
+    out = fill_blinking_holes(frames, fixed, max_size=100)
+    assert out[1:4][:, blink].all(), "the blinking hole stays"
+    assert not out[2:][:, opens].any(), "the target's hole was filled"
+    # A blinking hole larger than max_size (a ring broken for a while) is left open.
+    assert not fill_blinking_holes(frames, fixed, max_size=5)[1:4][:, blink].any()
+
+
+@pytest.mark.parametrize("name", ["Hi-OK", "Q-S"])
+def test_counters_of_unrelated_letters_do_not_blink(name):
+    # Hi -> OK opens the O's counter once; Q -> S closes the Q's once. A counter that
+    # opened and closed again in between (3 changes at 256 px) is filled.
+    pair = pairs()[name]
+    s, d = pair.masks(256)
+    ps, pd = pair.parts(256)
+    m = core.morph(s, d, 24, source_parts=ps, target_parts=pd)
+    small = topology.speck_size(s, d)
+    assert metrics.hole_changes(m.binary, small) == metrics.hole_change_bound(s, d, small) - 2

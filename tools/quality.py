@@ -32,13 +32,13 @@ from .samples import pairs
 # geometric too (tests/test_quality_bounds.py checks all three). The per-letter misses
 # (issue 11, still open) are residual morphs between unrelated letters: thin strokes
 # still thinned (EMM -> OK, BLENDER -> MORPH at 1024), ragged outlines where much mass
-# converges (8 -> i, ÷ -> @), counters opening and closing as unrelated letters morph
-# (BLENDER -> MORPH, Summer -> Fall, ÷ -> @, where a tangle of strokes can also close a
-# pinhole at 1024), a join that moves from one side of a torn stroke to the other in one
-# frame (2 -> 3 in v1.2 -> v1.3, the Q's tail leaving its bowl for the S's spine, at
-# 1024: a larger step, where letting the stroke come off instead would tear legs off a
-# walking figure), the walking figure's steps at 1024 (1.21 x sdf_morph's, against
-# 1.2), and the four-holed disk's outline while its holes open (1.36 against 1.30).
+# converges (8 -> i, ÷ -> @), counters of unrelated letters that close and open again
+# (BLENDER -> MORPH, Summer -> Fall: a ring broken for a while, its counter too large
+# to fill), a join that moves from one side of a torn stroke to the other in one frame
+# (2 -> 3 in v1.2 -> v1.3, the Q's tail leaving its bowl for the S's spine, at 1024: a
+# larger step, where letting the stroke come off instead would tear legs off a walking
+# figure), the walking figure's steps at 1024 (1.21 x sdf_morph's, against 1.2), and
+# the four-holed disk's outline while its holes open (1.36 against 1.30).
 KNOWN_MISSES = {
     ("disk-split", "perimeter_ratio"): 1.6,
     ("disk-split", "wobble"): 2.6,
@@ -50,10 +50,8 @@ KNOWN_MISSES = {
     ("summer-fall", "area_error"): 0.07,
     ("summer-fall", "hole_changes"): 7,
     ("deer-mirror", "stability"): 0.135,
-    ("divide-at", "wobble"): 4.45,
+    ("divide-at", "wobble"): 3.4,
     ("divide-at", "perimeter_ratio"): 1.2,
-    ("divide-at", "hole_changes"): 8,
-    ("divide-at", "pinholes"): 1,
     ("disk-4holes", "wobble"): 1.45,
     ("Q-S", "stability"): 0.082,
     ("v1.2-v1.3", "stability"): 0.045,
