@@ -180,28 +180,41 @@ def area_keeping_cut(
     weights `smoothness` within a frame and TEMPORAL_WEIGHT times that between frames.
     The Potts term trims or fills what the threshold alone would decide (thin parts,
     corners, gaps), so the area after a cut misses the target; further cuts aim past it
-    by the miss, and the cut whose worst frame is closest is kept. aim: the areas the
+    by the miss, cutting again only the frames still more than AREA_TOLERANCE off, and
+    each frame keeps the pass that came closest. aim: the areas the
     first cut's thresholds aim at (default: the targets); the aim a further cut would
     use is returned, so a later labelling of a similar volume can start from it.
     """
     aim = areas.copy() if aim is None else aim.copy()
-    best = None
+    fixed = np.asarray(fixed, bool)
+    best_labels = best_thresholds = None
+    best_miss = np.full(len(areas), np.inf)
+    hold = fixed
     for _ in range(passes):
         thresholds = thresholds_for_area(blend, np.maximum(aim, 1))
         labels = graph_cut(
             blend,
             thresholds,
-            fixed,
-            ends,
+            hold,
+            ends if best_labels is None else best_labels[hold],
             weight_xy=smoothness,
             weight_t=smoothness * TEMPORAL_WEIGHT,
             band_radius=1,
         )
-        miss = (areas - labels.sum(axis=(1, 2)))[~fixed]
-        worst = float(np.max(np.abs(miss) / areas[~fixed], initial=0.0))
-        if best is None or worst < best[0]:
-            best = (worst, labels, thresholds)
-        aim[~fixed] += miss
-        if worst <= AREA_TOLERANCE:
+        cut = ~hold
+        miss = areas - labels.sum(axis=(1, 2))
+        rel = np.abs(miss) / np.maximum(areas, 1)
+        # Each frame keeps the pass that came closest to its area.
+        better = cut & (rel < best_miss) if best_labels is not None else np.ones_like(cut)
+        if best_labels is None:
+            best_labels, best_thresholds = labels, thresholds.copy()
+        else:
+            best_labels[better], best_thresholds[better] = labels[better], thresholds[better]
+        best_miss[better] = rel[better]
+        aim[cut] += miss[cut]
+        # Only the frames that still miss are cut again, the others held as they are:
+        # a further pass costs what those frames cost, not the whole volume.
+        hold = fixed | (best_miss <= AREA_TOLERANCE)
+        if hold.all():
             break
-    return best[1], best[2], aim
+    return best_labels, best_thresholds, aim

@@ -239,6 +239,24 @@ def test_banded_cut_equals_the_full_volume_cut():
     assert np.array_equal(band, full)
 
 
+def test_further_area_passes_only_bring_frames_closer():
+    s, d = pairs()["earth-moon"].masks(128)
+    m = core.morph(s, d, 12)
+    areas = q.linear_areas(s, d, m.alphas)
+    fixed = (m.alphas == 0) | (m.alphas == 1)
+    ends = np.stack([s, d])
+    vol = m.blend.astype(np.float32)
+    one, _, _ = denoise.area_keeping_cut(vol, areas, fixed, ends, 0.25, passes=1)
+    three, _, _ = denoise.area_keeping_cut(vol, areas, fixed, ends, 0.25, passes=3)
+    miss_one = np.abs(one.sum(axis=(1, 2)) - areas)
+    miss_three = np.abs(three.sum(axis=(1, 2)) - areas)
+    assert (miss_three <= miss_one + 1e-9).all()
+    assert miss_three.sum() < miss_one.sum()
+    # A frame already within the tolerance after the first pass is held as it was.
+    close = ~fixed & (miss_one / areas <= denoise.AREA_TOLERANCE)
+    assert close.any() and np.array_equal(three[close], one[close])
+
+
 def test_progress_is_reported_and_can_cancel():
     s, d = pairs()["A-B"].masks(64)
     seen = []

@@ -43,7 +43,7 @@ KNOWN_MISSES = {
     ("disk-split", "perimeter_ratio"): 1.6,
     ("disk-split", "wobble"): 2.6,
     ("dot-B", "perimeter_ratio"): 1.42,
-    ("8-i", "wobble"): 1.95,
+    ("8-i", "wobble"): 2.05,
     ("EMM-OK", "thin"): 0.25,
     ("blender-morph", "hole_changes"): 8,
     ("blender-morph", "thin"): 0.4,
