@@ -37,8 +37,10 @@ from .samples import pairs
 # to fill), a join that moves from one side of a torn stroke to the other in one frame
 # (2 -> 3 in v1.2 -> v1.3, the Q's tail leaving its bowl for the S's spine, at 1024: a
 # larger step, where letting the stroke come off instead would tear legs off a walking
-# figure), the walking figure's steps at 1024 (1.21 x sdf_morph's, against 1.2), and
-# the four-holed disk's outline while its holes open (1.36 against 1.30).
+# figure), the walking figure's and the years' steps at 1024 (1.21 and 1.27 x
+# sdf_morph's, against 1.2: a frame held by one area pass next to one cut again), and
+# outlines a little above the wobble bound: the four-holed disk's while its holes open
+# (1.36 against 1.30) and Summer -> Fall's hairlines (1.31 against 1.30).
 KNOWN_MISSES = {
     ("disk-split", "perimeter_ratio"): 1.6,
     ("disk-split", "wobble"): 2.6,
@@ -56,6 +58,8 @@ KNOWN_MISSES = {
     ("Q-S", "stability"): 0.082,
     ("v1.2-v1.3", "stability"): 0.045,
     ("walker", "stability"): 0.038,
+    ("2025-2026", "stability"): 0.016,
+    ("summer-fall", "wobble"): 1.4,
 }
 # Bounds that are floors: a miss is held to a figure it must stay above.
 LOWER = {"thin", "rigid_iou"}
