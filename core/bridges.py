@@ -52,11 +52,15 @@ def join_torn(
     least: float,
     labelling: Callable[[np.ndarray, np.ndarray, np.ndarray], tuple[np.ndarray, np.ndarray]],
     blink: float = 0.0,
+    spare: int = 0,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """The labelling, thresholds and blend with every torn frame joined and cut again.
 
     Holes of up to `blink` voxels that open and close mid-way are filled first
     (`core.despeckle.fill_blinking_holes`), and those frames are cut again the same way.
+    Pieces that have merged do not come apart again: a frame may have at most `spare`
+    more pieces than the fewest of every frame before it or of every frame after it
+    (`allowed`, the larger end's count plus spare, caps that).
 
     labelling(blend, keep, kept) -> (labels, thresholds) is the area-keeping cut that
     holds the frames `keep` at `kept`. The bridges are made inside for sure (blend 1)
@@ -64,8 +68,9 @@ def join_torn(
     of its outline, evenly, and the frames around it stay as they were.
     """
     for _ in range(JOIN_ROUNDS):
+        filled = fill_blinking_holes(labels, fixed, blink)
         joined = join_pieces(
-            fill_blinking_holes(labels, fixed, blink), blend, thresholds, fixed, allowed, least
+            filled, blend, thresholds, fixed, _unmerged(filled, least, allowed, spare), least
         )
         torn = (joined != labels).any(axis=(1, 2))
         if not torn.any():
@@ -76,22 +81,37 @@ def join_torn(
     return labels, thresholds, blend
 
 
+def _unmerged(labels: np.ndarray, least: float, allowed: int, spare: int) -> np.ndarray:
+    """Pieces each frame may have: no more than `spare` beyond the fewest on either side.
+
+    Two letters that have merged into one (D and E into a P) stay merged: a piece torn
+    off the merged one later is a fragment flying off, not a letter. A count that
+    rises towards the end that has more pieces (a split) is left alone.
+    """
+    counts = np.array([significant(frame, least) for frame in labels])
+    before = np.minimum.accumulate(counts)
+    after = np.minimum.accumulate(counts[::-1])[::-1]
+    return np.minimum(allowed, np.maximum(before, after) + spare)
+
+
 def join_pieces(
     labels: np.ndarray,
     blend: np.ndarray,
     thresholds: np.ndarray,
     fixed: np.ndarray,
-    allowed: int,
+    allowed: int | np.ndarray,
     least: float,
 ) -> np.ndarray:
     """The labelling with each free frame's pieces of >= `least` voxels joined to `allowed`.
 
     labels, blend: (T, H, W) labelling and the blend it was cut from; thresholds: each
-    frame's level; fixed: frames that are ends and stay as they are.
+    frame's level; fixed: frames that are ends and stay as they are; allowed: one count
+    for every frame, or one per frame.
     """
     out = labels.copy()
+    allowed = np.broadcast_to(np.asarray(allowed), len(labels))
     for j in np.flatnonzero(~np.asarray(fixed)):
-        out[j] = _join(labels[j], blend[j], float(thresholds[j]), allowed, least)
+        out[j] = _join(labels[j], blend[j], float(thresholds[j]), int(allowed[j]), least)
     return out
 
 

@@ -204,7 +204,7 @@ def morph(
     allowed = spare_pieces + max(significant(cov_s >= 0.5, least), significant(cov_d >= 0.5, least))
     blink = BLINK_LIMIT * speck
     labels, thresholds, vol = join_torn(
-        labels, thresholds, vol, fixed, allowed, least, labelling, blink
+        labels, thresholds, vol, fixed, allowed, least, labelling, blink, spare_pieces
     )
     field = edge_field(vol, labels, thresholds, grid.factor)
     clock.lap("denoise")

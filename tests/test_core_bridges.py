@@ -54,6 +54,28 @@ def test_frames_with_no_more_pieces_than_allowed_are_left_alone():
     assert np.array_equal(out, labels)
 
 
+def test_pieces_that_merged_do_not_come_apart_again():
+    # Two letters (two pieces) morph into one: once merged, a frame that tears them
+    # apart again is joined, although the source end has two pieces.
+    torn, blend = _torn_stroke()
+    whole = torn | (blend > 0.25)
+    labels = np.stack([torn, whole, whole, torn, whole, whole])
+    fixed = np.array([True, False, False, False, False, True])
+    vol = blend[None].repeat(6, 0)
+
+    def labelling(vol, keep, kept):
+        # The cut again, standing in: every frame keeps what it was given.
+        return np.where(keep[:, None, None], labels, vol >= 0.5), np.full(6, 0.5)
+
+    out, _, _ = bridges.join_torn(labels, np.full(6, 0.5), vol, fixed, 2, 10, labelling)
+    assert [pieces(f)[1] for f in out] == [2, 1, 1, 1, 1, 1]
+    # A count that rises towards the end with more pieces (a split) is left alone.
+    split = labels[::-1].copy()
+    split[1:5] = [whole, whole, torn, torn]
+    kept, _, _ = bridges.join_torn(split, np.full(6, 0.5), vol, fixed[::-1], 2, 10, labelling)
+    assert [pieces(f)[1] for f in kept] == [1, 1, 1, 2, 2, 2]
+
+
 def test_pieces_the_blend_does_not_join_stay_apart():
     mask, blend = _torn_stroke(gap=10)
     blend[:, 35:45] = 0.0  # nothing of the blend between the halves
