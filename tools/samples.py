@@ -29,6 +29,8 @@ FONTS = {
     "serif": "DejaVuSerif.ttf",
     "serif-bold": "DejaVuSerif-Bold.ttf",
     "thin": "cmr10.ttf",  # Computer Modern Roman: a serif with hairline strokes
+    "mono": "DejaVuSansMono.ttf",
+    "stix": "STIXGeneral.ttf",  # a Times-like book serif
 }
 
 
@@ -456,6 +458,8 @@ def _dot_letter(size: Size) -> tuple[np.ndarray, np.ndarray]:
 
 def pairs() -> dict[str, Pair]:
     """The named test set (issue 5), in a stable order: name -> Pair."""
+    from . import drawings as dr
+
     items = [
         Pair("disk-annulus", "disk -> annulus (genus 0 -> 1)", lambda s: (disk(s), annulus(s))),
         Pair("disk-2holes", "disk -> disk with 2 holes", lambda s: (disk(s), holed_disk(s, 2))),
@@ -519,5 +523,25 @@ def pairs() -> dict[str, Pair]:
         ),
         _text("divide-at", "÷", "sans", "@"),
         Pair("dot-B", "small dot -> large bold B", _dot_letter, needs_fonts=True),
+        # Wider classes (issue 11, added after a review outside the set): a mono and a
+        # book serif font, a change of case, a kept word before a space, symbols with
+        # pieces, and drawn silhouettes with thin parts or many pieces.
+        _word_pair("hello-world", "Hello", "World", "mono"),
+        _word_pair("motion-design", "Motion", "Design", "stix"),
+        _word_pair("ABC-abc", "ABC", "abc", "sans"),
+        _word_pair("hi-mom-dad", "Hi Mom", "Hi Dad", "sans", align="left", kept="same"),
+        _text("hash-percent", "#", "sans", "%"),
+        Pair("hand-fist", "open hand (thin fingers) -> fist", lambda s: (dr.hand(s), dr.fist(s))),
+        Pair(
+            "stick-step",
+            "stick figure, thin limbs, taking a step",
+            lambda s: (dr.stick_figure(s, "A"), dr.stick_figure(s, "B")),
+        ),
+        Pair(
+            "tree-cloud",
+            "bare tree (branches, twigs) -> cloud",
+            lambda s: (dr.tree(s), dr.cloud(s)),
+        ),
+        Pair("spinner-ring", "eight dots -> a thin ring", lambda s: (dr.spinner(s), dr.ring(s))),
     ]
     return {p.name: p for p in items}
