@@ -16,6 +16,7 @@ from collections.abc import Callable
 import numpy as np
 from scipy import ndimage
 
+from .counters import seal_counters
 from .despeckle import fill_blinking_holes
 from .topology import EIGHT, piece_sizes, pieces, speck_size
 
@@ -53,6 +54,7 @@ def join_torn(
     labelling: Callable[[np.ndarray, np.ndarray, np.ndarray], tuple[np.ndarray, np.ndarray]],
     blink: float = 0.0,
     spare: int = 0,
+    cores: np.ndarray | None = None,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """The labelling, thresholds and blend with every torn frame joined and cut again.
 
@@ -60,7 +62,8 @@ def join_torn(
     (`core.despeckle.fill_blinking_holes`), and those frames are cut again the same way.
     Pieces that have merged do not come apart again: a frame may have at most `spare`
     more pieces than the fewest of every frame before it or of every frame after it
-    (`allowed`, the larger end's count plus spare, caps that).
+    (`allowed`, the larger end's count plus spare, caps that). cores: the counter cores
+    of `core.counters`, whose rings are dammed where still open.
 
     labelling(blend, keep, kept) -> (labels, thresholds) is the area-keeping cut that
     holds the frames `keep` at `kept`. The bridges are made inside for sure (blend 1)
@@ -72,6 +75,8 @@ def join_torn(
         joined = join_pieces(
             filled, blend, thresholds, fixed, _unmerged(filled, least, allowed, spare), least
         )
+        if cores is not None:
+            joined = seal_counters(joined, blend, thresholds, fixed, cores)
         torn = (joined != labels).any(axis=(1, 2))
         if not torn.any():
             break

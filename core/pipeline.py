@@ -8,6 +8,7 @@ from collections.abc import Callable, Sequence
 import numpy as np
 
 from .bridges import join_torn, significant, torn_piece_size
+from .counters import carve, counter_cores, matched_counters
 from .denoise import area_keeping_cut
 from .despeckle import BLINK_LIMIT, clean
 from .fcm import histograms
@@ -168,11 +169,16 @@ def morph(
     ends = np.where((a_sorted[fixed] == 0.0)[:, None, None], cov_s >= 0.5, cov_d >= 0.5)
     areas = ((1.0 - a_sorted) * s.sum() + a_sorted * d.sum()) / grid.factor**2
 
+    # Counters both shapes have are carved out of the blend on the way (core.counters).
+    least = torn_piece_size(s, d, opt["min_feature"]) / grid.factor**2
+    counters = matched_counters(cov_s >= 0.5, cov_d >= 0.5, least)
+
     def volume(times: np.ndarray, first: str, last: str) -> np.ndarray:
         lo, hi = STAGES[first], STAGES[last]
-        return blend_volume(
+        vol = blend_volume(
             fwd, bwd, times, (cov_s, cov_d), sigma, lambda done: report(lo + (hi - lo) * done)
         )
+        return carve(vol, counter_cores(counters, times, cov_s.shape)) if counters else vol
 
     def cut(
         vol: np.ndarray, keep: np.ndarray = fixed, kept: np.ndarray = ends, **kwargs
@@ -200,12 +206,12 @@ def morph(
 
     labels, thresholds = labelling(vol, fixed, ends)
     # Strokes torn into pieces mid-way are joined back along the blend's ridges.
-    least = torn_piece_size(s, d, opt["min_feature"]) / grid.factor**2
     allowed = spare_pieces + max(significant(cov_s >= 0.5, least), significant(cov_d >= 0.5, least))
     blink = BLINK_LIMIT * speck
     labels, thresholds, vol = join_torn(
-        labels, thresholds, vol, fixed, allowed, least, labelling, blink, spare_pieces
-    )
+        labels, thresholds, vol, fixed, allowed, least, labelling, blink, spare_pieces,
+        counter_cores(counters, times, cov_s.shape) if counters else None,
+    )  # fmt: skip
     field = edge_field(vol, labels, thresholds, grid.factor)
     clock.lap("denoise")
     report(1.0)

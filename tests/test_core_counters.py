@@ -1,0 +1,72 @@
+"""Counters both shapes have stay counters on the way (core.counters)."""
+
+import numpy as np
+
+import core
+from core import counters
+from core.topology import holes
+from tools import metrics as q
+from tools.samples import pairs
+
+
+def _ring(n=60, mouth=0):
+    """A square ring with a counter in the middle and, if mouth > 0, a gap in its wall."""
+    y, x = np.mgrid[:n, :n]
+    outer = (abs(y - n // 2) <= 20) & (abs(x - n // 2) <= 20)
+    inner = (abs(y - n // 2) <= 10) & (abs(x - n // 2) <= 10)
+    ring = outer & ~inner
+    if mouth:
+        ring[n // 2 - mouth // 2 : n // 2 + mouth - mouth // 2, n // 2 + 10 :] = False
+    return ring, inner
+
+
+def test_a_broken_ring_is_dammed_across_its_mouth():
+    broken, counter = _ring(mouth=4)
+    blend = broken.astype(np.float32)
+    blend[~broken & ~counter] = 0.2  # the mouth and outside: some ink, below threshold
+    core_ = counters.counter_cores(
+        [(counters._signed_distance(counter),) * 2], np.array([0.5]), counter.shape
+    )
+    out = counters.seal_counters(
+        broken[None], blend[None], np.array([0.5]), np.array([False]), core_
+    )[0]
+    # The counter is enclosed again, by a dam as short as the mouth is wide.
+    assert holes(out)[counter].all()
+    added = out & ~broken
+    assert 0 < added.sum() <= 4 * 3
+    assert not (added & counter).any()
+
+
+def test_the_core_is_carved_and_the_ends_have_none():
+    _, counter = _ring()
+    sd = counters._signed_distance(counter)
+    cores = counters.counter_cores([(sd, sd)], np.array([0.0, 0.5, 1.0]), counter.shape)
+    assert not cores[0].any() and not cores[2].any()
+    # The core lies well inside the counter (half its inradius in).
+    assert cores[1].any() and (counter | ~cores[1].astype(bool)).all()
+    assert cores[1].sum() < counter.sum() / 2
+    vol = np.ones((3, *counter.shape), np.float32)
+    carved = counters.carve(vol, cores)
+    assert (carved[1][cores[1] > 0] == 0).all() and carved[0].all()
+
+
+def test_counters_are_matched_nearest_first_one_to_one():
+    a, ca = _ring()
+    b = np.roll(a, 3, axis=1)
+    two = a.copy()
+    two[20:40, 5:12] = True
+    two[25:35, 7:10] = False  # a second, small counter far from the first
+    pairs = counters.matched_counters(two, b, least=10)
+    assert len(pairs) == 1
+    # The big counter (nearest b's) is the one matched.
+    assert (pairs[0][0] < 0).sum() == ca.sum()
+
+
+def test_unrelated_letters_keep_the_counters_both_have():
+    # Hello -> World: e -> o and o -> d each keep a counter; it used to close mid-way.
+    pair = pairs()["hello-world"]
+    s, d = pair.masks(256)
+    ps, pd = pair.parts(256)
+    m = core.morph(s, d, 24, source_parts=ps, target_parts=pd)
+    small = q.speck_size(s, d)
+    assert (q.hole_counts(m.binary, small) == 2).all()
