@@ -114,4 +114,5 @@ def _dam(mask: np.ndarray, field: np.ndarray, tau: float, core: np.ndarray) -> n
     inside = ~graph.get_grid_segments(ids) & ~mask
     # The dam: the core's side of the cut, where it meets the outside's.
     dam = inside & ndimage.binary_dilation(~inside & ~mask, FOUR) & ~core
-    return mask | dam
+    # A working pixel thicker, so that it reads as a stroke, not a thread.
+    return mask | (ndimage.binary_dilation(dam, FOUR) & ~core)
