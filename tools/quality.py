@@ -60,11 +60,9 @@ KNOWN_MISSES = {
     ("walker", "stability"): 0.038,
     ("2025-2026", "stability"): 0.016,
     ("summer-fall", "wobble"): 1.4,
-    # The wider classes added after the outside review: counters of unrelated serif
-    # letters closing and opening again at 1024 px (Motion -> Design), a bare tree's
-    # twigs shrinking faster than linear into a cloud that has none (and its outline and
-    # steps with them), and a stick figure's thin limbs at 1024 px.
-    ("motion-design", "hole_changes"): 7,
+    # The wider classes added after the outside review: a bare tree's twigs shrinking
+    # faster than linear into a cloud that has none (and its outline and steps with
+    # them), and a stick figure's thin limbs at 1024 px.
     ("stick-step", "wobble"): 1.65,
     ("tree-cloud", "perimeter_ratio"): 1.3,
     ("tree-cloud", "stability"): 0.25,
