@@ -5,8 +5,9 @@ counters overlap only in part mid-way, so the blend over them is half ink, the c
 them in, or the ring around them breaks where only one letter has ink and the counter
 becomes a bay: it closes for a while and opens again (Hello -> World lost both of its
 counters mid-way). Each counter of the source is matched with the nearest counter of the
-target; its in-between shape is the interpolation of their signed distances, and its core
-(deeper than COUNTER_CORE of the smaller one's inradius) is carved out of the blend. A
+target; its in-between shape is the blend of their signed distances, both moved to where
+the counter is at that time, and its core (deeper than COUNTER_CORE of the smaller one's
+inradius) is carved out of the blend. A
 frame whose ring around a core is still open is given the cheapest dam across the mouth:
 the background pixels of a minimum cut between the core and the outside, each costing
 what the blend lacks of the frame's threshold there.
@@ -42,7 +43,8 @@ def _signed_distance(mask: np.ndarray) -> np.ndarray:
 
 
 def matched_counters(source: np.ndarray, target: np.ndarray, least: float) -> list:
-    """(source, target) signed distances of counters matched nearest first, one to one."""
+    """(source, target, move) of counters matched nearest first, one to one: their signed
+    distances and the move (dy, dx) from the source counter's centre to the target's."""
     cs, cd = _counters(source, least), _counters(target, least)
     if not cs or not cd:
         return []
@@ -52,7 +54,7 @@ def matched_counters(source: np.ndarray, target: np.ndarray, least: float) -> li
     pairs = []
     while np.isfinite(far).any():
         i, j = np.unravel_index(np.argmin(far), far.shape)
-        pairs.append((_signed_distance(cs[i]), _signed_distance(cd[j])))
+        pairs.append((_signed_distance(cs[i]), _signed_distance(cd[j]), at_d[j] - at_s[i]))
         far[i, :] = far[:, j] = np.inf
     return pairs
 
@@ -60,11 +62,17 @@ def matched_counters(source: np.ndarray, target: np.ndarray, least: float) -> li
 def counter_cores(pairs: list, times: np.ndarray, shape: tuple[int, int]) -> np.ndarray:
     """(T, H, W) int8: k > 0 where frame t's k-th matched counter's core is, 0 elsewhere."""
     cores = np.zeros((len(times), *shape), np.int8)
-    for k, (d0, d1) in enumerate(pairs[:127], start=1):
+    for k, (d0, d1, move) in enumerate(pairs[:127], start=1):
         depth = max(1.0, COUNTER_CORE * min(-d0.min(), -d1.min()))
+        far = float(d0.max() + d1.max())
         for i, t in enumerate(times):
             if 0.0 < t < 1.0:
-                cores[i][((1 - t) * d0 + t * d1) <= -depth] = k
+                # Both counters moved to where the counter is at t, then blended: the
+                # counter travels from one letter's place to the other's as it changes
+                # shape (a plain blend of two counters apart would vanish mid-way).
+                a = ndimage.shift(d0, t * move, order=1, cval=far)
+                b = ndimage.shift(d1, (t - 1) * move, order=1, cval=far)
+                cores[i][((1 - t) * a + t * b) <= -depth] = k
     return cores
 
 

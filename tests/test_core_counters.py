@@ -24,9 +24,8 @@ def test_a_broken_ring_is_dammed_across_its_mouth():
     broken, counter = _ring(mouth=4)
     blend = broken.astype(np.float32)
     blend[~broken & ~counter] = 0.2  # the mouth and outside: some ink, below threshold
-    core_ = counters.counter_cores(
-        [(counters._signed_distance(counter),) * 2], np.array([0.5]), counter.shape
-    )
+    sd = counters._signed_distance(counter)
+    core_ = counters.counter_cores([(sd, sd, np.zeros(2))], np.array([0.5]), counter.shape)
     out = counters.seal_counters(
         broken[None], blend[None], np.array([0.5]), np.array([False]), core_
     )[0]
@@ -40,7 +39,9 @@ def test_a_broken_ring_is_dammed_across_its_mouth():
 def test_the_core_is_carved_and_the_ends_have_none():
     _, counter = _ring()
     sd = counters._signed_distance(counter)
-    cores = counters.counter_cores([(sd, sd)], np.array([0.0, 0.5, 1.0]), counter.shape)
+    cores = counters.counter_cores(
+        [(sd, sd, np.zeros(2))], np.array([0.0, 0.5, 1.0]), counter.shape
+    )
     assert not cores[0].any() and not cores[2].any()
     # The core lies well inside the counter (half its inradius in).
     assert cores[1].any() and (counter | ~cores[1].astype(bool)).all()
@@ -48,6 +49,21 @@ def test_the_core_is_carved_and_the_ends_have_none():
     vol = np.ones((3, *counter.shape), np.float32)
     carved = counters.carve(vol, cores)
     assert (carved[1][cores[1] > 0] == 0).all() and carved[0].all()
+
+
+def test_a_counter_travels_between_counters_that_do_not_overlap():
+    # D -> P: the counters lie side by side; half-way the counter is between them, whole.
+    left, right = np.zeros((40, 100), bool), np.zeros((40, 100), bool)
+    left[10:30, 10:30] = True
+    right[10:30, 50:70] = True
+    sd_l, sd_r = counters._signed_distance(left), counters._signed_distance(right)
+    pairs = [(sd_l, sd_r, np.array([0.0, 40.0]))]
+    cores = counters.counter_cores(pairs, np.array([0.5]), left.shape)[0] > 0
+    ys, xs = np.nonzero(cores)
+    assert abs(xs.mean() - 39.5) < 1 and abs(ys.mean() - 19.5) < 1
+    assert cores.sum() >= 0.2 * left.sum()
+    # A plain blend of the two signed distances has no core there at all.
+    assert not ((0.5 * sd_l + 0.5 * sd_r) <= -5).any()
 
 
 def test_counters_are_matched_nearest_first_one_to_one():
