@@ -25,6 +25,9 @@ from .topology import FOUR, holes
 # smaller end counter's inradius: the outer part is left to the cut, so the counter's
 # outline still follows the blend.
 COUNTER_CORE = 0.5
+# Counters are matched only this many times the larger one's radius apart, at most: a
+# counter carried further would cut through other strokes (a whole word's B and O).
+REACH = 2.5
 # The cost of damming a pixel where the blend is already at the threshold, as a fraction
 # of the threshold: among equally cheap dams the shortest is taken.
 DAM_FLOOR = 0.05
@@ -43,14 +46,17 @@ def _signed_distance(mask: np.ndarray) -> np.ndarray:
 
 
 def matched_counters(source: np.ndarray, target: np.ndarray, least: float) -> list:
-    """(source, target, move) of counters matched nearest first, one to one: their signed
-    distances and the move (dy, dx) from the source counter's centre to the target's."""
+    """(source, target, move) of counters matched nearest first, one to one, each within
+    REACH of the other: their signed distances and the move (dy, dx) between centres."""
     cs, cd = _counters(source, least), _counters(target, least)
     if not cs or not cd:
         return []
     at_s = np.array([ndimage.center_of_mass(c) for c in cs])
     at_d = np.array([ndimage.center_of_mass(c) for c in cd])
     far = np.linalg.norm(at_s[:, None] - at_d[None], axis=2)
+    radius_s = np.sqrt([c.sum() / np.pi for c in cs])
+    radius_d = np.sqrt([c.sum() / np.pi for c in cd])
+    far[far > REACH * np.maximum(radius_s[:, None], radius_d[None])] = np.inf
     pairs = []
     while np.isfinite(far).any():
         i, j = np.unravel_index(np.argmin(far), far.shape)
