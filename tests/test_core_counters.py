@@ -86,3 +86,12 @@ def test_unrelated_letters_keep_the_counters_both_have():
     m = core.morph(s, d, 24, source_parts=ps, target_parts=pd)
     small = q.speck_size(s, d)
     assert (q.hole_counts(m.binary, small) == 2).all()
+
+
+def test_counters_far_apart_are_not_matched():
+    # A whole word's B and O: a counter carried that far would cut through other strokes.
+    a, _ = _ring(n=200)
+    far = np.roll(a, 90, axis=1)  # the counter moved about 8 radii
+    assert counters.matched_counters(a, far, least=10) == []
+    near = np.roll(a, 15, axis=1)
+    assert len(counters.matched_counters(a, near, least=10)) == 1
