@@ -7,10 +7,10 @@ becomes a bay: it closes for a while and opens again (Hello -> World lost both o
 counters mid-way). Each counter of the source is matched with the nearest counter of the
 target; its in-between shape is the blend of their signed distances, both moved to where
 the counter is at that time, and its core (deeper than COUNTER_CORE of the smaller one's
-inradius) is carved out of the blend. A
-frame whose ring around a core is still open is given the cheapest dam across the mouth:
-the background pixels of a minimum cut between the core and the outside, each costing
-what the blend lacks of the frame's threshold there.
+inradius) is carved out of the blend. A frame whose ring around a core is still open is
+given the cheapest dam across the mouth: the background pixels of a minimum cut between
+the core and the outside, each costing what the blend lacks of the frame's threshold
+there.
 """
 
 from __future__ import annotations
@@ -19,6 +19,7 @@ import maxflow
 import numpy as np
 from scipy import ndimage
 
+from .sdf import signed_distance
 from .topology import FOUR, holes
 
 # How deep inside the interpolated counter the carved core starts, as a fraction of the
@@ -40,14 +41,10 @@ def _counters(mask: np.ndarray, least: float) -> list[np.ndarray]:
     return [labels == k for k in range(1, n + 1) if sizes[k] >= least]
 
 
-def _signed_distance(mask: np.ndarray) -> np.ndarray:
-    """Negative inside, positive outside, in pixels."""
-    return ndimage.distance_transform_edt(~mask) - ndimage.distance_transform_edt(mask)
-
-
 def matched_counters(source: np.ndarray, target: np.ndarray, least: float) -> list:
     """(source, target, move) of counters matched nearest first, one to one, each within
-    REACH of the other: their signed distances and the move (dy, dx) between centres."""
+    REACH of the other: their signed distances (positive inside, `core.sdf`) and the
+    move (dy, dx) between centres."""
     cs, cd = _counters(source, least), _counters(target, least)
     if not cs or not cd:
         return []
@@ -60,7 +57,7 @@ def matched_counters(source: np.ndarray, target: np.ndarray, least: float) -> li
     pairs = []
     while np.isfinite(far).any():
         i, j = np.unravel_index(np.argmin(far), far.shape)
-        pairs.append((_signed_distance(cs[i]), _signed_distance(cd[j]), at_d[j] - at_s[i]))
+        pairs.append((signed_distance(cs[i]), signed_distance(cd[j]), at_d[j] - at_s[i]))
         far[i, :] = far[:, j] = np.inf
     return pairs
 
@@ -69,8 +66,8 @@ def counter_cores(pairs: list, times: np.ndarray, shape: tuple[int, int]) -> np.
     """(T, H, W) int8: k > 0 where frame t's k-th matched counter's core is, 0 elsewhere."""
     cores = np.zeros((len(times), *shape), np.int8)
     for k, (d0, d1, move) in enumerate(pairs[:127], start=1):
-        depth = max(1.0, COUNTER_CORE * min(-d0.min(), -d1.min()))
-        far = float(d0.max() + d1.max())
+        depth = max(1.0, COUNTER_CORE * min(d0.max(), d1.max()))
+        far = float(d0.min() + d1.min())
         for i, t in enumerate(times):
             if 0.0 < t < 1.0:
                 # Both counters moved to where the counter is at t, then blended: the
@@ -78,7 +75,7 @@ def counter_cores(pairs: list, times: np.ndarray, shape: tuple[int, int]) -> np.
                 # shape (a plain blend of two counters apart would vanish mid-way).
                 a = ndimage.shift(d0, t * move, order=1, cval=far)
                 b = ndimage.shift(d1, (t - 1) * move, order=1, cval=far)
-                cores[i][((1 - t) * a + t * b) <= -depth] = k
+                cores[i][((1 - t) * a + t * b) >= depth] = k
     return cores
 
 

@@ -5,8 +5,8 @@ import numpy as np
 import core
 from core import bridges, pipeline
 from core.topology import holes, pieces
+from tools import drawings
 from tools import metrics as q
-from tools import samples
 from tools.samples import pairs
 
 
@@ -104,30 +104,10 @@ def test_a_symbol_morphed_into_another_never_shatters():
     assert max(int((q.piece_sizes(f >= 0.5) >= least).sum()) for f in torn.frames) > ends + 1
 
 
-def _stick_figure(pose: str, size=(216, 384)) -> np.ndarray:
-    """A stick figure with hairline limbs (1.2 % of the height), walking pose A or B."""
-    y, x = samples._grid(size)
-    r = 0.012
-    out = samples._in_disk(y, x, (0.14, 0.5), 0.06)
-    out |= samples._in_capsule(y, x, (0.2, 0.5), (0.55, 0.5), r)
-    if pose == "A":
-        arms = [[(0.28, 0.5), (0.4, 0.42), (0.5, 0.36)], [(0.28, 0.5), (0.4, 0.58), (0.46, 0.66)]]
-        legs = [[(0.55, 0.5), (0.72, 0.42), (0.9, 0.36)], [(0.55, 0.5), (0.72, 0.56), (0.9, 0.62)]]
-    else:
-        arms = [[(0.28, 0.5), (0.4, 0.56), (0.5, 0.62)], [(0.28, 0.5), (0.38, 0.42), (0.32, 0.36)]]
-        legs = [
-            [(0.55, 0.5), (0.7, 0.58), (0.9, 0.56)],
-            [(0.55, 0.5), (0.7, 0.5), (0.76, 0.38), (0.9, 0.4)],
-        ]
-    for limb in arms + legs:
-        out |= samples._limb(y, x, limb, r)
-    return out
-
-
 def test_a_limb_never_comes_off():
     # A stick figure stepping: its back leg's mass moves to the front, and the leg used
     # to come off at the hip and float for most of the step. It stays on now.
-    s, d = _stick_figure("A"), _stick_figure("B")
+    s, d = drawings.stick_figure((216, 384), "A"), drawings.stick_figure((216, 384), "B")
     assert q.piece_sizes(s).size == 1 and q.piece_sizes(d).size == 1
     m = core.morph(s, d, 12)
     least = 0.002 * 0.5 * (s.sum() + d.sum())

@@ -4,6 +4,7 @@ import numpy as np
 
 import core
 from core import counters
+from core.sdf import signed_distance
 from core.topology import holes
 from tools import metrics as q
 from tools.samples import pairs
@@ -24,7 +25,7 @@ def test_a_broken_ring_is_dammed_across_its_mouth():
     broken, counter = _ring(mouth=4)
     blend = broken.astype(np.float32)
     blend[~broken & ~counter] = 0.2  # the mouth and outside: some ink, below threshold
-    sd = counters._signed_distance(counter)
+    sd = signed_distance(counter)
     core_ = counters.counter_cores([(sd, sd, np.zeros(2))], np.array([0.5]), counter.shape)
     out = counters.seal_counters(
         broken[None], blend[None], np.array([0.5]), np.array([False]), core_
@@ -38,7 +39,7 @@ def test_a_broken_ring_is_dammed_across_its_mouth():
 
 def test_the_core_is_carved_and_the_ends_have_none():
     _, counter = _ring()
-    sd = counters._signed_distance(counter)
+    sd = signed_distance(counter)
     cores = counters.counter_cores(
         [(sd, sd, np.zeros(2))], np.array([0.0, 0.5, 1.0]), counter.shape
     )
@@ -56,14 +57,14 @@ def test_a_counter_travels_between_counters_that_do_not_overlap():
     left, right = np.zeros((40, 100), bool), np.zeros((40, 100), bool)
     left[10:30, 10:30] = True
     right[10:30, 50:70] = True
-    sd_l, sd_r = counters._signed_distance(left), counters._signed_distance(right)
+    sd_l, sd_r = signed_distance(left), signed_distance(right)
     pairs = [(sd_l, sd_r, np.array([0.0, 40.0]))]
     cores = counters.counter_cores(pairs, np.array([0.5]), left.shape)[0] > 0
     ys, xs = np.nonzero(cores)
     assert abs(xs.mean() - 39.5) < 1 and abs(ys.mean() - 19.5) < 1
     assert cores.sum() >= 0.2 * left.sum()
     # A plain blend of the two signed distances has no core there at all.
-    assert not ((0.5 * sd_l + 0.5 * sd_r) <= -5).any()
+    assert not ((0.5 * sd_l + 0.5 * sd_r) >= 5).any()
 
 
 def test_counters_are_matched_nearest_first_one_to_one():
@@ -75,7 +76,7 @@ def test_counters_are_matched_nearest_first_one_to_one():
     pairs = counters.matched_counters(two, b, least=10)
     assert len(pairs) == 1
     # The big counter (nearest b's) is the one matched.
-    assert (pairs[0][0] < 0).sum() == ca.sum()
+    assert (pairs[0][0] > 0).sum() == ca.sum()
 
 
 def test_unrelated_letters_keep_the_counters_both_have():
