@@ -18,6 +18,7 @@ from scipy import ndimage
 
 from .counters import seal_counters
 from .despeckle import fill_blinking_holes
+from .fragments import drop_fragments
 from .topology import EIGHT, piece_sizes, pieces, speck_size
 
 # Pieces of at least this fraction of min_feature's speck size count when torn pieces are
@@ -55,6 +56,7 @@ def join_torn(
     blink: float = 0.0,
     spare: int = 0,
     cores: np.ndarray | None = None,
+    drop: float = 0.0,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """The labelling, thresholds and blend with every torn frame joined and cut again.
 
@@ -63,7 +65,9 @@ def join_torn(
     Pieces that have merged do not come apart again: a frame may have at most `spare`
     more pieces than the fewest of every frame before it or of every frame after it
     (`allowed`, the larger end's count plus spare, caps that). cores: the counter cores
-    of `core.counters`, whose rings are dammed where still open.
+    of `core.counters`, whose rings are dammed where still open. Fragments torn off
+    mid-way that no end keeps (`core.fragments`) are dropped while they stay small
+    (`drop` voxels).
 
     labelling(blend, keep, kept) -> (labels, thresholds) is the area-keeping cut that
     holds the frames `keep` at `kept`. The bridges are made inside for sure (blend 1)
@@ -77,10 +81,13 @@ def join_torn(
         )
         if cores is not None:
             joined = seal_counters(joined, blend, thresholds, fixed, cores)
+        joined = drop_fragments(joined, fixed, least, drop)
         torn = (joined != labels).any(axis=(1, 2))
         if not torn.any():
             break
         blend = np.where(joined & ~labels, np.maximum(blend, np.float32(1.0)), blend)
+        # Dropped fragments are emptied, so the cut gives their area to the outlines.
+        blend = np.where(labels & ~joined, np.float32(0.0), blend)
         labels, again = labelling(blend, ~torn, labels[~torn])
         thresholds = np.where(torn, again, thresholds)
     return labels, thresholds, blend

@@ -13,6 +13,7 @@ from .denoise import area_keeping_cut
 from .despeckle import BLINK_LIMIT, clean
 from .fcm import histograms
 from .flows import emd_flows, enclosed_nor
+from .fragments import FRAGMENT_LIMIT
 from .grid import points, work_grid
 from .inputs import (
     as_alphas,
@@ -211,6 +212,7 @@ def morph(
     labels, thresholds, vol = join_torn(
         labels, thresholds, vol, fixed, allowed, least, labelling, blink, spare_pieces,
         counter_cores(counters, times, cov_s.shape) if counters else None,
+        FRAGMENT_LIMIT * speck,
     )  # fmt: skip
     field = edge_field(vol, labels, thresholds, grid.factor)
     clock.lap("denoise")
