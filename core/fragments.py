@@ -111,8 +111,12 @@ def doomed_fragments(
 def _links(prev: np.ndarray, cur: np.ndarray) -> dict[int, list[int]]:
     """For every piece of `cur`, the pieces of `prev` it overlaps."""
     both = (prev > 0) & (cur > 0)
+    width = int(cur.max()) + 1
+    # Pairs as one integer each, counted: linear in the pixels (np.unique's sort of
+    # row pairs was most of the cost).
+    pairs = np.flatnonzero(np.bincount(prev[both] * width + cur[both]))
     parents: dict[int, list[int]] = {}
-    for a, b in np.unique(np.stack([prev[both], cur[both]], axis=1), axis=0).tolist():
+    for a, b in zip((pairs // width).tolist(), (pairs % width).tolist(), strict=True):
         parents.setdefault(b, []).append(a)
     return parents
 
