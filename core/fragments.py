@@ -38,11 +38,11 @@ def doomed_fragments(
 
     A fragment is born in a free frame as a piece of at least `least` pixels whose only
     parent (the piece of the previous frame it overlaps) also has a child over
-    1 / FRAGMENT_SHARE times as large; it lives
-    on in the pieces that overlap only fragments of its line. A line that reaches a fixed
-    frame is kept (an end has it). A piece that overlaps nothing of the previous frame
-    (it moved further than its width) is linked through the previous frame grown by
-    LINK_REACH pixels, so that a fast fragment is not taken for one that vanished.
+    1 / FRAGMENT_SHARE times as large; it lives on in the pieces that overlap only
+    fragments of its line. A line that reaches a fixed frame is kept (an end has it). A
+    piece that overlaps nothing of the previous frame (it moved further than its width)
+    is linked through the previous frame grown by LINK_REACH pixels, so that a fast
+    fragment is not taken for one that vanished.
     """
     t_len = len(labels)
     labs = [pieces(frame) for frame in labels]
