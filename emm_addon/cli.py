@@ -139,7 +139,7 @@ def _sequencer(args):
     scene = compat.sequencer_scene(context)
     first, second = strip_transition.find_strips(scene, args.first or "", args.second or "")
     settings = {**strip_transition.values(scene.emm_sequencer), **given}
-    name = strip_transition.unique_name(scene, args.name) if args.name else ""
+    name = args.name and strip_transition.unique_name(scene, args.name, settings["output_dir"])
     return strip_transition.plan(context, first, second, settings, name=name), strip_result
 
 

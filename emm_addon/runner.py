@@ -18,7 +18,7 @@ import numpy as np
 
 from .. import core
 from ..core import outline
-from . import folders
+from . import folders, owner
 from .pngio import FrameWriter, frame_name
 
 
@@ -44,6 +44,8 @@ class MorphJob:
     # rings in canvas pixels) for the main thread to build from.
     outline_inset: float | None = None
     outlines: list | None = None
+    # The saved .blend that bakes, stamped into the first frame ('': unsaved, not stamped).
+    blend: str = ""
 
     @property
     def writes_frames(self) -> bool:
@@ -175,6 +177,8 @@ class MorphTask:
         if self._staging is None:
             return  # nothing written (the geometry output)
         try:
+            if self.job.blend:
+                owner.stamp(self._staging / frame_name(0), self.job.blend)
             folders.swap_in(self._staging, self.job.folder)
         except OSError:
             self.abandon()

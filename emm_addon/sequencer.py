@@ -96,7 +96,9 @@ class EMM_OT_sequencer_morph(BakeOperator, bpy.types.Operator):
         settings = values(scene.emm_sequencer)
         if self.is_set("length"):
             settings["length"] = self.length
-        name = unique_name(scene, self.transition_name) if self.transition_name.strip() else ""
+        name = self.transition_name.strip() and unique_name(
+            scene, self.transition_name, settings["output_dir"]
+        )
         return plan(context, first, second, settings, name=name)
 
 

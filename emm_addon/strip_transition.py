@@ -7,6 +7,7 @@ Everything is checked and both inputs are read (each strip rendered alone) in
 from __future__ import annotations
 
 from dataclasses import dataclass
+from pathlib import Path
 from types import SimpleNamespace
 
 import bpy
@@ -16,7 +17,7 @@ from . import compat, crop, easing, folders, opacity, options, overlap, strips
 from .opacity import record_of
 from .runner import MorphJob
 from .settings import ROWS, STRIP_ROWS
-from .transition import InputError, frames_folder
+from .transition import InputError, frames_folder, other_blend
 
 MAX_CHANNEL = 128
 MAX_NAME = 61  # bytes of a strip name (a char[64] that starts with a 2-letter code)
@@ -123,17 +124,28 @@ def orphans(scene, strip) -> list:
     return [r for r in strip.emm_hidden if r.morph not in alive]
 
 
-def unique_name(scene, base: str) -> str:
-    """A strip name not used in the scene (it also names the frames' folder)."""
+def unique_name(scene, base: str, output_dir: str = options.DEFAULT_OUTPUT) -> str:
+    """A strip name not used in the scene (it also names the frames' folder), whose
+    folder in `output_dir` no morph strip of the file uses and no other .blend's frames
+    fill (a file beside this one)."""
     # Blender cuts strip names at 61 bytes; cut first so the folder keeps the same name.
     base = bpy.path.clean_name(base).encode()[:MAX_NAME].decode(errors="ignore")
     taken = compat.all_strips(scene)
-    # A renamed morph strip keeps its folder: a new morph must not write into it.
+    # A renamed morph strip keeps its folder: a new morph must not write into it; nor
+    # into that of a morph in another scene of the file.
     folders_in_use = {
-        s.emm.folder.rstrip("/\\").rsplit("/", 1)[-1] for s in taken if s.emm.is_result
+        str(Path(bpy.path.abspath(s.emm.folder)))
+        for sc in bpy.data.scenes
+        for s in compat.all_strips(sc)
+        if s.emm.is_result and s.emm.folder
     }
+
+    def folder_taken(name: str) -> bool:
+        folder, folder_path, _ = frames_folder(output_dir, name)
+        return str(folder) in folders_in_use or bool(other_blend(folder, folder_path))
+
     name, i = base, 1
-    while taken.get(name) is not None or name in folders_in_use:
+    while taken.get(name) is not None or folder_taken(name):
         i += 1
         suffix = f"_{i}"
         name = base.encode()[: MAX_NAME - len(suffix)].decode(errors="ignore") + suffix
@@ -189,7 +201,7 @@ def plan(
     alphas = easing.alphas(span.length, values["easing"])
     colors = (1 - alphas)[:, None] * a.color + alphas[:, None] * b.color
     if not name:
-        name = unique_name(scene, f"{first.name}_to_{second.name}")
+        name = unique_name(scene, f"{first.name}_to_{second.name}", values["output_dir"])
     folder, folder_path, warning = frames_folder(values["output_dir"], name, reuse)
     folders.check_final(folder)
     morph_options = options.morph_kwargs(ROWS, SimpleNamespace(**values))
@@ -201,6 +213,7 @@ def plan(
         colors=colors.astype(np.float64),
         folder=folder,
         morph_options=morph_options,
+        blend=bpy.data.filepath,
     )
     return Plan(
         scene=scene,
@@ -268,9 +281,19 @@ def plan_rebake(context, result, overrides: dict | None = None) -> Plan:
     independent = bool(twins(scene, result))
     # A copy shares the original's folder: only a result of its own writes over it.
     reuse = "" if independent else pg.folder
-    plan_ = plan(context, first, second, settings, name=result.name, result=result, reuse=reuse)
+    name = result.name
+    # So does a copy of the file saved beside it (Save As): its strip gets a folder of
+    # its own, so that the other file keeps its frames.
+    other_file = pg.folder and other_blend(Path(bpy.path.abspath(pg.folder)), pg.folder)
+    if other_file:
+        name, reuse = unique_name(scene, result.name, settings["output_dir"]), ""
+    plan_ = plan(context, first, second, settings, name=name, result=result, reuse=reuse)
     plan_.independent = independent
     plan_.previous_folder = pg.folder
+    if other_file:
+        note = f"{result.name!r} shared its frames with the file {other_file!r}; it now has "
+        note += f"its own, in {plan_.folder_path}"
+        plan_.warning = f"{note}; {plan_.warning}" if plan_.warning else note
     return plan_
 
 

@@ -14,10 +14,11 @@ from pathlib import Path
 import bpy
 import numpy as np
 
-from . import compat, curves, easing, folders, geometry, parts, raster, visibility
+from . import compat, curves, easing, folders, geometry, owner, parts, raster, visibility
 from .curves import FRAME_MARK
 from .options import MAX_LENGTH, MAX_RESOLUTION, MIN_RESOLUTION
 from .plane import COLLECTION_PREFIX, texture_node
+from .pngio import frame_name
 from .props import SHAPE_TYPES
 from .runner import MorphJob
 from .settings import Settings
@@ -232,16 +233,36 @@ def transition_name(src, tgt, settings: Settings, exclude=None) -> str:
     """The name of a new transition: the setting, or Source_to_Target, unique in the file.
 
     Unique among the results' names and frame folders too, so renaming a result's
-    collection never lets a new bake write into its frames.
+    collection never lets a new bake write into its frames; nor is it the name of a
+    folder holding another .blend's frames (a file beside this one).
     """
     base = settings.name.strip() or f"{src.name}_to_{tgt.name}"
     base = bpy.path.clean_name(base)
     names, paths = _taken(exclude)
     name, i = base, 1
-    while name in names or str(frames_folder(settings.output_dir, name)[0]) in paths:
+    while name in names or _folder_taken(settings.output_dir, name, paths):
         i += 1
         name = f"{base}_{i}"
     return name
+
+
+def _folder_taken(output_dir: str, name: str, paths: set[str]) -> bool:
+    """Whether transition `name`'s frames folder is a result's or another file's."""
+    folder, folder_path, _ = frames_folder(output_dir, name)
+    return str(folder) in paths or bool(other_blend(folder, folder_path))
+
+
+def other_blend(folder: Path, folder_path: str) -> str:
+    """The other .blend whose frames `folder` holds, else '': it stamped them, still
+    exists and finds them there too (a file beside this one, or the one it was saved from)."""
+    here = bpy.data.filepath
+    blend = owner.read(folder / frame_name(0)) if here else ""
+    if not blend or not os.path.isfile(blend):
+        return ""
+    if os.path.samefile(blend, here):
+        return ""
+    theirs = bpy.path.abspath(folder_path, start=os.path.dirname(blend))
+    return blend if os.path.realpath(theirs) == os.path.realpath(folder) else ""
 
 
 def frames_folder(output_dir: str, name: str, reuse: str = "") -> tuple[Path, str, str]:
@@ -346,6 +367,7 @@ def plan(
         source_parts=parts.part_labels(src, graph, canvas, mask_s),
         target_parts=parts.part_labels(tgt, graph, canvas, mask_t),
         outline_inset=None if look is None else look.inset_pixels(canvas),
+        blend=bpy.data.filepath,
     )
     return Plan(
         source=src,
@@ -422,15 +444,17 @@ def plan_rebake(context, plane: bpy.types.Object, kind: str | None = None) -> Pl
     settings = Settings.from_pg(pg)
     if kind is not None:
         settings = replace(settings, kind=kind)
-    if twins(plane):
+    folder = pg.folder if settings.kind == "PLANE" else ""
+    # A copy saved beside the file that baked the frames (Save As) re-bakes into its own.
+    other_file = folder and other_blend(Path(bpy.path.abspath(folder)), folder)
+    if twins(plane) or other_file:
         name = transition_name(src, tgt, replace(settings, name=plane.name), exclude=plane)
         p = plan(context, src, tgt, settings, name=name, plane=plane)
         p.independent = True
         p.previous_folder = pg.folder
-        note = (
-            f"{plane.name!r} shared its frames with another result (a copy?); it now has "
-            f"its own, in {p.folder_path}"
-        )
+        who = f"the file {other_file!r}" if other_file else "another result (a copy?)"
+        note = f"{plane.name!r} shared its frames with {who}; it now has its own, in "
+        note += p.folder_path
         p.warning = f"{note}; {p.warning}" if p.warning else note
         return p
     if plane.type == "MESH" and settings.kind == "PLANE":

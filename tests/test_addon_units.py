@@ -9,7 +9,7 @@ import pytest
 
 # The bpy-free helpers import without Blender (emm_addon's __init__ imports bpy lazily;
 # conftest.py imports the repository as the package emm_src, as Blender does).
-from emm_src.emm_addon import easing, folders, raster
+from emm_src.emm_addon import easing, folders, owner, raster
 
 
 @pytest.mark.parametrize("kind", easing.EASINGS)
@@ -110,3 +110,22 @@ def test_raster_many_small_triangles_fill_like_one_square():
     # ... covers exactly the pixels the two big triangles (the per-triangle path) cover.
     assert (x1 := raster.rasterize(small, canvas)).sum() > 0.6 * canvas.width * canvas.height
     assert (x1 == raster.rasterize(big, canvas)).all()
+
+
+def test_a_stamped_frame_names_its_blend_and_keeps_its_pixels(tmp_path):
+    from PIL import Image
+
+    png = tmp_path / "emm_0001.png"
+    pixels = np.random.default_rng(0).integers(0, 255, (6, 9, 4), dtype=np.uint8)
+    Image.fromarray(pixels).save(png)
+    assert owner.read(png) == ""
+    blend = str(tmp_path / "Shot ü 1.blend")
+    owner.stamp(png, blend)
+    assert owner.read(png) == blend
+    with Image.open(png) as img:
+        img.load()  # checks every chunk's CRC
+        assert (np.asarray(img) == pixels).all()
+    (tmp_path / "text.png").write_text("not a png")
+    assert owner.read(tmp_path / "text.png") == "" and owner.read(tmp_path / "none.png") == ""
+    with pytest.raises(ValueError, match="not a PNG"):
+        owner.stamp(tmp_path / "text.png", blend)

@@ -195,10 +195,15 @@ LIFE = (SCENARIOS / "seq_life.py").read_text()
 
 
 @pytest.fixture(scope="module")
-def life(blender_module):
-    """Morph, Undo, morph again, edit and re-bake, a refused re-bake, Remove."""
-    facts = blender_module(LIFE, name="life")
-    facts["stdout"] = blender_module.stdout
+def life(blender_module, tmp_path_factory):
+    """Morph, Undo, morph again, edit and re-bake, a refused re-bake, Remove.
+
+    In a folder of its own: beside the other scenarios' files, whose frames are in
+    //emm/Title1_to_Title2 too, its morph would be named Title1_to_Title2_2.
+    """
+    run = type(blender_module)(tmp_path_factory.mktemp("life"))
+    facts = run(LIFE, name="life")
+    facts["stdout"] = run.stdout
     return facts
 
 

@@ -1,0 +1,54 @@
+"""Which .blend baked a folder of frames: a text chunk in its first PNG (no bpy).
+
+Two files beside each other (two shots, or a version saved with Save As) resolve the
+same ``//emm/<name>/`` folder; the stamp tells a bake whose frames it would replace.
+It lives inside the PNG, so the folder holds nothing but the frames.
+"""
+
+from __future__ import annotations
+
+import os
+import struct
+import zlib
+from pathlib import Path
+
+SIGNATURE = b"\x89PNG\r\n\x1a\n"
+KEYWORD = b"emm:blend"
+# Past the signature and the IHDR chunk (length, type, 13 bytes of data, CRC).
+AFTER_IHDR = len(SIGNATURE) + 4 + 4 + 13 + 4
+
+
+def _chunk(kind: bytes, data: bytes) -> bytes:
+    return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", zlib.crc32(kind + data))
+
+
+def stamp(png: Path, blend: str) -> None:
+    """Record the absolute path of the .blend `blend` in the PNG file `png` (an iTXt chunk)."""
+    data = png.read_bytes()
+    if not data.startswith(SIGNATURE) or data[12:16] != b"IHDR":
+        raise ValueError(f"{png} is not a PNG file")
+    # iTXt: keyword, NUL, uncompressed, method 0, no language, no translation, UTF-8 text.
+    text = KEYWORD + b"\0\0\0\0\0" + os.path.abspath(blend).encode("utf-8")
+    tmp = png.with_name(png.name + ".stamp")
+    tmp.write_bytes(data[:AFTER_IHDR] + _chunk(b"iTXt", text) + data[AFTER_IHDR:])
+    os.replace(tmp, png)
+
+
+def read(png: Path) -> str:
+    """The .blend path stamp() recorded in `png`, or '' (none, or not a readable PNG)."""
+    try:
+        with open(png, "rb") as f:
+            if f.read(len(SIGNATURE)) != SIGNATURE:
+                return ""
+            while True:
+                head = f.read(8)
+                if len(head) < 8:
+                    return ""
+                length, kind = struct.unpack(">I", head[:4])[0], head[4:]
+                if kind in (b"IDAT", b"IEND"):
+                    return ""  # text chunks that come first are the ones stamp() writes
+                body = f.read(length + 4)
+                if kind == b"iTXt" and body.startswith(KEYWORD + b"\0"):
+                    return body[len(KEYWORD) + 5 : length].decode("utf-8", errors="replace")
+    except OSError:
+        return ""
