@@ -41,7 +41,11 @@ def object_normal(obj: bpy.types.Object, triangles: np.ndarray) -> np.ndarray | 
     if obj.type in {"FONT", "CURVE"}:
         z = np.array(obj.matrix_world.to_3x3().col[2], dtype=np.float64)
         return z / np.linalg.norm(z) if np.linalg.norm(z) > 0 else None
-    return dominant_normal(triangles) if len(triangles) else None
+    if not len(triangles):
+        return None
+    m = np.array(obj.matrix_world.to_3x3(), np.float64)
+    # The normal of the object's own XY plane as it is placed (sheared by a parent too).
+    return dominant_normal(triangles, np.cross(m[:, 0], m[:, 1]))
 
 
 def object_axis_x(obj: bpy.types.Object) -> np.ndarray:

@@ -53,14 +53,28 @@ def plane_basis(normal: np.ndarray, x_hint: np.ndarray) -> tuple[np.ndarray, np.
     return u, np.cross(n, u)
 
 
-def dominant_normal(triangles: np.ndarray) -> np.ndarray | None:
-    """The area-weighted main direction of the triangles' normals, or None without area."""
+# A mesh lies in the plane of its own Z axis when at least this share of its area faces
+# that axis exactly: a title converted to a mesh, whose front and back are flat, however
+# deep its extrusion (thin strokes extruded ten times as deep still have 8 %).
+FLAT_SHARE = 0.05
+
+
+def dominant_normal(triangles: np.ndarray, prefer: np.ndarray | None = None) -> np.ndarray | None:
+    """The normal of the plane the triangles lie in, or None without area: `prefer` (the
+    object's own Z axis) if enough of their area faces it, else their area-weighted main
+    direction (a flat or a bent sheet)."""
     cross = np.cross(triangles[:, 1] - triangles[:, 0], triangles[:, 2] - triangles[:, 0])
     if not np.isfinite(cross).all() or np.abs(cross).sum() == 0:
         return None
-    # Normals of front and back faces point opposite ways; the scatter matrix ignores the sign.
-    scatter = cross.T @ (cross / np.maximum(np.linalg.norm(cross, axis=1, keepdims=True), 1e-30))
-    w, vecs = np.linalg.eigh(scatter)
+    area = np.linalg.norm(cross, axis=1)
+    unit = cross / np.maximum(area, 1e-30)[:, None]
+    if prefer is not None and np.linalg.norm(prefer) > 0:
+        z = prefer / np.linalg.norm(prefer)
+        # Front and back faces point opposite ways: only the line of a normal counts.
+        if area @ (np.abs(unit @ z) >= PARALLEL_COS) >= FLAT_SHARE * area.sum():
+            return z
+    # The scatter matrix ignores the sign too.
+    w, vecs = np.linalg.eigh(cross.T @ unit)
     return vecs[:, np.argmax(w)]
 
 

@@ -61,6 +61,28 @@ def test_raster_projection_along_normal():
     assert raster.dominant_normal(np.zeros((1, 3, 3))) is None
 
 
+def prism(w: float, h: float, depth: float) -> np.ndarray:
+    """Triangles of a w x h rectangle in the XY plane extruded to +-depth/2 along Z."""
+    x, y, z = w / 2, h / 2, depth / 2
+    c = np.array([[a, b, s] for s in (-z, z) for a, b in ((-x, -y), (x, -y), (x, y), (-x, y))])
+    quads = [(0, 1, 2, 3), (4, 5, 6, 7), (0, 1, 5, 4), (1, 2, 6, 5), (2, 3, 7, 6), (3, 0, 4, 7)]
+    return np.array([c[[q[0], q[i], q[i + 1]]] for q in quads for i in (1, 2)], float)
+
+
+def test_an_extruded_mesh_lies_in_the_plane_of_its_own_z_axis():
+    # A stroke extruded ten times deeper than wide: its side walls hold 92 % of the area,
+    # and the two long ones face one way (the old choice: "90 degrees apart").
+    bar = prism(1.0, 0.1, 1.0)
+    z = np.array([0.0, 0.0, 1.0])
+    assert np.allclose(raster.dominant_normal(bar, z), z)
+    assert abs(raster.dominant_normal(bar)[2]) < 1e-9  # without the hint: a side wall
+    # A cube: three directions tie, the object's own Z wins.
+    assert np.allclose(raster.dominant_normal(prism(1, 1, 1), z), z)
+    # A sheet standing upright in its object (modelled so): its own face, not the hint.
+    sheet = prism(1.0, 1.0, 0.0)[:2][:, :, [0, 2, 1]]
+    assert abs(abs(raster.dominant_normal(sheet, z)[1]) - 1) < 1e-9
+
+
 def test_swap_in_replaces_atomically(tmp_path):
     final = tmp_path / "emm" / "T"
     first = folders.staging_dir(final)

@@ -64,6 +64,30 @@ n_text = a.matrix_world.to_3x3().col[2].normalized()
 n_plane = plane.matrix_world.to_3x3().col[2].normalized()
 out["tilt"] = [abs(n_text.dot(n_plane)), (plane.matrix_world.translation - a.location).dot(n_text)]
 
+# A title converted to a mesh (Object > Convert > Mesh), extruded deeper than its strokes
+# are wide: its side walls hold most of its area, yet it lies in its own plane, and its
+# silhouette is the text's. A cube lies in the plane of its own Z axis.
+deep = text("Deep", "HI", location=(0, -2, 0))
+deep.data.extrude = 0.4
+bpy.context.view_layer.update()
+ev = deep.evaluated_get(bpy.context.evaluated_depsgraph_get())
+converted = bpy.data.objects.new("Converted", bpy.data.meshes.new_from_object(ev))
+converted.matrix_world = deep.matrix_world
+bpy.context.scene.collection.objects.link(converted)
+cube = bpy.data.meshes.new("Cube")
+corners = [(x, y, z) for z in (0, 1) for x, y in ((0, 0), (1, 0), (1, 1), (0, 1))]
+sides = [(0, 1, 5, 4), (1, 2, 6, 5), (2, 3, 7, 6), (3, 0, 4, 7)]
+cube.from_pydata(corners, [], [(0, 1, 2, 3), (4, 5, 6, 7), *sides])
+box = bpy.data.objects.new("Box", cube); bpy.context.scene.collection.objects.link(box)
+box.location = (3, -2, 0)
+bpy.context.view_layer.update()
+walls = sum(p.area for p in converted.data.polygons if abs(p.normal.z) < 0.5)
+as_text = plan(deep, box, resolution=200).job.source
+as_mesh = plan(converted, box, resolution=200).job
+out["converted"] = [walls / sum(p.area for p in converted.data.polygons),
+                    int((as_text & as_mesh.source).sum()), int((as_text | as_mesh.source).sum()),
+                    int(as_mesh.target.sum())]
+
 # Resolution from the render settings: the canvas's long side.
 r = bpy.context.scene.render
 r.resolution_x, r.resolution_y, r.resolution_percentage = 300, 200, 50
@@ -91,6 +115,8 @@ def test_shapes(blender):
     parallel, offset = r["tilt"]
     assert math.isclose(parallel, 1.0, abs_tol=1e-6) and abs(offset) < 1e-5
     assert r["render_res"] == 150
+    walls, inter, union, cube = r["converted"]
+    assert walls > 0.6 and inter / union > 0.99 and cube > 0
     straight, curved = r["on_curve"]
     assert straight > 2.0 and curved < 0.7 * straight
     assert r["links"] == [
