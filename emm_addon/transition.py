@@ -172,6 +172,27 @@ def check_timing(settings: Settings) -> None:
         )
 
 
+def check_overlaps(src, tgt, settings: Settings, plane=None) -> None:
+    """Refuse a morph that brings a title in while another takes it away (or back): both
+    planes would show the title half-morphed, one over the other, where they overlap."""
+    first, last = settings.start, settings.start + settings.length - 1
+    for other in bpy.data.objects:
+        if not other.emm.is_result or other == plane:
+            continue
+        o_first = other.emm.keyed_start
+        o_last = o_first + other.emm.keyed_length - 1
+        if o_last < first or last < o_first:
+            continue
+        for title, role, other_role in ((src, "source", "target"), (tgt, "target", "source")):
+            if getattr(other.emm, other_role) == title:
+                raise InputError(
+                    f"{title.name!r} is the {other_role} of {other.name!r} (frames {o_first} "
+                    f"to {o_last}) and would be the {role} of this morph over frames {first} "
+                    f"to {last}; a title cannot come in and go away at once: move this "
+                    f"morph's frames so that they do not overlap those"
+                )
+
+
 def _depsgraph(context) -> bpy.types.Depsgraph:
     """The evaluated depsgraph, also where the context has no view layer (command line)."""
     if getattr(context, "view_layer", None) is not None:
@@ -300,6 +321,7 @@ def plan(
     transition, where each meets the morph. `reuse`: see frames_folder().
     """
     check_timing(settings)
+    check_overlaps(src, tgt, settings, plane)
     tris_s = _shape_triangles(src, "source", context, settings.start)
     tris_t = _shape_triangles(tgt, "target", context, settings.start + settings.length - 1)
     n_s = geometry.object_normal(src, tris_s)

@@ -412,8 +412,10 @@ else:  # every material has nodes
 sq.data.materials.append(flat)
 settings(kind="GEOMETRY", start={START})
 out = {{}}
-for name, (s, t) in (("plain", ("Plain", "Sq")), ("flat", ("Sq", "Plain"))):
-    ok = sorted(bpy.ops.emm.bake(source=s, target=t))
+# There and back, one after the other (a title cannot come in and go away at once).
+for name, (s, t), start in (("plain", ("Plain", "Sq"), {START}),
+                            ("flat", ("Sq", "Plain"), {START} + {LENGTH})):
+    ok = sorted(bpy.ops.emm.bake(source=s, target=t, start=start))
     holder = bpy.context.view_layer.objects.active
     frames = geometry_result.frame_objects(holder)
     mat = frames[0].data.materials[0]

@@ -77,6 +77,7 @@ attempt("missing_folder", lambda: bpy.ops.emm.bake(source="Title1", target="Titl
 attempt("read_only_folder", lambda: bpy.ops.emm.bake(source="Title1", target="Title2"),
         lambda: setattr(pg, "output_dir", os.environ["EMM_READ_ONLY"]),
         lambda: setattr(pg, "output_dir", "//emm/"))
+attempt("hand_over", lambda: bpy.ops.emm.bake(source="Title2", target="Title1", start=10))
 attempt("remove_not_result", lambda: bpy.ops.emm.remove(result="Title1"))
 attempt("rebake_not_result", lambda: bpy.ops.emm.rebake(result="Title1"))
 emit(out)
@@ -100,6 +101,8 @@ CASES = {
     "too_many_clusters": "fewer than the 4000 clusters",
     "missing_folder": "does not exist",
     "read_only_folder": "cannot write frames into",
+    "hand_over": "'Title2' is the target of 'Good' (frames 1 to 10) and would be the source of "
+    "this morph over frames 10 to 19",
     "remove_not_result": "not a morph result",
     "rebake_not_result": "not a morph result",
 }
