@@ -63,6 +63,13 @@ def check_title(obj: bpy.types.Object, role: str) -> None:
             f"on it would not be saved; make it local or a library override "
             f"(Object > Library Override > Make) and bake that"
         )
+    anim = obj.animation_data
+    if anim is not None and any(d.data_path in VIS_PATHS for d in anim.drivers):
+        raise VisibilityError(
+            f"the {role} {obj.name!r} has a driver on its visibility, which would override "
+            f"the keys that hide it during the morph; delete the driver (right-click the "
+            f"Viewport or Render toggle > Delete Driver) first"
+        )
     if not obj.emm_title.kept and _vis_fcurves(obj):
         raise VisibilityError(
             f"the {role} {obj.name!r} has keys of its own on its visibility, which the "

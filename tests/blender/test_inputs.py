@@ -25,6 +25,7 @@ for p, co in zip(sp.points, [(0, 0, 0, 1), (1, 0, 0, 1), (1, 1, 0, 1)]):
 open_obj = bpy.data.objects.new("Open", open_curve)
 bpy.context.scene.collection.objects.link(open_obj)
 tilted = text("Tilted", "T"); tilted.rotation_euler = (0.5, 0, 0)
+driven = text("Driven", "D"); driven.driver_add("hide_render").driver.expression = "0"
 tiny = text("Tiny", "x"); tiny.scale = (1e-4, 1e-4, 1e-4); tiny.location = (0.5, 0, 0)
 bpy.ops.wm.save_as_mainfile(filepath=str(tmp / "inputs.blend"))
 settings()
@@ -77,6 +78,7 @@ attempt("missing_folder", lambda: bpy.ops.emm.bake(source="Title1", target="Titl
 attempt("read_only_folder", lambda: bpy.ops.emm.bake(source="Title1", target="Title2"),
         lambda: setattr(pg, "output_dir", os.environ["EMM_READ_ONLY"]),
         lambda: setattr(pg, "output_dir", "//emm/"))
+attempt("driven", lambda: bpy.ops.emm.bake(source="Driven", target="Title2", start=30))
 attempt("hand_over", lambda: bpy.ops.emm.bake(source="Title2", target="Title1", start=10))
 attempt("remove_not_result", lambda: bpy.ops.emm.remove(result="Title1"))
 attempt("rebake_not_result", lambda: bpy.ops.emm.rebake(result="Title1"))
@@ -101,6 +103,7 @@ CASES = {
     "too_many_clusters": "fewer than the 4000 clusters",
     "missing_folder": "does not exist",
     "read_only_folder": "cannot write frames into",
+    "driven": "'Driven' has a driver on its visibility",
     "hand_over": "'Title2' is the target of 'Good' (frames 1 to 10) and would be the source of "
     "this morph over frames 10 to 19",
     "remove_not_result": "not a morph result",
