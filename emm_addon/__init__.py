@@ -12,6 +12,7 @@ Modules, by what they do:
   command line, plan -> frames -> check -> swap -> apply); ``runner``: core.morph in a
   thread, frames written on the main thread into a staging folder.
 - 3D viewport back end: ``transition`` (inputs and plan), ``plane`` (the result),
+  ``depth`` (its way from the source's plane to a parallel target's),
   ``visibility`` (the titles' keys, derived from all results), ``stale_keys`` (the same
   after a result is deleted outside the add-on), ``props``, ``operators``, ``ui``.
 - Sequencer back end: ``strip_transition``, ``strip_result``, ``opacity``, ``strips``

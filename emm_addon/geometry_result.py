@@ -21,7 +21,7 @@ from dataclasses import replace
 
 import bpy
 
-from . import curves, geometry, plane, visibility
+from . import curves, depth, geometry, plane, visibility
 from .curves import FRAME_MARK
 from .plane import COLLECTION_PREFIX
 
@@ -121,6 +121,7 @@ def apply(context, plan_) -> bpy.types.Object:
     job.outlines = None  # built: the operator need not keep them
     holder.emm.keyed_start, holder.emm.keyed_length = settings.start, settings.length
     visibility.key_plane(holder, settings.start, settings.length)
+    depth.key_depth(holder, settings.start, job.alphas, plan_.depth)
     visibility.sync_all((plan_.source, plan_.target))
     scene.frame_set(scene.frame_current)
     return holder

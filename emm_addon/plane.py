@@ -11,7 +11,7 @@ import uuid
 
 import bpy
 
-from . import compat, curves, raster, temp_frames, visibility
+from . import compat, curves, depth, raster, temp_frames, visibility
 from .pngio import frame_name
 from .settings import Settings
 
@@ -137,6 +137,7 @@ def apply(context, plan_) -> bpy.types.Object:
     _set_sequence(plane, plan_)
     plane.emm.keyed_start, plane.emm.keyed_length = settings.start, settings.length
     visibility.key_plane(plane, settings.start, settings.length)
+    depth.key_depth(plane, settings.start, plan_.job.alphas, plan_.depth)
     visibility.sync_all((src, tgt))
     # Show the state of the current frame now that the keys are in.
     scene.frame_set(scene.frame_current)

@@ -44,6 +44,8 @@ class Plan:
     independent: bool = False  # a copy of another result that gets its own id and frames
     previous_folder: str = ""  # where the re-baked result's frames were (freed if unused)
     look: curves.Look | None = None  # the geometry output: the source's curve settings
+    # World offset from the source's plane to the target's (parallel), along the normal.
+    depth: np.ndarray | None = None
 
     def check_alive(self) -> None:
         """Raise InputError if an object of the plan was deleted since (e.g. during a bake)."""
@@ -336,6 +338,8 @@ def plan(
         )
     origin = geometry.object_plane_point(src, tris_s)
     u, v = raster.plane_basis(n_s, geometry.object_axis_x(src))
+    n = np.cross(u, v)
+    apart = float(np.dot(geometry.object_plane_point(tgt, tris_t) - origin, n))
     flat_s = raster.project(tris_s, origin, u, v)
     flat_t = raster.project(tris_t, origin, u, v)
     for role, obj, flat in (("source", src, flat_s), ("target", tgt, flat_t)):
@@ -344,6 +348,8 @@ def plan(
                 f"the {role} {obj.name!r} has no area when seen along the source's plane normal"
             )
     canvas = raster.fit_canvas([flat_s, flat_t], origin, u, v, long_side(context, settings))
+    # Planes closer than a thousandth of a pixel count as one (rounding, not depth).
+    depth = apart * n if abs(apart) > 1e-3 * canvas.pixel else np.zeros(3)
     mask_s = raster.rasterize(flat_s, canvas)
     mask_t = raster.rasterize(flat_t, canvas)
     for role, obj, mask in (("source", src, mask_s), ("target", tgt, mask_t)):
@@ -402,6 +408,7 @@ def plan(
         warning=warning,
         plane=plane,
         look=look,
+        depth=depth,
     )
 
 
