@@ -20,6 +20,15 @@ def alpha_fcurve(scene, strip):
     return next((fc for fc in compat.action_fcurves(scene) if fc.data_path == path), None)
 
 
+def user_opacity(scene, strip, frame: int) -> float:
+    """The strip's opacity at `frame` as its user set it (a frame no morph hides it at)."""
+    fc = alpha_fcurve(scene, strip)
+    if fc is not None:
+        return float(fc.evaluate(frame))
+    records = strip.emm_hidden
+    return float(records[0].static if len(records) else strip.blend_alpha)
+
+
 def record_of(strip, uid: str):
     """The record on `strip` of the morph with id `uid`, or None."""
     return next((r for r in strip.emm_hidden if uid and r.morph == uid), None)

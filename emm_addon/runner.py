@@ -46,6 +46,8 @@ class MorphJob:
     outlines: list | None = None
     # The saved .blend that bakes, stamped into the first frame ('': unsaved, not stamped).
     blend: str = ""
+    # (T,) opacity each frame's coverage is multiplied by (None: fully opaque).
+    opacity: np.ndarray | None = None
 
     @property
     def writes_frames(self) -> bool:
@@ -157,10 +159,11 @@ class MorphTask:
             self._writer = FrameWriter(w, h)
         t_end = time.monotonic() + budget
         while self._next < total:
+            coverage = result.frame(self._next)
+            if self.job.opacity is not None:
+                coverage = coverage * float(self.job.opacity[self._next])
             self._writer.write(
-                self._staging / frame_name(self._next),
-                result.frame(self._next),
-                self.job.colors[self._next],
+                self._staging / frame_name(self._next), coverage, self.job.colors[self._next]
             )
             self._next += 1
             self.status = f"Writing frame {self._next} of {total}"
