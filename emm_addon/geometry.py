@@ -16,8 +16,25 @@ def world_triangles(obj: bpy.types.Object, depsgraph: bpy.types.Depsgraph) -> np
 def world_triangles_and_materials(
     obj: bpy.types.Object, depsgraph: bpy.types.Depsgraph
 ) -> tuple[np.ndarray, np.ndarray]:
-    """The evaluated object's triangles in world space (N, 3, 3) and their material indices (N,)."""
+    """The evaluated object's triangles in world space (N, 3, 3) and their material indices
+    (N,), with those of the geometry it instances (Geometry Nodes letters not realized)."""
     ev = obj.evaluated_get(depsgraph)
+    parts = [_mesh_triangles(ev, ev.matrix_world)]
+    # Instances exist only while the depsgraph is iterated: read each one there and then.
+    for inst in depsgraph.object_instances:
+        parent = inst.parent if inst.is_instance else None
+        if parent is not None and parent.original == obj and inst.object.type in INSTANCE_TYPES:
+            parts.append(_mesh_triangles(inst.object, inst.matrix_world))
+    tris = np.concatenate([t for t, _ in parts])
+    return tris, np.concatenate([m for _, m in parts])
+
+
+# Instanced geometry that has triangles (not lights, cameras, empties, point clouds).
+INSTANCE_TYPES = {"MESH", "CURVE", "FONT", "SURFACE", "META"}
+
+
+def _mesh_triangles(ev: bpy.types.Object, matrix) -> tuple[np.ndarray, np.ndarray]:
+    """Triangles (N, 3, 3) of evaluated object `ev` placed by `matrix`, material indices (N,)."""
     mesh = ev.to_mesh()
     try:
         if mesh is None:
@@ -31,7 +48,7 @@ def world_triangles_and_materials(
         mesh.loop_triangles.foreach_get("material_index", materials)
     finally:
         ev.to_mesh_clear()
-    m = np.array(ev.matrix_world, dtype=np.float64)
+    m = np.array(matrix, dtype=np.float64)
     world = co.reshape(-1, 3).astype(np.float64) @ m[:3, :3].T + m[:3, 3]
     return world[idx.reshape(-1, 3)], materials
 

@@ -88,6 +88,33 @@ out["converted"] = [walls / sum(p.area for p in converted.data.polygons),
                     int((as_text & as_mesh.source).sum()), int((as_text | as_mesh.source).sum()),
                     int(as_mesh.target.sum())]
 
+# Letters made by Geometry Nodes (String to Curves, Fill Curve) are instances unless
+# realized; both kinds rasterize alike, one part per letter.
+def gn_title(name, realize):
+    obj = bpy.data.objects.new(name, bpy.data.meshes.new(name))
+    bpy.context.scene.collection.objects.link(obj)
+    tree = bpy.data.node_groups.new(name, "GeometryNodeTree")
+    tree.interface.new_socket("Geometry", in_out="OUTPUT", socket_type="NodeSocketGeometry")
+    letters = tree.nodes.new("GeometryNodeStringToCurves")
+    letters.inputs["String"].default_value = "AB"
+    fill = tree.nodes.new("GeometryNodeFillCurve")
+    tree.links.new(fill.inputs["Curve"], letters.outputs["Curve Instances"])
+    last = fill.outputs["Mesh"]
+    if realize:
+        real = tree.nodes.new("GeometryNodeRealizeInstances")
+        tree.links.new(real.inputs["Geometry"], last)
+        last = real.outputs["Geometry"]
+    tree.links.new(tree.nodes.new("NodeGroupOutput").inputs["Geometry"], last)
+    obj.modifiers.new("GN", "NODES").node_group = tree
+    return obj
+
+gn = {}
+for realize in (False, True):
+    job = plan(gn_title(f"GN{realize}", realize), box, resolution=200).job
+    gn[realize] = job
+out["gn"] = [int(gn[False].source.sum()), int((gn[False].source & gn[True].source).sum()),
+             int((gn[False].source | gn[True].source).sum()), int(gn[False].source_parts.max())]
+
 # Resolution from the render settings: the canvas's long side.
 r = bpy.context.scene.render
 r.resolution_x, r.resolution_y, r.resolution_percentage = 300, 200, 50
@@ -117,6 +144,8 @@ def test_shapes(blender):
     assert r["render_res"] == 150
     walls, inter, union, cube = r["converted"]
     assert walls > 0.6 and inter / union > 0.99 and cube > 0
+    area, inter, union, letters = r["gn"]
+    assert area > 0 and inter / union > 0.99 and letters == 2
     straight, curved = r["on_curve"]
     assert straight > 2.0 and curved < 0.7 * straight
     assert r["links"] == [
