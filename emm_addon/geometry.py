@@ -54,15 +54,16 @@ def _mesh_triangles(ev: bpy.types.Object, matrix) -> tuple[np.ndarray, np.ndarra
 
 
 def object_normal(obj: bpy.types.Object, triangles: np.ndarray) -> np.ndarray | None:
-    """The normal of the plane the object lies in (text and curves: their local Z axis)."""
-    if obj.type in {"FONT", "CURVE"}:
-        z = np.array(obj.matrix_world.to_3x3().col[2], dtype=np.float64)
-        return z / np.linalg.norm(z) if np.linalg.norm(z) > 0 else None
-    if not len(triangles):
-        return None
+    """The normal of the plane the object lies in (text and curves: their local XY plane)."""
     m = np.array(obj.matrix_world.to_3x3(), np.float64)
-    # The normal of the object's own XY plane as it is placed (sheared by a parent too).
-    return dominant_normal(triangles, np.cross(m[:, 0], m[:, 1]))
+    # The normal of the object's own XY plane as it is placed: its X and Y axes' cross
+    # product, right under a sheared parent or a Z scale of 0 too (where its Z axis is not).
+    z = np.cross(m[:, 0], m[:, 1])
+    if np.dot(z, m[:, 2]) < 0:
+        z = -z  # mirrored: the side its Z axis points to, as the plane always faced
+    if obj.type in {"FONT", "CURVE"}:
+        return z / np.linalg.norm(z) if np.linalg.norm(z) > 0 else None
+    return dominant_normal(triangles, z) if len(triangles) else None
 
 
 def object_axis_x(obj: bpy.types.Object) -> np.ndarray:

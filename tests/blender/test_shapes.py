@@ -115,6 +115,26 @@ for realize in (False, True):
 out["gn"] = [int(gn[False].source.sum()), int((gn[False].source & gn[True].source).sum()),
              int((gn[False].source | gn[True].source).sum()), int(gn[False].source_parts.max())]
 
+# A text under a parent scaled unevenly (its plane sheared), and one flattened by a Z
+# scale of 0: the canvas lies in the plane its letters really are in.
+squash = bpy.data.objects.new("Squash", None)
+bpy.context.scene.collection.objects.link(squash)
+squash.scale = (1, 1, 3)
+leaning = text("Leaning", "AB", location=(0, 5, 0))
+leaning.parent, leaning.rotation_euler = squash, (0.7, 0, 0)
+flat_text = text("FlatText", "AB", location=(0, 8, 0))
+flat_text.data.extrude, flat_text.scale = 0.2, (1, 1, 0)
+bpy.context.view_layer.update()
+out["planes"] = []
+for title in (leaning, flat_text):
+    p = plan(title, title, resolution=200)
+    tris = transition._triangles_at(bpy.context, title, 1)
+    e1, e2 = tris[:, 1] - tris[:, 0], tris[:, 2] - tris[:, 0]
+    n = np.cross(e1, e2)
+    n = n[np.linalg.norm(n, axis=1) > 1e-12]
+    n /= np.linalg.norm(n, axis=1, keepdims=True)
+    out["planes"].append(float(np.abs(n @ p.canvas.normal).min()))
+
 # Resolution from the render settings: the canvas's long side.
 r = bpy.context.scene.render
 r.resolution_x, r.resolution_y, r.resolution_percentage = 300, 200, 50
@@ -144,6 +164,8 @@ def test_shapes(blender):
     assert r["render_res"] == 150
     walls, inter, union, cube = r["converted"]
     assert walls > 0.6 and inter / union > 0.99 and cube > 0
+    # Each triangle of the sheared and the flattened text lies in the canvas's plane.
+    assert min(r["planes"]) > 0.9999, r["planes"]
     area, inter, union, letters = r["gn"]
     assert area > 0 and inter / union > 0.99 and letters == 2
     straight, curved = r["on_curve"]
