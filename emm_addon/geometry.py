@@ -105,3 +105,13 @@ def object_color(obj: bpy.types.Object) -> tuple[float, float, float]:
         return (0.8, 0.8, 0.8)
     col = _principled_color(mat)
     return col if col is not None else tuple(mat.diffuse_color)[:3]
+
+
+def object_alpha(obj: bpy.types.Object) -> float:
+    """The object's opacity: its material's Principled Alpha where that is a plain value."""
+    mat = obj.active_material
+    tree = mat.node_tree if mat is not None else None
+    for node in tree.nodes if tree is not None else ():
+        if node.type == "BSDF_PRINCIPLED" and not node.inputs["Alpha"].is_linked:
+            return float(node.inputs["Alpha"].default_value)
+    return 1.0

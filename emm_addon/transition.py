@@ -372,6 +372,9 @@ def plan(
     c0 = np.array(settings.source_color[:3], np.float64)
     c1 = np.array(settings.target_color[:3], np.float64)
     colors = (1 - alphas)[:, None] * c0 + alphas[:, None] * c1
+    # Titles of part opacity (their material's Alpha) are met at it, as their colours are.
+    o0, o1 = geometry.object_alpha(src), geometry.object_alpha(tgt)
+    fade = None if min(o0, o1) >= 1.0 else (1 - alphas) * o0 + alphas * o1
     if name is None:
         name = transition_name(src, tgt, settings)
     look = None
@@ -396,6 +399,7 @@ def plan(
         target_parts=parts.part_labels(tgt, graph, canvas, mask_t),
         outline_inset=None if look is None else look.inset_pixels(canvas),
         blend=bpy.data.filepath,
+        opacity=fade,
     )
     return Plan(
         source=src,
