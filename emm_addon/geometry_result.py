@@ -122,6 +122,7 @@ def apply(context, plan_) -> bpy.types.Object:
     holder.emm.keyed_start, holder.emm.keyed_length = settings.start, settings.length
     visibility.key_plane(holder, settings.start, settings.length)
     depth.key_depth(holder, settings.start, job.alphas, plan_.depth)
+    plane.show_in_title_scenes(holder, plan_.source, plan_.target)
     visibility.sync_all((plan_.source, plan_.target))
     scene.frame_set(scene.frame_current)
     return holder

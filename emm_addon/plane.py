@@ -103,6 +103,23 @@ def _set_sequence(plane: bpy.types.Object, plan_) -> None:
     user.use_auto_refresh = True
 
 
+def show_in_title_scenes(result: bpy.types.Object, src, tgt) -> None:
+    """Link the result's collections into every scene that holds both titles: their keys
+    hide them in all those scenes, so the morph must show in each (a linked copy of the
+    scene for another format, say)."""
+    homes = [c for c in result.users_collection if c.name.startswith(COLLECTION_PREFIX)]
+    for scene in bpy.data.scenes:
+        everything = scene.collection.all_objects
+        if src.name not in everything or tgt.name not in everything:
+            continue
+        if everything.get(src.name) != src or everything.get(tgt.name) != tgt:
+            continue  # same names, other objects (a library's)
+        inside = set(scene.collection.children_recursive)
+        for coll in homes:
+            if coll not in inside:
+                scene.collection.children.link(coll)
+
+
 def apply(context, plan_) -> bpy.types.Object:
     """Create the result (collection, plane, material, keys) or update the re-baked plane."""
     scene = context.scene
@@ -138,6 +155,7 @@ def apply(context, plan_) -> bpy.types.Object:
     plane.emm.keyed_start, plane.emm.keyed_length = settings.start, settings.length
     visibility.key_plane(plane, settings.start, settings.length)
     depth.key_depth(plane, settings.start, plan_.job.alphas, plan_.depth)
+    show_in_title_scenes(plane, src, tgt)
     visibility.sync_all((src, tgt))
     # Show the state of the current frame now that the keys are in.
     scene.frame_set(scene.frame_current)

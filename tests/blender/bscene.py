@@ -49,6 +49,14 @@ def new_file() -> None:
     bpy.ops.wm.read_factory_settings(use_empty=True)
 
 
+def saved_file(name: str) -> Path:
+    """A new empty file saved as `name`.blend in the test's folder; that folder."""
+    new_file()
+    tmp = Path(os.environ["EMM_TMP"])
+    bpy.ops.wm.save_as_mainfile(filepath=str(tmp / f"{name}.blend"))
+    return tmp
+
+
 def text(name: str, body: str, location=(0.0, 0.0, 0.0), color=None) -> bpy.types.Object:
     """A text object in the XY plane, with an emission material of `color` if given."""
     curve = bpy.data.curves.new(name, "FONT")

@@ -8,11 +8,7 @@ import pytest
 SCENARIO = """
 load_addon()
 from emm_src.emm_addon import compat
-import os
-from pathlib import Path
-tmp = Path(os.environ["EMM_TMP"])
-new_file()
-bpy.ops.wm.save_as_mainfile(filepath=str(tmp / "depth.blend"))
+tmp = saved_file("depth")
 scene = bpy.context.scene
 a = text("A", "AB", color=(1.0, 0.0, 0.0))
 b = text("B", "OK", location=(0.2, 0.0, 2.0), color=(0.0, 0.0, 1.0))  # 2 nearer the camera

@@ -6,12 +6,8 @@ from __future__ import annotations
 import pytest
 
 SCENARIO = """
-import os
-from pathlib import Path
 load_addon()
-tmp = Path(os.environ["EMM_TMP"])
-new_file()
-bpy.ops.wm.save_as_mainfile(filepath=str(tmp / "alpha.blend"))
+tmp = saved_file("alpha")
 a, b = text("A", "AB"), text("B", "OK", location=(0.2, 0, 0))
 for obj, alpha in ((a, 0.5), (b, 1.0)):
     mat = emission_material(obj.name, (0.8, 0.3, 0.1))
