@@ -114,6 +114,10 @@ def check_inputs(context, src: bpy.types.Object, tgt: bpy.types.Object) -> None:
                 f"the {role} {obj.name!r} is a frame of the morph result "
                 f"{result_for(obj).name!r}; pick a title of your own"
             )
+        if obj.mode == "EDIT":
+            # Edits live apart from the object's data until Edit Mode ends, and the
+            # result takes the active object from it.
+            raise InputError(f"the {role} {obj.name!r} is in Edit Mode; leave it (Tab) to bake")
         _check_in_scene(context, obj, role)
         try:
             visibility.check_title(obj, role)

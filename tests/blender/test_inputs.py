@@ -78,6 +78,14 @@ attempt("missing_folder", lambda: bpy.ops.emm.bake(source="Title1", target="Titl
 attempt("read_only_folder", lambda: bpy.ops.emm.bake(source="Title1", target="Title2"),
         lambda: setattr(pg, "output_dir", os.environ["EMM_READ_ONLY"]),
         lambda: setattr(pg, "output_dir", "//emm/"))
+editing = text("Editing", "E")
+
+def edit_mode():
+    select(editing, active=editing)
+    bpy.ops.object.mode_set(mode="EDIT")
+
+attempt("edit_mode", lambda: bpy.ops.emm.bake(source="Editing", target="Title2", start=30),
+        edit_mode, lambda: bpy.ops.object.mode_set(mode="OBJECT"))
 attempt("driven", lambda: bpy.ops.emm.bake(source="Driven", target="Title2", start=30))
 attempt("hand_over", lambda: bpy.ops.emm.bake(source="Title2", target="Title1", start=10))
 attempt("remove_not_result", lambda: bpy.ops.emm.remove(result="Title1"))
@@ -103,6 +111,7 @@ CASES = {
     "too_many_clusters": "fewer than the 4000 clusters",
     "missing_folder": "does not exist",
     "read_only_folder": "cannot write frames into",
+    "edit_mode": "the source 'Editing' is in edit mode; leave it (tab) to bake",
     "driven": "'Driven' has a driver on its visibility",
     "hand_over": "'Title2' is the target of 'Good' (frames 1 to 10) and would be the source of "
     "this morph over frames 10 to 19",
