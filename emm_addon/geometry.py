@@ -2,10 +2,38 @@
 
 from __future__ import annotations
 
+import contextlib
+from collections.abc import Iterator
+
 import bpy
 import numpy as np
 
 from .raster import dominant_normal
+
+
+@contextlib.contextmanager
+def as_rendered(obj: bpy.types.Object) -> Iterator[None]:
+    """`obj` set up as a render evaluates it, then as it was: modifiers as they are in
+    renders (one off in the viewport for speed still shapes the title), subdivision at
+    render levels, a curve or text at its render resolution."""
+    changed = []
+
+    def put(owner, attr: str, value) -> None:
+        if getattr(owner, attr) != value:
+            changed.append((owner, attr, getattr(owner, attr)))
+            setattr(owner, attr, value)
+
+    try:
+        for mod in obj.modifiers:
+            put(mod, "show_viewport", mod.show_render)
+            if hasattr(mod, "render_levels") and hasattr(mod, "levels"):
+                put(mod, "levels", mod.render_levels)  # Subdivision Surface, Multires
+        if obj.type in {"FONT", "CURVE"} and obj.data.render_resolution_u:
+            put(obj.data, "resolution_u", obj.data.render_resolution_u)
+        yield
+    finally:
+        for owner, attr, value in reversed(changed):
+            setattr(owner, attr, value)
 
 
 def world_triangles(obj: bpy.types.Object, depsgraph: bpy.types.Depsgraph) -> np.ndarray:

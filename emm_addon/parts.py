@@ -95,8 +95,9 @@ def _evaluated_copy(
         tmp.data = data
         tmp.hide_viewport = False
         depsgraph.scene.collection.objects.link(tmp)
-        depsgraph.update()
-        yield tmp
+        with geometry.as_rendered(tmp):
+            depsgraph.update()
+            yield tmp
     finally:
         if tmp is not None:
             bpy.data.objects.remove(tmp)

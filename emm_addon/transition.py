@@ -218,7 +218,8 @@ def _triangles_at(context, obj: bpy.types.Object, frame: int) -> np.ndarray:
         scene.frame_set(frame)
         obj.hide_viewport = False
         obj.hide_set(False, view_layer=_view_layer(context))
-        return geometry.world_triangles(obj, _depsgraph(context))
+        with geometry.as_rendered(obj):
+            return geometry.world_triangles(obj, _depsgraph(context))
     finally:
         obj.hide_viewport = hidden[0]
         obj.hide_set(hidden[1], view_layer=_view_layer(context))

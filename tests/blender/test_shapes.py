@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import math
 
+import pytest
+
 SCENARIO = """
 import math
 from mathutils import Vector
@@ -41,6 +43,13 @@ solid = square.modifiers.new("Array", "ARRAY")
 solid.count = 2
 arrayed = plan(square, strip, resolution=200)
 out["eval"] = [int(plain), int(bevelled), int(arrayed.job.source.sum()) * arrayed.canvas.pixel**2]
+# Off in the viewport (for speed), on in renders: the render's shape is the title's, and
+# the modifier stays off in the viewport.
+solid.show_viewport = False
+hidden_array = plan(square, strip, resolution=200)
+out["render_only"] = [int(hidden_array.job.source.sum()) * hidden_array.canvas.pixel**2,
+                      int((hidden_array.job.source_parts > 0).sum()) * hidden_array.canvas.pixel**2,
+                      solid.show_viewport]
 square.modifiers.remove(solid)
 
 # Text on a curve: the letters follow a circle, so the canvas is no longer a long strip.
@@ -159,6 +168,9 @@ def test_shapes(blender):
     plain, bevelled, arrayed_area = r["eval"]
     assert bevelled > plain * 1.15  # the evaluated (bevelled) outline is rasterized
     assert abs(arrayed_area - 2.0) < 0.08  # the Array modifier doubled the square
+    render_only, labelled, shown = r["render_only"]
+    assert abs(render_only - 2.0) < 0.08 and not shown
+    assert labelled == pytest.approx(render_only)  # and its parts cover all of it
     parallel, offset = r["tilt"]
     assert math.isclose(parallel, 1.0, abs_tol=1e-6) and abs(offset) < 1e-5
     assert r["render_res"] == 150
