@@ -188,6 +188,7 @@ def plan(
         )
     for strip in (first, second):
         opacity.check_free(scene, strip, span)
+    _check_hand_over(scene, (first, second), span, result)
     channel = _free_channel(scene, span, max(first.channel, second.channel), ignore=result)
     a = strips.silhouette(scene, first, span.first_frame, "first")
     b = strips.silhouette(scene, second, span.second_frame, "second")
@@ -235,6 +236,26 @@ def plan(
         warning=warning,
         result_name=result.name if result is not None else "",
     )
+
+
+def _check_hand_over(scene, inputs, span: overlap.Span, result=None) -> None:
+    """Refuse a morph that brings a strip in while another morph takes it away (or the
+    other way round) over shared frames: both morph strips would show it, stacked."""
+    alive = {s.emm.uid: s for s in compat.all_strips(scene) if s.emm.is_result and s != result}
+    for strip, role in zip(inputs, ("first", "second"), strict=True):
+        for record in strip.emm_hidden:
+            other = alive.get(record.morph)
+            if other is None or record.role == role:
+                continue
+            shift = round(strip.frame_start - record.origin)
+            start, end = record.start + shift, record.end + shift
+            if start < span.end and span.start < end:
+                raise InputError(
+                    f"{strip.name!r} is the {record.role} strip of {other.name!r} (frames "
+                    f"{start} to {end - 1}) and would be the {role} strip of this morph over "
+                    f"frames {span.start} to {span.end - 1}; a strip cannot come in and go away at "
+                    f"once: move the strips so that the two transitions do not overlap"
+                )
 
 
 def _check_shown(scene, strip, role: str) -> None:

@@ -174,6 +174,11 @@ def bad(blender_module):
         ("meta", "'Inner' is inside a meta strip"),
         ("no_camera", "'Blind' shows nothing opaque at frame 100 at 128x72; give its scene a"),
         ("folder", "cannot create the output folder '/proc/emm-frames'"),
+        (
+            "hand_over",
+            "'B' is the second strip of 'A_to_B' (frames 11 to 20) and would be the "
+            "first strip of this morph over frames 15 to 30",
+        ),
     ],
 )
 def test_bad_input_is_refused_and_changes_nothing(bad, case, words):

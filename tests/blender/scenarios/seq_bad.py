@@ -88,6 +88,9 @@ attempt("no_camera", first="Blind", second="Late")
 scene.emm_sequencer.output_dir = "/proc/emm-frames/"  # cannot be created, even by root
 attempt("folder", first="A", second="B")
 scene.emm_sequencer.output_dir = "//emm/"
+# B comes in over frames 11-20 (A -> B); B -> C would take it away from frame 15 on.
+bpy.ops.emm.sequencer_morph(first="A", second="B")
+attempt("hand_over", first="B", second="C")
 # The same refusals from the command line.
 
 bpy.ops.wm.save_mainfile()
