@@ -244,7 +244,13 @@ def long_side(context, settings: Settings) -> int:
     """Pixels along the canvas's long side: the setting, or the render resolution's long side."""
     if settings.resolution_mode == "RENDER":
         r = context.scene.render
-        return max(16, round(max(r.resolution_x, r.resolution_y) * r.resolution_percentage / 100))
+        side = round(max(r.resolution_x, r.resolution_y) * r.resolution_percentage / 100)
+        if side > MAX_RESOLUTION:
+            raise InputError(
+                f"the render resolution's long side is {side} pixels, more than the "
+                f"{MAX_RESOLUTION} a morph's frames may have; set Resolution to Fixed"
+            )
+        return max(MIN_RESOLUTION, side)
     return settings.resolution
 
 

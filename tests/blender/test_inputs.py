@@ -86,6 +86,13 @@ def edit_mode():
 
 attempt("edit_mode", lambda: bpy.ops.emm.bake(source="Editing", target="Title2", start=30),
         edit_mode, lambda: bpy.ops.object.mode_set(mode="OBJECT"))
+def huge_render():
+    pg.resolution_mode = "RENDER"
+    r = bpy.context.scene.render
+    r.resolution_x, r.resolution_percentage = 8000, 200
+
+attempt("render_too_large", lambda: bpy.ops.emm.bake(source="Title1", target="Title2", start=30),
+        huge_render, lambda: setattr(pg, "resolution_mode", "FIXED"))
 attempt("driven", lambda: bpy.ops.emm.bake(source="Driven", target="Title2", start=30))
 attempt("hand_over", lambda: bpy.ops.emm.bake(source="Title2", target="Title1", start=10))
 attempt("remove_not_result", lambda: bpy.ops.emm.remove(result="Title1"))
@@ -112,6 +119,7 @@ CASES = {
     "missing_folder": "does not exist",
     "read_only_folder": "cannot write frames into",
     "edit_mode": "the source 'Editing' is in edit mode; leave it (tab) to bake",
+    "render_too_large": "long side is 16000 pixels, more than the 8192",
     "driven": "'Driven' has a driver on its visibility",
     "hand_over": "'Title2' is the target of 'Good' (frames 1 to 10) and would be the source of "
     "this morph over frames 10 to 19",
