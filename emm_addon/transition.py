@@ -293,8 +293,8 @@ def other_blend(folder: Path, folder_path: str) -> str:
     blend = owner.read(folder / frame_name(0)) if here else ""
     if not blend or not os.path.isfile(blend):
         return ""
-    if os.path.samefile(blend, here):
-        return ""
+    if os.path.realpath(blend) == os.path.realpath(here):
+        return ""  # (this file may be gone from disk since it was opened: no samefile)
     theirs = bpy.path.abspath(folder_path, start=os.path.dirname(blend))
     return blend if os.path.realpath(theirs) == os.path.realpath(folder) else ""
 
