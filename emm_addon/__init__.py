@@ -4,14 +4,15 @@ Modules, by what they do:
 
 - ``options``: every setting of both transitions, described once (no bpy); the morph's
   own rows are ``core/options.py``'s, which also make ``python -m core``'s flags.
-- ``easing``, ``raster``, ``overlap``, ``crop``, ``folders``: bpy-free helpers (frame
-  alphas, triangles to masks, sequencer timing, the frame box, frame folders); they import
-  without Blender, so ``make test-core`` tests them.
+- ``easing``, ``raster``, ``overlap``, ``crop``, ``folders``, ``owner``: bpy-free helpers
+  (frame alphas, triangles to masks, sequencer timing, the frame box, frame folders, which
+  .blend baked a folder); they import without Blender, so ``make test-core`` tests them.
 - ``compat``: Blender 4.2 / 5.0 differences (actions, materials, EEVEE id, strips).
 - ``bake``: the skeleton every bake runs through (modal progress and Esc, reports, the
   command line, plan -> frames -> check -> swap -> apply); ``runner``: core.morph in a
   thread, frames written on the main thread into a staging folder.
 - 3D viewport back end: ``transition`` (inputs and plan), ``plane`` (the result),
+  ``depth`` (its way from the source's plane to a parallel target's),
   ``visibility`` (the titles' keys, derived from all results), ``stale_keys`` (the same
   after a result is deleted outside the add-on), ``props``, ``operators``, ``ui``.
 - Sequencer back end: ``strip_transition``, ``strip_result``, ``opacity``, ``strips``

@@ -2,10 +2,38 @@
 
 from __future__ import annotations
 
+import contextlib
+from collections.abc import Iterator
+
 import bpy
 import numpy as np
 
 from .raster import dominant_normal
+
+
+@contextlib.contextmanager
+def as_rendered(obj: bpy.types.Object) -> Iterator[None]:
+    """`obj` set up as a render evaluates it, then as it was: modifiers as they are in
+    renders (one off in the viewport for speed still shapes the title), subdivision at
+    render levels, a curve or text at its render resolution."""
+    changed = []
+
+    def put(owner, attr: str, value) -> None:
+        if getattr(owner, attr) != value:
+            changed.append((owner, attr, getattr(owner, attr)))
+            setattr(owner, attr, value)
+
+    try:
+        for mod in obj.modifiers:
+            put(mod, "show_viewport", mod.show_render)
+            if hasattr(mod, "render_levels") and hasattr(mod, "levels"):
+                put(mod, "levels", mod.render_levels)  # Subdivision Surface, Multires
+        if obj.type in {"FONT", "CURVE"} and obj.data.render_resolution_u:
+            put(obj.data, "resolution_u", obj.data.render_resolution_u)
+        yield
+    finally:
+        for owner, attr, value in reversed(changed):
+            setattr(owner, attr, value)
 
 
 def world_triangles(obj: bpy.types.Object, depsgraph: bpy.types.Depsgraph) -> np.ndarray:
@@ -16,8 +44,25 @@ def world_triangles(obj: bpy.types.Object, depsgraph: bpy.types.Depsgraph) -> np
 def world_triangles_and_materials(
     obj: bpy.types.Object, depsgraph: bpy.types.Depsgraph
 ) -> tuple[np.ndarray, np.ndarray]:
-    """The evaluated object's triangles in world space (N, 3, 3) and their material indices (N,)."""
+    """The evaluated object's triangles in world space (N, 3, 3) and their material indices
+    (N,), with those of the geometry it instances (Geometry Nodes letters not realized)."""
     ev = obj.evaluated_get(depsgraph)
+    parts = [_mesh_triangles(ev, ev.matrix_world)]
+    # Instances exist only while the depsgraph is iterated: read each one there and then.
+    for inst in depsgraph.object_instances:
+        parent = inst.parent if inst.is_instance else None
+        if parent is not None and parent.original == obj and inst.object.type in INSTANCE_TYPES:
+            parts.append(_mesh_triangles(inst.object, inst.matrix_world))
+    tris = np.concatenate([t for t, _ in parts])
+    return tris, np.concatenate([m for _, m in parts])
+
+
+# Instanced geometry that has triangles (not lights, cameras, empties, point clouds).
+INSTANCE_TYPES = {"MESH", "CURVE", "FONT", "SURFACE", "META"}
+
+
+def _mesh_triangles(ev: bpy.types.Object, matrix) -> tuple[np.ndarray, np.ndarray]:
+    """Triangles (N, 3, 3) of evaluated object `ev` placed by `matrix`, material indices (N,)."""
     mesh = ev.to_mesh()
     try:
         if mesh is None:
@@ -31,17 +76,22 @@ def world_triangles_and_materials(
         mesh.loop_triangles.foreach_get("material_index", materials)
     finally:
         ev.to_mesh_clear()
-    m = np.array(ev.matrix_world, dtype=np.float64)
+    m = np.array(matrix, dtype=np.float64)
     world = co.reshape(-1, 3).astype(np.float64) @ m[:3, :3].T + m[:3, 3]
     return world[idx.reshape(-1, 3)], materials
 
 
 def object_normal(obj: bpy.types.Object, triangles: np.ndarray) -> np.ndarray | None:
-    """The normal of the plane the object lies in (text and curves: their local Z axis)."""
+    """The normal of the plane the object lies in (text and curves: their local XY plane)."""
+    m = np.array(obj.matrix_world.to_3x3(), np.float64)
+    # The normal of the object's own XY plane as it is placed: its X and Y axes' cross
+    # product, right under a sheared parent or a Z scale of 0 too (where its Z axis is not).
+    z = np.cross(m[:, 0], m[:, 1])
+    if np.dot(z, m[:, 2]) < 0:
+        z = -z  # mirrored: the side its Z axis points to, as the plane always faced
     if obj.type in {"FONT", "CURVE"}:
-        z = np.array(obj.matrix_world.to_3x3().col[2], dtype=np.float64)
         return z / np.linalg.norm(z) if np.linalg.norm(z) > 0 else None
-    return dominant_normal(triangles) if len(triangles) else None
+    return dominant_normal(triangles, z) if len(triangles) else None
 
 
 def object_axis_x(obj: bpy.types.Object) -> np.ndarray:
@@ -83,3 +133,13 @@ def object_color(obj: bpy.types.Object) -> tuple[float, float, float]:
         return (0.8, 0.8, 0.8)
     col = _principled_color(mat)
     return col if col is not None else tuple(mat.diffuse_color)[:3]
+
+
+def object_alpha(obj: bpy.types.Object) -> float:
+    """The object's opacity: its material's Principled Alpha where that is a plain value."""
+    mat = obj.active_material
+    tree = mat.node_tree if mat is not None else None
+    for node in tree.nodes if tree is not None else ():
+        if node.type == "BSDF_PRINCIPLED" and not node.inputs["Alpha"].is_linked:
+            return float(node.inputs["Alpha"].default_value)
+    return 1.0

@@ -18,7 +18,7 @@ import numpy as np
 
 from .. import core
 from ..core import outline
-from . import folders
+from . import folders, owner
 from .pngio import FrameWriter, frame_name
 
 
@@ -44,6 +44,10 @@ class MorphJob:
     # rings in canvas pixels) for the main thread to build from.
     outline_inset: float | None = None
     outlines: list | None = None
+    # The saved .blend that bakes, stamped into the first frame ('': unsaved, not stamped).
+    blend: str = ""
+    # (T,) opacity each frame's coverage is multiplied by (None: fully opaque).
+    opacity: np.ndarray | None = None
 
     @property
     def writes_frames(self) -> bool:
@@ -155,10 +159,11 @@ class MorphTask:
             self._writer = FrameWriter(w, h)
         t_end = time.monotonic() + budget
         while self._next < total:
+            coverage = result.frame(self._next)
+            if self.job.opacity is not None:
+                coverage = coverage * float(self.job.opacity[self._next])
             self._writer.write(
-                self._staging / frame_name(self._next),
-                result.frame(self._next),
-                self.job.colors[self._next],
+                self._staging / frame_name(self._next), coverage, self.job.colors[self._next]
             )
             self._next += 1
             self.status = f"Writing frame {self._next} of {total}"
@@ -175,6 +180,8 @@ class MorphTask:
         if self._staging is None:
             return  # nothing written (the geometry output)
         try:
+            if self.job.blend:
+                owner.stamp(self._staging / frame_name(0), self.job.blend)
             folders.swap_in(self._staging, self.job.folder)
         except OSError:
             self.abandon()

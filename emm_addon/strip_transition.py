@@ -7,6 +7,7 @@ Everything is checked and both inputs are read (each strip rendered alone) in
 from __future__ import annotations
 
 from dataclasses import dataclass
+from pathlib import Path
 from types import SimpleNamespace
 
 import bpy
@@ -16,7 +17,7 @@ from . import compat, crop, easing, folders, opacity, options, overlap, strips
 from .opacity import record_of
 from .runner import MorphJob
 from .settings import ROWS, STRIP_ROWS
-from .transition import InputError, frames_folder
+from .transition import InputError, frames_folder, other_blend
 
 MAX_CHANNEL = 128
 MAX_NAME = 61  # bytes of a strip name (a char[64] that starts with a 2-letter code)
@@ -123,17 +124,28 @@ def orphans(scene, strip) -> list:
     return [r for r in strip.emm_hidden if r.morph not in alive]
 
 
-def unique_name(scene, base: str) -> str:
-    """A strip name not used in the scene (it also names the frames' folder)."""
+def unique_name(scene, base: str, output_dir: str = options.DEFAULT_OUTPUT) -> str:
+    """A strip name not used in the scene (it also names the frames' folder), whose
+    folder in `output_dir` no morph strip of the file uses and no other .blend's frames
+    fill (a file beside this one)."""
     # Blender cuts strip names at 61 bytes; cut first so the folder keeps the same name.
     base = bpy.path.clean_name(base).encode()[:MAX_NAME].decode(errors="ignore")
     taken = compat.all_strips(scene)
-    # A renamed morph strip keeps its folder: a new morph must not write into it.
+    # A renamed morph strip keeps its folder: a new morph must not write into it; nor
+    # into that of a morph in another scene of the file.
     folders_in_use = {
-        s.emm.folder.rstrip("/\\").rsplit("/", 1)[-1] for s in taken if s.emm.is_result
+        str(Path(bpy.path.abspath(s.emm.folder)))
+        for sc in bpy.data.scenes
+        for s in compat.all_strips(sc)
+        if s.emm.is_result and s.emm.folder
     }
+
+    def folder_taken(name: str) -> bool:
+        folder, folder_path, _ = frames_folder(output_dir, name)
+        return str(folder) in folders_in_use or bool(other_blend(folder, folder_path))
+
     name, i = base, 1
-    while taken.get(name) is not None or name in folders_in_use:
+    while taken.get(name) is not None or folder_taken(name):
         i += 1
         suffix = f"_{i}"
         name = base.encode()[: MAX_NAME - len(suffix)].decode(errors="ignore") + suffix
@@ -176,6 +188,7 @@ def plan(
         )
     for strip in (first, second):
         opacity.check_free(scene, strip, span)
+    _check_hand_over(scene, (first, second), span, result)
     channel = _free_channel(scene, span, max(first.channel, second.channel), ignore=result)
     a = strips.silhouette(scene, first, span.first_frame, "first")
     b = strips.silhouette(scene, second, span.second_frame, "second")
@@ -188,8 +201,13 @@ def plan(
             )
     alphas = easing.alphas(span.length, values["easing"])
     colors = (1 - alphas)[:, None] * a.color + alphas[:, None] * b.color
+    # A strip shown at part opacity is met at it: the frames' alpha goes from the first's
+    # opacity where the morph starts to the second's where it ends.
+    o0 = opacity.user_opacity(scene, first, span.start - 1)
+    o1 = opacity.user_opacity(scene, second, span.end)
+    fade = None if min(o0, o1) >= 1.0 else (1 - alphas) * o0 + alphas * o1
     if not name:
-        name = unique_name(scene, f"{first.name}_to_{second.name}")
+        name = unique_name(scene, f"{first.name}_to_{second.name}", values["output_dir"])
     folder, folder_path, warning = frames_folder(values["output_dir"], name, reuse)
     folders.check_final(folder)
     morph_options = options.morph_kwargs(ROWS, SimpleNamespace(**values))
@@ -201,6 +219,8 @@ def plan(
         colors=colors.astype(np.float64),
         folder=folder,
         morph_options=morph_options,
+        blend=bpy.data.filepath,
+        opacity=fade,
     )
     return Plan(
         scene=scene,
@@ -216,6 +236,26 @@ def plan(
         warning=warning,
         result_name=result.name if result is not None else "",
     )
+
+
+def _check_hand_over(scene, inputs, span: overlap.Span, result=None) -> None:
+    """Refuse a morph that brings a strip in while another morph takes it away (or the
+    other way round) over shared frames: both morph strips would show it, stacked."""
+    alive = {s.emm.uid: s for s in compat.all_strips(scene) if s.emm.is_result and s != result}
+    for strip, role in zip(inputs, ("first", "second"), strict=True):
+        for record in strip.emm_hidden:
+            other = alive.get(record.morph)
+            if other is None or record.role == role:
+                continue
+            shift = round(strip.frame_start - record.origin)
+            start, end = record.start + shift, record.end + shift
+            if start < span.end and span.start < end:
+                raise InputError(
+                    f"{strip.name!r} is the {record.role} strip of {other.name!r} (frames "
+                    f"{start} to {end - 1}) and would be the {role} strip of this morph over "
+                    f"frames {span.start} to {span.end - 1}; a strip cannot come in and go away at "
+                    f"once: move the strips so that the two transitions do not overlap"
+                )
 
 
 def _check_shown(scene, strip, role: str) -> None:
@@ -268,9 +308,19 @@ def plan_rebake(context, result, overrides: dict | None = None) -> Plan:
     independent = bool(twins(scene, result))
     # A copy shares the original's folder: only a result of its own writes over it.
     reuse = "" if independent else pg.folder
-    plan_ = plan(context, first, second, settings, name=result.name, result=result, reuse=reuse)
+    name = result.name
+    # So does a copy of the file saved beside it (Save As): its strip gets a folder of
+    # its own, so that the other file keeps its frames.
+    other_file = pg.folder and other_blend(Path(bpy.path.abspath(pg.folder)), pg.folder)
+    if other_file:
+        name, reuse = unique_name(scene, result.name, settings["output_dir"]), ""
+    plan_ = plan(context, first, second, settings, name=name, result=result, reuse=reuse)
     plan_.independent = independent
     plan_.previous_folder = pg.folder
+    if other_file:
+        note = f"{result.name!r} shared its frames with the file {other_file!r}; it now has "
+        note += f"its own, in {plan_.folder_path}"
+        plan_.warning = f"{note}; {plan_.warning}" if plan_.warning else note
     return plan_
 
 

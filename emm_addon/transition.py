@@ -14,10 +14,11 @@ from pathlib import Path
 import bpy
 import numpy as np
 
-from . import compat, curves, easing, folders, geometry, parts, raster, visibility
+from . import compat, curves, easing, folders, geometry, owner, parts, raster, visibility
 from .curves import FRAME_MARK
 from .options import MAX_LENGTH, MAX_RESOLUTION, MIN_RESOLUTION
 from .plane import COLLECTION_PREFIX, texture_node
+from .pngio import frame_name
 from .props import SHAPE_TYPES
 from .runner import MorphJob
 from .settings import Settings
@@ -43,6 +44,8 @@ class Plan:
     independent: bool = False  # a copy of another result that gets its own id and frames
     previous_folder: str = ""  # where the re-baked result's frames were (freed if unused)
     look: curves.Look | None = None  # the geometry output: the source's curve settings
+    # World offset from the source's plane to the target's (parallel), along the normal.
+    depth: np.ndarray | None = None
 
     def check_alive(self) -> None:
         """Raise InputError if an object of the plan was deleted since (e.g. during a bake)."""
@@ -111,6 +114,10 @@ def check_inputs(context, src: bpy.types.Object, tgt: bpy.types.Object) -> None:
                 f"the {role} {obj.name!r} is a frame of the morph result "
                 f"{result_for(obj).name!r}; pick a title of your own"
             )
+        if obj.mode == "EDIT":
+            # Edits live apart from the object's data until Edit Mode ends, and the
+            # result takes the active object from it.
+            raise InputError(f"the {role} {obj.name!r} is in Edit Mode; leave it (Tab) to bake")
         _check_in_scene(context, obj, role)
         try:
             visibility.check_title(obj, role)
@@ -171,6 +178,27 @@ def check_timing(settings: Settings) -> None:
         )
 
 
+def check_overlaps(src, tgt, settings: Settings, plane=None) -> None:
+    """Refuse a morph that brings a title in while another takes it away (or back): both
+    planes would show the title half-morphed, one over the other, where they overlap."""
+    first, last = settings.start, settings.start + settings.length - 1
+    for other in bpy.data.objects:
+        if not other.emm.is_result or other == plane:
+            continue
+        o_first = other.emm.keyed_start
+        o_last = o_first + other.emm.keyed_length - 1
+        if o_last < first or last < o_first:
+            continue
+        for title, role, other_role in ((src, "source", "target"), (tgt, "target", "source")):
+            if getattr(other.emm, other_role) == title:
+                raise InputError(
+                    f"{title.name!r} is the {other_role} of {other.name!r} (frames {o_first} "
+                    f"to {o_last}) and would be the {role} of this morph over frames {first} "
+                    f"to {last}; a title cannot come in and go away at once: move this "
+                    f"morph's frames so that they do not overlap those"
+                )
+
+
 def _depsgraph(context) -> bpy.types.Depsgraph:
     """The evaluated depsgraph, also where the context has no view layer (command line)."""
     if getattr(context, "view_layer", None) is not None:
@@ -190,7 +218,8 @@ def _triangles_at(context, obj: bpy.types.Object, frame: int) -> np.ndarray:
         scene.frame_set(frame)
         obj.hide_viewport = False
         obj.hide_set(False, view_layer=_view_layer(context))
-        return geometry.world_triangles(obj, _depsgraph(context))
+        with geometry.as_rendered(obj):
+            return geometry.world_triangles(obj, _depsgraph(context))
     finally:
         obj.hide_viewport = hidden[0]
         obj.hide_set(hidden[1], view_layer=_view_layer(context))
@@ -215,7 +244,13 @@ def long_side(context, settings: Settings) -> int:
     """Pixels along the canvas's long side: the setting, or the render resolution's long side."""
     if settings.resolution_mode == "RENDER":
         r = context.scene.render
-        return max(16, round(max(r.resolution_x, r.resolution_y) * r.resolution_percentage / 100))
+        side = round(max(r.resolution_x, r.resolution_y) * r.resolution_percentage / 100)
+        if side > MAX_RESOLUTION:
+            raise InputError(
+                f"the render resolution's long side is {side} pixels, more than the "
+                f"{MAX_RESOLUTION} a morph's frames may have; set Resolution to Fixed"
+            )
+        return max(MIN_RESOLUTION, side)
     return settings.resolution
 
 
@@ -232,16 +267,36 @@ def transition_name(src, tgt, settings: Settings, exclude=None) -> str:
     """The name of a new transition: the setting, or Source_to_Target, unique in the file.
 
     Unique among the results' names and frame folders too, so renaming a result's
-    collection never lets a new bake write into its frames.
+    collection never lets a new bake write into its frames; nor is it the name of a
+    folder holding another .blend's frames (a file beside this one).
     """
     base = settings.name.strip() or f"{src.name}_to_{tgt.name}"
     base = bpy.path.clean_name(base)
     names, paths = _taken(exclude)
     name, i = base, 1
-    while name in names or str(frames_folder(settings.output_dir, name)[0]) in paths:
+    while name in names or _folder_taken(settings.output_dir, name, paths):
         i += 1
         name = f"{base}_{i}"
     return name
+
+
+def _folder_taken(output_dir: str, name: str, paths: set[str]) -> bool:
+    """Whether transition `name`'s frames folder is a result's or another file's."""
+    folder, folder_path, _ = frames_folder(output_dir, name)
+    return str(folder) in paths or bool(other_blend(folder, folder_path))
+
+
+def other_blend(folder: Path, folder_path: str) -> str:
+    """The other .blend whose frames `folder` holds, else '': it stamped them, still
+    exists and finds them there too (a file beside this one, or the one it was saved from)."""
+    here = bpy.data.filepath
+    blend = owner.read(folder / frame_name(0)) if here else ""
+    if not blend or not os.path.isfile(blend):
+        return ""
+    if os.path.realpath(blend) == os.path.realpath(here):
+        return ""  # (this file may be gone from disk since it was opened: no samefile)
+    theirs = bpy.path.abspath(folder_path, start=os.path.dirname(blend))
+    return blend if os.path.realpath(theirs) == os.path.realpath(folder) else ""
 
 
 def frames_folder(output_dir: str, name: str, reuse: str = "") -> tuple[Path, str, str]:
@@ -279,6 +334,7 @@ def plan(
     transition, where each meets the morph. `reuse`: see frames_folder().
     """
     check_timing(settings)
+    check_overlaps(src, tgt, settings, plane)
     tris_s = _shape_triangles(src, "source", context, settings.start)
     tris_t = _shape_triangles(tgt, "target", context, settings.start + settings.length - 1)
     n_s = geometry.object_normal(src, tris_s)
@@ -293,6 +349,8 @@ def plan(
         )
     origin = geometry.object_plane_point(src, tris_s)
     u, v = raster.plane_basis(n_s, geometry.object_axis_x(src))
+    n = np.cross(u, v)
+    apart = float(np.dot(geometry.object_plane_point(tgt, tris_t) - origin, n))
     flat_s = raster.project(tris_s, origin, u, v)
     flat_t = raster.project(tris_t, origin, u, v)
     for role, obj, flat in (("source", src, flat_s), ("target", tgt, flat_t)):
@@ -301,6 +359,8 @@ def plan(
                 f"the {role} {obj.name!r} has no area when seen along the source's plane normal"
             )
     canvas = raster.fit_canvas([flat_s, flat_t], origin, u, v, long_side(context, settings))
+    # Planes closer than a thousandth of a pixel count as one (rounding, not depth).
+    depth = apart * n if abs(apart) > 1e-3 * canvas.pixel else np.zeros(3)
     mask_s = raster.rasterize(flat_s, canvas)
     mask_t = raster.rasterize(flat_t, canvas)
     for role, obj, mask in (("source", src, mask_s), ("target", tgt, mask_t)):
@@ -323,6 +383,9 @@ def plan(
     c0 = np.array(settings.source_color[:3], np.float64)
     c1 = np.array(settings.target_color[:3], np.float64)
     colors = (1 - alphas)[:, None] * c0 + alphas[:, None] * c1
+    # Titles of part opacity (their material's Alpha) are met at it, as their colours are.
+    o0, o1 = geometry.object_alpha(src), geometry.object_alpha(tgt)
+    fade = None if min(o0, o1) >= 1.0 else (1 - alphas) * o0 + alphas * o1
     if name is None:
         name = transition_name(src, tgt, settings)
     look = None
@@ -346,6 +409,8 @@ def plan(
         source_parts=parts.part_labels(src, graph, canvas, mask_s),
         target_parts=parts.part_labels(tgt, graph, canvas, mask_t),
         outline_inset=None if look is None else look.inset_pixels(canvas),
+        blend=bpy.data.filepath,
+        opacity=fade,
     )
     return Plan(
         source=src,
@@ -358,6 +423,7 @@ def plan(
         warning=warning,
         plane=plane,
         look=look,
+        depth=depth,
     )
 
 
@@ -422,15 +488,17 @@ def plan_rebake(context, plane: bpy.types.Object, kind: str | None = None) -> Pl
     settings = Settings.from_pg(pg)
     if kind is not None:
         settings = replace(settings, kind=kind)
-    if twins(plane):
+    folder = pg.folder if settings.kind == "PLANE" else ""
+    # A copy saved beside the file that baked the frames (Save As) re-bakes into its own.
+    other_file = folder and other_blend(Path(bpy.path.abspath(folder)), folder)
+    if twins(plane) or other_file:
         name = transition_name(src, tgt, replace(settings, name=plane.name), exclude=plane)
         p = plan(context, src, tgt, settings, name=name, plane=plane)
         p.independent = True
         p.previous_folder = pg.folder
-        note = (
-            f"{plane.name!r} shared its frames with another result (a copy?); it now has "
-            f"its own, in {p.folder_path}"
-        )
+        who = f"the file {other_file!r}" if other_file else "another result (a copy?)"
+        note = f"{plane.name!r} shared its frames with {who}; it now has its own, in "
+        note += p.folder_path
         p.warning = f"{note}; {p.warning}" if p.warning else note
         return p
     if plane.type == "MESH" and settings.kind == "PLANE":

@@ -9,7 +9,7 @@ import pytest
 
 # The bpy-free helpers import without Blender (emm_addon's __init__ imports bpy lazily;
 # conftest.py imports the repository as the package emm_src, as Blender does).
-from emm_src.emm_addon import easing, folders, raster
+from emm_src.emm_addon import easing, folders, owner, raster
 
 
 @pytest.mark.parametrize("kind", easing.EASINGS)
@@ -61,6 +61,28 @@ def test_raster_projection_along_normal():
     assert raster.dominant_normal(np.zeros((1, 3, 3))) is None
 
 
+def prism(w: float, h: float, depth: float) -> np.ndarray:
+    """Triangles of a w x h rectangle in the XY plane extruded to +-depth/2 along Z."""
+    x, y, z = w / 2, h / 2, depth / 2
+    c = np.array([[a, b, s] for s in (-z, z) for a, b in ((-x, -y), (x, -y), (x, y), (-x, y))])
+    quads = [(0, 1, 2, 3), (4, 5, 6, 7), (0, 1, 5, 4), (1, 2, 6, 5), (2, 3, 7, 6), (3, 0, 4, 7)]
+    return np.array([c[[q[0], q[i], q[i + 1]]] for q in quads for i in (1, 2)], float)
+
+
+def test_an_extruded_mesh_lies_in_the_plane_of_its_own_z_axis():
+    # A stroke extruded ten times deeper than wide: its side walls hold 92 % of the area,
+    # and the two long ones face one way (the old choice: "90 degrees apart").
+    bar = prism(1.0, 0.1, 1.0)
+    z = np.array([0.0, 0.0, 1.0])
+    assert np.allclose(raster.dominant_normal(bar, z), z)
+    assert abs(raster.dominant_normal(bar)[2]) < 1e-9  # without the hint: a side wall
+    # A cube: three directions tie, the object's own Z wins.
+    assert np.allclose(raster.dominant_normal(prism(1, 1, 1), z), z)
+    # A sheet standing upright in its object (modelled so): its own face, not the hint.
+    sheet = prism(1.0, 1.0, 0.0)[:2][:, :, [0, 2, 1]]
+    assert abs(abs(raster.dominant_normal(sheet, z)[1]) - 1) < 1e-9
+
+
 def test_swap_in_replaces_atomically(tmp_path):
     final = tmp_path / "emm" / "T"
     first = folders.staging_dir(final)
@@ -110,3 +132,22 @@ def test_raster_many_small_triangles_fill_like_one_square():
     # ... covers exactly the pixels the two big triangles (the per-triangle path) cover.
     assert (x1 := raster.rasterize(small, canvas)).sum() > 0.6 * canvas.width * canvas.height
     assert (x1 == raster.rasterize(big, canvas)).all()
+
+
+def test_a_stamped_frame_names_its_blend_and_keeps_its_pixels(tmp_path):
+    from PIL import Image
+
+    png = tmp_path / "emm_0001.png"
+    pixels = np.random.default_rng(0).integers(0, 255, (6, 9, 4), dtype=np.uint8)
+    Image.fromarray(pixels).save(png)
+    assert owner.read(png) == ""
+    blend = str(tmp_path / "Shot ü 1.blend")
+    owner.stamp(png, blend)
+    assert owner.read(png) == blend
+    with Image.open(png) as img:
+        img.load()  # checks every chunk's CRC
+        assert (np.asarray(img) == pixels).all()
+    (tmp_path / "text.png").write_text("not a png")
+    assert owner.read(tmp_path / "text.png") == "" and owner.read(tmp_path / "none.png") == ""
+    with pytest.raises(ValueError, match="not a PNG"):
+        owner.stamp(tmp_path / "text.png", blend)

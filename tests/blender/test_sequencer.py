@@ -174,6 +174,11 @@ def bad(blender_module):
         ("meta", "'Inner' is inside a meta strip"),
         ("no_camera", "'Blind' shows nothing opaque at frame 100 at 128x72; give its scene a"),
         ("folder", "cannot create the output folder '/proc/emm-frames'"),
+        (
+            "hand_over",
+            "'B' is the second strip of 'A_to_B' (frames 11 to 20) and would be the "
+            "first strip of this morph over frames 15 to 30",
+        ),
     ],
 )
 def test_bad_input_is_refused_and_changes_nothing(bad, case, words):
@@ -195,10 +200,15 @@ LIFE = (SCENARIOS / "seq_life.py").read_text()
 
 
 @pytest.fixture(scope="module")
-def life(blender_module):
-    """Morph, Undo, morph again, edit and re-bake, a refused re-bake, Remove."""
-    facts = blender_module(LIFE, name="life")
-    facts["stdout"] = blender_module.stdout
+def life(blender_module, tmp_path_factory):
+    """Morph, Undo, morph again, edit and re-bake, a refused re-bake, Remove.
+
+    In a folder of its own: beside the other scenarios' files, whose frames are in
+    //emm/Title1_to_Title2 too, its morph would be named Title1_to_Title2_2.
+    """
+    run = type(blender_module)(tmp_path_factory.mktemp("life"))
+    facts = run(LIFE, name="life")
+    facts["stdout"] = run.stdout
     return facts
 
 

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import math
 
+import pytest
+
 SCENARIO = """
 import math
 from mathutils import Vector
@@ -41,6 +43,13 @@ solid = square.modifiers.new("Array", "ARRAY")
 solid.count = 2
 arrayed = plan(square, strip, resolution=200)
 out["eval"] = [int(plain), int(bevelled), int(arrayed.job.source.sum()) * arrayed.canvas.pixel**2]
+# Off in the viewport (for speed), on in renders: the render's shape is the title's, and
+# the modifier stays off in the viewport.
+solid.show_viewport = False
+hidden_array = plan(square, strip, resolution=200)
+out["render_only"] = [int(hidden_array.job.source.sum()) * hidden_array.canvas.pixel**2,
+                      int((hidden_array.job.source_parts > 0).sum()) * hidden_array.canvas.pixel**2,
+                      solid.show_viewport]
 square.modifiers.remove(solid)
 
 # Text on a curve: the letters follow a circle, so the canvas is no longer a long strip.
@@ -63,6 +72,77 @@ plane = bpy.data.objects["TiltA_to_TiltB"]
 n_text = a.matrix_world.to_3x3().col[2].normalized()
 n_plane = plane.matrix_world.to_3x3().col[2].normalized()
 out["tilt"] = [abs(n_text.dot(n_plane)), (plane.matrix_world.translation - a.location).dot(n_text)]
+
+# A title converted to a mesh (Object > Convert > Mesh), extruded deeper than its strokes
+# are wide: its side walls hold most of its area, yet it lies in its own plane, and its
+# silhouette is the text's. A cube lies in the plane of its own Z axis.
+deep = text("Deep", "HI", location=(0, -2, 0))
+deep.data.extrude = 0.4
+bpy.context.view_layer.update()
+ev = deep.evaluated_get(bpy.context.evaluated_depsgraph_get())
+converted = bpy.data.objects.new("Converted", bpy.data.meshes.new_from_object(ev))
+converted.matrix_world = deep.matrix_world
+bpy.context.scene.collection.objects.link(converted)
+cube = bpy.data.meshes.new("Cube")
+corners = [(x, y, z) for z in (0, 1) for x, y in ((0, 0), (1, 0), (1, 1), (0, 1))]
+sides = [(0, 1, 5, 4), (1, 2, 6, 5), (2, 3, 7, 6), (3, 0, 4, 7)]
+cube.from_pydata(corners, [], [(0, 1, 2, 3), (4, 5, 6, 7), *sides])
+box = bpy.data.objects.new("Box", cube); bpy.context.scene.collection.objects.link(box)
+box.location = (3, -2, 0)
+bpy.context.view_layer.update()
+walls = sum(p.area for p in converted.data.polygons if abs(p.normal.z) < 0.5)
+as_text = plan(deep, box, resolution=200).job.source
+as_mesh = plan(converted, box, resolution=200).job
+out["converted"] = [walls / sum(p.area for p in converted.data.polygons),
+                    int((as_text & as_mesh.source).sum()), int((as_text | as_mesh.source).sum()),
+                    int(as_mesh.target.sum())]
+
+# Letters made by Geometry Nodes (String to Curves, Fill Curve) are instances unless
+# realized; both kinds rasterize alike, one part per letter.
+def gn_title(name, realize):
+    obj = bpy.data.objects.new(name, bpy.data.meshes.new(name))
+    bpy.context.scene.collection.objects.link(obj)
+    tree = bpy.data.node_groups.new(name, "GeometryNodeTree")
+    tree.interface.new_socket("Geometry", in_out="OUTPUT", socket_type="NodeSocketGeometry")
+    letters = tree.nodes.new("GeometryNodeStringToCurves")
+    letters.inputs["String"].default_value = "AB"
+    fill = tree.nodes.new("GeometryNodeFillCurve")
+    tree.links.new(fill.inputs["Curve"], letters.outputs["Curve Instances"])
+    last = fill.outputs["Mesh"]
+    if realize:
+        real = tree.nodes.new("GeometryNodeRealizeInstances")
+        tree.links.new(real.inputs["Geometry"], last)
+        last = real.outputs["Geometry"]
+    tree.links.new(tree.nodes.new("NodeGroupOutput").inputs["Geometry"], last)
+    obj.modifiers.new("GN", "NODES").node_group = tree
+    return obj
+
+gn = {}
+for realize in (False, True):
+    job = plan(gn_title(f"GN{realize}", realize), box, resolution=200).job
+    gn[realize] = job
+out["gn"] = [int(gn[False].source.sum()), int((gn[False].source & gn[True].source).sum()),
+             int((gn[False].source | gn[True].source).sum()), int(gn[False].source_parts.max())]
+
+# A text under a parent scaled unevenly (its plane sheared), and one flattened by a Z
+# scale of 0: the canvas lies in the plane its letters really are in.
+squash = bpy.data.objects.new("Squash", None)
+bpy.context.scene.collection.objects.link(squash)
+squash.scale = (1, 1, 3)
+leaning = text("Leaning", "AB", location=(0, 5, 0))
+leaning.parent, leaning.rotation_euler = squash, (0.7, 0, 0)
+flat_text = text("FlatText", "AB", location=(0, 8, 0))
+flat_text.data.extrude, flat_text.scale = 0.2, (1, 1, 0)
+bpy.context.view_layer.update()
+out["planes"] = []
+for title in (leaning, flat_text):
+    p = plan(title, title, resolution=200)
+    tris = transition._triangles_at(bpy.context, title, 1)
+    e1, e2 = tris[:, 1] - tris[:, 0], tris[:, 2] - tris[:, 0]
+    n = np.cross(e1, e2)
+    n = n[np.linalg.norm(n, axis=1) > 1e-12]
+    n /= np.linalg.norm(n, axis=1, keepdims=True)
+    out["planes"].append(float(np.abs(n @ p.canvas.normal).min()))
 
 # Resolution from the render settings: the canvas's long side.
 r = bpy.context.scene.render
@@ -88,9 +168,18 @@ def test_shapes(blender):
     plain, bevelled, arrayed_area = r["eval"]
     assert bevelled > plain * 1.15  # the evaluated (bevelled) outline is rasterized
     assert abs(arrayed_area - 2.0) < 0.08  # the Array modifier doubled the square
+    render_only, labelled, shown = r["render_only"]
+    assert abs(render_only - 2.0) < 0.08 and not shown
+    assert labelled == pytest.approx(render_only)  # and its parts cover all of it
     parallel, offset = r["tilt"]
     assert math.isclose(parallel, 1.0, abs_tol=1e-6) and abs(offset) < 1e-5
     assert r["render_res"] == 150
+    walls, inter, union, cube = r["converted"]
+    assert walls > 0.6 and inter / union > 0.99 and cube > 0
+    # Each triangle of the sheared and the flattened text lies in the canvas's plane.
+    assert min(r["planes"]) > 0.9999, r["planes"]
+    area, inter, union, letters = r["gn"]
+    assert area > 0 and inter / union > 0.99 and letters == 2
     straight, curved = r["on_curve"]
     assert straight > 2.0 and curved < 0.7 * straight
     assert r["links"] == [
