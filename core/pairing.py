@@ -27,6 +27,10 @@ STEPS = ((1, 1), (1, 2), (2, 1), (1, 3), (3, 1))
 # part it holds, + MERGE per part beyond one to one.
 POSITION = 1.0
 MERGE = 0.25
+# The alignment looks at most this many parts off the two orders' diagonal: a title's
+# letters never pair with one that far from their place, and a long text (a paragraph
+# of 160 letters) would otherwise cost minutes of shape comparisons before its morph.
+BAND = 12
 PAIRINGS = ("auto", "whole")
 
 
@@ -116,7 +120,9 @@ def _align(
     back: dict[tuple[int, int], tuple[int, int]] = {}
     best[0, 0] = 0.0
     for i in range(n + 1):
-        for j in range(m + 1):
+        # Only within BAND of the diagonal from (0, 0) to (n, m).
+        middle = i * m / max(n, 1)
+        for j in range(max(0, int(middle) - BAND), min(m, int(np.ceil(middle)) + BAND) + 1):
             if not np.isfinite(best[i, j]):
                 continue
             for di, dj in STEPS:
@@ -155,14 +161,31 @@ def pair(
     src = [_Part.of(source_labels, [k], objects_s) for k in ids_s]
     dst = [_Part.of(target_labels, [k], objects_d) for k in ids_d]
     place_s, place_d = _places(src), _places(dst)
+    # Costs and merged parts are kept: the alignment runs again for every carried letter
+    # dropped below, over mostly the same groups.
+    costs: dict[tuple[tuple[int, ...], tuple[int, ...]], float] = {}
+    merged: dict[tuple[str, tuple[int, ...]], _Part] = {}
+
+    def part(side: str, group: tuple[int, ...]) -> _Part:
+        parts, labels, ids, objects = (
+            (src, source_labels, ids_s, objects_s) if side == "s" else
+            (dst, target_labels, ids_d, objects_d)
+        )  # fmt: skip
+        if len(group) == 1:
+            return parts[group[0]]
+        if (side, group) not in merged:
+            merged[side, group] = _Part.of(labels, [ids[i] for i in group], objects)
+        return merged[side, group]
 
     def cost(a: tuple[int, ...], b: tuple[int, ...]) -> float:
-        pa = src[a[0]] if len(a) == 1 else _Part.of(source_labels, [ids_s[i] for i in a], objects_s)
-        pb = dst[b[0]] if len(b) == 1 else _Part.of(target_labels, [ids_d[j] for j in b], objects_d)
-        where = np.linalg.norm(place_s[list(a)].mean(0) - place_d[list(b)].mean(0))
-        # Weighted by the parts it holds, so that merging is never a way to pay less.
-        size = 0.5 * (len(a) + len(b))
-        return size * (shape_distance(pa, pb) + POSITION * where) + MERGE * (2 * size - 2)
+        if (a, b) not in costs:
+            where = np.linalg.norm(place_s[list(a)].mean(0) - place_d[list(b)].mean(0))
+            # Weighted by the parts it holds, so that merging is never a way to pay less.
+            size = 0.5 * (len(a) + len(b))
+            costs[a, b] = size * (
+                shape_distance(part("s", a), part("d", b)) + POSITION * where
+            ) + MERGE * (2 * size - 2)
+        return costs[a, b]
 
     same = _same_pairs(src, dst)
     while True:

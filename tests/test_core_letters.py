@@ -198,3 +198,32 @@ def test_progress_covers_every_group_and_can_cancel(lemon):
     s2, d2 = pair.masks(SIZE)
     with pytest.raises(core.CancelledError):
         core.morph(s2, d2, 5, progress=stop)
+
+
+def test_a_long_text_aligns_within_a_band_of_the_diagonal():
+    # 160 letters against 120: the alignment compares only parts near each other's place
+    # (a paragraph cost minutes of shape comparisons), and finds what the full one finds.
+    from core import pairing
+
+    rng = np.random.default_rng(3)
+    weights = rng.random((161, 121))
+    calls = []
+
+    def cost(a, b):
+        calls.append((a, b))
+        i, j = a[0], b[0]
+        return weights[i, j] + abs(i / 160 - j / 120) * 10 + 0.25 * (len(a) + len(b) - 2)
+
+    groups = pairing._align(list(range(160)), list(range(120)), cost)
+    assert groups is not None
+    assert [k for a, _ in groups for k in a] == list(range(160))
+    assert [k for _, b in groups for k in b] == list(range(120))
+    band = (2 * pairing.BAND + 2) * 161 * len(pairing.STEPS)
+    assert len(calls) <= band < 161 * 121 * len(pairing.STEPS) / 2
+    # A title's alignment is the full one: the band reaches every cell.
+    short = pairing._align(list(range(9)), list(range(7)), cost)
+    old_band, pairing.BAND = pairing.BAND, 100
+    try:
+        assert pairing._align(list(range(9)), list(range(7)), cost) == short
+    finally:
+        pairing.BAND = old_band
