@@ -20,7 +20,7 @@ from .groups import Composite, fit_group, grown, in_place, joined_flows, morph_g
 from .inputs import as_alphas, as_mask, check_pair, check_real
 from .pairing import pair
 from .parts import check_parts
-from .progress import CancelledError
+from .progress import CancelledError, Progress
 from .result import MorphResult
 from .topology import speck_size
 
@@ -115,7 +115,9 @@ def morph(
     else:
         labels_s = check_parts(source_parts, s, "source_parts")
         labels_d = check_parts(target_parts, d, "target_parts")
-    groups = pair(labels_s, labels_d, pairing)
+    # Pairing a long text takes seconds before the first group: Esc is heard meanwhile.
+    report = Progress(progress)
+    groups = pair(labels_s, labels_d, pairing, lambda: report(0.0))
     if len(groups) == 1 and stagger == 0:
         # Fitted on the shapes' box, as every group is (not on a 4K canvas).
         sim, iou, _, crop_s, crop_d, _ = fit_group(s, d)

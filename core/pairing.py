@@ -9,7 +9,7 @@ orders that lets counts differ between neighbours (one to one, one to two, two t
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -93,11 +93,14 @@ def _places(parts: list[_Part]) -> np.ndarray:
     return (c - lo) / np.where(hi > lo, hi - lo, 1.0)
 
 
-def _same_pairs(src: list[_Part], dst: list[_Part]) -> list[tuple[int, int]]:
+def _same_pairs(
+    src: list[_Part], dst: list[_Part], tick: Callable[[], None]
+) -> list[tuple[int, int]]:
     """(i, j) of source and target parts of one shape, paired in reading order."""
     taken = set()
     out = []
     for i, a in enumerate(src):
+        tick()
         for j, b in enumerate(dst):
             if j in taken:
                 continue
@@ -112,14 +115,18 @@ def _same_pairs(src: list[_Part], dst: list[_Part]) -> list[tuple[int, int]]:
 
 
 def _align(
-    src: list[int], dst: list[int], cost
+    src: list[int], dst: list[int], cost, tick: Callable[[], None] = lambda: None
 ) -> list[tuple[tuple[int, ...], tuple[int, ...]]] | None:
-    """The cheapest monotone split of two sequences into groups of STEPS sizes (or None)."""
+    """The cheapest monotone split of two sequences into groups of STEPS sizes (or None).
+
+    tick: called once per source part, so a long alignment can be cancelled.
+    """
     n, m = len(src), len(dst)
     best = np.full((n + 1, m + 1), np.inf)
     back: dict[tuple[int, int], tuple[int, int]] = {}
     best[0, 0] = 0.0
     for i in range(n + 1):
+        tick()
         # Only within BAND of the diagonal from (0, 0) to (n, m).
         middle = i * m / max(n, 1)
         for j in range(max(0, int(middle) - BAND), min(m, int(np.ceil(middle)) + BAND) + 1):
@@ -144,9 +151,15 @@ def _align(
 
 
 def pair(
-    source_labels: np.ndarray, target_labels: np.ndarray, pairing: str | Sequence = "auto"
+    source_labels: np.ndarray,
+    target_labels: np.ndarray,
+    pairing: str | Sequence = "auto",
+    tick: Callable[[], None] = lambda: None,
 ) -> list[Group]:
-    """Groups of source and target part ids, in the reading order of their sources."""
+    """Groups of source and target part ids, in the reading order of their sources.
+
+    tick: called now and then; it may raise to stop (a cancelled morph).
+    """
     ids_s, ids_d = reading_order(source_labels), reading_order(target_labels)
     if not isinstance(pairing, str):
         return check_groups(pairing, ids_s, ids_d)
@@ -187,9 +200,9 @@ def pair(
             ) + MERGE * (2 * size - 2)
         return costs[a, b]
 
-    same = _same_pairs(src, dst)
+    same = _same_pairs(src, dst, tick)
     while True:
-        groups = _groups(same, len(src), len(dst), cost)
+        groups = _groups(same, len(src), len(dst), cost, tick)
         # A shared letter carried past letters that morph would slide through them, and
         # the two stack: it morphs with its neighbours instead. Shared letters passing
         # each other (an anagram) are carried: nothing else is there to meet.
@@ -204,13 +217,15 @@ def pair(
     return sorted(groups, key=_reading_key(groups, ids_s, ids_d))
 
 
-def _groups(same: list[tuple[int, int]], n: int, m: int, cost) -> list[Group]:
+def _groups(
+    same: list[tuple[int, int]], n: int, m: int, cost, tick: Callable[[], None]
+) -> list[Group]:
     """Groups of part indices: the same-shape pairs, and the rest aligned monotonically."""
     groups = [Group((i,), (j,), True) for i, j in same]
     rest_s = [i for i in range(n) if i not in {a for a, _ in same}]
     rest_d = [j for j in range(m) if j not in {b for _, b in same}]
     if rest_s and rest_d:
-        aligned = _align(rest_s, rest_d, cost) or [(tuple(rest_s), tuple(rest_d))]
+        aligned = _align(rest_s, rest_d, cost, tick) or [(tuple(rest_s), tuple(rest_d))]
         return groups + [Group(a, b) for a, b in aligned]
     # Every part of one side is a letter of the other, moved: the rest of the other side
     # has nothing to morph from. Each such part grows from nothing where it stands (or

@@ -227,3 +227,19 @@ def test_a_long_text_aligns_within_a_band_of_the_diagonal():
         assert pairing._align(list(range(9)), list(range(7)), cost) == short
     finally:
         pairing.BAND = old_band
+
+
+def test_a_morph_can_be_cancelled_while_its_letters_pair():
+    # Pairing a long text takes seconds before the first group morphs; a False from the
+    # progress callback stops it there.
+    a = text_parts("abcdefgh", (96, 640), "sans")
+    b = text_parts("stuvwxyz", (96, 640), "sans")
+    seen = []
+
+    def stop(fraction):
+        seen.append(fraction)
+        return False
+
+    with pytest.raises(core.CancelledError):
+        core.morph(a > 0, b > 0, 5, source_parts=a, target_parts=b, progress=stop)
+    assert seen == [0.0]
