@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from functools import cache
 
 import numpy as np
 from scipy import ndimage
@@ -174,31 +175,32 @@ def pair(
     src = [_Part.of(source_labels, [k], objects_s) for k in ids_s]
     dst = [_Part.of(target_labels, [k], objects_d) for k in ids_d]
     place_s, place_d = _places(src), _places(dst)
+
     # Costs and merged parts are kept: the alignment runs again for every carried letter
     # dropped below, over mostly the same groups.
-    costs: dict[tuple[tuple[int, ...], tuple[int, ...]], float] = {}
-    merged: dict[tuple[str, tuple[int, ...]], _Part] = {}
+    @cache
+    def part_s(group: tuple[int, ...]) -> _Part:
+        return (
+            src[group[0]]
+            if len(group) == 1
+            else _Part.of(source_labels, [ids_s[i] for i in group], objects_s)
+        )
 
-    def part(side: str, group: tuple[int, ...]) -> _Part:
-        parts, labels, ids, objects = (
-            (src, source_labels, ids_s, objects_s) if side == "s" else
-            (dst, target_labels, ids_d, objects_d)
-        )  # fmt: skip
-        if len(group) == 1:
-            return parts[group[0]]
-        if (side, group) not in merged:
-            merged[side, group] = _Part.of(labels, [ids[i] for i in group], objects)
-        return merged[side, group]
+    @cache
+    def part_d(group: tuple[int, ...]) -> _Part:
+        return (
+            dst[group[0]]
+            if len(group) == 1
+            else _Part.of(target_labels, [ids_d[j] for j in group], objects_d)
+        )
 
+    @cache
     def cost(a: tuple[int, ...], b: tuple[int, ...]) -> float:
-        if (a, b) not in costs:
-            where = np.linalg.norm(place_s[list(a)].mean(0) - place_d[list(b)].mean(0))
-            # Weighted by the parts it holds, so that merging is never a way to pay less.
-            size = 0.5 * (len(a) + len(b))
-            costs[a, b] = size * (
-                shape_distance(part("s", a), part("d", b)) + POSITION * where
-            ) + MERGE * (2 * size - 2)
-        return costs[a, b]
+        where = np.linalg.norm(place_s[list(a)].mean(0) - place_d[list(b)].mean(0))
+        # Weighted by the parts it holds, so that merging is never a way to pay less.
+        size = 0.5 * (len(a) + len(b))
+        shape = shape_distance(part_s(a), part_d(b))
+        return size * (shape + POSITION * where) + MERGE * (2 * size - 2)
 
     same = _same_pairs(src, dst, tick)
     while True:

@@ -17,7 +17,7 @@ from . import compat, crop, easing, folders, opacity, options, overlap, strips
 from .opacity import record_of
 from .runner import MorphJob
 from .settings import ROWS, STRIP_ROWS
-from .transition import InputError, frames_folder, other_blend
+from .transition import InputError, folder_taken, frames_folder, other_blend
 
 MAX_CHANNEL = 128
 MAX_NAME = 61  # bytes of a strip name (a char[64] that starts with a 2-letter code)
@@ -140,12 +140,8 @@ def unique_name(scene, base: str, output_dir: str = options.DEFAULT_OUTPUT) -> s
         if s.emm.is_result and s.emm.folder
     }
 
-    def folder_taken(name: str) -> bool:
-        folder, folder_path, _ = frames_folder(output_dir, name)
-        return str(folder) in folders_in_use or bool(other_blend(folder, folder_path))
-
     name, i = base, 1
-    while taken.get(name) is not None or folder_taken(name):
+    while taken.get(name) is not None or folder_taken(output_dir, name, folders_in_use):
         i += 1
         suffix = f"_{i}"
         name = base.encode()[: MAX_NAME - len(suffix)].decode(errors="ignore") + suffix

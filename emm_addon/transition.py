@@ -274,14 +274,15 @@ def transition_name(src, tgt, settings: Settings, exclude=None) -> str:
     base = bpy.path.clean_name(base)
     names, paths = _taken(exclude)
     name, i = base, 1
-    while name in names or _folder_taken(settings.output_dir, name, paths):
+    while name in names or folder_taken(settings.output_dir, name, paths):
         i += 1
         name = f"{base}_{i}"
     return name
 
 
-def _folder_taken(output_dir: str, name: str, paths: set[str]) -> bool:
-    """Whether transition `name`'s frames folder is a result's or another file's."""
+def folder_taken(output_dir: str, name: str, paths: set[str]) -> bool:
+    """Whether the frames folder of a result named `name` is in `paths` (another
+    result's) or holds another file's frames."""
     folder, folder_path, _ = frames_folder(output_dir, name)
     return str(folder) in paths or bool(other_blend(folder, folder_path))
 
