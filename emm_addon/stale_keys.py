@@ -5,7 +5,9 @@ The add-on's own bake, re-bake and remove re-derive every title whose results ch
 depsgraph update after a delete; counting is cheap, so a drag costs nothing), after a
 file is opened, and after Undo and Redo, which bring back or take away a result.
 Writing only happens where a title's recorded transitions differ from its results', so
-the write's own depsgraph update finds nothing to do.
+the write's own depsgraph update finds nothing to do. The frame objects of a deleted
+geometry result, and the collections deleted results emptied, go with them
+(``geometry_result.drop_orphans``).
 """
 
 from __future__ import annotations
@@ -13,13 +15,14 @@ from __future__ import annotations
 import bpy
 from bpy.app.handlers import persistent
 
-from . import handlers, visibility
+from . import geometry_result, handlers, visibility
 
 _seen: int | None = None  # the object count the last check saw
 
 
 def _check() -> None:
     global _seen
+    geometry_result.drop_orphans()
     _seen = len(bpy.data.objects)
     visibility.sync_all()
 

@@ -8,6 +8,26 @@ from PIL import Image
 
 K = "CONSTANT"
 
+# Both scenarios delete a result as the interface does, then Undo and Redo it.
+HELPERS = """
+def delete_with_x(name, frame):
+    bpy.context.scene.frame_set(frame)  # where the result shows: a hidden one cannot be selected
+    for o in bpy.context.view_layer.objects:
+        o.select_set(o.name == name)
+    bpy.context.view_layer.objects.active = bpy.data.objects[name]
+    assert bpy.ops.object.delete() == {"FINISHED"}
+    bpy.context.view_layer.update()
+
+def undo_and_redo(out, state):
+    # A script's operator call pushes no step of its own in the background: push it, as
+    # the interface does after Delete.
+    bpy.ops.ed.undo_push(message="Delete")
+    bpy.ops.ed.undo()
+    out["undone"] = state()
+    bpy.ops.ed.redo()
+    out["redone"] = state()
+"""
+
 RED, BLUE, GREEN = (1.0, 0.0, 0.0), (0.0, 0.0, 1.0), (0.0, 1.0, 0.0)
 
 SCENARIO = f"""
@@ -37,14 +57,6 @@ def state():
     out["results"] = sorted(o.name for o in objs if o.emm.is_result)
     return out
 
-def delete_with_x(name, frame):
-    bpy.context.scene.frame_set(frame)  # where the plane shows: a hidden one cannot be selected
-    for o in bpy.context.view_layer.objects:
-        o.select_set(o.name == name)
-    bpy.context.view_layer.objects.active = bpy.data.objects[name]
-    assert bpy.ops.object.delete() == {{"FINISHED"}}
-    bpy.context.view_layer.update()
-
 out = {{}}
 bpy.ops.emm.bake(source="A", target="B", start=1, length=10)
 out["one"] = state()
@@ -59,21 +71,14 @@ out["deleted"] = state()
 camera_over(bpy.data.objects["A_to_B"], 128, 128)
 render(tmp / "deleted_25.png", 25, "BLENDER_WORKBENCH")
 bpy.data.objects.remove(bpy.data.objects["Cam"])
-# A script's operator call pushes no step of its own in the background: push it, as the
-# interface does after Delete.
-bpy.ops.ed.undo_push(message="Delete")
-bpy.ops.ed.undo()
-out["undone"] = state()
-bpy.ops.ed.redo()
-out["redone"] = state()
+undo_and_redo(out, state)
 
 # bpy.data.objects.remove, then the next depsgraph update.
 bpy.data.objects.remove(bpy.data.objects["A_to_B"])
 bpy.context.view_layer.update()
 out["all_deleted"] = state()
 
-# Without the handler, the next add-on action puts them right. (The deleted results'
-# emptied collections stay, so these get names of their own.)
+# Without the handler, the next add-on action puts them right.
 bpy.ops.emm.bake(source="A", target="B", start=1, length=10, transition_name="First")
 bpy.ops.emm.bake(source="B", target="C", start=20, length=10, transition_name="Second")
 stale_keys.unregister()
@@ -97,7 +102,7 @@ emit(out)
 @pytest.fixture(scope="module")
 def deleted(blender_module):
     """A -> B at 1, B -> C at 20; planes deleted by X, by a script, Undo and Redo."""
-    facts = blender_module(SCENARIO, name="deleted")
+    facts = blender_module(HELPERS + SCENARIO, name="deleted")
     facts["tmp"] = blender_module.tmp
     return facts
 
@@ -156,3 +161,100 @@ def test_opening_a_file_saved_with_stale_keys_re_derives_them(deleted):
     assert r["results"] == ["First"]
     for title in "ABC":
         assert r[title] == deleted["one"][title], title
+
+
+GEOMETRY = f"""
+import os
+from pathlib import Path
+load_addon()
+from emm_src.emm_addon.curves import FRAME_MARK
+tmp = Path(os.environ["EMM_TMP"]) / "geometry"  # its own //emm, apart from the other file's
+tmp.mkdir()
+new_file()
+text("A", "AB", color={RED})
+text("B", "CD", color={BLUE})
+bpy.ops.wm.save_as_mainfile(filepath=str(tmp / "geometry.blend"))
+settings()
+
+def state():
+    objs, scene = bpy.data.objects, bpy.context.scene
+    scene.frame_set(5)
+    return {{
+        "frames": sorted(o.name for o in objs if o.get(FRAME_MARK)),
+        "results": sorted(o.name for o in objs if o.emm.is_result),
+        "shown": sorted(o.name for o in objs if not o.hide_render and o.type != "CAMERA"),
+        "collections": sorted(c.name for c in bpy.data.collections),
+        "curves": len(bpy.data.curves),
+    }}
+
+out = {{"before": state()}}
+camera_over(bpy.data.objects["A"], 128, 128)
+render(tmp / "before_5.png", 5, "BLENDER_WORKBENCH")
+bpy.ops.emm.bake(source="A", target="B", start=1, length=10, kind="GEOMETRY")
+render(tmp / "baked_5.png", 5, "BLENDER_WORKBENCH")
+out["baked"] = state()
+bpy.ops.ed.undo_push(message="Bake Morph")
+delete_with_x("A_to_B", 5)  # the Empty, which is what the panel and Remove call the result
+out["deleted"] = state()
+render(tmp / "deleted_5.png", 5, "BLENDER_WORKBENCH")
+bpy.data.objects.remove(bpy.data.objects["Cam"])
+undo_and_redo(out, state)
+
+# A plane deleted by X, then the same pair baked again: the name and folder are free.
+def result():
+    return next(o for o in bpy.data.objects if o.emm.is_result)
+
+bpy.ops.emm.bake(source="A", target="B", start=1, length=10)
+first = result().emm.folder
+delete_with_x(result().name, 5)
+bpy.ops.emm.bake(source="A", target="B", start=1, length=10)
+out["again"] = state()
+out["folders"] = [first, result().emm.folder]
+out["on_disk"] = sorted(p.name for p in (tmp / "emm").iterdir())
+emit(out)
+"""
+
+
+@pytest.fixture(scope="module")
+def geometry_deleted(blender_module):
+    """A -> B as geometry, its Empty deleted by X, Undo and Redo; then a plane deleted
+    by X and the pair baked again."""
+    facts = blender_module(HELPERS + GEOMETRY, name="geometry_deleted")
+    facts["tmp"] = blender_module.tmp
+    return facts
+
+
+def test_x_on_a_geometry_result_takes_its_frame_objects_with_it(geometry_deleted):
+    baked, gone = geometry_deleted["baked"], geometry_deleted["deleted"]
+    assert len(baked["frames"]) == 10
+    shown_frames = [n for n in baked["shown"] if n in baked["frames"]]
+    assert len(shown_frames) == 1 and "A" not in baked["shown"], baked["shown"]
+    # Before, the frame objects stayed, unparented and keyed: frame 5 showed the morph's
+    # frame over the two titles the deletion had given back.
+    assert gone["frames"] == [] and gone["results"] == []
+    assert gone["shown"] == ["A", "B"]
+    assert gone["collections"] == [] and gone["curves"] == geometry_deleted["before"]["curves"]
+
+
+def test_the_render_where_a_deleted_geometry_result_was_is_the_one_from_before(geometry_deleted):
+    def shot(name):
+        path = geometry_deleted["tmp"] / "geometry" / f"{name}_5.png"
+        return np.asarray(Image.open(path).convert("RGBA")) / 255
+
+    before, baked, deleted = shot("before"), shot("baked"), shot("deleted")
+    assert np.abs(baked - before).max() > 0.5  # the bake changed what frame 5 shows
+    assert np.abs(deleted - before).max() < 0.02
+
+
+def test_undo_brings_a_deleted_geometry_result_back_whole_and_redo_deletes_it(geometry_deleted):
+    assert geometry_deleted["undone"] == geometry_deleted["baked"]
+    assert geometry_deleted["redone"] == geometry_deleted["deleted"]
+
+
+def test_a_pair_baked_again_after_x_gets_its_name_collection_and_folder_back(geometry_deleted):
+    again = geometry_deleted["again"]
+    assert again["results"] == ["A_to_B"]
+    assert again["collections"] == ["EMM A_to_B"]
+    first, second = geometry_deleted["folders"]
+    assert first == second
+    assert geometry_deleted["on_disk"] == ["A_to_B"]
