@@ -12,6 +12,7 @@ inside and outside, for dark shapes on a light ground. Pillow is needed here onl
 from __future__ import annotations
 
 import argparse
+import os
 import re
 import sys
 import time
@@ -105,6 +106,38 @@ def _remove_others(out: Path, pattern: re.Pattern, paths: list[Path]) -> None:
             old.unlink()
 
 
+def _nearest_existing(path: Path) -> Path:
+    """`path` itself or its closest ancestor that exists."""
+    path = path.absolute()
+    while not path.exists() and path != path.parent:
+        path = path.parent
+    return path
+
+
+def _check_creatable(path: Path, what: str) -> None:
+    """Raise CliError if folder `path` cannot be made or written (checked before the morph)."""
+    base = _nearest_existing(path)
+    if not base.is_dir():
+        raise CliError(f"cannot write {what} to {path}: {base} is a file, not a folder")
+    if not os.access(base, os.W_OK | os.X_OK):
+        raise CliError(f"cannot write {what} to {path}: {base} is not writable")
+
+
+def check_outputs(out: Path, sheet: str | None) -> None:
+    """Raise CliError if the frames or the sheet could not be written, before any work."""
+    _check_creatable(out, "the frames")
+    if sheet:
+        pil = require_pillow()
+        name = Path(sheet)
+        kind = pil.Image.registered_extensions().get(name.suffix.lower())
+        if name.is_dir() or kind not in pil.Image.SAVE:
+            raise CliError(
+                f"--sheet {sheet}: give the contact sheet a file name with an image "
+                f"extension, e.g. {name.stem or 'sheet'}.png"
+            )
+        _check_creatable(name.parent, "the contact sheet")
+
+
 def parser() -> argparse.ArgumentParser:
     """The argument parser of `python -m core`."""
     ap = argparse.ArgumentParser(
@@ -176,6 +209,8 @@ def run(args: argparse.Namespace) -> str:
                 f"{name} image {path} has {what} inside the silhouette; "
                 f"light shapes on dark are read as inside (try --invert)"
             )
+    out = Path(args.out)
+    check_outputs(out, args.sheet)
     t0 = time.perf_counter()
     try:
         result = (
@@ -186,11 +221,13 @@ def run(args: argparse.Namespace) -> str:
     except (ValueError, TypeError) as err:
         raise CliError(str(err)) from None
     seconds = time.perf_counter() - t0
-    out = Path(args.out)
     try:
         write_frames(result.frame, len(result), out, args.rgba)
         if args.svg:
             write_svgs(result.frame, len(result), out)
+    except OSError as err:
+        raise CliError(f"cannot write the frames: {err}") from None
+    try:
         if args.sheet:
             # Only the frames on the sheet are made again, not the whole stack.
             picked = pick_columns(len(result), 8)
@@ -203,7 +240,7 @@ def run(args: argparse.Namespace) -> str:
             Path(args.sheet).parent.mkdir(parents=True, exist_ok=True)
             save_png(args.sheet, sheet)
     except OSError as err:
-        raise CliError(f"cannot write the frames: {err}") from None
+        raise CliError(f"cannot write the contact sheet: {err}") from None
     h, w = src.shape
     kinds = "frames and SVGs" if args.svg else "frames"
     return f"wrote {len(result)} {kinds} ({w}x{h}) to {out} in {seconds:.2f} s"

@@ -276,3 +276,27 @@ def test_frames_are_written_as_they_are_made(tmp_path, pngs, shapes, monkeypatch
     m = core.morph(*shapes, 7)
     assert len(written) == 7
     assert all(np.array_equal(w, to_uint8(m.frame(i))) for i, w in enumerate(written))
+
+
+@pytest.mark.parametrize(
+    ("where", "words"),
+    [
+        (lambda t: ["-o", t / "o", "--sheet", t / "sheet"], ["--sheet", "sheet.png"]),
+        (lambda t: ["-o", t / "o", "--sheet", t / "sheet.xyz"], ["--sheet", "extension"]),
+        (lambda t: ["-o", t / "o", "--sheet", t / "taken" / "s.png"], ["contact sheet", "a file"]),
+        (lambda t: ["-o", t / "taken"], ["the frames", "not a folder"]),
+        (lambda t: ["-o", t / "taken" / "sub"], ["the frames", "not a folder"]),
+    ],
+    ids=[
+        "sheet-no-extension",
+        "sheet-unknown-extension",
+        "sheet-under-a-file",
+        "out-is-a-file",
+        "out-under-a-file",
+    ],
+)
+def test_outputs_that_cannot_be_written_are_refused_before_the_morph(tmp_path, pngs, where, words):
+    (tmp_path / "taken").write_text("a file of the user's")
+    assert_error(cli(*pngs, *where(tmp_path), "--frames", "3", "--clusters", "20"), *words)
+    assert not (tmp_path / "o").exists()  # refused before any frame was written
+    assert (tmp_path / "taken").read_text() == "a file of the user's"
