@@ -15,13 +15,37 @@ MAX_VOXELS = 128 * 1024 * 1024
 MAX_SIDE = 8192
 
 
-def as_mask(image: np.ndarray, name: str) -> np.ndarray:
-    """Return a boolean silhouette from a bool, 0/1, 0..1 float or 0..255 uint8 array."""
+def _array(image: np.ndarray, name: str) -> np.ndarray:
+    """`image` as a 2-D numeric or boolean array; raises naming `name` if it is not one."""
     a = np.asarray(image)
     if a.dtype == object or not (np.issubdtype(a.dtype, np.number) or a.dtype == bool):
         raise TypeError(f"{name} must be a numeric or boolean array, got dtype {a.dtype}")
     if a.ndim != 2:
         raise ValueError(f"{name} must be a 2-D array (H, W), got shape {a.shape}")
+    return a
+
+
+def _threshold(a: np.ndarray, name: str) -> np.ndarray:
+    """Inside pixels of a checked 2-D array: true, or above half of 1 (0..1) or of 255."""
+    if a.dtype == bool:
+        return a
+    if np.issubdtype(a.dtype, np.floating) and not np.isfinite(a).all():
+        raise ValueError(f"{name} contains NaN or infinite values")
+    if a.min() < 0:
+        raise ValueError(f"{name} has negative values; expected 0/1, 0..1 or 0..255")
+    # 0..255 images are thresholded at the middle grey, 0..1 images at 0.5.
+    threshold = 127.5 if a.max() > 1 else 0.5
+    return a > threshold
+
+
+def inside(image: np.ndarray, name: str = "mask") -> np.ndarray:
+    """The inside pixels (bool H x W) of a mask, by the same rule as `as_mask`; may be empty."""
+    return _threshold(_array(image, name), name)
+
+
+def as_mask(image: np.ndarray, name: str) -> np.ndarray:
+    """Return a boolean silhouette from a bool, 0/1, 0..1 float or 0..255 uint8 array."""
+    a = _array(image, name)
     if a.shape[0] < 2 or a.shape[1] < 2:
         raise ValueError(f"{name} is {a.shape[0]}x{a.shape[1]} pixels; it needs at least 2x2")
     if max(a.shape) > MAX_SIDE:
@@ -29,16 +53,7 @@ def as_mask(image: np.ndarray, name: str) -> np.ndarray:
             f"{name} is {a.shape[1]}x{a.shape[0]} pixels; the largest side allowed "
             f"is {MAX_SIDE}: downscale the silhouettes first"
         )
-    if a.dtype == bool:
-        mask = a
-    else:
-        if np.issubdtype(a.dtype, np.floating) and not np.isfinite(a).all():
-            raise ValueError(f"{name} contains NaN or infinite values")
-        if a.min() < 0:
-            raise ValueError(f"{name} has negative values; expected 0/1, 0..1 or 0..255")
-        # 0..255 images are thresholded at the middle grey, 0..1 images at 0.5.
-        threshold = 127.5 if a.max() > 1 else 0.5
-        mask = a > threshold
+    mask = _threshold(a, name)
     if not mask.any():
         raise ValueError(f"{name} is empty (no pixel inside the shape): nothing to morph")
     return np.ascontiguousarray(mask)

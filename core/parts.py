@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 from scipy import ndimage
 
+from .inputs import inside as inside_of
 from .topology import pieces
 
 # A piece smaller than this fraction of the median piece is a dot or an accent (the dot
@@ -17,16 +18,15 @@ def parts(mask: np.ndarray) -> np.ndarray:
 
     Parameters
     ----------
-    mask : (H, W) array, inside where true (or > 0.5).
+    mask : (H, W) array, inside by `core.morph`'s rule (true, or above half of 1 or of
+        255), so the labels cover exactly the pixels the morph takes as inside.
 
     Returns
     -------
     labels : int32 (H, W), 0 outside, k > 0 on the pixels of part k; parts are numbered
         in reading order (lines top to bottom, then left to right).
     """
-    mask = np.asarray(mask)
-    inside = mask > 0.5 if mask.dtype != bool else mask
-    labels, n = pieces(inside)
+    labels, n = pieces(inside_of(mask))
     if n <= 1:
         return labels.astype(np.int32)
     sizes = np.bincount(labels.ravel(), minlength=n + 1)[1:]

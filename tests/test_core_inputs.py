@@ -79,3 +79,31 @@ def test_accepts_the_usual_mask_encodings(kind):
     m = core.morph(enc, enc, frames=3, clusters=20)
     assert np.array_equal(m.binary[0], GOOD)
     assert np.array_equal(m.binary[-1], GOOD)
+
+
+def _soft_disks(n: int = 48, shift: int = 0) -> np.ndarray:
+    """Two disks with anti-aliased 0..255 edges (grey levels all round), as a scan gives."""
+    yy, xx = np.mgrid[:n, : 2 * n].astype(float)
+    inside = np.zeros((n, 2 * n))
+    for cx in (n / 2 + shift, 1.5 * n + shift):
+        depth = 9.0 - np.hypot(yy - n / 2, xx - cx)
+        inside = np.maximum(inside, np.clip(depth / 3 + 0.5, 0, 1))
+    return np.round(inside * 255).astype(np.uint8)
+
+
+def test_parts_labels_exactly_what_the_morph_takes_as_inside():
+    soft, moved = _soft_disks(), _soft_disks(shift=3)
+    assert ((soft > 0) & (soft < 128)).sum() > 50  # edge pixels below half grey
+    labels = core.parts(soft)
+    assert np.array_equal(labels > 0, soft > 127.5)
+    # The README's use: the masks and their parts, as given.
+    m = core.morph(soft, moved, 3, source_parts=labels, target_parts=core.parts(moved))
+    assert m.groups == [((1,), (1,)), ((2,), (2,))]
+    assert np.array_equal(m.binary[0], soft > 127.5)
+
+
+def test_parts_refuses_what_morph_refuses():
+    with pytest.raises(ValueError, match="2-D"):
+        core.parts(np.zeros((8, 8, 3)))
+    with pytest.raises(ValueError, match="NaN"):
+        core.parts(np.full((8, 8), np.nan))
