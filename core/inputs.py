@@ -67,6 +67,13 @@ def as_alphas(frames: int | Sequence[float] | np.ndarray) -> np.ndarray:
         if frames < 2:
             raise ValueError(f"frames must be at least 2 (the two end frames), got {frames}")
         return np.linspace(0.0, 1.0, int(frames))
+    if np.ndim(frames) == 0:
+        # A count computed as fps * seconds is a float: say so, not "shape ()".
+        hint = ": pass int(frames)" if isinstance(frames, float | np.floating) else ""
+        raise TypeError(
+            f"frames must be an int (the number of frames) or a 1-D sequence of alpha "
+            f"values, got {type(frames).__name__} {frames!r}{hint}"
+        )
     try:
         alphas = np.asarray(frames, dtype=np.float64)
     except (TypeError, ValueError):
@@ -125,7 +132,12 @@ def check_count(value: int, name: str, low: int, high: int | None = None) -> int
 
 
 def check_real(
-    value: float, name: str, low: float, high: float | None = None, low_open: bool = False
+    value: float,
+    name: str,
+    low: float,
+    high: float | None = None,
+    low_open: bool = False,
+    high_open: bool = False,
 ) -> float:
     """Return `value` as a float if it lies in range, else raise with the range."""
     try:
@@ -133,10 +145,10 @@ def check_real(
     except (TypeError, ValueError):
         raise TypeError(f"{name} must be a number, got {type(value).__name__}") from None
     too_low = v < low or (low_open and v == low)
-    bad = not np.isfinite(v) or too_low or (high is not None and v > high)
-    if bad:
+    too_high = high is not None and (v > high or (high_open and v == high))
+    if not np.isfinite(v) or too_low or too_high:
         lo = f"> {low:g}" if low_open else f">= {low:g}"
-        rng = lo if high is None else f"{lo} and <= {high:g}"
+        rng = lo if high is None else f"{lo} and {'<' if high_open else '<='} {high:g}"
         raise ValueError(f"{name} must be {rng}, got {value!r}")
     return v
 

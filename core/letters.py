@@ -94,9 +94,12 @@ def morph(
     d = as_mask(target, "target")
     alphas = as_alphas(frames)
     check_pair(s, d)
-    stagger = check_real(stagger, "stagger", 0.0, 1.0)
-    if stagger >= 1.0:
-        raise ValueError(f"stagger must be below 1 (each group needs some time), got {stagger}")
+    # Below 1: each group needs some of the transition's time.
+    stagger = check_real(stagger, "stagger", 0.0, 1.0, high_open=True)
+    if progress is not None and not callable(progress):
+        raise TypeError(
+            f"progress must be a function f(fraction) or None, got {type(progress).__name__}"
+        )
     options = dict(
         clusters=clusters,
         fuzziness=fuzziness,
