@@ -20,8 +20,14 @@ def _array(image: np.ndarray, name: str) -> np.ndarray:
     a = np.asarray(image)
     if a.dtype == object or not (np.issubdtype(a.dtype, np.number) or a.dtype == bool):
         raise TypeError(f"{name} must be a numeric or boolean array, got dtype {a.dtype}")
+    if np.iscomplexobj(a):
+        raise TypeError(f"{name} must be a real array, got dtype {a.dtype}: pass its .real")
     if a.ndim != 2:
-        raise ValueError(f"{name} must be a 2-D array (H, W), got shape {a.shape}")
+        hint = ""
+        if a.ndim == 3 and a.shape[2] in (1, 3, 4):
+            alpha = " or the alpha, image[..., 3]" if a.shape[2] == 4 else ""
+            hint = f": pass one channel, e.g. image[..., 0]{alpha}"
+        raise ValueError(f"{name} must be a 2-D array (H, W), got shape {a.shape}{hint}")
     return a
 
 
@@ -55,8 +61,20 @@ def as_mask(image: np.ndarray, name: str) -> np.ndarray:
         )
     mask = _threshold(a, name)
     if not mask.any():
-        raise ValueError(f"{name} is empty (no pixel inside the shape): nothing to morph")
+        raise ValueError(f"{name} is empty (no pixel inside the shape){_why_empty(a)}")
     return np.ascontiguousarray(mask)
+
+
+def _why_empty(a: np.ndarray) -> str:
+    """The end of the empty-mask message: why values that are there fell outside."""
+    top = float(a.max())
+    if a.dtype == bool or top == 0:
+        return ": nothing to morph"
+    if top <= 1:
+        return f": its largest value is {top:g}; 0..1 masks are inside above 0.5"
+    why = f": its largest value is {top:g}, so it is read as 0..255, inside above 127.5"
+    # Cubic resampling of a 0..1 mask overshoots 1 a little.
+    return why + ("; clip a 0..1 mask to [0, 1] first" if top < 2 else "")
 
 
 def as_alphas(frames: int | Sequence[float] | np.ndarray) -> np.ndarray:

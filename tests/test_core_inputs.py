@@ -22,6 +22,11 @@ GOOD = _disk()
         (GOOD, _disk(40), {}, ValueError, "same shape"),
         (GOOD[None], GOOD, {}, ValueError, "2-D"),
         (np.full((32, 32), np.nan), GOOD, {}, ValueError, "NaN"),
+        (np.dstack([GOOD] * 4), GOOD, {}, ValueError, "pass one channel, e.g. image[..., 0]"),
+        (GOOD.astype(complex), GOOD, {}, TypeError, "must be a real array"),
+        # A 0..1 mask resized with cubic overshoot (1.1 at its brightest) is read as 0..255.
+        (GOOD * 0.4 + (GOOD & (np.arange(32) == 16)) * 0.7, GOOD, {}, ValueError, "clip"),
+        (GOOD.astype(np.uint8) * 38, GOOD, {}, ValueError, "largest value is 38"),
         (GOOD, GOOD, {"frames": 1}, ValueError, "at least 2"),
         (GOOD, GOOD, {"frames": [0.0, 1.5]}, ValueError, "[0, 1]"),
         (GOOD, GOOD, {"frames": [0.0, float("nan")]}, ValueError, "NaN"),
