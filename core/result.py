@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from typing import Protocol
 
@@ -63,6 +63,9 @@ class MorphResult:
         with pacing="linear").
     flows: the EMD result. timings: seconds per stage. shape: (H, W) of a frame.
     groups: how `core.morph` paired the parts, [(source ids, target ids), ...].
+
+    Iterating gives the frames one at a time (as `frame(i)`), np.asarray(result) is
+    `frames`, and a result pickles with its frames and blend stacks built.
     """
 
     def __init__(
@@ -92,6 +95,9 @@ class MorphResult:
         return self._frames.shape[1:] if self._frames is not None else self._source.shape
 
     def _index(self, i: int) -> int:
+        # int(1.5) would quietly give frame 1.
+        if isinstance(i, bool) or not isinstance(i, int | np.integer):
+            raise TypeError(f"a frame index must be an int, got {type(i).__name__} {i!r}")
         n = len(self)
         if not -n <= i < n:
             raise IndexError(f"frame {i} of a {n}-frame morph: use 0 to {n - 1}")
@@ -99,14 +105,14 @@ class MorphResult:
 
     def frame(self, i: int) -> np.ndarray:
         """Frame i as float32 (H, W) in [0, 1] (inside where >= 0.5)."""
-        i = self._index(int(i))
+        i = self._index(i)
         if self._frames is not None:
             return self._frames[i]
         return self._source.frame(i)
 
     def blend_frame(self, i: int) -> np.ndarray:
         """I_blend of frame i as float32 (H, W), made when asked for (like `frame`)."""
-        i = self._index(int(i))
+        i = self._index(i)
         if self._source is None or self._blend is not None:
             return self.blend[i]
         return self._source.blend(i)
@@ -139,3 +145,22 @@ class MorphResult:
 
     def __len__(self) -> int:
         return len(self.alphas)
+
+    def __iter__(self) -> Iterator[np.ndarray]:
+        """The frames in order, each made when reached (as `frame(i)`)."""
+        return (self.frame(i) for i in range(len(self)))
+
+    def __array__(self, dtype=None, copy=None) -> np.ndarray:
+        """np.asarray(result) is `frames` (not a 0-d object array)."""
+        return self.frames if dtype is None else self.frames.astype(dtype)
+
+    def __repr__(self) -> str:
+        h, w = self.shape
+        groups = "" if self.groups is None else f", {len(self.groups)} groups"
+        return f"<MorphResult: {len(self)} frames of {w}x{h}{groups}>"
+
+    def __getstate__(self) -> dict:
+        """Pickled with its stacks built: frames made on demand come from closures."""
+        state = self.__dict__.copy()
+        state.update(_frames=self.frames, _blend=self.blend, _source=None)
+        return state

@@ -1,0 +1,52 @@
+"""MorphResult as a researcher handles it: indexing, iteration, numpy, pickling."""
+
+import pickle
+
+import numpy as np
+import pytest
+
+import core
+from tools import samples
+
+N = 64
+
+
+@pytest.fixture(scope="module")
+def results():
+    one = core.morph(samples.disk(N), samples.annulus(N), 5, clusters=40)
+    # Two letters that move: made on demand by closures of every group's morph.
+    two = core.morph(samples.two_disks(N), np.roll(samples.two_disks(N), 6, axis=1), 5)
+    assert len(two.groups) == 2
+    return {"one group": one, "two groups": two}
+
+
+@pytest.mark.parametrize("name", ["one group", "two groups"])
+def test_pickles_with_every_stage(results, name):
+    m = results[name]
+    back = pickle.loads(pickle.dumps(m))
+    for field in ("frames", "binary", "blend", "alphas", "times"):
+        assert np.array_equal(getattr(back, field), getattr(m, field)), field
+    assert back.groups == m.groups and back.timings == m.timings
+    assert np.array_equal(back.flows.matrix, m.flows.matrix)
+    assert np.array_equal(back.frame(2), m.frame(2)) and back.shape == m.shape
+
+
+def test_iteration_and_numpy_give_the_frames(results):
+    m = results["two groups"]
+    frames = list(m)
+    assert len(frames) == len(m) == 5
+    assert all(np.array_equal(f, m.frames[i]) for i, f in enumerate(frames))
+    stack = np.asarray(m)
+    assert stack.dtype == np.float32 and stack.shape == (5, N, N)
+    assert np.array_equal(stack, m.frames)
+    assert np.array_equal(np.asarray(m, bool), m.frames.astype(bool))
+    assert repr(m) == f"<MorphResult: 5 frames of {N}x{N}, 2 groups>"
+
+
+def test_frame_index_must_be_whole(results):
+    m = results["one group"]
+    assert np.array_equal(m.frame(np.int64(-1)), m.frames[-1])
+    with pytest.raises(TypeError, match="frame index must be an int, got float 1.5"):
+        m.frame(1.5)
+    with pytest.raises(IndexError, match="use 0 to 4"):
+        m.frame(5)
