@@ -5,8 +5,9 @@
 Silhouettes are read from the alpha channel when the image has one that is not fully
 opaque everywhere (inside = alpha >= 50 %), otherwise from the luminance (inside =
 lighter than 50 % grey: light shapes on a dark ground, the convention of mattes and of
-the frames this command writes, so its output can be fed back in). `--invert` swaps
-inside and outside, for dark shapes on a light ground. Pillow is needed here only.
+the frames this command writes, so its output can be fed back in). An image of just two
+grey levels is a mask: its lighter level is inside (0/1 masks, label PNGs). `--invert`
+swaps inside and outside, for dark shapes on a light ground. Pillow is needed here only.
 """
 
 from __future__ import annotations
@@ -56,8 +57,22 @@ def _silhouette(img) -> np.ndarray:
         # 16-bit and float greys: scale by their own range, not Pillow's 8-bit clip.
         grey = np.asarray(img, np.float64)
         full = 1.0 if img.mode == "F" else 65535.0 if grey.max() > 255 else 255.0
-        return grey / full > 0.5
-    return np.asarray(img.convert("L")) >= 128
+        return _two_levels(grey) if _is_two_level(grey) else grey / full > 0.5
+    grey = np.asarray(img.convert("L"))
+    return _two_levels(grey) if _is_two_level(grey) else grey >= 128
+
+
+def _is_two_level(grey: np.ndarray) -> bool:
+    """True for an image of exactly two grey levels: a mask, whatever the two values."""
+    lo, hi = grey.min(), grey.max()
+    return bool(lo < hi and ((grey == lo) | (grey == hi)).all())
+
+
+def _two_levels(grey: np.ndarray) -> np.ndarray:
+    """The lighter level of a two-level image: a 0/1 mask or a dark label colour on black."""
+    # 0/1 masks and palette label images (index 1 shown dark red) have no pixel above
+    # half grey, yet their shape is plain; where one level is light this is the 50 % rule.
+    return grey == grey.max()
 
 
 def frame_name(index: int, count: int) -> str:
@@ -144,7 +159,8 @@ def parser() -> argparse.ArgumentParser:
         prog="python -m core",
         description="Morph silhouette SOURCE into TARGET (Earth Mover's Morphing) and write "
         "DIR/frame_0001.png ... Silhouettes come from the alpha channel if it is not fully "
-        "opaque, else from luminance (light = inside; --invert for dark shapes on light).",
+        "opaque, else from luminance (light = inside; --invert for dark shapes on light; "
+        "in an image of two grey levels, such as a 0/1 mask, the lighter one).",
     )
     ap.add_argument("source", help="source silhouette image (PNG or any format Pillow reads)")
     ap.add_argument("target", help="target silhouette image, the same size as the source")
@@ -204,10 +220,13 @@ def run(args: argparse.Namespace) -> str:
         )
     for name, mask, path in (("source", src, args.source), ("target", dst, args.target)):
         if not mask.any() or mask.all():
+            # --invert cannot help here: it would turn "no pixel" into "every pixel".
             what = "no pixel" if not mask.any() else "every pixel"
+            rule = "darker" if args.invert else "lighter"
             raise CliError(
-                f"{name} image {path} has {what} inside the silhouette; "
-                f"light shapes on dark are read as inside (try --invert)"
+                f"{name} image {path} has {what} inside the silhouette (inside is where "
+                f"alpha is 50 % or more if the image has transparency, else {rule} than "
+                f"50 % grey): draw the shape and its background apart"
             )
     out = Path(args.out)
     check_outputs(out, args.sheet)

@@ -144,7 +144,7 @@ def test_invert_reads_dark_shapes_on_light(tmp_path, shapes):
     assert_error(
         cli(write(tmp_path / "white.png", np.ones((N, N), bool)), pngs[1], "-o", tmp_path / "p"),
         "every pixel",
-        "--invert",
+        "lighter than 50 % grey",
     )
 
 
@@ -163,9 +163,52 @@ def test_size_mismatch(tmp_path, pngs):
     assert_error(cli(pngs[0], small, "-o", tmp_path / "o"), "48x48", "32x32", "same size")
 
 
-def test_empty_silhouette_suggests_invert(tmp_path, pngs):
+def test_empty_silhouette_says_what_inside_is(tmp_path, pngs):
     blank = write(tmp_path / "blank.png", np.zeros((N, N), bool))
-    assert_error(cli(blank, pngs[1], "-o", tmp_path / "o"), "no pixel", "--invert")
+    r = cli(blank, pngs[1], "-o", tmp_path / "o")
+    # Not "try --invert": inverted, a blank image has every pixel inside.
+    assert_error(r, "no pixel", "lighter than 50 % grey")
+    assert "--invert" not in r.stderr
+    r = cli(blank, pngs[1], "-o", tmp_path / "o", "--invert")
+    assert_error(r, "every pixel", "darker than 50 % grey")
+
+
+def _palette_labels(mask: np.ndarray) -> Image.Image:
+    """A label PNG as segmentation data sets store them: index 1 is shown dark red."""
+    img = Image.frombytes("P", mask.shape[::-1], mask.astype(np.uint8).tobytes())
+    img.putpalette([0, 0, 0, 128, 0, 0])
+    return img
+
+
+@pytest.mark.parametrize(
+    "kind",
+    ["L 0/1", "I;16 0/1000", "P labels"],
+)
+def test_two_level_masks_are_read_as_masks(tmp_path, shapes, kind):
+    src, dst = shapes
+    make = {
+        "L 0/1": lambda m: Image.fromarray(m.astype(np.uint8)),
+        "I;16 0/1000": lambda m: Image.fromarray(m.astype(np.uint16) * 1000),
+        "P labels": _palette_labels,
+    }[kind]
+    make(src).save(tmp_path / "a.png")
+    make(dst).save(tmp_path / "b.png")
+    r = cli(tmp_path / "a.png", tmp_path / "b.png", "-o", tmp_path / "o", "--frames", "3", "--sdf")
+    assert r.returncode == 0, r.stderr
+    assert np.array_equal(read(tmp_path / "o" / "frame_0001.png"), src * np.uint8(255))
+    assert np.array_equal(read(tmp_path / "o" / "frame_0003.png"), dst * np.uint8(255))
+    r = cli(
+        tmp_path / "a.png",
+        tmp_path / "b.png",
+        "-o",
+        tmp_path / "i",
+        "--frames",
+        "3",
+        "--sdf",
+        "--invert",
+    )
+    assert r.returncode == 0, r.stderr
+    assert np.array_equal(read(tmp_path / "i" / "frame_0001.png"), ~src * np.uint8(255))
 
 
 def test_core_value_errors_are_one_line(tmp_path, pngs):
