@@ -153,9 +153,16 @@ def check_outputs(out: Path, sheet: str | None) -> None:
         _check_creatable(name.parent, "the contact sheet")
 
 
+class _Parser(argparse.ArgumentParser):
+    """argparse, with its errors as one line like the command's own (not usage + error)."""
+
+    def error(self, message: str):
+        self.exit(2, f"error: {message} (python -m core -h lists the options)\n")
+
+
 def parser() -> argparse.ArgumentParser:
     """The argument parser of `python -m core`."""
-    ap = argparse.ArgumentParser(
+    ap = _Parser(
         prog="python -m core",
         description="Morph silhouette SOURCE into TARGET (Earth Mover's Morphing) and write "
         "DIR/frame_0001.png ... Silhouettes come from the alpha channel if it is not fully "
@@ -171,7 +178,10 @@ def parser() -> argparse.ArgumentParser:
         help="folder for the frames (created; older frame_NNNN.png files in it are replaced)",
     )
     ap.add_argument(
-        "--frames", type=int, default=24, help="number of frames, ends included (default 24)"
+        "--frames",
+        type=int,
+        default=24,
+        help="number of frames, ends included (at least 2; default 24)",
     )
     ap.add_argument("--sheet", help="also write a contact sheet PNG of the frames here")
     ap.add_argument(

@@ -299,8 +299,10 @@ def test_correspondence_and_stagger_are_passed_to_the_morph(tmp_path):
 
 
 def test_bad_arguments_exit_2(tmp_path, pngs):
-    r = cli(*pngs)  # no -o
-    assert r.returncode == 2 and "Traceback" not in r.stderr and "-o" in r.stderr
+    # One line, as the README promises for every error, not argparse's usage block.
+    assert_error(cli(*pngs), "-o", "python -m core -h")  # no -o
+    assert_error(cli(*pngs, "-o", tmp_path / "o", "--frames", "2.5"), "--frames", "'2.5'")
+    assert_error(cli(*pngs, "-o", tmp_path / "o", "--pacing", "ease"), "--pacing", "'ease'")
 
 
 def test_frames_are_written_as_they_are_made(tmp_path, pngs, shapes, monkeypatch):
