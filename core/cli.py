@@ -276,11 +276,15 @@ def run(args: argparse.Namespace) -> str:
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Entry point of `python -m core`: 0 on success, 2 with a one-line error otherwise."""
+    """Entry point of `python -m core`: 0 on success, 2 with a one-line error (130: Ctrl-C)."""
     args = parser().parse_args(argv)
     try:
         print(run(args))
     except (CliError, ImportError) as err:
         print(f"error: {err}", file=sys.stderr)
         return 2
+    except KeyboardInterrupt:
+        # Ctrl-C in a farm or shell script: a line and the shell's code, not a traceback.
+        print("error: interrupted (frames written so far are left in place)", file=sys.stderr)
+        return 130
     return 0

@@ -345,3 +345,17 @@ def test_outputs_that_cannot_be_written_are_refused_before_the_morph(tmp_path, p
     assert_error(cli(*pngs, *where(tmp_path), "--frames", "3", "--clusters", "20"), *words)
     assert not (tmp_path / "o").exists()  # refused before any frame was written
     assert (tmp_path / "taken").read_text() == "a file of the user's"
+
+
+def test_ctrl_c_is_one_line_and_exit_130(tmp_path, pngs, monkeypatch, capsys):
+    import core
+    from core import cli as core_cli
+
+    def interrupted(*args, **kwargs):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(core, "morph", interrupted)
+    code = core_cli.main([*map(str, pngs), "-o", str(tmp_path / "o"), "--frames", "3"])
+    err = capsys.readouterr().err
+    assert code == 130
+    assert err.startswith("error: interrupted") and err.count("\n") == 1
