@@ -175,7 +175,8 @@ def parser() -> argparse.ArgumentParser:
         "-o",
         "--out",
         required=True,
-        help="folder for the frames (created; older frame_NNNN.png files in it are replaced)",
+        help="folder for the frames (created; older frame_NNNN.png and .svg files in it are "
+        "replaced or removed)",
     )
     ap.add_argument(
         "--frames",
@@ -254,6 +255,9 @@ def run(args: argparse.Namespace) -> str:
         write_frames(result.frame, len(result), out, args.rgba)
         if args.svg:
             write_svgs(result.frame, len(result), out)
+        else:
+            # An earlier run's outlines would sit beside these frames as if they were theirs.
+            _remove_others(out, _SVG_FILE, [])
     except OSError as err:
         raise CliError(f"cannot write the frames: {err}") from None
     try:

@@ -359,3 +359,15 @@ def test_ctrl_c_is_one_line_and_exit_130(tmp_path, pngs, monkeypatch, capsys):
     err = capsys.readouterr().err
     assert code == 130
     assert err.startswith("error: interrupted") and err.count("\n") == 1
+
+
+def test_a_run_without_svg_removes_an_earlier_runs_outlines(tmp_path, pngs):
+    out = tmp_path / "o"
+    assert cli(*pngs, "-o", out, "--frames", "3", "--svg", "--sdf").returncode == 0
+    assert len(list(out.glob("frame_*.svg"))) == 3
+    (out / "mine.svg").write_text("<svg/>")
+    r = cli(*reversed(pngs), "-o", out, "--frames", "3", "--sdf")
+    assert r.returncode == 0, r.stderr
+    assert sorted(f.name for f in out.iterdir()) == [f"frame_000{i}.png" for i in (1, 2, 3)] + [
+        "mine.svg"
+    ]
