@@ -138,9 +138,18 @@ def _check_creatable(path: Path, what: str) -> None:
         raise CliError(f"cannot write {what} to {path}: {base} is not writable")
 
 
-def check_outputs(out: Path, sheet: str | None) -> None:
+def check_outputs(out: Path, sheet: str | None, inputs: dict[str, str]) -> None:
     """Raise CliError if the frames or the sheet could not be written, before any work."""
     _check_creatable(out, "the frames")
+    for name, path in inputs.items():
+        given = Path(path)
+        # Frames fed back in: this run would overwrite or delete its own input.
+        frame_like = _FRAME_FILE.fullmatch(given.name) or _SVG_FILE.fullmatch(given.name)
+        if frame_like and given.resolve().parent == out.resolve():
+            raise CliError(
+                f"{name} {path} is a frame file in -o {out}, which this run replaces: "
+                "write the frames to another folder"
+            )
     if sheet:
         pil = require_pillow()
         name = Path(sheet)
@@ -240,7 +249,7 @@ def run(args: argparse.Namespace) -> str:
                 f"50 % grey): draw the shape and its background apart"
             )
     out = Path(args.out)
-    check_outputs(out, args.sheet)
+    check_outputs(out, args.sheet, {"source": args.source, "target": args.target})
     t0 = time.perf_counter()
     try:
         result = (

@@ -371,3 +371,15 @@ def test_a_run_without_svg_removes_an_earlier_runs_outlines(tmp_path, pngs):
     assert sorted(f.name for f in out.iterdir()) == [f"frame_000{i}.png" for i in (1, 2, 3)] + [
         "mine.svg"
     ]
+
+
+def test_frames_fed_back_into_their_own_folder_are_not_overwritten(tmp_path, pngs):
+    out = tmp_path / "o"
+    assert cli(*pngs, "-o", out, "--frames", "4", "--sdf").returncode == 0
+    last = out / "frame_0004.png"
+    before = last.read_bytes()
+    # The source is frame 4 of the earlier run; a 3-frame run would delete it.
+    r = cli(last, pngs[0], "-o", out, "--frames", "3", "--sdf")
+    assert_error(r, "source", "frame_0004.png", "another folder")
+    assert last.read_bytes() == before
+    assert cli(last, pngs[0], "-o", tmp_path / "p", "--frames", "3", "--sdf").returncode == 0
