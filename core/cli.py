@@ -54,9 +54,11 @@ def _silhouette(img) -> np.ndarray:
         if alpha.min() < 255:
             return alpha >= 128
     if img.mode in ("I;16", "I;16B", "I;16L", "I", "F"):
-        # 16-bit and float greys: scale by their own range, not Pillow's 8-bit clip.
+        # 16-bit and float greys: scale by their own range, not Pillow's 8-bit clip; a
+        # float image is 0..1 unless it goes above 1 (then 0..255, as core.morph reads it).
         grey = np.asarray(img, np.float64)
-        full = 1.0 if img.mode == "F" else 65535.0 if grey.max() > 255 else 255.0
+        top = grey.max()
+        full = 65535.0 if top > 255 else 255.0 if img.mode != "F" or top > 1 else 1.0
         return _two_levels(grey) if _is_two_level(grey) else grey / full > 0.5
     grey = np.asarray(img.convert("L"))
     return _two_levels(grey) if _is_two_level(grey) else grey >= 128

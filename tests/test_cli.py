@@ -383,3 +383,14 @@ def test_frames_fed_back_into_their_own_folder_are_not_overwritten(tmp_path, png
     assert_error(r, "source", "frame_0004.png", "another folder")
     assert last.read_bytes() == before
     assert cli(last, pngs[0], "-o", tmp_path / "p", "--frames", "3", "--sdf").returncode == 0
+
+
+@pytest.mark.parametrize("scale", [1.0, 255.0])
+def test_float_images_are_read_on_their_own_scale(tmp_path, scale):
+    yy, xx = np.mgrid[:N, :N]
+    soft = np.clip((12 - np.hypot(yy - N / 2, xx - N / 2)) / 4 + 0.5, 0, 1)  # grey edges
+    Image.fromarray((soft * scale).astype(np.float32)).save(tmp_path / "a.tif")
+    write(tmp_path / "b.png", samples.annulus(N))
+    r = cli(tmp_path / "a.tif", tmp_path / "b.png", "-o", tmp_path / "o", "--frames", "2", "--sdf")
+    assert r.returncode == 0, r.stderr
+    assert np.array_equal(read(tmp_path / "o" / "frame_0001.png") > 0, soft > 0.5)
