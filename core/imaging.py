@@ -13,7 +13,8 @@ import numpy as np
 
 from .boxes import box_around
 
-PILLOW_HINT = "needs Pillow and matplotlib: pip install pillow matplotlib (or run `make setup`)"
+# The command line needs Pillow only; the dev tools' text shapes add matplotlib's fonts.
+PILLOW_HINT = "needs Pillow: pip install pillow (or run `make setup`)"
 
 
 def require_pillow():

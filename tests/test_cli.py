@@ -394,3 +394,15 @@ def test_float_images_are_read_on_their_own_scale(tmp_path, scale):
     r = cli(tmp_path / "a.tif", tmp_path / "b.png", "-o", tmp_path / "o", "--frames", "2", "--sdf")
     assert r.returncode == 0, r.stderr
     assert np.array_equal(read(tmp_path / "o" / "frame_0001.png") > 0, soft > 0.5)
+
+
+def test_without_pillow_it_says_to_install_pillow_alone(tmp_path, pngs):
+    # Pillow hidden as if never installed: the only extra the command line needs.
+    code = (
+        "import sys; sys.modules['PIL'] = None\n"
+        "from core.cli import main\n"
+        f"raise SystemExit(main([{str(pngs[0])!r}, {str(pngs[1])!r}, '-o', 'unused']))"
+    )
+    r = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True)
+    assert_error(r, "needs Pillow", "pip install pillow")
+    assert "matplotlib" not in r.stderr

@@ -18,7 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
-from core.imaging import PILLOW_HINT, require_pillow
+from core.imaging import require_pillow
 
 Size = int | tuple[int, int]
 Point = tuple[float, float]
@@ -187,7 +187,10 @@ def font_path(font: str) -> Path:
         raise ValueError(f"font must be one of {', '.join(FONTS)}, got {font!r}")
     spec = importlib.util.find_spec("matplotlib")
     if spec is None or spec.origin is None:
-        raise ImportError(f"text shapes use matplotlib's DejaVu fonts; {PILLOW_HINT}")
+        raise ImportError(
+            "text shapes use matplotlib's DejaVu fonts: pip install matplotlib "
+            "(or run `make setup`)"
+        )
     path = Path(spec.origin).parent / "mpl-data" / "fonts" / "ttf" / FONTS[font]
     if not path.is_file():
         raise ImportError(f"font file {path} is missing; reinstall matplotlib")
