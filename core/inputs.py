@@ -62,7 +62,9 @@ def as_mask(image: np.ndarray, name: str) -> np.ndarray:
     mask = _threshold(a, name)
     if not mask.any():
         raise ValueError(f"{name} is empty (no pixel inside the shape){_why_empty(a)}")
-    return np.ascontiguousarray(mask)
+    # A bool mask is the caller's own array: a result keeps it (its end frames are made
+    # from it on demand), so a buffer reused for the next image must not change them.
+    return np.array(mask, order="C", copy=True) if mask is a else np.ascontiguousarray(mask)
 
 
 def _why_empty(a: np.ndarray) -> str:

@@ -50,3 +50,15 @@ def test_frame_index_must_be_whole(results):
         m.frame(1.5)
     with pytest.raises(IndexError, match="use 0 to 4"):
         m.frame(5)
+
+
+@pytest.mark.parametrize("two_groups", [False, True])
+def test_reusing_the_input_buffers_leaves_the_result_alone(two_groups):
+    # A batch script loads each next pose into the same arrays.
+    src = samples.two_disks(N) if two_groups else samples.disk(N)
+    dst = np.roll(src, 6, axis=1) if two_groups else samples.annulus(N)
+    source, target = src.copy(), dst.copy()
+    m = core.morph(source, target, 3, clusters=40)
+    source[:] = False
+    target[:] = True
+    assert np.array_equal(m.frame(0) >= 0.5, src) and np.array_equal(m.frame(-1) >= 0.5, dst)
