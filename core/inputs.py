@@ -95,7 +95,8 @@ def as_alphas(frames: int | Sequence[float] | np.ndarray) -> np.ndarray:
             f"values, got {type(frames).__name__} {frames!r}{hint}"
         )
     try:
-        alphas = np.asarray(frames, dtype=np.float64)
+        # A copy: the result reports these, and the caller may reuse the array.
+        alphas = np.array(frames, dtype=np.float64)
     except (TypeError, ValueError):
         raise TypeError("frames must be an int or a 1-D sequence of alpha values") from None
     if alphas.ndim != 1 or alphas.size < 1:

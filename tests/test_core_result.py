@@ -62,3 +62,10 @@ def test_reusing_the_input_buffers_leaves_the_result_alone(two_groups):
     source[:] = False
     target[:] = True
     assert np.array_equal(m.frame(0) >= 0.5, src) and np.array_equal(m.frame(-1) >= 0.5, dst)
+
+
+def test_the_alphas_given_are_kept_as_they_were():
+    alphas = np.array([0.0, 0.25, 1.0])
+    m = core.morph(samples.disk(N), samples.annulus(N), alphas, clusters=40)
+    alphas[:] = 0.5  # the caller's array, reused
+    assert m.alphas.tolist() == [0.0, 0.25, 1.0]
