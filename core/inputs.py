@@ -106,7 +106,9 @@ def as_alphas(frames: int | Sequence[float] | np.ndarray) -> np.ndarray:
     if not np.isfinite(alphas).all():
         raise ValueError("frames contains NaN or infinite alpha values")
     if alphas.min() < 0.0 or alphas.max() > 1.0:
-        raise ValueError(f"alpha values must lie in [0, 1], got {alphas.min():g}..{alphas.max():g}")
+        raise ValueError(
+            f"frames as alpha values must lie in [0, 1], got {alphas.min():g}..{alphas.max():g}"
+        )
     return alphas
 
 
