@@ -179,6 +179,8 @@ def parser() -> argparse.ArgumentParser:
         "DIR/frame_0001.png ... Silhouettes come from the alpha channel if it is not fully "
         "opaque, else from luminance (light = inside; --invert for dark shapes on light; "
         "in an image of two grey levels, such as a 0/1 mask, the lighter one).",
+        epilog="Exit status: 0 when the frames are written; 2 for bad input, settings or an "
+        "output that cannot be written (one line on stderr); 130 when interrupted.",
     )
     ap.add_argument("source", help="source silhouette image (PNG or any format Pillow reads)")
     ap.add_argument("target", help="target silhouette image, the same size as the source")

@@ -298,6 +298,14 @@ def test_correspondence_and_stagger_are_passed_to_the_morph(tmp_path):
     assert bad.returncode == 2 and "stagger" in bad.stderr and "Traceback" not in bad.stderr
 
 
+def test_help_tells_the_exit_status():
+    r = cli("-h")
+    assert r.returncode == 0
+    assert "Exit status: 0 when the frames are written; 2 for bad input" in " ".join(
+        r.stdout.split()
+    )
+
+
 def test_bad_arguments_exit_2(tmp_path, pngs):
     # One line, as the README promises for every error, not argparse's usage block.
     assert_error(cli(*pngs), "-o", "python -m core -h")  # no -o
