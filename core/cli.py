@@ -5,13 +5,15 @@
 Silhouettes are read from the alpha channel when the image has one that is not fully
 opaque everywhere (inside = alpha >= 50 %), otherwise from the luminance (inside =
 lighter than 50 % grey: light shapes on a dark ground, the convention of mattes and of
-the frames this command writes, so its output can be fed back in). `--invert` swaps
-inside and outside, for dark shapes on a light ground. Pillow is needed here only.
+the frames this command writes, so its output can be fed back in). An image of just two
+grey levels is a mask: its lighter level is inside (0/1 masks, label PNGs). `--invert`
+swaps inside and outside, for dark shapes on a light ground. Pillow is needed here only.
 """
 
 from __future__ import annotations
 
 import argparse
+import os
 import re
 import sys
 import time
@@ -52,11 +54,27 @@ def _silhouette(img) -> np.ndarray:
         if alpha.min() < 255:
             return alpha >= 128
     if img.mode in ("I;16", "I;16B", "I;16L", "I", "F"):
-        # 16-bit and float greys: scale by their own range, not Pillow's 8-bit clip.
+        # 16-bit and float greys: scale by their own range, not Pillow's 8-bit clip; a
+        # float image is 0..1 unless it goes above 1 (then 0..255, as core.morph reads it).
         grey = np.asarray(img, np.float64)
-        full = 1.0 if img.mode == "F" else 65535.0 if grey.max() > 255 else 255.0
-        return grey / full > 0.5
-    return np.asarray(img.convert("L")) >= 128
+        top = grey.max()
+        full = 65535.0 if top > 255 else 255.0 if img.mode != "F" or top > 1 else 1.0
+        return _two_levels(grey) if _is_two_level(grey) else grey / full > 0.5
+    grey = np.asarray(img.convert("L"))
+    return _two_levels(grey) if _is_two_level(grey) else grey >= 128
+
+
+def _is_two_level(grey: np.ndarray) -> bool:
+    """True for an image of exactly two grey levels: a mask, whatever the two values."""
+    lo, hi = grey.min(), grey.max()
+    return bool(lo < hi and ((grey == lo) | (grey == hi)).all())
+
+
+def _two_levels(grey: np.ndarray) -> np.ndarray:
+    """The lighter level of a two-level image: a 0/1 mask or a dark label colour on black."""
+    # 0/1 masks and palette label images (index 1 shown dark red) have no pixel above
+    # half grey, yet their shape is plain; where one level is light this is the 50 % rule.
+    return grey == grey.max()
 
 
 def frame_name(index: int, count: int) -> str:
@@ -105,13 +123,64 @@ def _remove_others(out: Path, pattern: re.Pattern, paths: list[Path]) -> None:
             old.unlink()
 
 
+def _nearest_existing(path: Path) -> Path:
+    """`path` itself or its closest ancestor that exists."""
+    path = path.absolute()
+    while not path.exists() and path != path.parent:
+        path = path.parent
+    return path
+
+
+def _check_creatable(path: Path, what: str) -> None:
+    """Raise CliError if folder `path` cannot be made or written (checked before the morph)."""
+    base = _nearest_existing(path)
+    if not base.is_dir():
+        raise CliError(f"cannot write {what} to {path}: {base} is a file, not a folder")
+    if not os.access(base, os.W_OK | os.X_OK):
+        raise CliError(f"cannot write {what} to {path}: {base} is not writable")
+
+
+def check_outputs(out: Path, sheet: str | None, inputs: dict[str, str]) -> None:
+    """Raise CliError if the frames or the sheet could not be written, before any work."""
+    _check_creatable(out, "the frames")
+    for name, path in inputs.items():
+        given = Path(path)
+        # Frames fed back in: this run would overwrite or delete its own input.
+        frame_like = _FRAME_FILE.fullmatch(given.name) or _SVG_FILE.fullmatch(given.name)
+        if frame_like and given.resolve().parent == out.resolve():
+            raise CliError(
+                f"{name} {path} is a frame file in -o {out}, which this run replaces: "
+                "write the frames to another folder"
+            )
+    if sheet:
+        pil = require_pillow()
+        name = Path(sheet)
+        kind = pil.Image.registered_extensions().get(name.suffix.lower())
+        if name.is_dir() or kind not in pil.Image.SAVE:
+            raise CliError(
+                f"--sheet {sheet}: give the contact sheet a file name with an image "
+                f"extension, e.g. {name.stem or 'sheet'}.png"
+            )
+        _check_creatable(name.parent, "the contact sheet")
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse, with its errors as one line like the command's own (not usage + error)."""
+
+    def error(self, message: str):
+        self.exit(2, f"error: {message} (python -m core -h lists the options)\n")
+
+
 def parser() -> argparse.ArgumentParser:
     """The argument parser of `python -m core`."""
-    ap = argparse.ArgumentParser(
+    ap = _Parser(
         prog="python -m core",
         description="Morph silhouette SOURCE into TARGET (Earth Mover's Morphing) and write "
         "DIR/frame_0001.png ... Silhouettes come from the alpha channel if it is not fully "
-        "opaque, else from luminance (light = inside; --invert for dark shapes on light).",
+        "opaque, else from luminance (light = inside; --invert for dark shapes on light; "
+        "in an image of two grey levels, such as a 0/1 mask, the lighter one).",
+        epilog="Exit status: 0 when the frames are written; 2 for bad input, settings or an "
+        "output that cannot be written (one line on stderr); 130 when interrupted.",
     )
     ap.add_argument("source", help="source silhouette image (PNG or any format Pillow reads)")
     ap.add_argument("target", help="target silhouette image, the same size as the source")
@@ -119,10 +188,14 @@ def parser() -> argparse.ArgumentParser:
         "-o",
         "--out",
         required=True,
-        help="folder for the frames (created; older frame_NNNN.png files in it are replaced)",
+        help="folder for the frames (created; older frame_NNNN.png and .svg files in it are "
+        "replaced or removed)",
     )
     ap.add_argument(
-        "--frames", type=int, default=24, help="number of frames, ends included (default 24)"
+        "--frames",
+        type=int,
+        default=24,
+        help="number of frames, ends included (at least 2; default 24)",
     )
     ap.add_argument("--sheet", help="also write a contact sheet PNG of the frames here")
     ap.add_argument(
@@ -171,11 +244,16 @@ def run(args: argparse.Namespace) -> str:
         )
     for name, mask, path in (("source", src, args.source), ("target", dst, args.target)):
         if not mask.any() or mask.all():
+            # --invert cannot help here: it would turn "no pixel" into "every pixel".
             what = "no pixel" if not mask.any() else "every pixel"
+            rule = "darker" if args.invert else "lighter"
             raise CliError(
-                f"{name} image {path} has {what} inside the silhouette; "
-                f"light shapes on dark are read as inside (try --invert)"
+                f"{name} image {path} has {what} inside the silhouette (inside is where "
+                f"alpha is 50 % or more if the image has transparency, else {rule} than "
+                f"50 % grey): draw the shape and its background apart"
             )
+    out = Path(args.out)
+    check_outputs(out, args.sheet, {"source": args.source, "target": args.target})
     t0 = time.perf_counter()
     try:
         result = (
@@ -186,11 +264,16 @@ def run(args: argparse.Namespace) -> str:
     except (ValueError, TypeError) as err:
         raise CliError(str(err)) from None
     seconds = time.perf_counter() - t0
-    out = Path(args.out)
     try:
         write_frames(result.frame, len(result), out, args.rgba)
         if args.svg:
             write_svgs(result.frame, len(result), out)
+        else:
+            # An earlier run's outlines would sit beside these frames as if they were theirs.
+            _remove_others(out, _SVG_FILE, [])
+    except OSError as err:
+        raise CliError(f"cannot write the frames: {err}") from None
+    try:
         if args.sheet:
             # Only the frames on the sheet are made again, not the whole stack.
             picked = pick_columns(len(result), 8)
@@ -203,18 +286,22 @@ def run(args: argparse.Namespace) -> str:
             Path(args.sheet).parent.mkdir(parents=True, exist_ok=True)
             save_png(args.sheet, sheet)
     except OSError as err:
-        raise CliError(f"cannot write the frames: {err}") from None
+        raise CliError(f"cannot write the contact sheet: {err}") from None
     h, w = src.shape
     kinds = "frames and SVGs" if args.svg else "frames"
     return f"wrote {len(result)} {kinds} ({w}x{h}) to {out} in {seconds:.2f} s"
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Entry point of `python -m core`: 0 on success, 2 with a one-line error otherwise."""
+    """Entry point of `python -m core`: 0 on success, 2 with a one-line error (130: Ctrl-C)."""
     args = parser().parse_args(argv)
     try:
         print(run(args))
     except (CliError, ImportError) as err:
         print(f"error: {err}", file=sys.stderr)
         return 2
+    except KeyboardInterrupt:
+        # Ctrl-C in a farm or shell script: a line and the shell's code, not a traceback.
+        print("error: interrupted (frames written so far are left in place)", file=sys.stderr)
+        return 130
     return 0

@@ -15,13 +15,43 @@ MAX_VOXELS = 128 * 1024 * 1024
 MAX_SIDE = 8192
 
 
-def as_mask(image: np.ndarray, name: str) -> np.ndarray:
-    """Return a boolean silhouette from a bool, 0/1, 0..1 float or 0..255 uint8 array."""
+def _array(image: np.ndarray, name: str) -> np.ndarray:
+    """`image` as a 2-D numeric or boolean array; raises naming `name` if it is not one."""
     a = np.asarray(image)
     if a.dtype == object or not (np.issubdtype(a.dtype, np.number) or a.dtype == bool):
         raise TypeError(f"{name} must be a numeric or boolean array, got dtype {a.dtype}")
+    if np.iscomplexobj(a):
+        raise TypeError(f"{name} must be a real array, got dtype {a.dtype}: pass its .real")
     if a.ndim != 2:
-        raise ValueError(f"{name} must be a 2-D array (H, W), got shape {a.shape}")
+        hint = ""
+        if a.ndim == 3 and a.shape[2] in (1, 3, 4):
+            alpha = " or the alpha, image[..., 3]" if a.shape[2] == 4 else ""
+            hint = f": pass one channel, e.g. image[..., 0]{alpha}"
+        raise ValueError(f"{name} must be a 2-D array (H, W), got shape {a.shape}{hint}")
+    return a
+
+
+def _threshold(a: np.ndarray, name: str) -> np.ndarray:
+    """Inside pixels of a checked 2-D array: true, or above half of 1 (0..1) or of 255."""
+    if a.dtype == bool:
+        return a
+    if np.issubdtype(a.dtype, np.floating) and not np.isfinite(a).all():
+        raise ValueError(f"{name} contains NaN or infinite values")
+    if a.min() < 0:
+        raise ValueError(f"{name} has negative values; expected 0/1, 0..1 or 0..255")
+    # 0..255 images are thresholded at the middle grey, 0..1 images at 0.5.
+    threshold = 127.5 if a.max() > 1 else 0.5
+    return a > threshold
+
+
+def inside(image: np.ndarray, name: str = "mask") -> np.ndarray:
+    """The inside pixels (bool H x W) of a mask, by the same rule as `as_mask`; may be empty."""
+    return _threshold(_array(image, name), name)
+
+
+def as_mask(image: np.ndarray, name: str) -> np.ndarray:
+    """Return a boolean silhouette from a bool, 0/1, 0..1 float or 0..255 uint8 array."""
+    a = _array(image, name)
     if a.shape[0] < 2 or a.shape[1] < 2:
         raise ValueError(f"{name} is {a.shape[0]}x{a.shape[1]} pixels; it needs at least 2x2")
     if max(a.shape) > MAX_SIDE:
@@ -29,19 +59,24 @@ def as_mask(image: np.ndarray, name: str) -> np.ndarray:
             f"{name} is {a.shape[1]}x{a.shape[0]} pixels; the largest side allowed "
             f"is {MAX_SIDE}: downscale the silhouettes first"
         )
-    if a.dtype == bool:
-        mask = a
-    else:
-        if np.issubdtype(a.dtype, np.floating) and not np.isfinite(a).all():
-            raise ValueError(f"{name} contains NaN or infinite values")
-        if a.min() < 0:
-            raise ValueError(f"{name} has negative values; expected 0/1, 0..1 or 0..255")
-        # 0..255 images are thresholded at the middle grey, 0..1 images at 0.5.
-        threshold = 127.5 if a.max() > 1 else 0.5
-        mask = a > threshold
+    mask = _threshold(a, name)
     if not mask.any():
-        raise ValueError(f"{name} is empty (no pixel inside the shape): nothing to morph")
-    return np.ascontiguousarray(mask)
+        raise ValueError(f"{name} is empty (no pixel inside the shape){_why_empty(a)}")
+    # A bool mask is the caller's own array: a result keeps it (its end frames are made
+    # from it on demand), so a buffer reused for the next image must not change them.
+    return np.array(mask, order="C", copy=True) if mask is a else np.ascontiguousarray(mask)
+
+
+def _why_empty(a: np.ndarray) -> str:
+    """The end of the empty-mask message: why values that are there fell outside."""
+    top = float(a.max())
+    if a.dtype == bool or top == 0:
+        return ": nothing to morph"
+    if top <= 1:
+        return f": its largest value is {top:g}; 0..1 masks are inside above 0.5"
+    why = f": its largest value is {top:g}, so it is read as 0..255, inside above 127.5"
+    # Cubic resampling of a 0..1 mask overshoots 1 a little.
+    return why + ("; clip a 0..1 mask to [0, 1] first" if top < 2 else "")
 
 
 def as_alphas(frames: int | Sequence[float] | np.ndarray) -> np.ndarray:
@@ -52,8 +87,16 @@ def as_alphas(frames: int | Sequence[float] | np.ndarray) -> np.ndarray:
         if frames < 2:
             raise ValueError(f"frames must be at least 2 (the two end frames), got {frames}")
         return np.linspace(0.0, 1.0, int(frames))
+    if np.ndim(frames) == 0:
+        # A count computed as fps * seconds is a float: say so, not "shape ()".
+        hint = ": pass int(frames)" if isinstance(frames, float | np.floating) else ""
+        raise TypeError(
+            f"frames must be an int (the number of frames) or a 1-D sequence of alpha "
+            f"values, got {type(frames).__name__} {frames!r}{hint}"
+        )
     try:
-        alphas = np.asarray(frames, dtype=np.float64)
+        # A copy: the result reports these, and the caller may reuse the array.
+        alphas = np.array(frames, dtype=np.float64)
     except (TypeError, ValueError):
         raise TypeError("frames must be an int or a 1-D sequence of alpha values") from None
     if alphas.ndim != 1 or alphas.size < 1:
@@ -63,7 +106,9 @@ def as_alphas(frames: int | Sequence[float] | np.ndarray) -> np.ndarray:
     if not np.isfinite(alphas).all():
         raise ValueError("frames contains NaN or infinite alpha values")
     if alphas.min() < 0.0 or alphas.max() > 1.0:
-        raise ValueError(f"alpha values must lie in [0, 1], got {alphas.min():g}..{alphas.max():g}")
+        raise ValueError(
+            f"frames as alpha values must lie in [0, 1], got {alphas.min():g}..{alphas.max():g}"
+        )
     return alphas
 
 
@@ -110,7 +155,12 @@ def check_count(value: int, name: str, low: int, high: int | None = None) -> int
 
 
 def check_real(
-    value: float, name: str, low: float, high: float | None = None, low_open: bool = False
+    value: float,
+    name: str,
+    low: float,
+    high: float | None = None,
+    low_open: bool = False,
+    high_open: bool = False,
 ) -> float:
     """Return `value` as a float if it lies in range, else raise with the range."""
     try:
@@ -118,10 +168,10 @@ def check_real(
     except (TypeError, ValueError):
         raise TypeError(f"{name} must be a number, got {type(value).__name__}") from None
     too_low = v < low or (low_open and v == low)
-    bad = not np.isfinite(v) or too_low or (high is not None and v > high)
-    if bad:
+    too_high = high is not None and (v > high or (high_open and v == high))
+    if not np.isfinite(v) or too_low or too_high:
         lo = f"> {low:g}" if low_open else f">= {low:g}"
-        rng = lo if high is None else f"{lo} and <= {high:g}"
+        rng = lo if high is None else f"{lo} and {'<' if high_open else '<='} {high:g}"
         raise ValueError(f"{name} must be {rng}, got {value!r}")
     return v
 

@@ -144,7 +144,7 @@ def test_invert_reads_dark_shapes_on_light(tmp_path, shapes):
     assert_error(
         cli(write(tmp_path / "white.png", np.ones((N, N), bool)), pngs[1], "-o", tmp_path / "p"),
         "every pixel",
-        "--invert",
+        "lighter than 50 % grey",
     )
 
 
@@ -163,9 +163,52 @@ def test_size_mismatch(tmp_path, pngs):
     assert_error(cli(pngs[0], small, "-o", tmp_path / "o"), "48x48", "32x32", "same size")
 
 
-def test_empty_silhouette_suggests_invert(tmp_path, pngs):
+def test_empty_silhouette_says_what_inside_is(tmp_path, pngs):
     blank = write(tmp_path / "blank.png", np.zeros((N, N), bool))
-    assert_error(cli(blank, pngs[1], "-o", tmp_path / "o"), "no pixel", "--invert")
+    r = cli(blank, pngs[1], "-o", tmp_path / "o")
+    # Not "try --invert": inverted, a blank image has every pixel inside.
+    assert_error(r, "no pixel", "lighter than 50 % grey")
+    assert "--invert" not in r.stderr
+    r = cli(blank, pngs[1], "-o", tmp_path / "o", "--invert")
+    assert_error(r, "every pixel", "darker than 50 % grey")
+
+
+def _palette_labels(mask: np.ndarray) -> Image.Image:
+    """A label PNG as segmentation data sets store them: index 1 is shown dark red."""
+    img = Image.frombytes("P", mask.shape[::-1], mask.astype(np.uint8).tobytes())
+    img.putpalette([0, 0, 0, 128, 0, 0])
+    return img
+
+
+@pytest.mark.parametrize(
+    "kind",
+    ["L 0/1", "I;16 0/1000", "P labels"],
+)
+def test_two_level_masks_are_read_as_masks(tmp_path, shapes, kind):
+    src, dst = shapes
+    make = {
+        "L 0/1": lambda m: Image.fromarray(m.astype(np.uint8)),
+        "I;16 0/1000": lambda m: Image.fromarray(m.astype(np.uint16) * 1000),
+        "P labels": _palette_labels,
+    }[kind]
+    make(src).save(tmp_path / "a.png")
+    make(dst).save(tmp_path / "b.png")
+    r = cli(tmp_path / "a.png", tmp_path / "b.png", "-o", tmp_path / "o", "--frames", "3", "--sdf")
+    assert r.returncode == 0, r.stderr
+    assert np.array_equal(read(tmp_path / "o" / "frame_0001.png"), src * np.uint8(255))
+    assert np.array_equal(read(tmp_path / "o" / "frame_0003.png"), dst * np.uint8(255))
+    r = cli(
+        tmp_path / "a.png",
+        tmp_path / "b.png",
+        "-o",
+        tmp_path / "i",
+        "--frames",
+        "3",
+        "--sdf",
+        "--invert",
+    )
+    assert r.returncode == 0, r.stderr
+    assert np.array_equal(read(tmp_path / "i" / "frame_0001.png"), ~src * np.uint8(255))
 
 
 def test_core_value_errors_are_one_line(tmp_path, pngs):
@@ -255,9 +298,19 @@ def test_correspondence_and_stagger_are_passed_to_the_morph(tmp_path):
     assert bad.returncode == 2 and "stagger" in bad.stderr and "Traceback" not in bad.stderr
 
 
+def test_help_tells_the_exit_status():
+    r = cli("-h")
+    assert r.returncode == 0
+    assert "Exit status: 0 when the frames are written; 2 for bad input" in " ".join(
+        r.stdout.split()
+    )
+
+
 def test_bad_arguments_exit_2(tmp_path, pngs):
-    r = cli(*pngs)  # no -o
-    assert r.returncode == 2 and "Traceback" not in r.stderr and "-o" in r.stderr
+    # One line, as the README promises for every error, not argparse's usage block.
+    assert_error(cli(*pngs), "-o", "python -m core -h")  # no -o
+    assert_error(cli(*pngs, "-o", tmp_path / "o", "--frames", "2.5"), "--frames", "'2.5'")
+    assert_error(cli(*pngs, "-o", tmp_path / "o", "--pacing", "ease"), "--pacing", "'ease'")
 
 
 def test_frames_are_written_as_they_are_made(tmp_path, pngs, shapes, monkeypatch):
@@ -276,3 +329,88 @@ def test_frames_are_written_as_they_are_made(tmp_path, pngs, shapes, monkeypatch
     m = core.morph(*shapes, 7)
     assert len(written) == 7
     assert all(np.array_equal(w, to_uint8(m.frame(i))) for i, w in enumerate(written))
+
+
+@pytest.mark.parametrize(
+    ("where", "words"),
+    [
+        (lambda t: ["-o", t / "o", "--sheet", t / "sheet"], ["--sheet", "sheet.png"]),
+        (lambda t: ["-o", t / "o", "--sheet", t / "sheet.xyz"], ["--sheet", "extension"]),
+        (lambda t: ["-o", t / "o", "--sheet", t / "taken" / "s.png"], ["contact sheet", "a file"]),
+        (lambda t: ["-o", t / "taken"], ["the frames", "not a folder"]),
+        (lambda t: ["-o", t / "taken" / "sub"], ["the frames", "not a folder"]),
+    ],
+    ids=[
+        "sheet-no-extension",
+        "sheet-unknown-extension",
+        "sheet-under-a-file",
+        "out-is-a-file",
+        "out-under-a-file",
+    ],
+)
+def test_outputs_that_cannot_be_written_are_refused_before_the_morph(tmp_path, pngs, where, words):
+    (tmp_path / "taken").write_text("a file of the user's")
+    assert_error(cli(*pngs, *where(tmp_path), "--frames", "3", "--clusters", "20"), *words)
+    assert not (tmp_path / "o").exists()  # refused before any frame was written
+    assert (tmp_path / "taken").read_text() == "a file of the user's"
+
+
+def test_ctrl_c_is_one_line_and_exit_130(tmp_path, pngs, monkeypatch, capsys):
+    import core
+    from core import cli as core_cli
+
+    def interrupted(*args, **kwargs):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(core, "morph", interrupted)
+    code = core_cli.main([*map(str, pngs), "-o", str(tmp_path / "o"), "--frames", "3"])
+    err = capsys.readouterr().err
+    assert code == 130
+    assert err.startswith("error: interrupted") and err.count("\n") == 1
+
+
+def test_a_run_without_svg_removes_an_earlier_runs_outlines(tmp_path, pngs):
+    out = tmp_path / "o"
+    assert cli(*pngs, "-o", out, "--frames", "3", "--svg", "--sdf").returncode == 0
+    assert len(list(out.glob("frame_*.svg"))) == 3
+    (out / "mine.svg").write_text("<svg/>")
+    r = cli(*reversed(pngs), "-o", out, "--frames", "3", "--sdf")
+    assert r.returncode == 0, r.stderr
+    assert sorted(f.name for f in out.iterdir()) == [f"frame_000{i}.png" for i in (1, 2, 3)] + [
+        "mine.svg"
+    ]
+
+
+def test_frames_fed_back_into_their_own_folder_are_not_overwritten(tmp_path, pngs):
+    out = tmp_path / "o"
+    assert cli(*pngs, "-o", out, "--frames", "4", "--sdf").returncode == 0
+    last = out / "frame_0004.png"
+    before = last.read_bytes()
+    # The source is frame 4 of the earlier run; a 3-frame run would delete it.
+    r = cli(last, pngs[0], "-o", out, "--frames", "3", "--sdf")
+    assert_error(r, "source", "frame_0004.png", "another folder")
+    assert last.read_bytes() == before
+    assert cli(last, pngs[0], "-o", tmp_path / "p", "--frames", "3", "--sdf").returncode == 0
+
+
+@pytest.mark.parametrize("scale", [1.0, 255.0])
+def test_float_images_are_read_on_their_own_scale(tmp_path, scale):
+    yy, xx = np.mgrid[:N, :N]
+    soft = np.clip((12 - np.hypot(yy - N / 2, xx - N / 2)) / 4 + 0.5, 0, 1)  # grey edges
+    Image.fromarray((soft * scale).astype(np.float32)).save(tmp_path / "a.tif")
+    write(tmp_path / "b.png", samples.annulus(N))
+    r = cli(tmp_path / "a.tif", tmp_path / "b.png", "-o", tmp_path / "o", "--frames", "2", "--sdf")
+    assert r.returncode == 0, r.stderr
+    assert np.array_equal(read(tmp_path / "o" / "frame_0001.png") > 0, soft > 0.5)
+
+
+def test_without_pillow_it_says_to_install_pillow_alone(tmp_path, pngs):
+    # Pillow hidden as if never installed: the only extra the command line needs.
+    code = (
+        "import sys; sys.modules['PIL'] = None\n"
+        "from core.cli import main\n"
+        f"raise SystemExit(main([{str(pngs[0])!r}, {str(pngs[1])!r}, '-o', 'unused']))"
+    )
+    r = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True)
+    assert_error(r, "needs Pillow", "pip install pillow")
+    assert "matplotlib" not in r.stderr

@@ -22,10 +22,26 @@ GOOD = _disk()
         (GOOD, _disk(40), {}, ValueError, "same shape"),
         (GOOD[None], GOOD, {}, ValueError, "2-D"),
         (np.full((32, 32), np.nan), GOOD, {}, ValueError, "NaN"),
+        (np.dstack([GOOD] * 4), GOOD, {}, ValueError, "pass one channel, e.g. image[..., 0]"),
+        (GOOD.astype(complex), GOOD, {}, TypeError, "must be a real array"),
+        # A 0..1 mask resized with cubic overshoot (1.1 at its brightest) is read as 0..255.
+        (GOOD * 0.4 + (GOOD & (np.arange(32) == 16)) * 0.7, GOOD, {}, ValueError, "clip"),
+        (GOOD.astype(np.uint8) * 38, GOOD, {}, ValueError, "largest value is 38"),
         (GOOD, GOOD, {"frames": 1}, ValueError, "at least 2"),
-        (GOOD, GOOD, {"frames": [0.0, 1.5]}, ValueError, "[0, 1]"),
+        (
+            GOOD,
+            GOOD,
+            {"frames": [0.0, 1.5]},
+            ValueError,
+            "frames as alpha values must lie in [0, 1]",
+        ),
         (GOOD, GOOD, {"frames": [0.0, float("nan")]}, ValueError, "NaN"),
         (GOOD, GOOD, {"frames": True}, TypeError, "not a bool"),
+        (GOOD, GOOD, {"frames": 24.0}, TypeError, "got float 24.0: pass int(frames)"),
+        (GOOD, GOOD, {"frames": "5"}, TypeError, "int (the number of frames)"),
+        (GOOD, GOOD, {"stagger": -0.1}, ValueError, "stagger must be >= 0 and < 1"),
+        (GOOD, GOOD, {"stagger": 1.0}, ValueError, "stagger must be >= 0 and < 1"),
+        (GOOD, GOOD, {"progress": 3}, TypeError, "progress must be a function"),
         (GOOD, GOOD, {"clusters": 0}, ValueError, "clusters must be >= 1"),
         (GOOD, GOOD, {"clusters": 10_000}, ValueError, "at most"),
         (GOOD, GOOD, {"fuzziness": 1.0}, ValueError, "fuzziness must be > 1"),
@@ -79,3 +95,31 @@ def test_accepts_the_usual_mask_encodings(kind):
     m = core.morph(enc, enc, frames=3, clusters=20)
     assert np.array_equal(m.binary[0], GOOD)
     assert np.array_equal(m.binary[-1], GOOD)
+
+
+def _soft_disks(n: int = 48, shift: int = 0) -> np.ndarray:
+    """Two disks with anti-aliased 0..255 edges (grey levels all round), as a scan gives."""
+    yy, xx = np.mgrid[:n, : 2 * n].astype(float)
+    inside = np.zeros((n, 2 * n))
+    for cx in (n / 2 + shift, 1.5 * n + shift):
+        depth = 9.0 - np.hypot(yy - n / 2, xx - cx)
+        inside = np.maximum(inside, np.clip(depth / 3 + 0.5, 0, 1))
+    return np.round(inside * 255).astype(np.uint8)
+
+
+def test_parts_labels_exactly_what_the_morph_takes_as_inside():
+    soft, moved = _soft_disks(), _soft_disks(shift=3)
+    assert ((soft > 0) & (soft < 128)).sum() > 50  # edge pixels below half grey
+    labels = core.parts(soft)
+    assert np.array_equal(labels > 0, soft > 127.5)
+    # The README's use: the masks and their parts, as given.
+    m = core.morph(soft, moved, 3, source_parts=labels, target_parts=core.parts(moved))
+    assert m.groups == [((1,), (1,)), ((2,), (2,))]
+    assert np.array_equal(m.binary[0], soft > 127.5)
+
+
+def test_parts_refuses_what_morph_refuses():
+    with pytest.raises(ValueError, match="2-D"):
+        core.parts(np.zeros((8, 8, 3)))
+    with pytest.raises(ValueError, match="NaN"):
+        core.parts(np.full((8, 8), np.nan))
