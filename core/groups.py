@@ -309,10 +309,13 @@ def _carried(group, times, sim, crop_s, org, soft_s, soft_d, margin, progress) -
     sigma = CARRY_SMOOTHING
     smooth_s = ndimage.gaussian_filter(soft_s, sigma)
     smooth_d = ndimage.gaussian_filter(soft_d, sigma)
+    # The same shape in the same place stays exactly as it is: smoothed, its thin parts
+    # would soften on the way (a repeated pose of a gait).
+    unchanged = sim.is_identity and np.array_equal(soft_s, soft_d)
 
     def frame(i: int) -> tuple[np.ndarray, tuple[int, int]]:
         t = float(times[i])
-        if t == 0.0:
+        if t == 0.0 or unchanged:
             return soft_s, org
         if t == 1.0:
             return soft_d, org

@@ -17,7 +17,7 @@ import numpy as np
 
 from . import pipeline
 from .groups import Composite, fit_group, grown, in_place, joined_flows, morph_group, summed
-from .inputs import as_alphas, as_mask, check_pair, check_real
+from .inputs import as_alphas, as_mask, check_pair, check_real, check_settings
 from .pairing import pair
 from .parts import check_parts
 from .progress import CancelledError, Progress
@@ -94,6 +94,11 @@ def morph(
     d = as_mask(target, "target")
     alphas = as_alphas(frames)
     check_pair(s, d)
+    # Checked here too: a morph whose groups are all carried never reaches the pipeline.
+    check_settings(
+        clusters, fuzziness, nor_weight, smoothness, blur, min_feature, neighbours, seed,
+        pacing, pipeline.PACINGS,
+    )  # fmt: skip
     # Below 1: each group needs some of the transition's time.
     stagger = check_real(stagger, "stagger", 0.0, 1.0, high_open=True)
     if progress is not None and not callable(progress):
@@ -124,7 +129,9 @@ def morph(
     if len(groups) == 1 and stagger == 0:
         # Fitted on the shapes' box, as every group is (not on a 4K canvas).
         sim, iou, _, crop_s, crop_d, _ = fit_group(s, d)
-        if in_place(sim, crop_s, iou, crop_d):
+        # The same shape at both ends is carried (it stays as it is): the plain morph
+        # would soften it mid-way, a gait's repeated pose too.
+        if in_place(sim, crop_s, iou, crop_d) and not np.array_equal(crop_s, crop_d):
             # One group that does not move: the plain morph, bit for bit.
             result = pipeline.morph(s, d, alphas, progress=progress, **options)
             result.groups = [(g.source, g.target) for g in groups]

@@ -12,6 +12,8 @@ def _disk(n: int = 32, r: float = 10.0) -> np.ndarray:
 
 
 GOOD = _disk()
+# A shape that GOOD morphs into (the same shape at both ends is carried, never morphed).
+RING = GOOD & ~_disk(r=5.0)
 
 
 @pytest.mark.parametrize(
@@ -43,7 +45,7 @@ GOOD = _disk()
         (GOOD, GOOD, {"stagger": 1.0}, ValueError, "stagger must be >= 0 and < 1"),
         (GOOD, GOOD, {"progress": 3}, TypeError, "progress must be a function"),
         (GOOD, GOOD, {"clusters": 0}, ValueError, "clusters must be >= 1"),
-        (GOOD, GOOD, {"clusters": 10_000}, ValueError, "at most"),
+        (GOOD, RING, {"clusters": 10_000}, ValueError, "at most"),
         (GOOD, GOOD, {"fuzziness": 1.0}, ValueError, "fuzziness must be > 1"),
         (GOOD, GOOD, {"nor_weight": -1}, ValueError, "nor_weight"),
         (GOOD, GOOD, {"smoothness": "a lot"}, TypeError, "smoothness must be a number"),
@@ -66,7 +68,7 @@ def _square(n: int) -> np.ndarray:
     "run",
     [
         # core.morph's cap is on its working grid (the canvas has none) ...
-        lambda: core.morph(_square(1024), _square(1024), frames=20_000),
+        lambda: core.morph(_square(1024), _disk(1024, 400.0) & ~_disk(1024, 200.0), frames=20_000),
         # ... sdf_morph's on its canvas stack.
         lambda: core.sdf_morph(_square(4096), _square(4096), frames=48),
     ],

@@ -174,6 +174,29 @@ def test_a_shape_that_does_not_move_morphs_as_before():
     assert a.groups == [((1,), (1,))]
 
 
+@pytest.mark.parametrize("pairing", ["auto", "whole"])
+def test_the_same_shape_at_both_ends_stays_as_it_is(pairing):
+    # A repeated pose of a gait: the plain morph softened the deer's legs mid-way
+    # (IoU 0.958 with itself at 256 px).
+    s, _ = pairs()["deer-mirror"].masks(SIZE)
+    m = core.morph(s, s, 7, pairing=pairing)
+    for frame in m.frames:
+        assert np.array_equal(frame >= 0.5, s)
+
+
+def test_letters_left_unchanged_in_place_stay_exact():
+    # v1.2 -> v1.3: the v, the 1 and the dot were carried smoothed (IoU 0.9989).
+    pair = pairs()["v1.2-v1.3"]
+    s, d = pair.masks(SIZE)
+    ps, pd = pair.parts(SIZE)
+    m = core.morph(s, d, 7, source_parts=ps, target_parts=pd)
+    kept = np.isin(ps, [k for k in np.unique(ps) if k and np.array_equal(ps == k, pd == k)])
+    assert kept.sum() > 0.5 * s.sum()
+    for frame in m.frames:
+        inside = frame >= 0.5
+        assert np.array_equal(inside[kept], s[kept]), "a kept letter changed"
+
+
 def test_unrelated_letters_of_one_size_morph_in_place():
     # A Q (with its tail) and an S have boxes of other sizes; a similarity between them
     # explains nothing, so the pair morphs where it stands, as the plain morph does.
