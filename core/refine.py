@@ -38,7 +38,16 @@ def edge_field(
         labels, np.maximum(blend, tau + EDGE_MARGIN), np.minimum(blend, tau - EDGE_MARGIN)
     )
     if factor > 1 and EDGE_SMOOTHING > 0:
-        field = ndimage.gaussian_filter(field, (0, EDGE_SMOOTHING, EDGE_SMOOTHING))
+        # Smoothed as a field symmetric about the threshold: the blend runs from 0 to
+        # about 1, and where the threshold is far from the middle (near the ends of a
+        # long morph, 0.08 a frame before a square) a straight edge of the raw field
+        # would cross it a smoothing width outside (a whole working pixel: the frames
+        # before the last were 9 % too large, then the square popped in).
+        reach = np.clip(np.minimum(tau, 1 - tau), 2 * EDGE_MARGIN, 0.5)
+        signed = np.clip((field - tau) / reach, -1, 1)
+        signed = ndimage.gaussian_filter(signed, (0, EDGE_SMOOTHING, EDGE_SMOOTHING))
+        # Back to the blend's scale, half a unit either side, as dithering reads it.
+        field = tau + np.float32(0.5) * signed
     return field
 
 

@@ -91,6 +91,19 @@ def test_area_follows_linear_interpolation_and_ends_are_exact(name):
     assert np.array_equal(m.binary[0], s) and np.array_equal(m.binary[-1], d)
 
 
+def test_the_frames_of_a_long_morph_keep_their_area_up_to_the_end():
+    # 150 frames of a disk into a square on a grid of 2 x 2 pixel blocks: just before the
+    # end a frame's threshold is far below the blend's middle, and the edges' smoothing
+    # grew the shape by a working pixel all round (6 % too large, then the square).
+    yy, xx = np.mgrid[:256, :256]
+    s = (yy - 128) ** 2 + (xx - 128) ** 2 < 80**2
+    d = np.zeros_like(s)
+    d[64:192, 64:192] = True
+    m = core.morph(s, d, 150)
+    off = np.abs(q.areas(m.frames) / q.linear_areas(s, d, m.alphas) - 1)
+    assert off.max() <= 0.03, (off.max(), off.argmax())
+
+
 def test_result_types_and_ranges(ring):
     s, d, m = ring
     assert m.frames.dtype == np.float32 and m.blend.dtype == np.float32
