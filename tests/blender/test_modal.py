@@ -71,7 +71,9 @@ import numpy as np
 from emm_src.emm_addon.runner import MorphJob, MorphTask
 square = np.zeros((256, 256), bool)
 square[64:192, 64:192] = True
-task = MorphTask(MorphJob(square, square.T.copy(), np.linspace(0, 1, 12), np.ones((12, 3)),
+ring = square.copy()
+ring[96:160, 96:160] = False  # not the square moved: a real morph, not a carried shape
+task = MorphTask(MorphJob(square, ring, np.linspace(0, 1, 12), np.ones((12, 3)),
                           tmp / "emm" / "stopped"))
 task.cancel()
 task.start()
