@@ -158,32 +158,6 @@ def remove(holder: bpy.types.Object) -> None:
     plane.drop_leftovers(action, colls)
 
 
-def drop_orphans() -> None:
-    """Delete the frame objects of results deleted outside the add-on, and emptied result
-    collections.
-
-    X on a geometry result deletes its Empty only: Blender unparents the children, and
-    the frame objects, still keyed on their frames, would render the morph over the
-    titles that the deletion gave back. A result collection that a deletion emptied (a
-    plane's too) would keep the result's name taken, so the next bake got another.
-    """
-    orphans = [
-        o
-        for o in bpy.data.objects
-        if o.get(FRAME_MARK) and not (o.parent is not None and o.parent.emm.is_result)
-    ]
-    curves.remove(orphans)
-    emptied = [
-        c
-        for c in bpy.data.collections
-        if c.name.startswith(COLLECTION_PREFIX)
-        and c.library is None
-        and not c.all_objects
-        and not c.children
-    ]
-    plane.drop_leftovers(None, emptied)
-
-
 def remove_result(result: bpy.types.Object) -> str:
     """Delete a result of either output; return what was removed, for the report."""
     if is_holder(result):

@@ -5,9 +5,9 @@ The add-on's own bake, re-bake and remove re-derive every title whose results ch
 depsgraph update after a delete; counting is cheap, so a drag costs nothing), after a
 file is opened, and after Undo and Redo, which bring back or take away a result.
 Writing only happens where a title's recorded transitions differ from its results', so
-the write's own depsgraph update finds nothing to do. The frame objects of a deleted
-geometry result, and the collections deleted results emptied, go with them
-(``geometry_result.drop_orphans``).
+the write's own depsgraph update finds nothing to do. What a deleted result leaves
+behind (a geometry result's frame objects, an emptied collection) goes with it
+(``leftovers``).
 """
 
 from __future__ import annotations
@@ -15,15 +15,18 @@ from __future__ import annotations
 import bpy
 from bpy.app.handlers import persistent
 
-from . import geometry_result, handlers, visibility
+from . import handlers, leftovers, visibility
 
 _seen: int | None = None  # the object count the last check saw
+_results = leftovers.Results()  # the results the last check saw
 
 
-def _check() -> None:
-    global _seen
-    geometry_result.drop_orphans()
+def _check(deletions: bool = True) -> None:
+    global _seen, _results
+    if deletions:
+        leftovers.drop(_results)
     _seen = len(bpy.data.objects)
+    _results = leftovers.seen()
     visibility.sync_all()
 
 
@@ -34,22 +37,28 @@ def _on_update(_scene, _depsgraph) -> None:
 
 
 @persistent
-def _on_load_or_undo(*_args) -> None:
+def _on_undo(*_args) -> None:
     _check()
+
+
+@persistent
+def _on_load(*_args) -> None:
+    # Another file: what the last one had is no deletion of this one's.
+    _check(deletions=False)
 
 
 HANDLERS = (
     ("depsgraph_update_post", _on_update),
-    ("load_post", _on_load_or_undo),
-    ("undo_post", _on_load_or_undo),
-    ("redo_post", _on_load_or_undo),
+    ("load_post", _on_load),
+    ("undo_post", _on_undo),
+    ("redo_post", _on_undo),
 )
 
 
 def register() -> None:
     """Install the handlers that re-derive stale keys."""
-    global _seen
-    _seen = None
+    global _seen, _results
+    _seen, _results = None, leftovers.Results()
     handlers.add(HANDLERS)
 
 

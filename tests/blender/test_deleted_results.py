@@ -211,6 +211,15 @@ bpy.ops.emm.bake(source="A", target="B", start=1, length=10)
 out["again"] = state()
 out["folders"] = [first, result().emm.folder]
 out["on_disk"] = sorted(p.name for p in (tmp / "emm").iterdir())
+
+# A frame object unparented from a result that still exists is the user's to keep.
+bpy.ops.emm.bake(source="A", target="B", start=1, length=10, kind="GEOMETRY",
+                 transition_name="Keep")
+kept = next(o for o in bpy.data.objects["Keep"].children if o.get(FRAME_MARK))
+kept.parent = None
+bpy.context.scene.collection.objects.link(bpy.data.objects.new("Other", None))
+bpy.context.view_layer.update()
+out["unparented_kept"] = bpy.data.objects.get(kept.name) is not None
 emit(out)
 """
 
@@ -258,3 +267,7 @@ def test_a_pair_baked_again_after_x_gets_its_name_collection_and_folder_back(geo
     first, second = geometry_deleted["folders"]
     assert first == second
     assert geometry_deleted["on_disk"] == ["A_to_B"]
+
+
+def test_a_frame_object_unparented_from_a_live_result_is_left_alone(geometry_deleted):
+    assert geometry_deleted["unparented_kept"]
