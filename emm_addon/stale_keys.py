@@ -37,21 +37,21 @@ def _on_update(_scene, _depsgraph) -> None:
 
 
 @persistent
-def _on_undo(*_args) -> None:
+def _on_undo_or_redo(*_args) -> None:
     _check()
 
 
 @persistent
-def _on_load(*_args) -> None:
+def _on_open(*_args) -> None:
     # Another file: what the last one had is no deletion of this one's.
     _check(deletions=False)
 
 
 HANDLERS = (
     ("depsgraph_update_post", _on_update),
-    ("load_post", _on_load),
-    ("undo_post", _on_undo),
-    ("redo_post", _on_undo),
+    ("load_post", _on_open),
+    ("undo_post", _on_undo_or_redo),
+    ("redo_post", _on_undo_or_redo),
 )
 
 

@@ -40,13 +40,13 @@ def test_register_unregister(blender):
     handlers = [
         "depsgraph_update_post:_on_update",  # stale keys after a result is deleted with X
         "load_post:_on_load",  # missing frames
-        "load_post:_on_load_or_undo",
+        "load_post:_on_open",  # stale keys and deleted results' leftovers
         "load_pre:_on_close",  # temporary frame folders results left
-        "redo_post:_on_load_or_undo",
         "redo_post:_on_undo",
+        "redo_post:_on_undo_or_redo",
         "render_init:warn_before_render",
-        "undo_post:_on_load_or_undo",
         "undo_post:_on_undo",
+        "undo_post:_on_undo_or_redo",
     ]
     everything = {
         "ops": [True] * 3,
