@@ -131,6 +131,7 @@ class EMM_OT_remove(_OnResult, bpy.types.Operator):
     def execute(self, context) -> set[str]:
         try:
             result = transition.result_of(context, self.result)
+            transition.check_titles_keyable(result)
         except transition.InputError as exc:
             self.report({"ERROR"}, user_error(exc))
             return {"CANCELLED"}

@@ -444,6 +444,17 @@ def result_of(context, name: str = "") -> bpy.types.Object:
     return obj
 
 
+def check_titles_keyable(result: bpy.types.Object) -> None:
+    """Raise InputError when removing `result` could not rebuild its titles' keys."""
+    for role in ("source", "target"):
+        title = getattr(result.emm, role)
+        if visibility.in_tweak_mode(title):
+            raise InputError(
+                f"the {role} {title.name!r} of {result.name!r} is in NLA tweak mode, where "
+                f"its keys cannot be rebuilt; leave it (NLA Editor > Tab) first"
+            )
+
+
 def twins(plane: bpy.types.Object) -> list[bpy.types.Object]:
     """Other results with the same id or frame folder as `plane` (a copy, or its original)."""
     pg = plane.emm

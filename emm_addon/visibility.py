@@ -70,6 +70,13 @@ def check_title(obj: bpy.types.Object, role: str) -> None:
             f"the keys that hide it during the morph; delete the driver (right-click the "
             f"Viewport or Render toggle > Delete Driver) first"
         )
+    if anim is not None and anim.use_tweak_mode:
+        # In tweak mode the active action is the NLA strip's own: the keys would go into
+        # the user's strip, in its time, and Blender forbids swapping that action.
+        raise VisibilityError(
+            f"the {role} {obj.name!r} is in NLA tweak mode (editing a strip's action); "
+            f"leave it (NLA Editor > Tab) first"
+        )
     if not obj.emm_title.kept and _vis_fcurves(obj):
         raise VisibilityError(
             f"the {role} {obj.name!r} has keys of its own on its visibility, which the "
@@ -180,9 +187,17 @@ def stale_titles() -> list[tuple[bpy.types.Object, list[Span]]]:
 def sync_all(titles: Iterable[bpy.types.Object | None] = ()) -> None:
     """Rebuild the keys of `titles`, and of every title whose results changed since."""
     for title in titles:
-        sync(title)
+        if not in_tweak_mode(title):
+            sync(title)
     for title, spans in stale_titles():
-        sync(title, spans)
+        if not in_tweak_mode(title):  # stays stale until tweak mode ends (next check)
+            sync(title, spans)
+
+
+def in_tweak_mode(obj: bpy.types.Object | None) -> bool:
+    """Whether `obj`'s NLA is in tweak mode, where its keys cannot be rebuilt."""
+    anim = obj.animation_data if obj is not None else None
+    return anim is not None and anim.use_tweak_mode
 
 
 def _fcurve(owner, path: str):

@@ -1,0 +1,43 @@
+"""Scenes where time is not simple: NLA strips on the titles, time remapping."""
+
+from __future__ import annotations
+
+TWEAK = """
+load_addon()
+tmp = saved_file("tweak")
+a, b = circle("A", 0.5), text("B", "T", location=(0.1, 0, 0))
+settings(resolution=64, clusters=30)
+bpy.context.view_layer.update()  # B's matrix follows its location
+# The user's own animation of A in an NLA strip, opened in tweak mode (Tab in the NLA).
+a.keyframe_insert("location", frame=1)
+a.keyframe_insert("location", frame=10)
+strip = a.animation_data.nla_tracks.new().strips.new("Walk", 20, a.animation_data.action)
+a.animation_data.action = None
+a.animation_data.use_tweak_mode = True
+bake = lambda: bpy.ops.emm.bake(source="A", target="B", start=5, length=6)
+out = {"bake": refusal(bake, tmp)}
+a.animation_data.use_tweak_mode = False
+bake()
+out["keyed"] = fcurve_keys(a, "hide_render")
+a.animation_data.use_tweak_mode = True
+out["strip_curves"] = sorted(fc.data_path for fc in compat_fcurves(a))
+out["remove"] = refusal(lambda: bpy.ops.emm.remove(result="A_to_B"), tmp)
+a.animation_data.use_tweak_mode = False
+bpy.ops.emm.remove(result="A_to_B")
+out["after"] = [o.name for o in bpy.data.objects], fcurve_keys(a, "hide_render"), a.hide_render
+emit(out)
+"""
+
+
+def test_a_title_in_nla_tweak_mode_is_refused_and_nothing_changes(blender):
+    pre = "from emm_src.emm_addon.compat import action_fcurves as compat_fcurves\n"
+    r = blender("load_addon()\n" + pre + TWEAK, name="tweak")
+    # Before the fix the bake raised a traceback (AnimData.action is read-only in tweak
+    # mode) after the plane was made, leaving a result whose titles had no keys.
+    assert "NLA tweak mode" in r["bake"]["message"] and r["bake"]["unchanged"]
+    assert [k[:2] for k in r["keyed"]] == [[4.0, 0.0], [5.0, 1.0]]
+    # The strip's action (the user's, edited in tweak mode) never got the morph's keys.
+    assert r["strip_curves"] == ["location"] * 3
+    assert "NLA tweak mode" in r["remove"]["message"] and r["remove"]["unchanged"]
+    names, keys, hidden = r["after"]
+    assert names == ["A", "B"] and keys == [] and hidden is False
