@@ -38,6 +38,29 @@ def action_fcurves(id_data: bpy.types.ID) -> list:
     return list(action.fcurves)
 
 
+def nla_strip_fcurves(id_data: bpy.types.ID) -> list[tuple[str, object]]:
+    """(strip name, F-curve) of every action in `id_data`'s NLA strips (their slot's on 5.0)."""
+    anim = id_data.animation_data
+    if anim is None:
+        return []
+    out = []
+    for track in anim.nla_tracks:
+        for strip in track.strips:
+            action = strip.action
+            if action is None:
+                continue
+            if getattr(action, "is_action_layered", False) or not hasattr(action, "fcurves"):
+                from bpy_extras import anim_utils
+
+                slot = getattr(strip, "action_slot", None)
+                bag = anim_utils.action_get_channelbag_for_slot(action, slot) if slot else None
+                curves = list(bag.fcurves) if bag is not None else []
+            else:
+                curves = list(action.fcurves)
+            out += [(strip.name, fc) for fc in curves]
+    return out
+
+
 def remove_fcurves(id_data: bpy.types.ID, data_paths: set[str]) -> None:
     """Delete the F-curves of `id_data` whose data path is in `data_paths`."""
     anim = id_data.animation_data

@@ -77,6 +77,14 @@ def check_title(obj: bpy.types.Object, role: str) -> None:
             f"the {role} {obj.name!r} is in NLA tweak mode (editing a strip's action); "
             f"leave it (NLA Editor > Tab) first"
         )
+    in_strips = [name for name, fc in compat.nla_strip_fcurves(obj) if fc.data_path in VIS_PATHS]
+    if in_strips:
+        # The morph's keys in the active action would override these everywhere.
+        raise VisibilityError(
+            f"the {role} {obj.name!r} has keys of its own on its visibility in the NLA "
+            f"strip {in_strips[0]!r}, which the morph's keys would override; delete those "
+            f"keys (or the strip) first"
+        )
     if not obj.emm_title.kept and _vis_fcurves(obj):
         raise VisibilityError(
             f"the {role} {obj.name!r} has keys of its own on its visibility, which the "

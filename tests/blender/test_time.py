@@ -41,3 +41,43 @@ def test_a_title_in_nla_tweak_mode_is_refused_and_nothing_changes(blender):
     assert "NLA tweak mode" in r["remove"]["message"] and r["remove"]["unchanged"]
     names, keys, hidden = r["after"]
     assert names == ["A", "B"] and keys == [] and hidden is False
+
+
+NLA_VISIBILITY = """
+load_addon()
+tmp = saved_file("nla_vis")
+a, b = circle("A", 0.5), text("B", "T", location=(0.1, 0, 0))
+settings(resolution=64, clusters=30)
+bpy.context.view_layer.update()
+# A blinks in at frame 3 by keys of the user's, pushed down into an NLA strip.
+a.hide_render = True
+a.keyframe_insert("hide_render", frame=1)
+a.hide_render = False
+a.keyframe_insert("hide_render", frame=3)
+a.animation_data.nla_tracks.new().strips.new("Blink", 1, a.animation_data.action)
+a.animation_data.action = None
+# Location keys alone in a strip are the user's animation, not visibility: they bake.
+b.keyframe_insert("location", frame=1)
+b.animation_data.nla_tracks.new().strips.new("Slide", 1, b.animation_data.action)
+b.animation_data.action = None
+bpy.context.scene.frame_set(1)  # Blender writes the strips' values to the objects
+out = {"refused": refusal(lambda: bpy.ops.emm.bake(source="A", target="B", start=5, length=6), tmp)}
+scene = bpy.context.scene
+out["hidden_at"] = []
+for f in (1, 2, 3):
+    scene.frame_set(f)
+    out["hidden_at"].append(a.evaluated_get(bpy.context.evaluated_depsgraph_get()).hide_render)
+text("C", "O", location=(0.1, 0, 0))
+bpy.ops.emm.bake(source="B", target="C", start=20, length=6)
+out["b_keys"] = [k[:2] for k in fcurve_keys(b, "hide_render")]
+emit(out)
+"""
+
+
+def test_visibility_keys_of_the_users_in_an_nla_strip_are_refused(blender):
+    r = blender(NLA_VISIBILITY, name="nla_vis")
+    # Before the fix the bake went ahead and its keys in the active action overrode the
+    # strip's: A showed at frames 1 and 2, where the user had hidden it.
+    assert "NLA strip 'Blink'" in r["refused"]["message"] and r["refused"]["unchanged"]
+    assert r["hidden_at"] == [True, True, False]
+    assert r["b_keys"] == [[19.0, 0.0], [20.0, 1.0]]
