@@ -445,13 +445,21 @@ def result_of(context, name: str = "") -> bpy.types.Object:
 
 
 def check_titles_keyable(result: bpy.types.Object) -> None:
-    """Raise InputError when removing `result` could not rebuild its titles' keys."""
+    """Raise InputError when removing `result` could not rebuild its titles' keys (NLA
+    tweak mode) or would lose keys the user added to them."""
     for role in ("source", "target"):
         title = getattr(result.emm, role)
         if visibility.in_tweak_mode(title):
             raise InputError(
                 f"the {role} {title.name!r} of {result.name!r} is in NLA tweak mode, where "
                 f"its keys cannot be rebuilt; leave it (NLA Editor > Tab) first"
+            )
+        if title is not None and visibility.foreign_key_frames(title):
+            frame = visibility.foreign_key_frames(title)[0]
+            raise InputError(
+                f"the {role} {title.name!r} of {result.name!r} has visibility keys the "
+                f"morph did not make (frame {frame}), which removing it would lose; "
+                f"delete those keys (Viewport and Render toggles) first"
             )
 
 

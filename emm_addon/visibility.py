@@ -51,6 +51,32 @@ def _signature(spans: list[Span]) -> str:
     return ";".join(f"{a}:{b}:{'s' if src else 't'}" for a, b, src in sorted(set(spans)))
 
 
+def _spans_of(signature: str) -> list[Span]:
+    """The transitions a signature (``_signature``) was made from."""
+    out = []
+    for part in filter(None, signature.split(";")):
+        a, b, role = part.split(":")
+        out.append((int(a), int(b), role == "s"))
+    return out
+
+
+def foreign_key_frames(obj: bpy.types.Object) -> list[int]:
+    """Frames of visibility keys on a keyed title that the morph did not make there (keys
+    the user added or moved since), which rebuilding the keys would lose."""
+    own = obj.emm_title
+    if not own.kept:
+        return []
+    base = {"hide_viewport": own.hide_viewport, "hide_render": own.hide_render}
+    made = derived_keys(_spans_of(own.keyed_by))
+    frames: set[int] = set()
+    for fc in _vis_fcurves(obj):
+        want = {f: float(h or base[fc.data_path]) for f, h in made}
+        have = {kp.co[0]: kp.co[1] for kp in fc.keyframe_points}
+        frames |= {round(f) for f in set(want) ^ set(have)}
+        frames |= {round(f) for f in set(want) & set(have) if want[f] != have[f]}
+    return sorted(frames)
+
+
 def _vis_fcurves(obj: bpy.types.Object) -> list:
     return [fc for fc in compat.action_fcurves(obj) if fc.data_path in VIS_PATHS]
 
@@ -84,6 +110,13 @@ def check_title(obj: bpy.types.Object, role: str) -> None:
             f"the {role} {obj.name!r} has keys of its own on its visibility in the NLA "
             f"strip {in_strips[0]!r}, which the morph's keys would override; delete those "
             f"keys (or the strip) first"
+        )
+    foreign = foreign_key_frames(obj)
+    if foreign:
+        raise VisibilityError(
+            f"the {role} {obj.name!r} has visibility keys the morph did not make (frame "
+            f"{foreign[0]}), which rebuilding its keys would lose; delete those keys "
+            f"(Viewport and Render toggles) first"
         )
     if not obj.emm_title.kept and _vis_fcurves(obj):
         raise VisibilityError(

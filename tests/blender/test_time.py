@@ -81,3 +81,48 @@ def test_visibility_keys_of_the_users_in_an_nla_strip_are_refused(blender):
     assert "NLA strip 'Blink'" in r["refused"]["message"] and r["refused"]["unchanged"]
     assert r["hidden_at"] == [True, True, False]
     assert r["b_keys"] == [[19.0, 0.0], [20.0, 1.0]]
+
+
+USER_KEYS_AFTER = """
+load_addon()
+tmp = saved_file("user_keys")
+a, b = circle("A", 0.5), text("B", "T", location=(0.1, 0, 0))
+settings(resolution=64, clusters=30)
+bpy.context.view_layer.update()
+bpy.ops.emm.bake(source="A", target="B", start=5, length=6)
+# After the bake the user hides B from frame 40 on: a key in the morph's own curve.
+scene = bpy.context.scene
+scene.frame_set(40)
+b.hide_render = True
+b.keyframe_insert("hide_render", frame=40)
+scene.frame_set(1)
+out = {"user": [k[:2] for k in fcurve_keys(b, "hide_render")]}
+text("C", "O", location=(0.1, 0, 0))
+bpy.context.view_layer.update()
+calls = {
+    "rebake": lambda: bpy.ops.emm.rebake(result="A_to_B"),
+    "remove": lambda: bpy.ops.emm.remove(result="A_to_B"),
+    "bake": lambda: bpy.ops.emm.bake(source="B", target="C", start=30, length=6),
+}
+for name, call in calls.items():
+    out[name] = refusal(call, tmp)
+out["kept"] = [k[:2] for k in fcurve_keys(b, "hide_render")]
+# Without the user's key the remove goes ahead and gives back B as it was.
+fc = next(fc for fc in compat_fcurves(b) if fc.data_path == "hide_render")
+fc.keyframe_points.remove(fc.keyframe_points[-1])
+bpy.ops.emm.remove(result="A_to_B")
+out["after"] = fcurve_keys(b, "hide_render"), b.hide_render
+emit(out)
+"""
+
+
+def test_visibility_keys_the_user_adds_after_the_bake_are_not_lost(blender):
+    pre = "from emm_src.emm_addon.compat import action_fcurves as compat_fcurves\n"
+    r = blender("load_addon()\n" + pre + USER_KEYS_AFTER, name="user_keys")
+    assert r["user"] == [[10.0, 1.0], [11.0, 0.0], [40.0, 1.0]]
+    # Before the fix each of these rebuilt B's keys from the morphs and dropped frame 40.
+    for name in ("rebake", "remove", "bake"):
+        assert "did not make (frame 40)" in r[name]["message"], name
+        assert r[name]["unchanged"], name
+    assert r["kept"] == r["user"]
+    assert r["after"] == [[], False]
