@@ -2,12 +2,17 @@
 
 from __future__ import annotations
 
-TWEAK = """
+# Helpers for the scenarios, and a saved file with a source A (a disk) and a target B.
+HEAD = """
 load_addon()
-tmp = saved_file("tweak")
+from emm_src.emm_addon.compat import action_fcurves as compat_fcurves
+tmp = saved_file("{name}")
 a, b = circle("A", 0.5), text("B", "T", location=(0.1, 0, 0))
 settings(resolution=64, clusters=30)
 bpy.context.view_layer.update()  # B's matrix follows its location
+"""
+
+TWEAK = """
 # The user's own animation of A in an NLA strip, opened in tweak mode (Tab in the NLA).
 a.keyframe_insert("location", frame=1)
 a.keyframe_insert("location", frame=10)
@@ -30,8 +35,7 @@ emit(out)
 
 
 def test_a_title_in_nla_tweak_mode_is_refused_and_nothing_changes(blender):
-    pre = "from emm_src.emm_addon.compat import action_fcurves as compat_fcurves\n"
-    r = blender("load_addon()\n" + pre + TWEAK, name="tweak")
+    r = blender(HEAD.format(name="tweak") + TWEAK, name="tweak")
     # Before the fix the bake raised a traceback (AnimData.action is read-only in tweak
     # mode) after the plane was made, leaving a result whose titles had no keys.
     assert "NLA tweak mode" in r["bake"]["message"] and r["bake"]["unchanged"]
@@ -44,11 +48,6 @@ def test_a_title_in_nla_tweak_mode_is_refused_and_nothing_changes(blender):
 
 
 NLA_VISIBILITY = """
-load_addon()
-tmp = saved_file("nla_vis")
-a, b = circle("A", 0.5), text("B", "T", location=(0.1, 0, 0))
-settings(resolution=64, clusters=30)
-bpy.context.view_layer.update()
 # A blinks in at frame 3 by keys of the user's, pushed down into an NLA strip.
 a.hide_render = True
 a.keyframe_insert("hide_render", frame=1)
@@ -75,7 +74,7 @@ emit(out)
 
 
 def test_visibility_keys_of_the_users_in_an_nla_strip_are_refused(blender):
-    r = blender(NLA_VISIBILITY, name="nla_vis")
+    r = blender(HEAD.format(name="nla_vis") + NLA_VISIBILITY, name="nla_vis")
     # Before the fix the bake went ahead and its keys in the active action overrode the
     # strip's: A showed at frames 1 and 2, where the user had hidden it.
     assert "NLA strip 'Blink'" in r["refused"]["message"] and r["refused"]["unchanged"]
@@ -84,11 +83,6 @@ def test_visibility_keys_of_the_users_in_an_nla_strip_are_refused(blender):
 
 
 USER_KEYS_AFTER = """
-load_addon()
-tmp = saved_file("user_keys")
-a, b = circle("A", 0.5), text("B", "T", location=(0.1, 0, 0))
-settings(resolution=64, clusters=30)
-bpy.context.view_layer.update()
 bpy.ops.emm.bake(source="A", target="B", start=5, length=6)
 # After the bake the user hides B from frame 40 on: a key in the morph's own curve.
 scene = bpy.context.scene
@@ -117,8 +111,7 @@ emit(out)
 
 
 def test_visibility_keys_the_user_adds_after_the_bake_are_not_lost(blender):
-    pre = "from emm_src.emm_addon.compat import action_fcurves as compat_fcurves\n"
-    r = blender("load_addon()\n" + pre + USER_KEYS_AFTER, name="user_keys")
+    r = blender(HEAD.format(name="user_keys") + USER_KEYS_AFTER, name="user_keys")
     assert r["user"] == [[10.0, 1.0], [11.0, 0.0], [40.0, 1.0]]
     # Before the fix each of these rebuilt B's keys from the morphs and dropped frame 40.
     for name in ("rebake", "remove", "bake"):
