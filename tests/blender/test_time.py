@@ -119,3 +119,40 @@ def test_visibility_keys_the_user_adds_after_the_bake_are_not_lost(blender):
         assert r[name]["unchanged"], name
     assert r["kept"] == r["user"]
     assert r["after"] == [[], False]
+
+
+REMAP = """
+scene = bpy.context.scene
+a.data.materials.append(emission_material("A", (1, 0, 0)))
+b.data.materials.append(emission_material("B", (0, 0, 1)))
+settings(shader="EMISSION")
+bpy.ops.emm.bake(source="A", target="B", start=5, length=6, kind="GEOMETRY", transition_name="G")
+camera_over(bpy.data.objects["A"], 48, 48)
+scene.camera.data.ortho_scale = 1.6
+scene.render.resolution_percentage = 50
+out = {}
+# Geometry follows the remapped time: frame 14 of a 100 -> 200 remap is frame 7.
+out["plain_7"] = render(tmp / "g7.png", 7, "CYCLES").round(3).tolist()
+scene.render.frame_map_old, scene.render.frame_map_new = 100, 200
+px = render(tmp / "g14.png", 14, "CYCLES")
+out["remap_14"], out["drawn"] = px.round(3).tolist(), int((px[..., 3] > 0.5).sum())
+print("EMM-MARK geometry rendered", file=sys.stderr, flush=True)
+bpy.ops.emm.remove(result="G")
+bpy.ops.emm.bake(source="A", target="B", start=5, length=6)
+render(tmp / "p14.png", 14, "CYCLES")
+print("EMM-MARK cycles rendered", file=sys.stderr, flush=True)
+render(tmp / "e14.png", 14, compat.eevee_engine_id())
+emit(out)
+"""
+
+
+def test_time_remapping_warns_where_a_plane_would_show_the_wrong_frames(blender):
+    head = HEAD.format(name="remap") + "from emm_src.emm_addon import compat\n"
+    r = blender(head + REMAP, name="remap")
+    assert r["plain_7"] == r["remap_14"] and r["drawn"] > 50
+    geometry, cycles, eevee = blender.stderr.split("EMM-MARK")[:3]
+    # Before the fix nothing said that Cycles showed the plane's last frame at frames
+    # 10-21 (the transition's remapped frames), while its keys showed it there.
+    warning = "Time Remapping (100 -> 200) is on, and Cycles shows the frames of the morph"
+    assert warning in cycles and "'A_to_B'" in cycles
+    assert "Time Remapping" not in geometry and "Time Remapping" not in eevee
