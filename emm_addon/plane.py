@@ -104,9 +104,9 @@ def _set_sequence(plane: bpy.types.Object, plan_) -> None:
 
 
 def show_in_title_scenes(result: bpy.types.Object, src, tgt) -> None:
-    """Link the result's collections into every scene that holds both titles: their keys
-    hide them in all those scenes, so the morph must show in each (a linked copy of the
-    scene for another format, say)."""
+    """Link the result's collections into every scene that holds both titles, and into
+    every instanced collection that does: their keys hide them in all those places, so
+    the morph must show in each (a linked copy of the scene for another format, say)."""
     homes = [c for c in result.users_collection if c.name.startswith(COLLECTION_PREFIX)]
     for scene in bpy.data.scenes:
         everything = scene.collection.all_objects
@@ -118,6 +118,24 @@ def show_in_title_scenes(result: bpy.types.Object, src, tgt) -> None:
         for coll in homes:
             if coll not in inside:
                 scene.collection.children.link(coll)
+    # A collection instance of the titles (Add > Collection Instance, in this scene or
+    # another) shows them with their keys, hidden during the morph: the morph goes into
+    # the instanced collection too, so the instance shows it in their place.
+    instanced = {
+        o.instance_collection
+        for o in bpy.data.objects
+        if o.instance_type == "COLLECTION" and o.instance_collection is not None
+    }
+    for group in instanced:
+        everything = group.all_objects
+        if group.library is not None or everything.get(src.name) != src:
+            continue
+        if everything.get(tgt.name) != tgt:
+            continue
+        inside = set(group.children_recursive)
+        for coll in homes:
+            if coll not in inside:
+                group.children.link(coll)
 
 
 def apply(context, plan_) -> bpy.types.Object:

@@ -156,3 +156,48 @@ def test_time_remapping_warns_where_a_plane_would_show_the_wrong_frames(blender)
     warning = "Time Remapping (100 -> 200) is on, and Cycles shows the frames of the morph"
     assert warning in cycles and "'A_to_B'" in cycles
     assert "Time Remapping" not in geometry and "Time Remapping" not in eevee
+
+
+INSTANCE = """
+scene = bpy.context.scene
+a.data.materials.append(emission_material("A", (1, 0, 0)))
+b.data.materials.append(emission_material("B", (0, 0, 1)))
+settings(shader="EMISSION")
+titles = bpy.data.collections.new("Titles")
+scene.collection.children.link(titles)
+for o in (a, b):
+    scene.collection.objects.unlink(o)
+    titles.objects.link(o)
+# Shot 2 shows the titles through a collection instance, moved aside by 3 units.
+shot2 = bpy.data.scenes.new("Shot2")
+inst = bpy.data.objects.new("Inst", None)
+inst.instance_type, inst.instance_collection = "COLLECTION", titles
+inst.location.x = 3.0
+shot2.collection.objects.link(inst)
+out = {}
+for kind in ("PLANE", "GEOMETRY"):
+    bpy.ops.emm.bake(source="A", target="B", start=5, length=6, kind=kind, transition_name=kind)
+    bpy.context.window.scene = shot2
+    cam = camera_over(bpy.data.objects["A"], 48, 48)
+    cam.location.x += 3.0
+    shot2.camera.data.ortho_scale = 1.6
+    out[kind] = []
+    for f in (3, 7, 12):
+        px = render(tmp / f"{kind}_{f}.png", f, "CYCLES")
+        inside = px[..., 3] > 0.5
+        out[kind].append([int(inside.sum()), px[..., :3][inside].mean(0).round(2).tolist()])
+    bpy.context.window.scene = scene
+    bpy.ops.emm.remove(result=kind)
+out["left"] = [c.name for c in titles.children], sorted(titles.objects.keys())
+emit(out)
+"""
+
+
+def test_a_collection_instance_of_the_titles_shows_the_morph(blender):
+    r = blender(HEAD.format(name="instance") + INSTANCE, name="instance")
+    # Before the fix Shot2 showed nothing at frame 7: both titles hidden by their keys,
+    # and the morph only in the baking scene.
+    for kind in ("PLANE", "GEOMETRY"):
+        (before, _), (during, _), (after, _) = r[kind]
+        assert before > 100 and during > 100 and after > 50, (kind, r[kind])
+    assert r["left"] == [[], ["A", "B"]]
