@@ -163,6 +163,7 @@ def curve_data(
 
 OWNED = "emm_geometry"  # custom property marking the materials blend_material() made
 FRAME_MARK = "emm_frame"  # custom property marking the frame objects build() made
+COLOR_PROP = "emm_color"  # a frame object's colour, which its material reads (instances too)
 
 
 def blend_material(
@@ -171,7 +172,7 @@ def blend_material(
     """A copy of `material` whose `color` comes from each object's colour, frame by frame.
 
     Every unlinked colour input holding `color` (the title's colour, as the plane reads
-    it: Principled Base Color, a flat emission) is fed by an Object Info node, so objects
+    it: Principled Base Color, a flat emission) is fed by the object's COLOR_PROP, so objects
     with colours from the source's to the target's go through them as the plane does.
     Everything else (roughness, metal, node setups) stays the source's.
     """
@@ -200,7 +201,11 @@ def blend_material(
         and np.allclose(tuple(sock.default_value)[:3], color[:3], atol=1e-4)
     ]
     if sockets:
-        info = tree.nodes.new("ShaderNodeObjectInfo")
+        # The frame object's colour, as a property of its own: Object Info's Color (and
+        # the object's colour attribute) is the instancer's in a collection instance,
+        # whose frames then all came out the Empty's white.
+        info = tree.nodes.new("ShaderNodeAttribute")
+        info.attribute_type, info.attribute_name = "OBJECT", COLOR_PROP
         info.location = (min(n.location.x for n in tree.nodes) - 250, 0)
         for sock in sockets:
             tree.links.new(sock, info.outputs["Color"])
@@ -253,6 +258,7 @@ def build(
         obj.matrix_basis = matrix
         if colors is not None:
             obj.color = (*(float(c) for c in colors[i][:3]), 1.0)
+            obj[COLOR_PROP] = list(obj.color[:3])
         obj[FRAME_MARK] = True
         collection.objects.link(obj)
         # Shown on its frame only; the same constant keys as the plane's.

@@ -419,7 +419,7 @@ for name, (s, t), start in (("plain", ("Plain", "Sq"), {START}),
     holder = bpy.context.view_layer.objects.active
     frames = geometry_result.frame_objects(holder)
     mat = frames[0].data.materials[0]
-    linked = [n.type for n in mat.node_tree.nodes if n.type == "OBJECT_INFO" and
+    linked = [n.type for n in mat.node_tree.nodes if n.type == "ATTRIBUTE" and
               any(link.is_valid for out_ in n.outputs for link in out_.links)]
     out[name] = [ok, len(frames), linked, frames[0].data.extrude, mat.name,
                  [round(c, 3) for c in frames[0].color[:3]],
@@ -437,7 +437,7 @@ def test_titles_without_material_or_nodes_and_meshes_bake_as_geometry(blender):
         ("flat", [0.2, 0.4, 0.9], [0.8, 0.8, 0.8]),
     ):
         ok, count, linked, extrude, _, c0, c1 = out[name]
-        assert ok == ["FINISHED"] and count == LENGTH and linked == ["OBJECT_INFO"], out[name]
+        assert ok == ["FINISHED"] and count == LENGTH and linked == ["ATTRIBUTE"], out[name]
         assert extrude == 0.0  # text without extrude, or a flat mesh: flat frames
         assert c0 == pytest.approx(first, abs=0.01) and c1 == pytest.approx(last, abs=0.01)
     assert out["flat_untouched"][0]  # the user's own material keeps its (no) nodes

@@ -198,6 +198,10 @@ def test_a_collection_instance_of_the_titles_shows_the_morph(blender):
     # Before the fix Shot2 showed nothing at frame 7: both titles hidden by their keys,
     # and the morph only in the baking scene.
     for kind in ("PLANE", "GEOMETRY"):
-        (before, _), (during, _), (after, _) = r[kind]
+        (before, red), (during, mixed), (after, blue) = r[kind]
         assert before > 100 and during > 100 and after > 50, (kind, r[kind])
+        assert red[0] > 0.9 > red[2] + 0.5 and blue[2] > 0.9 > blue[0] + 0.5, (kind, r[kind])
+        # Half-way from red to blue. Geometry frames came out the Empty's white (Object
+        # Info's colour in an instance is the instancer's) before the second fix.
+        assert 0.3 < mixed[0] < 0.95 and mixed[1] < 0.1 and 0.3 < mixed[2] < 0.95, r[kind]
     assert r["left"] == [[], ["A", "B"]]
