@@ -75,18 +75,18 @@ def scene_problems(scene: bpy.types.Scene) -> list[str]:
 def remap_problem(scene: bpy.types.Scene) -> str | None:
     """Why the scene's morph planes render wrong frames under its time remapping, or None."""
     r = scene.render
-    if r.frame_map_old == r.frame_map_new or r.engine not in ("CYCLES", "BLENDER_WORKBENCH"):
+    if r.frame_map_old == r.frame_map_new or r.engine != "CYCLES":
         return None
     planes = [o.name for o in scene.objects if o.emm.is_result and o.emm.folder]
     if not planes:
         return None
-    # Cycles and Workbench read image sequences at the unmapped frame, while the keys
-    # (the plane's and the titles' visibility) follow the remapped time, as EEVEE does.
+    # Cycles reads image sequences at the unmapped frame, while the keys (the plane's
+    # and the titles' visibility) follow the remapped time, as EEVEE and Workbench do.
     return (
-        f"Time Remapping ({r.frame_map_old} -> {r.frame_map_new}) is on, and "
-        f"{r.engine.title().replace('Blender_', '')} shows the frames of the morph "
-        f"{planes[0]!r} at the unmapped frame, out of step with its keys; render with "
-        f"EEVEE, set Old and New to the same value, or bake with Output: Geometry"
+        f"Time Remapping ({r.frame_map_old} -> {r.frame_map_new}) is on, and Cycles "
+        f"shows the frames of the morph {planes[0]!r} at the unmapped frame, out of step "
+        f"with its keys; render with EEVEE or Workbench, set Old and New to the same "
+        f"value, or bake with Output: Geometry"
     )
 
 

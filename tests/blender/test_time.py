@@ -125,7 +125,7 @@ REMAP = """
 scene = bpy.context.scene
 a.data.materials.append(emission_material("A", (1, 0, 0)))
 b.data.materials.append(emission_material("B", (0, 0, 1)))
-settings(shader="EMISSION")
+settings(shader="EMISSION", resolution=64, clusters=30)
 bpy.ops.emm.bake(source="A", target="B", start=5, length=6, kind="GEOMETRY", transition_name="G")
 camera_over(bpy.data.objects["A"], 48, 48)
 scene.camera.data.ortho_scale = 1.6
@@ -139,9 +139,20 @@ out["remap_14"], out["drawn"] = px.round(3).tolist(), int((px[..., 3] > 0.5).sum
 print("EMM-MARK geometry rendered", file=sys.stderr, flush=True)
 bpy.ops.emm.remove(result="G")
 bpy.ops.emm.bake(source="A", target="B", start=5, length=6)
-render(tmp / "p14.png", 14, "CYCLES")
+folder = Path(bpy.path.abspath(bpy.data.objects["A_to_B"].emm.folder))
+disk = [load_png(folder / f"emm_{i:04d}.png")[..., 3] > 0.5 for i in range(1, 7)]
+camera_over(bpy.data.objects["A_to_B"], disk[0].shape[1], disk[0].shape[0])
+
+
+def shown(png, engine):
+    mask = render(tmp / png, 14, engine)[..., 3] > 0.5
+    return [round(float((d & mask).sum() / max(1, (d | mask).sum())), 2) for d in disk]
+
+
+out["cycles"] = shown("p14.png", "CYCLES")
 print("EMM-MARK cycles rendered", file=sys.stderr, flush=True)
-render(tmp / "e14.png", 14, compat.eevee_engine_id())
+out["eevee"] = shown("e14.png", compat.eevee_engine_id())
+out["workbench"] = shown("w14.png", "BLENDER_WORKBENCH")
 emit(out)
 """
 
@@ -150,12 +161,16 @@ def test_time_remapping_warns_where_a_plane_would_show_the_wrong_frames(blender)
     head = HEAD.format(name="remap") + "from emm_src.emm_addon import compat\n"
     r = blender(head + REMAP, name="remap")
     assert r["plain_7"] == r["remap_14"] and r["drawn"] > 50
-    geometry, cycles, eevee = blender.stderr.split("EMM-MARK")[:3]
+    geometry, cycles, others = blender.stderr.split("EMM-MARK")[:3]
     # Before the fix nothing said that Cycles showed the plane's last frame at frames
     # 10-21 (the transition's remapped frames), while its keys showed it there.
     warning = "Time Remapping (100 -> 200) is on, and Cycles shows the frames of the morph"
     assert warning in cycles and "'A_to_B'" in cycles
-    assert "Time Remapping" not in geometry and "Time Remapping" not in eevee
+    assert "Time Remapping" not in geometry and "Time Remapping" not in others
+    # What the warning is about: at frame 14 (remapped 7, the morph's 3rd frame) Cycles
+    # shows the plane's last frame, while EEVEE and Workbench show the 3rd.
+    best = {k: r[k].index(max(r[k])) + 1 for k in ("cycles", "eevee", "workbench")}
+    assert best == {"cycles": 6, "eevee": 3, "workbench": 3}, r
 
 
 INSTANCE = """
