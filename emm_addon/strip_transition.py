@@ -182,7 +182,8 @@ def plan(
             f"again after the morph; end {first.name!r} where {second.name!r} ends (or later "
             f"than it)"
         )
-    for strip in (first, second):
+    for role, strip in (("first", first), ("second", second)):
+        _check_not_fed(scene, strip, role, span)
         opacity.check_free(scene, strip, span)
     _check_hand_over(scene, (first, second), span, result)
     channel = _free_channel(scene, span, max(first.channel, second.channel), ignore=result)
@@ -252,6 +253,24 @@ def _check_hand_over(scene, inputs, span: overlap.Span, result=None) -> None:
                     f"frames {span.start} to {span.end - 1}; a strip cannot come in and go away at "
                     f"once: move the strips so that the two transitions do not overlap"
                 )
+
+
+def _check_not_fed(scene, strip, role: str, span: overlap.Span) -> None:
+    """Refuse a strip that an effect strip shows over the transition (Speed, Glow, a
+    Cross...): the effect renders its input whatever the input's own opacity, so the
+    title would stay on screen under the morph."""
+    channels = getattr(scene.sequence_editor, "channels", None)
+    for effect in compat.all_strips(scene):
+        inputs = [getattr(effect, f"input_{i}", None) for i in (1, 2)]
+        if strip not in inputs or effect.mute or (channels and channels[effect.channel].mute):
+            continue
+        if effect.frame_final_start < span.end and effect.frame_final_end > span.start:
+            raise InputError(
+                f"the {role} strip {strip.name!r} is the input of the {effect.type.lower()} "
+                f"effect strip {effect.name!r}, which would keep showing it during the morph "
+                f"(frames {span.start} to {span.end - 1}); mute or delete that effect strip, "
+                f"or end it before the morph"
+            )
 
 
 def _check_shown(scene, strip, role: str) -> None:

@@ -220,3 +220,40 @@ def test_a_collection_instance_of_the_titles_shows_the_morph(blender):
         # Info's colour in an instance is the instancer's) before the second fix.
         assert 0.3 < mixed[0] < 0.95 and mixed[1] < 0.1 and 0.3 < mixed[2] < 0.95, r[kind]
     assert r["left"] == [[], ["A", "B"]]
+
+
+FED = """
+from seq_helpers import compat, edit, keys, mask_of, seq_render, text_strip
+
+scene = edit("fed")
+a = text_strip("A", "EMM", 1, 1, 30, (1.0, 0.0, 0.0))
+b = text_strip("B", "OK", 3, 21, 30, (0.0, 0.0, 1.0))
+kw = {"length": 30, "input1": a} if bpy.app.version >= (5, 0, 0) else {"frame_end": 31, "seq1": a}
+# The user retimes A with a Speed effect above it: the cut shows A through the effect.
+speed = compat.sequencer_strips(scene).new_effect(
+    name="Retime", type="SPEED", channel=2, frame_start=1, **kw
+)
+before = sorted(s.name for s in compat.all_strips(scene)), keys(scene, a)
+try:
+    bpy.ops.emm.sequencer_morph(first="A", second="B")
+    message = None
+except RuntimeError as exc:
+    message = str(exc)
+out = {"message": message,
+       "unchanged": before == (sorted(s.name for s in compat.all_strips(scene)), keys(scene, a))}
+speed.mute = True
+bpy.ops.emm.sequencer_morph(first="A", second="B")
+solo_b = int(mask_of(seq_render(35, "b")).sum())
+out["last"] = int(mask_of(seq_render(30, "last")).sum()), solo_b
+emit(out)
+"""
+
+
+def test_a_strip_an_effect_shows_is_refused_as_a_morph_input(blender):
+    r = blender(FED, name="fed")
+    # Before the fix the morph went ahead and A stayed on screen through its Speed
+    # effect: its last frame showed A and B stacked (2083 pixels where B has 1061).
+    assert "input of the speed effect strip 'Retime'" in r["message"], r["message"]
+    assert r["unchanged"]
+    last, solo_b = r["last"]
+    assert abs(last - solo_b) <= 0.05 * solo_b
