@@ -100,6 +100,19 @@ def sequencer_strips(scene: bpy.types.Scene):
     return ed.strips if hasattr(ed, "strips") else ed.sequences
 
 
+def strips_holding(scene: bpy.types.Scene, strip):
+    """The strip collection `strip` is in: the top level's, or its meta strip's."""
+    top = sequencer_strips(scene)
+    if strip.name in top and top[strip.name] == strip:
+        return top
+    for meta in all_strips(scene):
+        if meta.type == "META":
+            inner = meta.strips if hasattr(meta, "strips") else meta.sequences
+            if strip.name in inner and inner[strip.name] == strip:
+                return inner
+    return top
+
+
 def path_options() -> set[str]:
     """Options of a path property that may hold '//' paths (5.0 warns without the flag)."""
     known = "is_path_supports_blend_relative" in bpy.types.Property.bl_rna.properties

@@ -96,7 +96,8 @@ def remove(context, result) -> None:
     if not twins(scene, result):  # a copy's inputs stay hidden by the original
         _release_inputs(scene, result)
     folder = result.emm.folder
-    compat.sequencer_strips(scene).remove(result)
+    # The user may have grouped the morph into a meta strip since (Ctrl+G).
+    compat.strips_holding(scene, result).remove(result)
     temp_frames.release(folder)
     scene.frame_set(scene.frame_current)
 

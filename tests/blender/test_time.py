@@ -257,3 +257,34 @@ def test_a_strip_an_effect_shows_is_refused_as_a_morph_input(blender):
     assert r["unchanged"]
     last, solo_b = r["last"]
     assert abs(last - solo_b) <= 0.05 * solo_b
+
+
+GROUPED = """
+from seq_helpers import compat, edit, keys, text_strip
+
+scene = edit("grouped")
+a = text_strip("A", "EMM", 1, 1, 30, (1.0, 0.0, 0.0))
+b = text_strip("B", "OK", 2, 21, 30, (0.0, 0.0, 1.0))
+bpy.ops.emm.sequencer_morph(first="A", second="B")
+morph = compat.all_strips(scene)["A_to_B"]
+out = {"keyed": keys(scene, a) != [] and keys(scene, b) != []}
+# The user groups the edit afterwards (Ctrl+G): all three go into one meta strip.
+meta = compat.sequencer_strips(scene).new_meta("Group", 1, 1)
+for s in (a, b, morph):
+    s.move_to_meta(meta)
+out["inside"] = sorted(s.name for s in meta.strips) if hasattr(meta, "strips") else None
+ret = bpy.ops.emm.sequencer_remove(result="A_to_B")
+out["ret"] = sorted(ret)
+out["left"] = sorted(s.name for s in compat.all_strips(scene))
+out["keys"] = keys(scene, a), keys(scene, b)
+emit(out)
+"""
+
+
+def test_removing_a_morph_strip_grouped_into_a_meta_strip(blender):
+    r = blender(GROUPED, name="grouped")
+    assert r["keyed"] and r["inside"] in (None, ["A", "A_to_B", "B"])
+    # Before the fix Remove raised "Strip 'A_to_B' not in scene" after it had taken the
+    # keys off both inputs, so both showed under the morph strip that stayed.
+    assert r["ret"] == ["FINISHED"]
+    assert r["left"] == ["A", "B", "Group"] and r["keys"] == [[], []]
