@@ -7,6 +7,7 @@ builds the result afterwards.
 
 from __future__ import annotations
 
+import math
 import os
 from dataclasses import dataclass, replace
 from pathlib import Path
@@ -215,7 +216,10 @@ def _triangles_at(context, obj: bpy.types.Object, frame: int) -> np.ndarray:
     # Hidden objects are not evaluated: show it for the read, as the user sees it unhidden.
     hidden = obj.hide_viewport, obj.hide_get(view_layer=_view_layer(context))
     try:
-        scene.frame_set(frame)
+        # Under Time Remapping, keys (the morph's too) meet `frame` at the scene frame
+        # whose remapped time it is, a fraction of a frame where the ratio is not whole.
+        at = frame * scene.render.frame_map_new / scene.render.frame_map_old
+        scene.frame_set(math.floor(at), subframe=at - math.floor(at))
         obj.hide_viewport = False
         obj.hide_set(False, view_layer=_view_layer(context))
         with geometry.as_rendered(obj):

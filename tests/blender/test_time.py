@@ -288,3 +288,34 @@ def test_removing_a_morph_strip_grouped_into_a_meta_strip(blender):
     # keys off both inputs, so both showed under the morph strip that stayed.
     assert r["ret"] == ["FINISHED"]
     assert r["left"] == ["A", "B", "Group"] and r["keys"] == [[], []]
+
+
+REMAP_READ = """
+scene = bpy.context.scene
+# A slides right by 0.1 a frame (linear keys), B stays.
+a.location.x = 0.0
+a.keyframe_insert("location", index=0, frame=1)
+a.location.x = 2.0
+a.keyframe_insert("location", index=0, frame=21)
+for kp in compat_fcurves(a)[0].keyframe_points:
+    kp.interpolation = "LINEAR"
+b.location.x = 0.5
+out = {}
+for name, remap in (("plain", (100, 100)), ("remap", (100, 200))):
+    scene.render.frame_map_old, scene.render.frame_map_new = remap
+    bpy.ops.emm.bake(source="A", target="B", start=5, length=6, transition_name=name)
+    out[name] = round(bpy.data.objects[name].matrix_world.translation.x, 4)
+    bpy.ops.emm.remove(result=name)
+# Where a bake reading A at scene frame 5 (time 2.5 under the remap) would put it.
+scene.render.frame_map_old = scene.render.frame_map_new = 100
+bpy.ops.emm.bake(source="A", target="B", start=3, length=6, transition_name="early")
+out["early"] = round(bpy.data.objects["early"].matrix_world.translation.x, 4)
+emit(out)
+"""
+
+
+def test_under_time_remapping_a_title_is_read_where_it_meets_the_morph(blender):
+    r = blender(HEAD.format(name="remap_read") + REMAP_READ, name="remap_read")
+    # At 100 -> 200 the morph starts at scene frame 10, where A has reached its place at
+    # time 5; before the fix A was read at scene frame 5 (time 2.5), 0.25 further left.
+    assert r["remap"] == r["plain"] and r["early"] < r["plain"] - 0.05, r
