@@ -458,13 +458,10 @@ def check_titles_keyable(result: bpy.types.Object) -> None:
                 f"the {role} {title.name!r} of {result.name!r} is in NLA tweak mode, where "
                 f"its keys cannot be rebuilt; leave it (NLA Editor > Tab) first"
             )
-        if title is not None and visibility.foreign_key_frames(title):
-            frame = visibility.foreign_key_frames(title)[0]
-            raise InputError(
-                f"the {role} {title.name!r} of {result.name!r} has visibility keys the "
-                f"morph did not make (frame {frame}), which removing it would lose; "
-                f"delete those keys (Viewport and Render toggles) first"
-            )
+        who = f"the {role} {title.name!r} of {result.name!r}" if title else ""
+        foreign = title is not None and visibility.foreign_message(title, who, "removing it")
+        if foreign:
+            raise InputError(foreign)
 
 
 def twins(plane: bpy.types.Object) -> list[bpy.types.Object]:

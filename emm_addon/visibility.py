@@ -77,6 +77,18 @@ def foreign_key_frames(obj: bpy.types.Object) -> list[int]:
     return sorted(frames)
 
 
+def foreign_message(obj: bpy.types.Object, who: str, action: str) -> str | None:
+    """What to do about keys on `obj` that `action` would lose (see foreign_key_frames)."""
+    frames = foreign_key_frames(obj)
+    if not frames:
+        return None
+    return (
+        f"{who} has visibility keys the morph did not make or that were moved since "
+        f"(frame {frames[0]}), which {action} would lose; delete the keys you added or "
+        f"move them back (to move a morph, change its Start and re-bake)"
+    )
+
+
 def _vis_fcurves(obj: bpy.types.Object) -> list:
     return [fc for fc in compat.action_fcurves(obj) if fc.data_path in VIS_PATHS]
 
@@ -111,13 +123,9 @@ def check_title(obj: bpy.types.Object, role: str) -> None:
             f"strip {in_strips[0]!r}, which the morph's keys would override; delete those "
             f"keys (or the strip) first"
         )
-    foreign = foreign_key_frames(obj)
+    foreign = foreign_message(obj, f"the {role} {obj.name!r}", "rebuilding its keys")
     if foreign:
-        raise VisibilityError(
-            f"the {role} {obj.name!r} has visibility keys the morph did not make (frame "
-            f"{foreign[0]}), which rebuilding its keys would lose; delete those keys "
-            f"(Viewport and Render toggles) first"
-        )
+        raise VisibilityError(foreign)
     if not obj.emm_title.kept and _vis_fcurves(obj):
         raise VisibilityError(
             f"the {role} {obj.name!r} has keys of its own on its visibility, which the "

@@ -115,7 +115,7 @@ def test_visibility_keys_the_user_adds_after_the_bake_are_not_lost(blender):
     assert r["user"] == [[10.0, 1.0], [11.0, 0.0], [40.0, 1.0]]
     # Before the fix each of these rebuilt B's keys from the morphs and dropped frame 40.
     for name in ("rebake", "remove", "bake"):
-        assert "did not make (frame 40)" in r[name]["message"], name
+        assert "did not make or that were moved since (frame 40)" in r[name]["message"], name
         assert r[name]["unchanged"], name
     assert r["kept"] == r["user"]
     assert r["after"] == [[], False]
