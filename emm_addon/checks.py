@@ -90,11 +90,32 @@ def remap_problem(scene: bpy.types.Scene) -> str | None:
     )
 
 
+def moved_problems(scene: bpy.types.Scene) -> list[str]:
+    """One sentence per morph plane whose visibility keys were moved off its frames (the
+    Dope Sheet retimes keys, not the image sequence, which then shows the wrong frames)."""
+    out = []
+    for obj in scene.objects:
+        pg = obj.emm
+        if not pg.is_result or not pg.folder:
+            continue
+        curve = next((f for f in compat.action_fcurves(obj) if f.data_path == "hide_render"), None)
+        shown = [kp.co[0] for kp in curve.keyframe_points if kp.co[1] < 0.5] if curve else []
+        if shown and round(min(shown)) != pg.keyed_start:
+            out.append(
+                f"the keys of the morph {obj.name!r} were moved (it shows from frame "
+                f"{round(min(shown))}), but its frames are for frames {pg.keyed_start} to "
+                f"{pg.keyed_start + pg.keyed_length - 1}, so it shows the wrong ones; move the "
+                f"keys back, or set its Start to {round(min(shown))}, delete its titles' "
+                f"moved visibility keys and re-bake it"
+            )
+    return out
+
+
 @persistent
 def warn_before_render(scene: bpy.types.Scene, *_args) -> None:
     """Print, before a render starts, every morph whose frames are missing or out of step."""
     remap = remap_problem(scene)
-    for problem in scene_problems(scene) + ([remap] if remap else []):
+    for problem in scene_problems(scene) + moved_problems(scene) + ([remap] if remap else []):
         print(f"Earth Mover's Morphing: {problem}", file=sys.stderr, flush=True)
 
 

@@ -319,3 +319,48 @@ def test_under_time_remapping_a_title_is_read_where_it_meets_the_morph(blender):
     # At 100 -> 200 the morph starts at scene frame 10, where A has reached its place at
     # time 5; before the fix A was read at scene frame 5 (time 2.5), 0.25 further left.
     assert r["remap"] == r["plain"] and r["early"] < r["plain"] - 0.05, r
+
+
+MOVED = """
+from emm_src.emm_addon import checks
+
+bpy.ops.emm.bake(source="A", target="B", start=5, length=6)
+plane = bpy.data.objects["A_to_B"]
+out = {"baked": checks.moved_problems(bpy.context.scene)}
+# The user retimes the shot in the Dope Sheet: every key 10 frames later.
+for obj in (a, b, plane):
+    for fc in compat_fcurves(obj):
+        for kp in fc.keyframe_points:
+            kp.co.x += 10
+            kp.handle_left.x += 10
+            kp.handle_right.x += 10
+        fc.update()
+folder = Path(bpy.path.abspath(plane.emm.folder))
+disk = [load_png(folder / f"emm_{i:04d}.png")[..., 3] > 0.5 for i in range(1, 7)]
+camera_over(plane, disk[0].shape[1], disk[0].shape[0])
+mask = render(tmp / "moved.png", 17, "CYCLES")[..., 3] > 0.5
+out["ious"] = [float((d & mask).sum() / max(1, (d | mask).sum())) for d in disk]
+# Following the advice: Start 15, the titles' moved keys deleted, re-bake.
+plane.emm.start = 15
+for obj in (a, b):
+    obj.animation_data.action = None
+bpy.ops.emm.rebake(result="A_to_B")
+out["after"] = checks.moved_problems(bpy.context.scene), fcurve_keys(a, "hide_render")
+emit(out)
+"""
+
+
+def test_a_render_warns_when_a_morphs_keys_were_moved_off_its_frames(blender):
+    r = blender(HEAD.format(name="moved") + MOVED, name="moved")
+    assert r["baked"] == []
+    # Before the fix nothing said that the plane, shown over frames 15 to 20 by its moved
+    # keys, held its last image there (its image sequence still starts at frame 5).
+    assert (
+        "the keys of the morph 'A_to_B' were moved (it shows from frame 15), but its "
+        "frames are for frames 5 to 10" in blender.stderr
+    )
+    assert "set its Start to 15, delete its titles' moved visibility keys" in blender.stderr
+    # What it warns of: frame 17, the 3rd of the moved span, shows the plane's last image.
+    assert r["ious"].index(max(r["ious"])) == 5 and max(r["ious"]) > 0.95, r["ious"]
+    problems, a_keys = r["after"]
+    assert problems == [] and [k[:2] for k in a_keys] == [[14.0, 0.0], [15.0, 1.0]]
