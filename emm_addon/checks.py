@@ -72,10 +72,50 @@ def scene_problems(scene: bpy.types.Scene) -> list[str]:
     return out
 
 
+def remap_problem(scene: bpy.types.Scene) -> str | None:
+    """Why the scene's morph planes render wrong frames under its time remapping, or None."""
+    r = scene.render
+    if r.frame_map_old == r.frame_map_new or r.engine != "CYCLES":
+        return None
+    planes = [o.name for o in scene.objects if o.emm.is_result and o.emm.folder]
+    if not planes:
+        return None
+    # Cycles reads image sequences at the unmapped frame, while the keys (the plane's
+    # and the titles' visibility) follow the remapped time, as EEVEE and Workbench do.
+    return (
+        f"Time Remapping ({r.frame_map_old} -> {r.frame_map_new}) is on, and Cycles "
+        f"shows the frames of the morph {planes[0]!r} at the unmapped frame, out of step "
+        f"with its keys; render with EEVEE or Workbench, set Old and New to the same "
+        f"value, or bake with Output: Geometry"
+    )
+
+
+def moved_problems(scene: bpy.types.Scene) -> list[str]:
+    """One sentence per morph plane whose visibility keys were moved off its frames (the
+    Dope Sheet retimes keys, not the image sequence, which then shows the wrong frames)."""
+    out = []
+    for obj in scene.objects:
+        pg = obj.emm
+        if not pg.is_result or not pg.folder:
+            continue
+        curve = next((f for f in compat.action_fcurves(obj) if f.data_path == "hide_render"), None)
+        shown = [kp.co[0] for kp in curve.keyframe_points if kp.co[1] < 0.5] if curve else []
+        if shown and round(min(shown)) != pg.keyed_start:
+            out.append(
+                f"the keys of the morph {obj.name!r} were moved (it shows from frame "
+                f"{round(min(shown))}), but its frames are for frames {pg.keyed_start} to "
+                f"{pg.keyed_start + pg.keyed_length - 1}, so it shows the wrong ones; move the "
+                f"keys back, or set its Start to {round(min(shown))}, delete its titles' "
+                f"moved visibility keys and re-bake it"
+            )
+    return out
+
+
 @persistent
 def warn_before_render(scene: bpy.types.Scene, *_args) -> None:
-    """Print, before a render starts, every morph whose frames are missing."""
-    for problem in scene_problems(scene):
+    """Print, before a render starts, every morph whose frames are missing or out of step."""
+    remap = remap_problem(scene)
+    for problem in scene_problems(scene) + moved_problems(scene) + ([remap] if remap else []):
         print(f"Earth Mover's Morphing: {problem}", file=sys.stderr, flush=True)
 
 

@@ -7,6 +7,7 @@ builds the result afterwards.
 
 from __future__ import annotations
 
+import math
 import os
 from dataclasses import dataclass, replace
 from pathlib import Path
@@ -215,7 +216,10 @@ def _triangles_at(context, obj: bpy.types.Object, frame: int) -> np.ndarray:
     # Hidden objects are not evaluated: show it for the read, as the user sees it unhidden.
     hidden = obj.hide_viewport, obj.hide_get(view_layer=_view_layer(context))
     try:
-        scene.frame_set(frame)
+        # Under Time Remapping, keys (the morph's too) meet `frame` at the scene frame
+        # whose remapped time it is, a fraction of a frame where the ratio is not whole.
+        at = frame * scene.render.frame_map_new / scene.render.frame_map_old
+        scene.frame_set(math.floor(at), subframe=at - math.floor(at))
         obj.hide_viewport = False
         obj.hide_set(False, view_layer=_view_layer(context))
         with geometry.as_rendered(obj):
@@ -442,6 +446,22 @@ def result_of(context, name: str = "") -> bpy.types.Object:
         what = f"{name!r} is not" if name else "the active object is not"
         raise InputError(f"{what} a morph result; select the transition's plane or Empty")
     return obj
+
+
+def check_titles_keyable(result: bpy.types.Object) -> None:
+    """Raise InputError when removing `result` could not rebuild its titles' keys (NLA
+    tweak mode) or would lose keys the user added to them."""
+    for role in ("source", "target"):
+        title = getattr(result.emm, role)
+        if visibility.in_tweak_mode(title):
+            raise InputError(
+                f"the {role} {title.name!r} of {result.name!r} is in NLA tweak mode, where "
+                f"its keys cannot be rebuilt; leave it (NLA Editor > Tab) first"
+            )
+        who = f"the {role} {title.name!r} of {result.name!r}" if title else ""
+        foreign = title is not None and visibility.foreign_message(title, who, "removing it")
+        if foreign:
+            raise InputError(foreign)
 
 
 def twins(plane: bpy.types.Object) -> list[bpy.types.Object]:

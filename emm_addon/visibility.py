@@ -51,6 +51,44 @@ def _signature(spans: list[Span]) -> str:
     return ";".join(f"{a}:{b}:{'s' if src else 't'}" for a, b, src in sorted(set(spans)))
 
 
+def _spans_of(signature: str) -> list[Span]:
+    """The transitions a signature (``_signature``) was made from."""
+    out = []
+    for part in filter(None, signature.split(";")):
+        a, b, role = part.split(":")
+        out.append((int(a), int(b), role == "s"))
+    return out
+
+
+def foreign_key_frames(obj: bpy.types.Object) -> list[int]:
+    """Frames of visibility keys on a keyed title that the morph did not make there (keys
+    the user added or moved since), which rebuilding the keys would lose."""
+    own = obj.emm_title
+    if not own.kept:
+        return []
+    base = {"hide_viewport": own.hide_viewport, "hide_render": own.hide_render}
+    made = derived_keys(_spans_of(own.keyed_by))
+    frames: set[int] = set()
+    for fc in _vis_fcurves(obj):
+        want = {f: float(h or base[fc.data_path]) for f, h in made}
+        have = {kp.co[0]: kp.co[1] for kp in fc.keyframe_points}
+        frames |= {round(f) for f in set(want) ^ set(have)}
+        frames |= {round(f) for f in set(want) & set(have) if want[f] != have[f]}
+    return sorted(frames)
+
+
+def foreign_message(obj: bpy.types.Object, who: str, action: str) -> str | None:
+    """What to do about keys on `obj` that `action` would lose (see foreign_key_frames)."""
+    frames = foreign_key_frames(obj)
+    if not frames:
+        return None
+    return (
+        f"{who} has visibility keys the morph did not make or that were moved since "
+        f"(frame {frames[0]}), which {action} would lose; delete the keys you added or "
+        f"move them back (to move a morph, change its Start and re-bake)"
+    )
+
+
 def _vis_fcurves(obj: bpy.types.Object) -> list:
     return [fc for fc in compat.action_fcurves(obj) if fc.data_path in VIS_PATHS]
 
@@ -70,6 +108,24 @@ def check_title(obj: bpy.types.Object, role: str) -> None:
             f"the keys that hide it during the morph; delete the driver (right-click the "
             f"Viewport or Render toggle > Delete Driver) first"
         )
+    if anim is not None and anim.use_tweak_mode:
+        # In tweak mode the active action is the NLA strip's own: the keys would go into
+        # the user's strip, in its time, and Blender forbids swapping that action.
+        raise VisibilityError(
+            f"the {role} {obj.name!r} is in NLA tweak mode (editing a strip's action); "
+            f"leave it (NLA Editor > Tab) first"
+        )
+    in_strips = [name for name, fc in compat.nla_strip_fcurves(obj) if fc.data_path in VIS_PATHS]
+    if in_strips:
+        # The morph's keys in the active action would override these everywhere.
+        raise VisibilityError(
+            f"the {role} {obj.name!r} has keys of its own on its visibility in the NLA "
+            f"strip {in_strips[0]!r}, which the morph's keys would override; delete those "
+            f"keys (or the strip) first"
+        )
+    foreign = foreign_message(obj, f"the {role} {obj.name!r}", "rebuilding its keys")
+    if foreign:
+        raise VisibilityError(foreign)
     if not obj.emm_title.kept and _vis_fcurves(obj):
         raise VisibilityError(
             f"the {role} {obj.name!r} has keys of its own on its visibility, which the "
@@ -180,9 +236,17 @@ def stale_titles() -> list[tuple[bpy.types.Object, list[Span]]]:
 def sync_all(titles: Iterable[bpy.types.Object | None] = ()) -> None:
     """Rebuild the keys of `titles`, and of every title whose results changed since."""
     for title in titles:
-        sync(title)
+        if not in_tweak_mode(title):
+            sync(title)
     for title, spans in stale_titles():
-        sync(title, spans)
+        if not in_tweak_mode(title):  # stays stale until tweak mode ends (next check)
+            sync(title, spans)
+
+
+def in_tweak_mode(obj: bpy.types.Object | None) -> bool:
+    """Whether `obj`'s NLA is in tweak mode, where its keys cannot be rebuilt."""
+    anim = obj.animation_data if obj is not None else None
+    return anim is not None and anim.use_tweak_mode
 
 
 def _fcurve(owner, path: str):
