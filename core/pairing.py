@@ -151,6 +151,18 @@ def _align(
     return out[::-1]
 
 
+def _merged_parts(parts: list, labels: np.ndarray, ids: list[int], objects: list):
+    """A cached map from a run of part indices to the part they make together."""
+
+    @cache
+    def merged(group: tuple[int, ...]) -> _Part:
+        if len(group) == 1:
+            return parts[group[0]]
+        return _Part.of(labels, [ids[i] for i in group], objects)
+
+    return merged
+
+
 def pair(
     source_labels: np.ndarray,
     target_labels: np.ndarray,
@@ -178,21 +190,8 @@ def pair(
 
     # Costs and merged parts are kept: the alignment runs again for every carried letter
     # dropped below, over mostly the same groups.
-    @cache
-    def part_s(group: tuple[int, ...]) -> _Part:
-        return (
-            src[group[0]]
-            if len(group) == 1
-            else _Part.of(source_labels, [ids_s[i] for i in group], objects_s)
-        )
-
-    @cache
-    def part_d(group: tuple[int, ...]) -> _Part:
-        return (
-            dst[group[0]]
-            if len(group) == 1
-            else _Part.of(target_labels, [ids_d[j] for j in group], objects_d)
-        )
+    part_s = _merged_parts(src, source_labels, ids_s, objects_s)
+    part_d = _merged_parts(dst, target_labels, ids_d, objects_d)
 
     @cache
     def cost(a: tuple[int, ...], b: tuple[int, ...]) -> float:
