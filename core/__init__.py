@@ -9,7 +9,7 @@ own similarity. ``sdf_morph`` is the signed-distance baseline it is compared wit
 from .letters import morph
 from .pairing import PAIRINGS
 from .parts import parts
-from .pipeline import PACINGS
+from .pipeline import PACINGS, TRANSPORTS
 from .progress import CancelledError
 from .result import Flows, MorphResult
 from .sdf import sdf_morph
@@ -17,6 +17,7 @@ from .sdf import sdf_morph
 __all__ = [
     "PACINGS",
     "PAIRINGS",
+    "TRANSPORTS",
     "CancelledError",
     "Flows",
     "MorphResult",

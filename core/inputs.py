@@ -187,6 +187,8 @@ def check_settings(
     seed: int,
     pacing: str,
     pacings: Sequence[str],
+    transport: str,
+    transports: Sequence[str],
 ) -> dict:
     """The morph's numeric settings checked and converted (int/float); raises if one is bad."""
     checked = {
@@ -201,6 +203,10 @@ def check_settings(
     }
     if pacing not in pacings:
         raise ValueError(f"pacing must be one of {', '.join(map(repr, pacings))}, got {pacing!r}")
+    if transport not in transports:
+        raise ValueError(
+            f"transport must be one of {', '.join(map(repr, transports))}, got {transport!r}"
+        )
     return checked
 
 

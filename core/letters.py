@@ -48,6 +48,7 @@ def morph(
     smoothness: float = 0.25,
     blur: float = 0.8,
     coherent: bool = True,
+    transport: str = "flows",
     min_feature: float = 0.005,
     dither: bool = True,
     seed: int = 0,
@@ -97,7 +98,7 @@ def morph(
     # Checked here too: a morph whose groups are all carried never reaches the pipeline.
     check_settings(
         clusters, fuzziness, nor_weight, smoothness, blur, min_feature, neighbours, seed,
-        pacing, pipeline.PACINGS,
+        pacing, pipeline.PACINGS, transport, pipeline.TRANSPORTS,
     )  # fmt: skip
     # Below 1: each group needs some of the transition's time.
     stagger = check_real(stagger, "stagger", 0.0, 1.0, high_open=True)
@@ -112,6 +113,7 @@ def morph(
         smoothness=smoothness,
         blur=blur,
         coherent=coherent,
+        transport=transport,
         min_feature=min_feature,
         dither=dither,
         seed=seed,

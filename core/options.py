@@ -99,6 +99,7 @@ NOT_OPTIONS = {
     "fuzziness": "tuned once for titles (the FCM fuzzifier); core's default everywhere",
     "blur": "tuned once for titles (in cluster spacings); core's default everywhere",
     "coherent": "False is only the paper's literal scattering, for comparisons",
+    "transport": "'flows' is only the paper's cluster transport, for comparisons",
     "min_feature": "tuned once for titles (speck size); core's default everywhere",
     "neighbours": "tuned once for titles (memberships kept); core's default everywhere",
 }

@@ -28,9 +28,9 @@ from .progress import STAGES, Progress, Stopwatch
 from .refine import CanvasFrames, edge_field
 from .result import MorphResult
 from .topology import popup_radius, speck_size
-from .transport import blend_volume, both_ways
+from .transport import TRANSPORTS, blend_volume, both_ways
 
-__all__ = ["PACINGS", "morph"]
+__all__ = ["PACINGS", "TRANSPORTS", "morph"]
 
 
 def morph(
@@ -44,6 +44,7 @@ def morph(
     smoothness: float = 0.25,
     blur: float = 0.8,
     coherent: bool = True,
+    transport: str = "flows",
     min_feature: float = 0.005,
     dither: bool = True,
     seed: int = 0,
@@ -82,7 +83,8 @@ def morph(
     frames: number of evenly spaced transition values alpha in [0, 1], or the values.
     clusters: N_c, fuzzy clusters per shape (the floating-bin histogram's bins).
     fuzziness: the FCM fuzzifier m > 1 (2 is the textbook value; smaller is more local).
-    nor_weight: lambda_NOR of eq. (5), the cost of crossing the NOR region. Only the NOR
+    nor_weight: lambda_NOR of eq. (5), the cost of crossing the NOR region, in the flows
+        (`MorphResult.flows`, and the transport with transport "flows"). Only the NOR
         space that the two shapes enclose together (counters) is charged, so that
         translations and splits, which must cross open space, are not. Lengths are
         divided by the canvas's long side, so the value means the same at every size.
@@ -93,10 +95,18 @@ def morph(
         ramped up from 0 at the end frames so they join their neighbours smoothly.
         Not in the paper: it removes the cluster-scale mottling that the cut alone
         turns into torn edges and pinholes (0 gives the paper's literal blend).
-    coherent: move each pixel as a whole where its clusters' flows agree (within
-        BRANCH_RADIUS cluster spacings), scattering only clusters whose mass splits.
-        Not in the paper: it keeps translated, scaled and bent shapes solid. False
-        scatters every cluster along every flow, as the paper does.
+    transport: how the pixels move. "flows" (default): each cluster's pixels move along
+        its EMD flows, as the paper does (eq. (5)-(7), with `coherent` and `nor_weight`).
+        "monotone" (not in the paper): each shape's pixels move as a whole along a
+        monotone map onto the other shape's clusters, the barycentric projection of an
+        entropic plan between them (`core.monotone`). Such a map is the gradient of a
+        convex function and never folds a shape onto itself, so a shape squeezed into an
+        unrelated one does not pile its mass into ridges (the lumps of 8 -> i); holes
+        open and pieces part where the map tears. See the README for where each is better.
+    coherent: with transport "flows", move each pixel as a whole where its clusters'
+        flows agree (within BRANCH_RADIUS cluster spacings), scattering only clusters
+        whose mass splits. Not in the paper: it keeps translated, scaled and bent shapes
+        solid. False scatters every cluster along every flow, as the paper does.
     min_feature: pieces and enclosed holes that stay smaller than this fraction of the
         mean end area for their whole life (followed over the frames) are removed from
         the labelling; 0 keeps them. Not in the paper: specks that the cut leaves.
@@ -130,7 +140,7 @@ def morph(
     check_pair(s, d)
     opt = check_settings(
         clusters, fuzziness, nor_weight, smoothness, blur, min_feature, neighbours, seed,
-        pacing, PACINGS,
+        pacing, PACINGS, transport, TRANSPORTS,
     )  # fmt: skip
     check_clusters(opt["clusters"], s, d)
     grid = work_grid(s, d, opt["clusters"], opt["blur"])
@@ -160,7 +170,7 @@ def morph(
 
     fwd, bwd = both_ways(
         flows, (pts_s, wts_s, hist_s), (pts_d, wts_d, hist_d), coherent, grid.work_spacing,
-        cov_s.shape,
+        cov_s.shape, transport,
     )  # fmt: skip
     sigma = opt["blur"] * grid.work_spacing
     # Frames are cut in order of alpha, so that temporal neighbours are alpha neighbours.

@@ -8,8 +8,13 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import ndimage
 
+from . import monotone
 from .fcm import Histogram
 from .result import Flows
+
+# How each shape's pixels move: "flows" with their clusters along the EMD flows, as the
+# paper does; "monotone" along a map that never folds them (core.monotone).
+TRANSPORTS = ("flows", "monotone")
 
 # Flows of one cluster whose displacements differ by less than this many cluster
 # spacings move together (one branch); beyond it the cluster splits.
@@ -214,6 +219,33 @@ def blend_frame(
     return img.reshape(h, w).astype(np.float32)
 
 
+def _monotone(
+    points: np.ndarray,
+    coverage: np.ndarray,
+    own: Histogram,
+    other: Histogram,
+    work_spacing: float,
+    shape: tuple[int, int],
+) -> Deposits:
+    """Every point moved as a whole along a monotone map onto the other shape's clusters."""
+    move = monotone.moves(
+        points.astype(np.float64), coverage, (own.means, own.weights),
+        (other.means, other.weights), work_spacing,
+    )  # fmt: skip
+    # Smoothed as the flows' coherent moves are: a mass-weighted average of a monotone
+    # field is close to monotone, and the outlines no longer show the cluster scale.
+    move = _smoothed(
+        points.astype(np.intp), move, coverage, MOTION_SMOOTHING * work_spacing, shape
+    ).astype(np.float32)
+    return Deposits(
+        y=points[:, 0].astype(np.float32),
+        x=points[:, 1].astype(np.float32),
+        dy=move[:, 0],
+        dx=move[:, 1],
+        weight=coverage.astype(np.float32),
+    )
+
+
 def both_ways(
     flows: Flows,
     source: tuple[np.ndarray, np.ndarray, Histogram],
@@ -221,11 +253,19 @@ def both_ways(
     coherent: bool,
     work_spacing: float,
     shape: tuple[int, int],
+    transport: str = "flows",
 ) -> tuple[Deposits, Deposits]:
-    """The forward (source along the flows) and backward (target against them) deposits.
+    """The forward (source onto the target) and backward (target onto the source) deposits.
 
     source, target: (points, coverage, histogram) of each shape on the working grid.
+    transport: "monotone" moves each shape's pixels along a monotone map onto the other
+    shape's clusters; "flows" moves them with their clusters along the EMD flows.
     """
+    if transport == "monotone":
+        return (
+            _monotone(*source, target[2], work_spacing, shape),
+            _monotone(*target, source[2], work_spacing, shape),
+        )
     radius = BRANCH_RADIUS * work_spacing if coherent else 0.0
     smooth = MOTION_SMOOTHING * work_spacing
     (pts_s, wts_s, hist_s), (pts_d, wts_d, hist_d) = source, target

@@ -24,8 +24,10 @@ from core.imaging import contact_sheet, require_pillow, save_png  # noqa: E402
 from tools.samples import pairs  # noqa: E402
 
 DOCS = ROOT / "docs"
-# The paper's steps alone: no coherent motion, blur, despeckle, enclosed-NOR cost or pacing.
+# The paper's steps alone: its cluster flows, no coherent motion, blur, despeckle,
+# enclosed-NOR cost or pacing.
 LITERAL = {
+    "transport": "flows",
     "coherent": False,
     "blur": 0.0,
     "min_feature": 0.0,

@@ -1,6 +1,7 @@
 """Pieces torn off mid-way are joined back along the blend (core.bridges)."""
 
 import numpy as np
+import pytest
 
 import core
 from core import bridges, pipeline
@@ -85,7 +86,8 @@ def test_pieces_the_blend_does_not_join_stay_apart():
     assert np.array_equal(out, labels)
 
 
-def test_a_symbol_morphed_into_another_never_shatters():
+@pytest.mark.parametrize("transport", ["monotone", "flows"])
+def test_a_symbol_morphed_into_another_never_shatters(transport):
     # ÷ (3 pieces) -> @ (1): the strokes the flows spread over the @'s arcs used to fly
     # apart mid-way (up to 8 pieces); now a frame has at most one piece beyond the larger
     # end's count, and none beyond when no spare piece is given.
@@ -94,14 +96,15 @@ def test_a_symbol_morphed_into_another_never_shatters():
     least = 0.002 * 0.5 * (s.sum() + d.sum())
     ends = max(int((q.piece_sizes(x) >= least).sum()) for x in (s, d))
     for spare in (1, 0):
-        m = pipeline.morph(s, d, 12, spare_pieces=spare)
+        m = pipeline.morph(s, d, 12, spare_pieces=spare, transport=transport)
         counts = [int((q.piece_sizes(f >= 0.5) >= least).sum()) for f in m.frames]
         assert max(counts) <= ends + spare
         # The area is still the linear one: the bridges' area is taken from the outline.
         assert q.area_error(m.binary, m.alphas, s, d) < 0.05
-    # The pieces were torn: without the joins, the same morph has more.
-    torn = pipeline.morph(s, d, 12, spare_pieces=100)
-    assert max(int((q.piece_sizes(f >= 0.5) >= least).sum()) for f in torn.frames) > ends + 1
+    # The pieces were torn: without the joins, the same morph has more (the flows' one
+    # up to 8, the monotone map's a stroke or two: it tears only where the @ parts).
+    torn = pipeline.morph(s, d, 12, spare_pieces=100, transport=transport)
+    assert max(int((q.piece_sizes(f >= 0.5) >= least).sum()) for f in torn.frames) > ends
 
 
 def test_a_limb_never_comes_off():

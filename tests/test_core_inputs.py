@@ -47,6 +47,13 @@ RING = GOOD & ~_disk(r=5.0)
         (GOOD, GOOD, {"clusters": 0}, ValueError, "clusters must be >= 1"),
         (GOOD, RING, {"clusters": 10_000}, ValueError, "at most"),
         (GOOD, GOOD, {"fuzziness": 1.0}, ValueError, "fuzziness must be > 1"),
+        (
+            GOOD,
+            RING,
+            {"transport": "emd"},
+            ValueError,
+            "transport must be one of 'flows', 'monotone'",
+        ),
         (GOOD, GOOD, {"nor_weight": -1}, ValueError, "nor_weight"),
         (GOOD, GOOD, {"smoothness": "a lot"}, TypeError, "smoothness must be a number"),
         (np.array([["a", "b"], ["c", "d"]]), GOOD, {}, TypeError, "numeric or boolean"),
