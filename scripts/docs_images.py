@@ -1,4 +1,4 @@
-"""Re-make the README's pictures of the core morph: docs/paper-cases.png, docs/before-after.png.
+"""Re-make the README's pictures of the core morph: paper-cases, before-after, transports (docs/).
 
 Usage: python scripts/docs_images.py [--demo out/demo]
 
@@ -130,6 +130,32 @@ def _titles_box(images: list, margin: int = 12) -> tuple[int, int, int, int]:
     )
 
 
+# Unrelated shapes, where the flows' folds show: each by the flows, then the monotone map.
+TRANSPORT_CASES = (
+    ("8-i", "8 > i"),
+    ("divide-at", "divide > at"),
+    ("B-C", "B > C"),
+    ("A-B", "A > B"),
+)
+
+
+def transports(size: int = 384) -> None:
+    """Unrelated shapes morphed with each transport, the flows' row above the monotone's."""
+    rows, labels, last = [], [], None
+    for name, label in TRANSPORT_CASES:
+        p = pairs()[name]
+        s, d = p.masks(size)
+        ps, pd = p.parts(size)
+        for transport in core.TRANSPORTS:
+            last = core.morph(s, d, 24, source_parts=ps, target_parts=pd, transport=transport)
+            rows.append(last.frames)
+            labels.append(f"{label}, {transport}")
+    save_png(
+        DOCS / "transports.png",
+        contact_sheet(rows, labels, columns=8, column_labels=alpha_labels(last)),
+    )
+
+
 def main() -> int:
     """Write the pictures."""
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
@@ -137,6 +163,7 @@ def main() -> int:
     args = ap.parse_args()
     paper_cases()
     before_after()
+    transports()
     if args.demo:
         blender_transition(args.demo)
     return 0
