@@ -17,7 +17,7 @@ import numpy as np
 from scipy import ndimage
 
 from .counters import seal_counters
-from .despeckle import fill_blinking_holes
+from .despeckle import fill_blinking_holes, open_flashing_rings
 from .fragments import drop_fragments
 from .topology import EIGHT, piece_sizes, pieces, speck_size
 
@@ -61,7 +61,8 @@ def join_torn(
     """The labelling, thresholds and blend with every torn frame joined and cut again.
 
     Holes of up to `blink` voxels that open and close mid-way are filled first
-    (`core.despeckle.fill_blinking_holes`), and those frames are cut again the same way.
+    (`core.despeckle.fill_blinking_holes`), larger ones that flash shut for a frame or
+    two are opened (`open_flashing_rings`), and those frames are cut again the same way.
     Pieces that have merged do not come apart again: a frame may have at most `spare`
     more pieces than the fewest of every frame before it or of every frame after it
     (`allowed`, the larger end's count plus spare, caps that). cores: the counter cores
@@ -75,7 +76,7 @@ def join_torn(
     of its outline, evenly, and the frames around it stay as they were.
     """
     for _ in range(JOIN_ROUNDS):
-        filled = fill_blinking_holes(labels, fixed, blink)
+        filled = open_flashing_rings(fill_blinking_holes(labels, fixed, blink), fixed, blink)
         joined = join_pieces(
             filled, blend, thresholds, fixed, _unmerged(filled, least, allowed, spare), least
         )

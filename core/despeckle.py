@@ -11,6 +11,12 @@ from .topology import EIGHT, FOUR, holes, near, pieces, tube
 POPUP_LIMIT = 10.0
 # Holes that open and close again mid-way are filled up to this many times the speck size.
 BLINK_LIMIT = 10.0
+# A larger hole that no end has and that lasts at most this many frames is a broken ring
+# closed for a moment (a counter that has become a bay, sealed for a frame).
+RING_FLASH = 2
+# How far from such a hole (working pixels, about 2 cluster spacings: as thick as a
+# stroke gets) its ring is opened again.
+RING_REACH = 12
 
 
 def _small_parts(
@@ -93,6 +99,42 @@ def fill_blinking_holes(binary: np.ndarray, fixed: np.ndarray, max_size: float) 
     blink = ~anchored[labels]
     blink[fixed] = False
     return binary | blink
+
+
+def open_flashing_rings(binary: np.ndarray, fixed: np.ndarray, min_size: float) -> np.ndarray:
+    """The labelling with every large hole that flashes shut mid-way opened again.
+
+    A counter whose ring breaks mid-way (the Q's while it turns into an S) is a bay in
+    the frames around; when the cut seals the bay for a frame or two, the counter
+    flashes shut and open again. A hole of more than min_size pixels that reaches
+    neither end and lasts at most RING_FLASH frames is opened where the frame before or
+    the one after has its ring open (whichever leaves the smaller step), so the bay
+    stays a bay. Smaller blinking holes are filled instead (`fill_blinking_holes`).
+    """
+    enclosed = np.stack([holes(np.pad(frame, 1))[1:-1, 1:-1] for frame in binary])
+    labels, n = ndimage.label(enclosed, tube(FOUR))
+    if n == 0:
+        return binary
+    keep = np.zeros(n + 1, bool)
+    keep[np.unique(labels[[0, -1]])] = True
+    keep[0] = True
+    per_frame = np.array([np.bincount(frame.ravel(), minlength=n + 1) for frame in labels])
+    keep |= per_frame.max(axis=0) <= min_size
+    keep |= (per_frame > 0).sum(axis=0) > RING_FLASH
+    out = binary.copy()
+    for t in np.flatnonzero(~fixed[1:-1]) + 1:
+        for c in np.setdiff1d(np.unique(labels[t]), np.flatnonzero(keep)):
+            hole = labels[t] == c
+            ring = out[t] & ndimage.binary_dilation(hole, iterations=RING_REACH)
+            # Each neighbour's gap opens it; the one that keeps the larger of the two steps
+            # to the neighbours smaller is taken, so the bay's mouth moves on evenly.
+            opened = [out[t] & ~(ring & ~binary[t + k]) for k in (-1, 1)]
+            opened = [o for o in opened if not holes(np.pad(o, 1))[1:-1, 1:-1][hole].any()]
+            if opened:
+                out[t] = min(
+                    opened, key=lambda o: max((o ^ binary[t - 1]).sum(), (o ^ binary[t + 1]).sum())
+                )
+    return out
 
 
 def remove_popups(

@@ -48,7 +48,7 @@ def morph(
     smoothness: float = 0.25,
     blur: float = 0.8,
     coherent: bool = True,
-    transport: str = "flows",
+    transport: str = "auto",
     min_feature: float = 0.005,
     dither: bool = True,
     seed: int = 0,

@@ -44,7 +44,7 @@ def morph(
     smoothness: float = 0.25,
     blur: float = 0.8,
     coherent: bool = True,
-    transport: str = "flows",
+    transport: str = "auto",
     min_feature: float = 0.005,
     dither: bool = True,
     seed: int = 0,
@@ -84,8 +84,8 @@ def morph(
     clusters: N_c, fuzzy clusters per shape (the floating-bin histogram's bins).
     fuzziness: the FCM fuzzifier m > 1 (2 is the textbook value; smaller is more local).
     nor_weight: lambda_NOR of eq. (5), the cost of crossing the NOR region, in the flows
-        (`MorphResult.flows`, and the transport with transport "flows"). Only the NOR
-        space that the two shapes enclose together (counters) is charged, so that
+        (`MorphResult.flows`, and the pixels' moves where the flows make them). Only the
+        NOR space that the two shapes enclose together (counters) is charged, so that
         translations and splits, which must cross open space, are not. Lengths are
         divided by the canvas's long side, so the value means the same at every size.
     smoothness: the Potts weight of eq. (11) per unit of edge length in the graph cut,
@@ -95,18 +95,20 @@ def morph(
         ramped up from 0 at the end frames so they join their neighbours smoothly.
         Not in the paper: it removes the cluster-scale mottling that the cut alone
         turns into torn edges and pinholes (0 gives the paper's literal blend).
-    transport: how the pixels move. "flows" (default): each cluster's pixels move along
-        its EMD flows, as the paper does (eq. (5)-(7), with `coherent` and `nor_weight`).
+    transport: how the pixels move. "flows": each cluster's pixels move along its EMD
+        flows, as the paper does (eq. (5)-(7), with `coherent` and `nor_weight`).
         "monotone" (not in the paper): each shape's pixels move as a whole along a
         monotone map onto the other shape's clusters, the barycentric projection of an
         entropic plan between them (`core.monotone`). Such a map is the gradient of a
         convex function and never folds a shape onto itself, so a shape squeezed into an
         unrelated one does not pile its mass into ridges (the lumps of 8 -> i); holes
-        open and pieces part where the map tears. See the README for where each is better.
-    coherent: with transport "flows", move each pixel as a whole where its clusters'
-        flows agree (within BRANCH_RADIUS cluster spacings), scattering only clusters
-        whose mass splits. Not in the paper: it keeps translated, scaled and bent shapes
-        solid. False scatters every cluster along every flow, as the paper does.
+        open and pieces part where the map tears. "auto" (default): the flows, unless
+        they fold a shape (`core.transport.FOLD_RATIO`), then the map.
+    coherent: where the flows move the pixels, move each pixel as a whole where its
+        clusters' flows agree (within BRANCH_RADIUS cluster spacings), scattering only
+        clusters whose mass splits. Not in the paper: it keeps translated, scaled and
+        bent shapes solid. False scatters every cluster along every flow, as the paper
+        does.
     min_feature: pieces and enclosed holes that stay smaller than this fraction of the
         mean end area for their whole life (followed over the frames) are removed from
         the labelling; 0 keeps them. Not in the paper: specks that the cut leaves.

@@ -13,8 +13,16 @@ from .fcm import Histogram
 from .result import Flows
 
 # How each shape's pixels move: "flows" with their clusters along the EMD flows, as the
-# paper does; "monotone" along a map that never folds them (core.monotone).
-TRANSPORTS = ("flows", "monotone")
+# paper does; "monotone" along a map that never folds them (core.monotone); "auto" the
+# flows unless they fold a shape, then the map.
+TRANSPORTS = ("auto", "flows", "monotone")
+# The flows fold a shape when, moved half-way, it piles more than this many times the
+# coverage on one pixel than the monotone map does. Where the flows keep a shape whole
+# (disks opening holes or splitting, a figure stepping, most pairs of letters) the two
+# peaks are within 1.7 x of each other; where they fold it (8 -> i, % -> &, A -> B, a
+# symbol into an unrelated one) the flows pile 3.4-10 x more, and their ridges show as
+# lumps and ragged outlines.
+FOLD_RATIO = 3.0
 
 # Flows of one cluster whose displacements differ by less than this many cluster
 # spacings move together (one branch); beyond it the cluster splits.
@@ -246,26 +254,15 @@ def _monotone(
     )
 
 
-def both_ways(
+def _along_flows(
     flows: Flows,
     source: tuple[np.ndarray, np.ndarray, Histogram],
     target: tuple[np.ndarray, np.ndarray, Histogram],
     coherent: bool,
     work_spacing: float,
     shape: tuple[int, int],
-    transport: str = "flows",
 ) -> tuple[Deposits, Deposits]:
-    """The forward (source onto the target) and backward (target onto the source) deposits.
-
-    source, target: (points, coverage, histogram) of each shape on the working grid.
-    transport: "monotone" moves each shape's pixels along a monotone map onto the other
-    shape's clusters; "flows" moves them with their clusters along the EMD flows.
-    """
-    if transport == "monotone":
-        return (
-            _monotone(*source, target[2], work_spacing, shape),
-            _monotone(*target, source[2], work_spacing, shape),
-        )
+    """Both shapes' deposits moved with their clusters along the EMD flows."""
     radius = BRANCH_RADIUS * work_spacing if coherent else 0.0
     smooth = MOTION_SMOOTHING * work_spacing
     (pts_s, wts_s, hist_s), (pts_d, wts_d, hist_d) = source, target
@@ -288,6 +285,41 @@ def both_ways(
         shape,
     )
     return fwd, bwd
+
+
+def peak(moved: Deposits, shape: tuple[int, int]) -> float:
+    """The most coverage on one pixel of a shape moved half-way."""
+    index, weight = _bilinear(moved, 0.5, 1.0, shape)
+    return float(np.bincount(index, weight, minlength=shape[0] * shape[1]).max())
+
+
+def both_ways(
+    flows: Flows,
+    source: tuple[np.ndarray, np.ndarray, Histogram],
+    target: tuple[np.ndarray, np.ndarray, Histogram],
+    coherent: bool,
+    work_spacing: float,
+    shape: tuple[int, int],
+    transport: str = "auto",
+) -> tuple[Deposits, Deposits]:
+    """The forward (source onto the target) and backward (target onto the source) deposits.
+
+    source, target: (points, coverage, histogram) of each shape on the working grid.
+    transport: "flows" moves each shape's pixels with their clusters along the EMD flows;
+    "monotone" along a monotone map onto the other shape's clusters; "auto" takes the
+    flows unless they fold a shape (`FOLD_RATIO`), and then the map.
+    """
+    if transport == "flows":
+        return _along_flows(flows, source, target, coherent, work_spacing, shape)
+    mapped = (
+        _monotone(*source, target[2], work_spacing, shape),
+        _monotone(*target, source[2], work_spacing, shape),
+    )
+    if transport == "monotone":
+        return mapped
+    along = _along_flows(flows, source, target, coherent, work_spacing, shape)
+    folded = max(peak(a, shape) / peak(m, shape) for a, m in zip(along, mapped, strict=True))
+    return mapped if folded > FOLD_RATIO else along
 
 
 def ramp(alpha: float) -> float:

@@ -52,7 +52,7 @@ RING = GOOD & ~_disk(r=5.0)
             RING,
             {"transport": "emd"},
             ValueError,
-            "transport must be one of 'flows', 'monotone'",
+            "transport must be one of 'auto', 'flows', 'monotone'",
         ),
         (GOOD, GOOD, {"nor_weight": -1}, ValueError, "nor_weight"),
         (GOOD, GOOD, {"smoothness": "a lot"}, TypeError, "smoothness must be a number"),

@@ -85,3 +85,27 @@ def test_the_pipelines_promises_hold(name):
         least = 0.002 * 0.5 * (s.sum() + d.sum())
         counts = q.hole_counts(m.binary, least)
         assert np.all(np.diff(counts) >= 0) and counts[-2] == counts[-1]
+
+
+def test_auto_takes_the_map_only_where_the_flows_fold(monkeypatch):
+    # 8 -> i folds under the flows (their half-way peak is 8 x the map's); a disk
+    # splitting in two does not, and keeps the flows, which hold its area better.
+    chosen = {}
+    both_ways = pipeline.both_ways
+
+    def spy(*args, **kwargs):
+        out = both_ways(*args, **kwargs)
+        flows = both_ways(*args[:6], "flows")
+        chosen["flows"] = all(
+            np.array_equal(a.dx, f.dx) and np.array_equal(a.weight, f.weight)
+            for a, f in zip(out, flows, strict=True)
+        )
+        return out
+
+    monkeypatch.setattr(pipeline, "both_ways", spy)
+    picked = {}
+    for name in ("8-i", "disk-split"):
+        s, d = pairs()[name].masks(256)
+        core.morph(s, d, 3, pairing="whole")
+        picked[name] = "flows" if chosen["flows"] else "monotone"
+    assert picked == {"8-i": "monotone", "disk-split": "flows"}

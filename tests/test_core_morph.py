@@ -74,8 +74,9 @@ def test_nor_term_keeps_mass_out_of_the_shared_counter(name):
     counter = ndimage.binary_erosion(ndimage.binary_fill_holes(s | d) & ~(s | d), iterations=2)
     assert counter.sum() > 50
 
+    # The NOR term is the flows' (a monotone map goes round no counter).
     def through(nor_weight):
-        blend = _morph(s, d, nor_weight=nor_weight).blend
+        blend = _morph(s, d, nor_weight=nor_weight, transport="flows").blend
         return float(blend[:, counter].sum())
 
     assert through(20.0) < 0.8 * through(0.0)

@@ -5,7 +5,7 @@ import pytest
 
 import core
 from core import topology
-from core.despeckle import despeckle, fill_blinking_holes, remove_popups
+from core.despeckle import despeckle, fill_blinking_holes, open_flashing_rings, remove_popups
 from core.flows import enclosed_nor
 from tools import metrics
 from tools.samples import pairs
@@ -87,3 +87,31 @@ def test_counters_of_unrelated_letters_do_not_blink(name):
     m = core.morph(s, d, 24, source_parts=ps, target_parts=pd)
     small = topology.speck_size(s, d)
     assert metrics.hole_changes(m.binary, small) == metrics.hole_change_bound(s, d, small) - 2
+
+
+def _ring(gap_at: float | None, n: int = 64) -> np.ndarray:
+    """An annulus, opened by a wedge at angle gap_at (degrees) if given: a bay."""
+    yy, xx = np.mgrid[:n, :n] - n / 2
+    ring = (yy**2 + xx**2 < 28**2) & (yy**2 + xx**2 > 20**2)
+    if gap_at is not None:
+        angle = np.degrees(np.arctan2(yy, xx))
+        ring &= np.abs((angle - gap_at + 180) % 360 - 180) > 12
+    return ring
+
+
+def test_a_ring_sealed_for_a_frame_is_opened_again():
+    # A counter that has become a bay (its ring open, the mouth moving) and is sealed
+    # for one frame flashes shut; that frame is opened again where a neighbour is open.
+    solid = _ring(None) | (np.hypot(*(np.mgrid[:64, :64] - 32)) < 21)
+    frames = np.stack([solid, _ring(0), _ring(None), _ring(40), _ring(60), solid])
+    fixed = np.array([True, False, False, False, False, True])
+    out = open_flashing_rings(frames, fixed, min_size=20)
+    assert not topology.holes(out[2]).any(), "the flash is opened"
+    assert out[2].sum() > 0.9 * frames[2].sum(), "by a gap, not more"
+    assert np.array_equal(out[[0, 1, 3, 4, 5]], frames[[0, 1, 3, 4, 5]])
+    # Sealed for longer than a flash (three frames), the counter is a counter: kept.
+    held = np.stack([solid, _ring(0), _ring(None), _ring(None), _ring(None), solid])
+    assert np.array_equal(open_flashing_rings(held, fixed, min_size=20), held)
+    # An end's counter, open for a frame before it breaks, is kept too.
+    ends = np.stack([_ring(None), _ring(None), _ring(0), _ring(40), _ring(60), solid])
+    assert np.array_equal(open_flashing_rings(ends, fixed, min_size=20), ends)

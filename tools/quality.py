@@ -32,37 +32,36 @@ from .samples import pairs
 # geometric too (tests/test_quality_bounds.py checks all three). The per-letter misses
 # (issue 11, still open) are residual morphs between unrelated letters: thin strokes
 # still thinned (EMM -> OK, BLENDER -> MORPH at 1024), ragged outlines where much mass
-# converges (8 -> i, ÷ -> @), counters of unrelated letters that close and open again
-# (BLENDER -> MORPH, Summer -> Fall: a ring broken for a while, its counter too large
-# to fill), a join that moves from one side of a torn stroke to the other in one frame
-# (2 -> 3 in v1.2 -> v1.3, the Q's tail leaving its bowl for the S's spine, at 1024: a
-# larger step, where letting the stroke come off instead would tear legs off a walking
-# figure), the walking figure's and the years' steps at 1024 (1.21 and 1.27 x
-# sdf_morph's, against 1.2: a frame held by one area pass next to one cut again), and
-# outlines a little above the wobble bound: the four-holed disk's while its holes open
-# (1.36 against 1.30) and Summer -> Fall's hairlines (1.31 against 1.30).
+# converges (8 -> i, whose squeezed 8 keeps a slit where its counters close, and ÷ -> @
+# at 256, both morphed by the monotone map since the flows fold them), counters of
+# unrelated letters that close and open again (BLENDER -> MORPH: a ring broken for a
+# while, its counter too large to fill), a join that moves from one side of
+# a torn stroke to the other in one frame (2 -> 3 in v1.2 -> v1.3, at 1024: a larger
+# step, where letting the stroke come off instead would tear legs off a walking figure),
+# the Q's ring breaking early under the monotone map and its bay turning into the S's
+# spine in one step at 1024 (2.1 x sdf_morph's; the flows' 1.3 x),
+# the walking figure's and the years' steps at 1024 (1.21 and 1.27 x sdf_morph's,
+# against 1.2: a frame held by one area pass next to one cut again), and the four-holed
+# disk's outline a little above the wobble bound while its holes open (1.36 against
+# 1.30).
 KNOWN_MISSES = {
     ("disk-split", "perimeter_ratio"): 1.6,
     ("disk-split", "wobble"): 2.6,
     ("dot-B", "perimeter_ratio"): 1.42,
-    ("8-i", "wobble"): 2.05,
-    ("EMM-OK", "thin"): 0.25,
+    ("8-i", "wobble"): 2.5,
+    ("EMM-OK", "thin"): 0.28,
     ("blender-morph", "hole_changes"): 6,
-    ("summer-fall", "hole_changes"): 7,
     ("deer-mirror", "stability"): 0.135,
-    ("divide-at", "wobble"): 3.4,
-    ("divide-at", "perimeter_ratio"): 1.2,
+    ("divide-at", "wobble"): 1.85,
     ("disk-4holes", "wobble"): 1.45,
-    ("Q-S", "stability"): 0.082,
+    ("Q-S", "stability"): 0.13,
     ("v1.2-v1.3", "stability"): 0.045,
     ("walker", "stability"): 0.038,
     ("2025-2026", "stability"): 0.016,
-    ("summer-fall", "wobble"): 1.4,
     # The wider classes added after the outside review: a bare tree's twigs shrinking
     # faster than linear into a cloud that has none (and its outline and steps with
-    # them), and a stick figure's thin limbs at 1024 px. % -> &'s outline at 1024 px
-    # (1.74 against 1.70), since its counters travel to the &'s: holes change once.
-    ("stick-step", "wobble"): 1.65,
+    # them). % -> &'s outline at 1024 px (1.78 against 1.70), since its counters travel
+    # to the &'s: holes change once.
     ("percent-and", "wobble"): 1.85,
     ("tree-cloud", "perimeter_ratio"): 1.3,
     ("tree-cloud", "stability"): 0.25,
