@@ -74,6 +74,24 @@ def despeckle(binary: np.ndarray, fixed: np.ndarray, min_size: float) -> np.ndar
     return out
 
 
+def _hole_tubes(binary: np.ndarray):
+    """Holes followed through the frames: (labels, reaches an end, size in each frame).
+
+    labels is None when no frame has a hole; label 0 (no hole) counts as reaching an end.
+    """
+    # Padded: background that the shape cuts off against the working grid's edge is
+    # outside on the canvas, not a hole.
+    enclosed = np.stack([holes(np.pad(frame, 1))[1:-1, 1:-1] for frame in binary])
+    labels, n = ndimage.label(enclosed, tube(FOUR))
+    if n == 0:
+        return None, None, None
+    ends = np.zeros(n + 1, bool)
+    ends[np.unique(labels[[0, -1]])] = True
+    ends[0] = True
+    per_frame = np.array([np.bincount(frame.ravel(), minlength=n + 1) for frame in labels])
+    return labels, ends, per_frame
+
+
 def fill_blinking_holes(binary: np.ndarray, fixed: np.ndarray, max_size: float) -> np.ndarray:
     """The labelling with every hole (up to max_size pixels) that opens and closes again
     mid-way filled.
@@ -83,19 +101,12 @@ def fill_blinking_holes(binary: np.ndarray, fixed: np.ndarray, max_size: float) 
     that blinks while unrelated letters morph. Holes that either end has, or that open
     or close once on the way to it, are kept. `fixed` frames are left as they are.
     """
-    # Padded: background that the shape cuts off against the working grid's edge is
-    # outside on the canvas, not a hole.
-    enclosed = np.stack([holes(np.pad(frame, 1))[1:-1, 1:-1] for frame in binary])
-    labels, n = ndimage.label(enclosed, tube(FOUR))
-    if n == 0:
+    labels, anchored, per_frame = _hole_tubes(binary)
+    if labels is None:
         return binary
-    anchored = np.zeros(n + 1, bool)
-    anchored[np.unique(labels[[0, -1]])] = True
-    anchored[0] = True
     # The largest a hole gets in any one frame: a counter bigger than that which blinks
     # is a ring broken for a while, and filling it would take the whole letter's area.
-    per_frame = [np.bincount(frame.ravel(), minlength=n + 1) for frame in labels]
-    anchored |= np.max(per_frame, axis=0) > max_size
+    anchored |= per_frame.max(axis=0) > max_size
     blink = ~anchored[labels]
     blink[fixed] = False
     return binary | blink
@@ -111,14 +122,9 @@ def open_flashing_rings(binary: np.ndarray, fixed: np.ndarray, min_size: float) 
     the one after has its ring open (whichever leaves the smaller step), so the bay
     stays a bay. Smaller blinking holes are filled instead (`fill_blinking_holes`).
     """
-    enclosed = np.stack([holes(np.pad(frame, 1))[1:-1, 1:-1] for frame in binary])
-    labels, n = ndimage.label(enclosed, tube(FOUR))
-    if n == 0:
+    labels, keep, per_frame = _hole_tubes(binary)
+    if labels is None:
         return binary
-    keep = np.zeros(n + 1, bool)
-    keep[np.unique(labels[[0, -1]])] = True
-    keep[0] = True
-    per_frame = np.array([np.bincount(frame.ravel(), minlength=n + 1) for frame in labels])
     keep |= per_frame.max(axis=0) <= min_size
     keep |= (per_frame > 0).sum(axis=0) > RING_FLASH
     out = binary.copy()
