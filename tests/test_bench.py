@@ -4,7 +4,7 @@ from tools import bench
 
 
 def test_bench_prints_stages_memory_and_ratios(capsys):
-    code = bench.main(["--cases", "128x72x6,256x144x6"])
+    code = bench.main(["--cases", "128x72x6,256x144x6", "--no-words"])
     out = capsys.readouterr().out
     head, *rest = out.splitlines()
     for column in (*bench.STAGES, "letters", "total", "peak MiB", "sdf", "x sdf", "ms/fMpx"):
@@ -46,3 +46,11 @@ def test_every_target_is_judged():
     assert bench.missed([{"case": [64, 64, 4], "error": "exit code 1"}]) == [
         "64x64x4: failed (exit code 1)"
     ]
+    # The word pair letter by letter against the same pair as one shape.
+    words = [dict(_row(bench.WORDS_CASE, 3.0), pairing="auto"),
+             dict(_row(bench.WORDS_CASE, 2.0), pairing="whole")]  # fmt: skip
+    assert bench.missed(good + words) == []
+    words[0]["total"] = 5.0
+    assert "1024x384x36: letter by letter 2.50 x the whole-word morph > 2" in " | ".join(
+        bench.missed(good + words)
+    )

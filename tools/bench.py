@@ -37,6 +37,9 @@ PREVIEW, PREVIEW_RATIO_SDF = (256, 256, 24), 8.0
 MIDDLE, MIDDLE_SECONDS = (512, 288, 48), 0.5
 LARGE, LARGE_PEAK_MIB, LARGE_RATIO = (3840, 2160, 120), 2048, 1.5
 REFERENCE = (1024, 1024, 48)
+# The per-letter issue's cost target: the word pair morphed letter by letter costs at most
+# this many times the same pair morphed as one shape (`pairing="whole"`).
+WORDS_CASE, WORDS_RATIO = (1024, 384, 36), 2.0
 # A smaller canvas (same frames) may not cost more than a larger one; this much is noise.
 NOISE = 1.1
 # Cases up to this many canvas voxels are timed RUNS times (the fastest run counts): a
@@ -55,13 +58,13 @@ def title_pair(width: int, height: int):
     return glyphs(a, size, "sans-bold", fit=[b]), glyphs(b, size, "sans-bold", fit=[a])
 
 
-def _run(source, target, frames: int, out: Path):
+def _run(source, target, frames: int, out: Path, pairing: str = "auto"):
     """Morph and write every frame (8-bit, raw) through frame(i); (seconds, result)."""
     import core
     from core.imaging import to_uint8
 
     t0 = time.perf_counter()
-    m = core.morph(source, target, frames)
+    m = core.morph(source, target, frames, pairing=pairing)
     t1 = time.perf_counter()
     with open(out, "wb") as f:
         for i in range(len(m)):
@@ -70,7 +73,7 @@ def _run(source, target, frames: int, out: Path):
     return time.perf_counter() - t0, m
 
 
-def _case(width: int, height: int, frames: int, queue: mp.Queue) -> None:
+def _case(width: int, height: int, frames: int, pairing: str, queue: mp.Queue) -> None:
     """Run one case in this (fresh) process and put its figures on the queue."""
     import numpy as np
 
@@ -82,13 +85,13 @@ def _case(width: int, height: int, frames: int, queue: mp.Queue) -> None:
     core.morph(warm, warm, 3, clusters=8)  # imports and first-call costs stay out
     with tempfile.TemporaryDirectory() as tmp:
         out = Path(tmp) / "frames.raw"
-        total, m = _run(source, target, frames, out)
+        total, m = _run(source, target, frames, out, pairing)
         # The process's high-water mark right after the first run is the case's peak.
         peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
         timings = dict(m.timings)
         del m
         for _ in range(RUNS - 1 if width * height * frames <= REPEAT_VOXELS else 0):
-            again, m = _run(source, target, frames, out)
+            again, m = _run(source, target, frames, out, pairing)
             if again < total:
                 total, timings = again, dict(m.timings)
     try:
@@ -98,6 +101,7 @@ def _case(width: int, height: int, frames: int, queue: mp.Queue) -> None:
     queue.put(
         {
             "case": [width, height, frames],
+            "pairing": pairing,
             "total": total,
             "sdf": sdf,
             "peak_mib": peak,
@@ -117,24 +121,46 @@ def _timed_sdf(source, target, frames: int) -> float:
     return time.perf_counter() - t0
 
 
-def run_case(width: int, height: int, frames: int) -> dict:
+def run_case(width: int, height: int, frames: int, pairing: str = "auto") -> dict:
     """The figures of one case, measured in a fresh process (an error is kept as text)."""
     ctx = mp.get_context("spawn")
     queue = ctx.Queue()
-    proc = ctx.Process(target=_case, args=(width, height, frames, queue))
+    proc = ctx.Process(target=_case, args=(width, height, frames, pairing, queue))
     proc.start()
     proc.join()
     if queue.empty():
-        return {"case": [width, height, frames], "error": f"exit code {proc.exitcode}"}
+        return {
+            "case": [width, height, frames],
+            "pairing": pairing,
+            "error": f"exit code {proc.exitcode}",
+        }
     return queue.get()
+
+
+def words_ratio(rows: list[dict]) -> float | None:
+    """The word pair's time letter by letter over its time as one shape (None: not run)."""
+    words = {
+        r.get("pairing", "auto"): r
+        for r in rows
+        if tuple(r["case"]) == WORDS_CASE and "error" not in r
+    }
+    if "auto" not in words or "whole" not in words:
+        return None
+    return words["auto"]["total"] / words["whole"]["total"]
 
 
 def missed(rows: list[dict]) -> list[str]:
     """The targets that `rows` miss, one sentence each (targets whose cases did not run
     are not judged)."""
-    by = {tuple(r["case"]): r for r in rows}
+    by = {tuple(r["case"]): r for r in rows if r.get("pairing", "auto") == "auto"}
     out = [f"{_name(r['case'])}: failed ({r['error']})" for r in rows if "error" in r]
     ok = {k: r for k, r in by.items() if "error" not in r}
+    ratio = words_ratio(rows)
+    if ratio is not None and ratio > WORDS_RATIO:
+        out.append(
+            f"{_name(WORDS_CASE)}: letter by letter {ratio:.2f} x the whole-word morph "
+            f"> {WORDS_RATIO:g}"
+        )
     if PREVIEW in ok and ok[PREVIEW]["sdf"]:
         ratio = ok[PREVIEW]["total"] / ok[PREVIEW]["sdf"]
         if ratio > PREVIEW_RATIO_SDF:
@@ -168,7 +194,8 @@ def _name(case) -> str:
 
 
 def _row(r: dict) -> str:
-    name = f"{_name(r['case']):>15}"
+    label = _name(r["case"]) + (" whole" if r.get("pairing") == "whole" else "")
+    name = f"{label:>15}"
     if "error" in r:
         return f"{name}  failed: {r['error']}"
     sdf = r["sdf"]
@@ -190,6 +217,11 @@ def main(argv: list[str] | None = None) -> int:
         default=",".join(_name(c) for c in CASES),
         help="comma-separated WxHxFRAMES (default: every case of the issue)",
     )
+    ap.add_argument(
+        "--no-words",
+        action="store_true",
+        help=f"skip the word pair {_name(WORDS_CASE)} letter by letter against whole",
+    )
     ap.add_argument("--json", type=Path, help="also write the rows as JSON here")
     args = ap.parse_args(argv)
     try:
@@ -206,8 +238,11 @@ def main(argv: list[str] | None = None) -> int:
     )
     print(head, flush=True)
     rows = []
-    for case in cases:
-        rows.append(run_case(*case))
+    runs = [(case, "auto") for case in cases]
+    if not args.no_words:
+        runs += [(WORDS_CASE, "auto"), (WORDS_CASE, "whole")]
+    for case, pairing in runs:
+        rows.append(run_case(*case, pairing=pairing))
         print(_row(rows[-1]), flush=True)
     print(
         "seconds per stage (frames: making and writing every frame through frame(i); "
@@ -215,10 +250,15 @@ def main(argv: list[str] | None = None) -> int:
         "total = morph + frames; peak = the process's peak resident memory; x sdf = total "
         "over sdf_morph ('-': beyond its canvas budget); ms/fMpx = total per frame-megapixel"
     )
-    by = {tuple(r["case"]): r for r in rows if "error" not in r}
+    by = {
+        tuple(r["case"]): r for r in rows if "error" not in r and r.get("pairing", "auto") == "auto"
+    }
     if LARGE in by and REFERENCE in by:
         ratio = by[LARGE]["per_mpx"] / by[REFERENCE]["per_mpx"]
         print(f"{_name(LARGE)} per frame-megapixel: {ratio:.2f} x {_name(REFERENCE)}")
+    words = words_ratio(rows)
+    if words is not None:
+        print(f"{_name(WORDS_CASE)} letter by letter: {words:.2f} x the whole-word morph")
     if args.json:
         args.json.write_text(json.dumps(rows, indent=1))
     bad = missed(rows)
