@@ -51,17 +51,26 @@ for _case, _segs in _SEGMENTS.items():
 
 
 def outlines(
-    frame: np.ndarray, tolerance: float = TOLERANCE, level: float = LEVEL, inset: float = 0.0
+    frame: np.ndarray,
+    tolerance: float = TOLERANCE,
+    level: float = LEVEL,
+    inset: float = 0.0,
+    fillet: float = 0.0,
 ) -> list[np.ndarray]:
     """Closed polygons (outer outlines and holes) of `frame >= level`, each (N, 2) as (x, y).
 
     inset > 0: the outlines of the labelling shrunk by that many pixels (an erosion by a
     disk; parts thinner than twice the inset vanish), for geometry whose bevel grows the
-    outline back by as much.
+    outline back by as much. fillet > 0 (with inset): inner corners of the shrunk outline
+    are rounded to a radius of at least inset + fillet (whole pixels), so that growing it
+    back by inset leaves them a fillet of `fillet` instead of folding the outline there.
     """
     frame = _as_frame(frame)
     if inset > 0:
-        frame, level = inside_distance(frame >= level), inset
+        labels = frame >= level
+        frame, level = inside_distance(labels), inset
+        if fillet > 0:
+            frame = np.maximum(frame, _closed_distance(labels, fillet))
     traced = _trace(frame, level)
     if tolerance <= 0:
         return [ring for ring, _, _ in traced]
@@ -80,6 +89,22 @@ def inside_distance(labels: np.ndarray) -> np.ndarray:
     padded = np.pad(labels, 1)
     inside = ndimage.distance_transform_edt(padded)[1:-1, 1:-1] - 0.5
     return np.where(labels, inside, -0.5)
+
+
+def _closed_distance(labels: np.ndarray, fillet: float) -> np.ndarray:
+    """inside_distance of the labelling grown by `fillet` (whole pixels), less that growth.
+
+    Its level sets above zero are those of inside_distance except near inner corners,
+    which it fills to a radius of at least the level plus the growth (a closing by a
+    disk): the max of both is the exact erosion along straight and outward-curved parts,
+    and the closing's fillet in inner corners.
+    """
+    # A growth by whole pixels is exact along rows and columns and falls short (by up to
+    # 0.3 px) at other angles, so the closing stays inside the exact erosion there
+    # instead of adding a rim along every edge.
+    grow = max(1.0, float(np.ceil(fillet)))
+    grown = ndimage.distance_transform_edt(~labels) <= grow
+    return inside_distance(grown) - grow
 
 
 def trace(frame: np.ndarray, level: float = LEVEL) -> list[np.ndarray]:

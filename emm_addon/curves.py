@@ -3,9 +3,9 @@
 Each frame's outlines (``core.outline``, canvas pixels: x right, y down) become POLY
 splines of one filled 2-D curve; Blender fills them even-odd (holes open) and extrudes
 and bevels them natively. A bevel grows an outline by its depth, so the outlines are
-traced shrunk by it first (``frame_outlines``; a fifth more, see INSET_MARGIN): the
-bevelled frame then has the silhouette of the morph, as the bevelled title has the
-silhouette the morph started from.
+traced shrunk by it first (``frame_outlines``, with a fillet in inner corners, see
+FILLET): the bevelled frame then has the silhouette of the morph, as the bevelled title
+has the silhouette the morph started from.
 Shrinking the traced outline exactly (an erosion), rather than with the curve's own
 offset, matters: Blender offsets each point along its normal, which folds the outline
 over itself wherever it bends more sharply than the bevel is deep.
@@ -33,10 +33,12 @@ from . import raster, visibility
 from .visibility import VIS_PATHS
 
 # Shrinking by exactly the bevel's depth rounds every inner corner to the bevel's radius,
-# and growing it back by that radius meets in a point there: a crease down the wall.
-# Shrinking a fifth more leaves a small fillet instead, for a silhouette a fifth of the
-# bevel's depth inside the morph's (1 px at the default resolution and bevel).
-INSET_MARGIN = 1.2
+# and growing it back by that radius meets in a point there: the wall folds over itself.
+# The shrunk outline's inner corners are rounded a fifth of the depth more (a closing),
+# which leaves a fillet of that radius there. Shrinking the whole outline a fifth more
+# (as before) did the same at the corners but made every frame a fifth of the bevel
+# thinner than the morph, 6-13 % of a title's area where the frames took over.
+FILLET = 0.2
 
 
 @dataclass(frozen=True)
@@ -57,8 +59,11 @@ class Look:
 
     def inset_pixels(self, canvas: raster.Canvas) -> float:
         """How far (canvas pixels) to shrink an outline that the bevel will grow again."""
-        grow = self.bevel_depth * (self.scale[0] + self.scale[1]) / 2 / canvas.pixel
-        return INSET_MARGIN * grow
+        return self.bevel_depth * (self.scale[0] + self.scale[1]) / 2 / canvas.pixel
+
+    def fillet_pixels(self, canvas: raster.Canvas) -> float:
+        """Radius (canvas pixels) the bevelled outline keeps in inner corners."""
+        return FILLET * self.inset_pixels(canvas)
 
 
 def look_of(obj: bpy.types.Object) -> Look:
@@ -220,8 +225,8 @@ def frame_outlines(
     `frames` may be a stack or a generator (``result.frame(i) for i in range(len(result))``),
     so that a streaming morph never holds all its frames at once.
     """
-    inset = look.inset_pixels(canvas)
-    return [outline.outlines(frame, inset=inset) for frame in frames]
+    inset, fillet = look.inset_pixels(canvas), look.fillet_pixels(canvas)
+    return [outline.outlines(frame, inset=inset, fillet=fillet) for frame in frames]
 
 
 def frame_keys(frame: int) -> list[tuple[int, bool]]:

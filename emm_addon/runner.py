@@ -43,6 +43,7 @@ class MorphJob:
     # grows them back) instead of writing frames; the task fills `outlines` (frame i's
     # rings in canvas pixels) for the main thread to build from.
     outline_inset: float | None = None
+    outline_fillet: float = 0.0  # radius kept in inner corners (outline.outlines' fillet)
     outlines: list | None = None
     # The saved .blend that bakes, stamped into the first frame ('': unsaved, not stamped).
     blend: str = ""
@@ -123,7 +124,10 @@ class MorphTask:
         for i in range(total):
             if not self._on_progress(self.COMPUTE_SHARE + (1 - self.COMPUTE_SHARE) * i / total):
                 raise core.CancelledError("cancelled")
-            outlines.append(outline.outlines(result.frame(i), inset=self.job.outline_inset))
+            rings = outline.outlines(
+                result.frame(i), inset=self.job.outline_inset, fillet=self.job.outline_fillet
+            )
+            outlines.append(rings)
         return outlines
 
     def poll(self, budget: float = 0.1) -> bool:

@@ -414,6 +414,7 @@ def plan(
         source_parts=parts.part_labels(src, graph, canvas, mask_s),
         target_parts=parts.part_labels(tgt, graph, canvas, mask_t),
         outline_inset=None if look is None else look.inset_pixels(canvas),
+        outline_fillet=0.0 if look is None else look.fillet_pixels(canvas),
         blend=bpy.data.filepath,
         opacity=fade,
     )

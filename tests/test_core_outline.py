@@ -136,6 +136,33 @@ def test_an_inset_outline_is_the_labelling_eroded_by_a_disk():
     assert outline.outlines(bar, inset=2) == []
 
 
+def test_a_fillet_rounds_only_the_inner_corners_of_an_inset_outline():
+    inset, fillet = 6, 2
+    rect = np.zeros((60, 80))
+    rect[10:50, 10:70] = 1.0
+    # No inner corner: the fillet changes nothing.
+    plain = outline.outlines(rect, inset=inset)
+    filleted = outline.outlines(rect, inset=inset, fillet=fillet)
+    assert len(plain) == len(filleted) == 1 and np.array_equal(plain[0], filleted[0])
+    # An L (the rectangle less its top right quarter): one inner corner, at (40, 30).
+    ell = rect.copy()
+    ell[10:30, 40:70] = 0.0
+    labels = ell >= 0.5
+    y, x = np.ogrid[-inset - 1 : inset + 2, -inset - 1 : inset + 2]
+    disk = x * x + y * y <= (inset + 0.5) ** 2
+    grown = {}
+    for f in (0.0, fillet):
+        rings = outline.outlines(ell, inset=inset, fillet=f)
+        grown[f] = ndimage.binary_dilation(outline.fill(rings, labels.shape), disk)
+    # Grown back by the inset (a disk, which also rounds the outer corners), the exact
+    # erosion keeps the L's inner corner a point, where a bevel folds; the filleted one
+    # is the same but for that corner, filled in.
+    assert not (grown[0.0] & ~labels).any() and _iou(grown[0.0], labels) >= 0.97
+    assert not (grown[0.0] & ~grown[fillet]).any()
+    rows, cols = np.nonzero(grown[fillet] & ~grown[0.0])
+    assert len(rows) >= 2 and np.hypot(cols + 0.5 - 40, rows + 0.5 - 30).max() <= 2 * fillet
+
+
 @pytest.fixture(scope="module")
 def morph_frames():
     """Every sample pair morphed at 256 x 256, 24 frames."""
