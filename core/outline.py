@@ -64,6 +64,7 @@ def outlines(
     outline back by as much. fillet > 0 (with inset): inner corners of the shrunk outline
     are rounded to a radius of at least inset + fillet (whole pixels), so that growing it
     back by inset leaves them a fillet of `fillet` instead of folding the outline there.
+    The shrunk outline's outer corners are sharp (see sharpen).
     """
     frame = _as_frame(frame)
     if inset > 0:
@@ -73,8 +74,10 @@ def outlines(
             frame = np.maximum(frame, _closed_distance(labels, fillet))
     traced = _trace(frame, level)
     if tolerance <= 0:
-        return [ring for ring, _, _ in traced]
-    return [simplify(ring, tolerance, ins, outs) for ring, ins, outs in traced]
+        rings = [ring for ring, _, _ in traced]
+    else:
+        rings = [simplify(ring, tolerance, ins, outs) for ring, ins, outs in traced]
+    return [sharpen(ring) for ring in rings] if inset > 0 else rings
 
 
 def inside_distance(labels: np.ndarray) -> np.ndarray:
@@ -265,6 +268,75 @@ def simplify(
                 stack += [(i, m), (m, j)]
     out = ring[keep]
     return out if len(out) >= 3 else ring
+
+
+# Outer corners cut off by tracing: runs of edges shorter than this (pixels), at most
+# CORNER_RUN long in all, between two edges at least as long as the run.
+CORNER_EDGE = 1.5
+CORNER_RUN = 3.0
+
+
+def sharpen(ring: np.ndarray) -> np.ndarray:
+    """The ring with each outer corner that tracing cut off put back as one vertex.
+
+    Marching squares cuts a sharp corner across its last cell, a short edge (or a few)
+    between the two sides. An outline grown by an offset of each vertex along its normal
+    (a curve's bevel) turns that cut into a chamfer as long as 0.8 x the offset at a right
+    angle, more at an acute one, where the title it comes from keeps its corner: so a run
+    of short edges that turns outwards all the way is replaced by the point where the
+    sides on either side of it meet.
+    """
+    n = len(ring)
+    if n < 4:
+        return ring
+    edges = np.roll(ring, -1, axis=0) - ring  # edge i runs from vertex i to vertex i + 1
+    length = np.hypot(edges[:, 0], edges[:, 1])
+    # Outwards: to the right on screen (the ink is on the right), a positive cross in y-down.
+    prev = np.roll(edges, 1, axis=0)
+    outwards = prev[:, 0] * edges[:, 1] - prev[:, 1] * edges[:, 0] > 1e-12  # at vertex i
+    short = length < CORNER_EDGE
+    if short.all() or not short.any():
+        return ring
+    out = ring.copy()
+    drop = np.zeros(n, bool)
+    start = int(np.flatnonzero(~short)[0])  # begin the cyclic scan on a long edge
+    i = 0
+    while i < n:
+        k = (start + i) % n
+        if not short[k]:
+            i += 1
+            continue
+        run = []
+        while short[(start + i) % n]:
+            run.append((start + i) % n)
+            i += 1
+        before, after = (run[0] - 1) % n, (run[-1] + 1) % n
+        total = float(length[run].sum())
+        first, last = run[0], (run[-1] + 1) % n  # the run's end vertices
+        corners = [*run, last]  # the vertices where the run turns
+        if (
+            total > CORNER_RUN
+            or min(length[before], length[after]) < total
+            or not outwards[corners].all()
+        ):
+            continue
+        d0, d1 = edges[before], edges[after]
+        cross = d0[0] * d1[1] - d0[1] * d1[0]
+        if cross <= 1e-12:
+            continue  # the sides do not turn outwards: nothing to meet
+        # ring[first] + t d0 = ring[last] + u d1
+        gap = ring[last] - ring[first]
+        t = (gap[0] * d1[1] - gap[1] * d1[0]) / cross
+        meet = ring[first] + t * d0
+        if (
+            t < 0
+            or max(np.hypot(*(meet - ring[first])), np.hypot(*(meet - ring[last]))) > CORNER_RUN
+        ):
+            continue
+        out[first] = meet
+        drop[corners[1:]] = True
+    kept = out[~drop]
+    return kept if len(kept) >= 3 else ring
 
 
 def signed_area(ring: np.ndarray) -> float:

@@ -136,6 +136,27 @@ def test_an_inset_outline_is_the_labelling_eroded_by_a_disk():
     assert outline.outlines(bar, inset=2) == []
 
 
+def test_an_inset_outline_keeps_its_outer_corners_sharp():
+    # A bevel offsets each vertex along its normal: a corner that tracing cut across
+    # its last cell would grow into a chamfer, where the title keeps a sharp corner.
+    frame = np.zeros((60, 80))
+    frame[10:50, 10:70] = 1.0
+    frame[25:35, 30:50] = 0.0  # a hole: its corners are inner corners of the ink
+    outer, hole = sorted(outline.outlines(frame, inset=4.3), key=outline.signed_area)[::-1]
+    corners = np.array([(14.3, 14.3), (65.7, 14.3), (65.7, 45.7), (14.3, 45.7)])
+    assert len(outer) == 4
+    assert np.abs(outer[:, None] - corners[None]).max(axis=2).min(axis=1).max() <= 0.3
+    assert len(hole) > 8  # rounded by the inset, as an erosion rounds inner corners
+    # An acute tip (a right triangle's 45 degree corners) keeps its point as well.
+    tri = np.zeros((80, 80))
+    tri[10:70, 10:70] = np.tril(np.ones((60, 60)))[::-1]
+    (ring,) = outline.outlines(tri, inset=3)
+    ((traced, ins, outs),) = outline._trace(outline.inside_distance(tri >= 0.5), 3)
+    unsharp = outline.simplify(traced, outline.TOLERANCE, ins, outs)
+    assert len(ring) == 3 and len(unsharp) > 3
+    assert outline.signed_area(ring) > outline.signed_area(unsharp)
+
+
 def test_a_fillet_rounds_only_the_inner_corners_of_an_inset_outline():
     inset, fillet = 6, 2
     rect = np.zeros((60, 80))

@@ -1,0 +1,74 @@
+"""Output: Geometry takes over from a bevelled title, and hands over to one, without a jump.
+
+Two extruded, bevelled texts (size 1, extrude 0.1, bevel 0.02 and 0.05) are baked with
+kind GEOMETRY. Rendered in Workbench from the front and from 35 degrees above the titles'
+plane (as scripts/geometry_example.py looks at them): the source title on the frame
+before the transition against the first geometry frame, and the last geometry frame
+against the target title on the frame after it. Their silhouettes (pixels a render
+covers) have the same area and overlap, where shrinking the frames a fifth of the
+bevel more than the bevel grows them made them 5-14 % smaller.
+"""
+
+from __future__ import annotations
+
+import pytest
+
+START, LENGTH = 5, 10
+BEVELS = (0.02, 0.05)
+VIEWS = ("front", "above")
+
+SCENE = f"""
+new_file()
+load_addon()
+from emm_src.emm_addon import curves, transition
+from emm_src.emm_addon.settings import Settings
+
+tmp = Path(os.environ["EMM_TMP"])
+facts = {{}}
+for bevel in {BEVELS!r}:
+    new_file()
+    src, tgt = bevelled_titles()
+    for obj in (src, tgt):
+        obj.data.bevel_depth = bevel
+    pg = settings(start={START}, length={LENGTH}, resolution=512, kind="GEOMETRY")
+    c = transition.plan(bpy.context, src, tgt, Settings.from_pg(pg), name="x").canvas
+    base = curves.frame_matrix(c)
+    sun, cam = sun_and_camera()
+    assert sorted(bpy.ops.emm.bake(source="Src", target="Tgt")) == ["FINISHED"]
+    # The titles' and the frames' renders on the frames where one takes over from the
+    # other: the keys show the source before the start, the target after the last frame.
+    pairs = {{"start": ({START} - 1, {START}), "end": ({START + LENGTH} - 1, {START + LENGTH})}}
+    # 55 degrees off the normal: 35 above the titles' plane.
+    views = {{"front": (0, (c.width, c.height)), "above": (55, (512, 320))}}
+    for view, (angle, res) in views.items():
+        aim(sun, cam, base, c, angle, res)
+        for end, frames in pairs.items():
+            title_frame = frames[0] if end == "start" else frames[1]
+            covered = {{}}
+            for f in frames:
+                img = render(tmp / f"b{{bevel}}_{{view}}_{{f}}.png", f, "BLENDER_WORKBENCH")
+                covered[f == title_frame] = img[..., 3] >= 0.5
+            title, geometry = covered[True], covered[False]
+            facts[f"{{bevel}} {{view}} {{end}}"] = [
+                int(title.sum()), int(geometry.sum()),
+                float((title & geometry).sum() / (title | geometry).sum()),
+            ]
+emit(facts)
+"""
+
+
+@pytest.fixture(scope="module")
+def handoffs(blender_module):
+    """[title pixels, geometry frame pixels, IoU] per bevel, view and end of the transition."""
+    return blender_module(SCENE, name="geometry_handoff", timeout=600)
+
+
+@pytest.mark.parametrize("view", VIEWS)
+@pytest.mark.parametrize("bevel", BEVELS)
+@pytest.mark.parametrize("end", ("start", "end"))
+def test_the_frame_next_to_a_bevelled_title_has_its_silhouette(handoffs, bevel, view, end):
+    title, geometry, iou = handoffs[f"{bevel} {view} {end}"]
+    assert title > 1000  # the title is in the picture
+    # Before: 5-14 % smaller (IoU 0.86-0.95); now within 1 % (IoU 0.99).
+    assert abs(geometry / title - 1) <= 0.02, (title, geometry)
+    assert iou >= 0.97, iou
