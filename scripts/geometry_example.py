@@ -1,6 +1,7 @@
 """Render docs/geometry-transition.png: a bevelled title morphing as geometry, at an angle.
 
     .venv/bin/python scripts/geometry_example.py [--out docs/geometry-transition.png]
+        [--bevel 0.05 --frames 0,1,2,3,20,21,22,23 --width 720]  (a closer look at the bevel)
 
 Two extruded, bevelled texts are baked with Output Geometry (``bpy.ops.emm.bake``): each
 frame is an extruded, bevelled curve with the source's material blended to the target's
@@ -43,10 +44,10 @@ def principled(name: str, color, roughness: float = 0.3) -> bpy.types.Material:
     return mat
 
 
-def title(name: str, body: str, color, x: float = 0.0) -> bpy.types.Object:
+def title(name: str, body: str, color, x: float = 0.0, bevel: float = 0.02) -> bpy.types.Object:
     """An extruded, bevelled text in the XY plane."""
     cu = bpy.data.curves.new(name, "FONT")
-    cu.body, cu.extrude, cu.bevel_depth, cu.bevel_resolution = body, 0.1, 0.02, 4
+    cu.body, cu.extrude, cu.bevel_depth, cu.bevel_resolution = body, 0.1, bevel, 4
     cu.align_x = "CENTER"
     cu.materials.append(principled(name, color))
     obj = bpy.data.objects.new(name, cu)
@@ -60,13 +61,18 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--out", type=Path, default=ROOT / "docs" / "geometry-transition.png")
     ap.add_argument("--samples", type=int, default=32)
+    ap.add_argument("--bevel", type=float, default=0.02, help="the titles' bevel depth")
+    ap.add_argument("--frames", default=",".join(map(str, SHOWN)), help="frame indices shown")
+    ap.add_argument("--width", type=int, default=W, help="width of each frame's picture")
     args = ap.parse_args()
+    shown = [int(i) for i in args.frames.split(",")]
+    w, h = args.width, round(args.width * H / W)
     bpy.ops.wm.read_factory_settings(use_empty=True)
     load_addon()
 
     scene = bpy.context.scene
-    title("Source", "Title", (0.85, 0.85, 0.8))
-    title("Target", "Morph", (0.9, 0.25, 0.05))
+    title("Source", "Title", (0.85, 0.85, 0.8), bevel=args.bevel)
+    title("Target", "Morph", (0.9, 0.25, 0.05), bevel=args.bevel)
     # Baked as a user would: Output Geometry, through the add-on's own operator.
     pg = scene.emm_settings
     pg.length, pg.start = LENGTH, 1
@@ -86,23 +92,23 @@ def main() -> None:
     scene.world = bpy.data.worlds.new("World")
     scene.world.color = (0.06, 0.07, 0.09)
     r = scene.render
-    r.engine, r.resolution_x, r.resolution_y, r.resolution_percentage = "CYCLES", W, H, 100
+    r.engine, r.resolution_x, r.resolution_y, r.resolution_percentage = "CYCLES", w, h, 100
     r.image_settings.file_format = "PNG"
     scene.cycles.samples, scene.cycles.use_denoising = args.samples, False
     scene.view_settings.view_transform = "AgX"
 
     tmp = Path(tempfile.mkdtemp(prefix="emm-geometry-"))
     tiles = []
-    for i in SHOWN:
+    for i in shown:
         scene.frame_set(1 + i)
         r.filepath = str(tmp / f"f{i}.png")
         bpy.ops.render.render(write_still=True)
         tiles.append(np.clip(load_png(tmp / f"f{i}.png")[..., :3] * 255, 0, 255).astype(np.uint8))
-    gap = np.full((H, 4, 3), 255, np.uint8)
+    gap = np.full((h, 4, 3), 255, np.uint8)
     row = np.concatenate([t for tile in tiles for t in (tile, gap)][:-1], axis=1)
     args.out.parent.mkdir(parents=True, exist_ok=True)
     Image.fromarray(row).save(args.out)
-    print(f"wrote {args.out} ({row.shape[1]}x{row.shape[0]}, frames {list(SHOWN)})")
+    print(f"wrote {args.out} ({row.shape[1]}x{row.shape[0]}, frames {shown})")
     sys.stdout.flush()
     os._exit(0)  # skip bpy's GPU teardown at exit (4.2 can crash there)
 
