@@ -105,8 +105,11 @@ def _closed_distance(labels: np.ndarray, fillet: float) -> np.ndarray:
     # A growth by whole pixels is exact along rows and columns and falls short (by up to
     # 0.3 px) at other angles, so the closing stays inside the exact erosion there
     # instead of adding a rim along every edge.
-    grow = max(1.0, float(np.ceil(fillet)))
-    grown = ndimage.distance_transform_edt(~labels) <= grow
+    grow = max(1, int(np.ceil(fillet)))
+    # The pixel centres within `grow` of the labelling's: a dilation by a disk of them
+    # (cheaper than a distance transform of the outside).
+    y, x = np.ogrid[-grow : grow + 1, -grow : grow + 1]
+    grown = ndimage.binary_dilation(labels, x * x + y * y <= grow * grow)
     return inside_distance(grown) - grow
 
 
