@@ -36,8 +36,8 @@ from .visibility import VIS_PATHS
 # and growing it back by that radius meets in a point there: the wall folds over itself.
 # The shrunk outline's inner corners are rounded a fifth of the depth more (a closing),
 # which leaves a fillet of that radius there. Shrinking the whole outline a fifth more
-# (as before) did the same at the corners but made every frame a fifth of the bevel
-# thinner than the morph, 6-13 % of a title's area where the frames took over.
+# instead does the same at the corners but makes every frame a fifth of the bevel
+# thinner than the morph: 5-14 % of a title's area where the frames take over.
 FILLET = 0.2
 
 

@@ -1,12 +1,13 @@
 """Output: Geometry takes over from a bevelled title, and hands over to one, without a jump.
 
-Two extruded, bevelled texts (size 1, extrude 0.1, bevel 0.02 and 0.05) are baked with
-kind GEOMETRY. Rendered in Workbench from the front and from 35 degrees above the titles'
-plane (as scripts/geometry_example.py looks at them): the source title on the frame
-before the transition against the first geometry frame, and the last geometry frame
-against the target title on the frame after it. Their silhouettes (pixels a render
-covers) have the same area and overlap, where shrinking the frames a fifth of the
-bevel more than the bevel grows them made them 5-14 % smaller.
+Two extruded, bevelled texts (size 1, extrude 0.1, bevel 0.02 and 0.05), and the same
+converted to curve objects (bevel 0.05), are baked with kind GEOMETRY. Rendered in
+Workbench from the front and from 35 degrees above the titles' plane (as
+scripts/geometry_example.py looks at them): the source title on the frame before the
+transition against the first geometry frame, and the last geometry frame against the
+target title on the frame after it. Their silhouettes (pixels a render covers) have the
+same area and overlap, where shrinking the frames a fifth of the bevel more than the
+bevel grows them made them 5-14 % smaller.
 """
 
 from __future__ import annotations
@@ -14,7 +15,9 @@ from __future__ import annotations
 import pytest
 
 START, LENGTH = 5, 10
-BEVELS = (0.02, 0.05)
+# (title kind, bevel depth): texts, and texts converted to curves (Blender bevels both
+# alike, outwards from the outline with sharp corners, in 4.2 and 5.0).
+CASES = (("FONT", 0.02), ("FONT", 0.05), ("CURVE", 0.05))
 VIEWS = ("front", "above")
 
 SCENE = f"""
@@ -25,11 +28,18 @@ from emm_src.emm_addon.settings import Settings
 
 tmp = Path(os.environ["EMM_TMP"])
 facts = {{}}
-for bevel in {BEVELS!r}:
+for kind, bevel in {CASES!r}:
     new_file()
     src, tgt = bevelled_titles()
     for obj in (src, tgt):
         obj.data.bevel_depth = bevel
+        if kind == "CURVE":
+            bpy.ops.object.select_all(action="DESELECT")
+            obj.select_set(True)
+            bpy.context.view_layer.objects.active = obj
+            bpy.ops.object.convert(target="CURVE")
+    src, tgt = bpy.data.objects["Src"], bpy.data.objects["Tgt"]
+    assert (src.type, tgt.type) == (kind, kind)
     pg = settings(start={START}, length={LENGTH}, resolution=512, kind="GEOMETRY")
     c = transition.plan(bpy.context, src, tgt, Settings.from_pg(pg), name="x").canvas
     base = curves.frame_matrix(c)
@@ -46,10 +56,10 @@ for bevel in {BEVELS!r}:
             title_frame = frames[0] if end == "start" else frames[1]
             covered = {{}}
             for f in frames:
-                img = render(tmp / f"b{{bevel}}_{{view}}_{{f}}.png", f, "BLENDER_WORKBENCH")
+                img = render(tmp / f"{{kind}}{{bevel}}_{{view}}_{{f}}.png", f, "BLENDER_WORKBENCH")
                 covered[f == title_frame] = img[..., 3] >= 0.5
             title, geometry = covered[True], covered[False]
-            facts[f"{{bevel}} {{view}} {{end}}"] = [
+            facts[f"{{kind}} {{bevel}} {{view}} {{end}}"] = [
                 int(title.sum()), int(geometry.sum()),
                 float((title & geometry).sum() / (title | geometry).sum()),
             ]
@@ -59,15 +69,15 @@ emit(facts)
 
 @pytest.fixture(scope="module")
 def handoffs(blender_module):
-    """[title pixels, geometry frame pixels, IoU] per bevel, view and end of the transition."""
+    """[title pixels, geometry frame pixels, IoU] per case, view and end of the transition."""
     return blender_module(SCENE, name="geometry_handoff", timeout=600)
 
 
 @pytest.mark.parametrize("view", VIEWS)
-@pytest.mark.parametrize("bevel", BEVELS)
+@pytest.mark.parametrize(("kind", "bevel"), CASES)
 @pytest.mark.parametrize("end", ("start", "end"))
-def test_the_frame_next_to_a_bevelled_title_has_its_silhouette(handoffs, bevel, view, end):
-    title, geometry, iou = handoffs[f"{bevel} {view} {end}"]
+def test_the_frame_next_to_a_bevelled_title_has_its_silhouette(handoffs, kind, bevel, view, end):
+    title, geometry, iou = handoffs[f"{kind} {bevel} {view} {end}"]
     assert title > 1000  # the title is in the picture
     # Before: 5-14 % smaller (IoU 0.86-0.95); now within 1 % (IoU 0.99).
     assert abs(geometry / title - 1) <= 0.02, (title, geometry)
