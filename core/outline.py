@@ -67,8 +67,18 @@ def outlines(
     The shrunk outline's outer corners are sharp (see sharpen).
     """
     frame = _as_frame(frame)
+    corner = np.zeros(2)
     if inset > 0:
         labels = frame >= level
+        if not labels.any():
+            return []
+        # The distances only on the labelling's box, with a margin that keeps its rim
+        # outside (after the fillet's growth): the same values at about half the cost.
+        margin = _fillet_growth(fillet) + 2 if fillet > 0 else 2
+        rows, cols = np.flatnonzero(labels.any(axis=1)), np.flatnonzero(labels.any(axis=0))
+        r0, c0 = max(int(rows[0]) - margin, 0), max(int(cols[0]) - margin, 0)
+        labels = labels[r0 : int(rows[-1]) + margin + 1, c0 : int(cols[-1]) + margin + 1]
+        corner = np.array([c0, r0], np.float64)
         frame, level = inside_distance(labels), inset
         if fillet > 0:
             frame = np.maximum(frame, _closed_distance(labels, fillet))
@@ -77,7 +87,7 @@ def outlines(
         rings = [ring for ring, _, _ in traced]
     else:
         rings = [simplify(ring, tolerance, ins, outs) for ring, ins, outs in traced]
-    return [sharpen(ring) for ring in rings] if inset > 0 else rings
+    return [sharpen(ring) + corner for ring in rings] if inset > 0 else rings
 
 
 def inside_distance(labels: np.ndarray) -> np.ndarray:
@@ -94,6 +104,11 @@ def inside_distance(labels: np.ndarray) -> np.ndarray:
     return np.where(labels, inside, -0.5)
 
 
+def _fillet_growth(fillet: float) -> int:
+    """Whole pixels the labelling is grown by for a fillet (see _closed_distance)."""
+    return max(1, int(np.ceil(fillet)))
+
+
 def _closed_distance(labels: np.ndarray, fillet: float) -> np.ndarray:
     """inside_distance of the labelling grown by `fillet` (whole pixels), less that growth.
 
@@ -105,7 +120,7 @@ def _closed_distance(labels: np.ndarray, fillet: float) -> np.ndarray:
     # A growth by whole pixels is exact along rows and columns and falls short (by up to
     # 0.3 px) at other angles, so the closing stays inside the exact erosion there
     # instead of adding a rim along every edge.
-    grow = max(1, int(np.ceil(fillet)))
+    grow = _fillet_growth(fillet)
     # The pixel centres within `grow` of the labelling's: a dilation by a disk of them
     # (cheaper than a distance transform of the outside).
     y, x = np.ogrid[-grow : grow + 1, -grow : grow + 1]

@@ -157,6 +157,23 @@ def test_an_inset_outline_keeps_its_outer_corners_sharp():
     assert outline.signed_area(ring) > outline.signed_area(unsharp)
 
 
+def test_an_inset_outline_does_not_depend_on_the_empty_canvas_around_it():
+    # The distances are taken on the labelling's box only: the same shape with more
+    # canvas around it, or touching the canvas's edge, gives the same outlines.
+    glyph = samples.glyphs("Title", 256, "sans-bold").astype(float)
+    rows, cols = np.flatnonzero(glyph.any(axis=1)), np.flatnonzero(glyph.any(axis=0))
+    tight = glyph[rows[0] : rows[-1] + 1, cols[0] + 3 : cols[-1] + 1]  # cut at the left
+    big = np.pad(tight, ((40, 7), (0, 60)))  # still at the left edge
+    for kw in ({"inset": 3.0}, {"inset": 3.0, "fillet": 2.5}):
+        small_rings, big_rings = outline.outlines(tight, **kw), outline.outlines(big, **kw)
+        shifted = [ring - (0, 40) for ring in big_rings]
+        assert len(small_rings) == len(shifted)  # (vertices may differ where ties break)
+        filled = outline.fill(small_rings, tight.shape)
+        assert filled.sum() > 0.3 * (tight > 0).sum()
+        # The same but for a few pixel centres on the outline, where ties break otherwise.
+        assert (filled ^ outline.fill(shifted, tight.shape)).sum() <= 0.005 * filled.sum()
+
+
 def test_a_fillet_rounds_only_the_inner_corners_of_an_inset_outline():
     inset, fillet = 6, 2
     rect = np.zeros((60, 80))
