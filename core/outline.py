@@ -51,21 +51,43 @@ for _case, _segs in _SEGMENTS.items():
 
 
 def outlines(
-    frame: np.ndarray, tolerance: float = TOLERANCE, level: float = LEVEL, inset: float = 0.0
+    frame: np.ndarray,
+    tolerance: float = TOLERANCE,
+    level: float = LEVEL,
+    inset: float = 0.0,
+    fillet: float = 0.0,
 ) -> list[np.ndarray]:
     """Closed polygons (outer outlines and holes) of `frame >= level`, each (N, 2) as (x, y).
 
     inset > 0: the outlines of the labelling shrunk by that many pixels (an erosion by a
     disk; parts thinner than twice the inset vanish), for geometry whose bevel grows the
-    outline back by as much.
+    outline back by as much. fillet > 0 (with inset): inner corners of the shrunk outline
+    are rounded to a radius of at least inset + fillet (whole pixels), so that growing it
+    back by inset leaves them a fillet of `fillet` instead of folding the outline there.
+    The shrunk outline's outer corners are sharp (see sharpen).
     """
     frame = _as_frame(frame)
+    corner = np.zeros(2)
     if inset > 0:
-        frame, level = inside_distance(frame >= level), inset
+        labels = frame >= level
+        if not labels.any():
+            return []
+        # The distances only on the labelling's box, with a margin that keeps its rim
+        # outside (after the fillet's growth): the same values at about half the cost.
+        margin = _fillet_growth(fillet) + 2 if fillet > 0 else 2
+        rows, cols = np.flatnonzero(labels.any(axis=1)), np.flatnonzero(labels.any(axis=0))
+        r0, c0 = max(int(rows[0]) - margin, 0), max(int(cols[0]) - margin, 0)
+        labels = labels[r0 : int(rows[-1]) + margin + 1, c0 : int(cols[-1]) + margin + 1]
+        corner = np.array([c0, r0], np.float64)
+        frame, level = inside_distance(labels), inset
+        if fillet > 0:
+            frame = np.maximum(frame, _closed_distance(labels, fillet))
     traced = _trace(frame, level)
     if tolerance <= 0:
-        return [ring for ring, _, _ in traced]
-    return [simplify(ring, tolerance, ins, outs) for ring, ins, outs in traced]
+        rings = [ring for ring, _, _ in traced]
+    else:
+        rings = [simplify(ring, tolerance, ins, outs) for ring, ins, outs in traced]
+    return [sharpen(ring) + corner for ring in rings] if inset > 0 else rings
 
 
 def inside_distance(labels: np.ndarray) -> np.ndarray:
@@ -80,6 +102,30 @@ def inside_distance(labels: np.ndarray) -> np.ndarray:
     padded = np.pad(labels, 1)
     inside = ndimage.distance_transform_edt(padded)[1:-1, 1:-1] - 0.5
     return np.where(labels, inside, -0.5)
+
+
+def _fillet_growth(fillet: float) -> int:
+    """Whole pixels the labelling is grown by for a fillet (see _closed_distance)."""
+    return max(1, int(np.ceil(fillet)))
+
+
+def _closed_distance(labels: np.ndarray, fillet: float) -> np.ndarray:
+    """inside_distance of the labelling grown by `fillet` (whole pixels), less that growth.
+
+    Its level sets above zero are those of inside_distance except near inner corners,
+    which it fills to a radius of at least the level plus the growth (a closing by a
+    disk): the max of both is the exact erosion along straight and outward-curved parts,
+    and the closing's fillet in inner corners.
+    """
+    # A growth by whole pixels is exact along rows and columns and falls short (by up to
+    # 0.3 px) at other angles, so the closing stays inside the exact erosion there
+    # instead of adding a rim along every edge.
+    grow = _fillet_growth(fillet)
+    # The pixel centres within `grow` of the labelling's: a dilation by a disk of them
+    # (cheaper than a distance transform of the outside).
+    y, x = np.ogrid[-grow : grow + 1, -grow : grow + 1]
+    grown = ndimage.binary_dilation(labels, x * x + y * y <= grow * grow)
+    return inside_distance(grown) - grow
 
 
 def trace(frame: np.ndarray, level: float = LEVEL) -> list[np.ndarray]:
@@ -240,6 +286,75 @@ def simplify(
                 stack += [(i, m), (m, j)]
     out = ring[keep]
     return out if len(out) >= 3 else ring
+
+
+# Outer corners cut off by tracing: runs of edges shorter than this (pixels), at most
+# CORNER_RUN long in all, between two edges at least as long as the run.
+CORNER_EDGE = 1.5
+CORNER_RUN = 3.0
+
+
+def sharpen(ring: np.ndarray) -> np.ndarray:
+    """The ring with each outer corner that tracing cut off put back as one vertex.
+
+    Marching squares cuts a sharp corner across its last cell, a short edge (or a few)
+    between the two sides. An outline grown by an offset of each vertex along its normal
+    (a curve's bevel) turns that cut into a chamfer as long as 0.8 x the offset at a right
+    angle, more at an acute one, where the title it comes from keeps its corner: so a run
+    of short edges that turns outwards all the way is replaced by the point where the
+    sides on either side of it meet.
+    """
+    n = len(ring)
+    if n < 4:
+        return ring
+    edges = np.roll(ring, -1, axis=0) - ring  # edge i runs from vertex i to vertex i + 1
+    length = np.hypot(edges[:, 0], edges[:, 1])
+    # Outwards: to the right on screen (the ink is on the right), a positive cross in y-down.
+    prev = np.roll(edges, 1, axis=0)
+    outwards = prev[:, 0] * edges[:, 1] - prev[:, 1] * edges[:, 0] > 1e-12  # at vertex i
+    short = length < CORNER_EDGE
+    if short.all() or not short.any():
+        return ring
+    out = ring.copy()
+    drop = np.zeros(n, bool)
+    start = int(np.flatnonzero(~short)[0])  # begin the cyclic scan on a long edge
+    i = 0
+    while i < n:
+        k = (start + i) % n
+        if not short[k]:
+            i += 1
+            continue
+        run = []
+        while short[(start + i) % n]:
+            run.append((start + i) % n)
+            i += 1
+        before, after = (run[0] - 1) % n, (run[-1] + 1) % n
+        total = float(length[run].sum())
+        first, last = run[0], (run[-1] + 1) % n  # the run's end vertices
+        corners = [*run, last]  # the vertices where the run turns
+        if (
+            total > CORNER_RUN
+            or min(length[before], length[after]) < total
+            or not outwards[corners].all()
+        ):
+            continue
+        d0, d1 = edges[before], edges[after]
+        cross = d0[0] * d1[1] - d0[1] * d1[0]
+        if cross <= 1e-12:
+            continue  # the sides do not turn outwards: nothing to meet
+        # ring[first] + t d0 = ring[last] + u d1
+        gap = ring[last] - ring[first]
+        t = (gap[0] * d1[1] - gap[1] * d1[0]) / cross
+        meet = ring[first] + t * d0
+        if (
+            t < 0
+            or max(np.hypot(*(meet - ring[first])), np.hypot(*(meet - ring[last]))) > CORNER_RUN
+        ):
+            continue
+        out[first] = meet
+        drop[corners[1:]] = True
+    kept = out[~drop]
+    return kept if len(kept) >= 3 else ring
 
 
 def signed_area(ring: np.ndarray) -> float:

@@ -136,6 +136,71 @@ def test_an_inset_outline_is_the_labelling_eroded_by_a_disk():
     assert outline.outlines(bar, inset=2) == []
 
 
+def test_an_inset_outline_keeps_its_outer_corners_sharp():
+    # A bevel offsets each vertex along its normal: a corner that tracing cut across
+    # its last cell would grow into a chamfer, where the title keeps a sharp corner.
+    frame = np.zeros((60, 80))
+    frame[10:50, 10:70] = 1.0
+    frame[25:35, 30:50] = 0.0  # a hole: its corners are inner corners of the ink
+    outer, hole = sorted(outline.outlines(frame, inset=4.3), key=outline.signed_area)[::-1]
+    corners = np.array([(14.3, 14.3), (65.7, 14.3), (65.7, 45.7), (14.3, 45.7)])
+    assert len(outer) == 4
+    assert np.abs(outer[:, None] - corners[None]).max(axis=2).min(axis=1).max() <= 0.3
+    assert len(hole) > 8  # rounded by the inset, as an erosion rounds inner corners
+    # An acute tip (a right triangle's 45 degree corners) keeps its point as well.
+    tri = np.zeros((80, 80))
+    tri[10:70, 10:70] = np.tril(np.ones((60, 60)))[::-1]
+    (ring,) = outline.outlines(tri, inset=3)
+    ((traced, ins, outs),) = outline._trace(outline.inside_distance(tri >= 0.5), 3)
+    unsharp = outline.simplify(traced, outline.TOLERANCE, ins, outs)
+    assert len(ring) == 3 and len(unsharp) > 3
+    assert outline.signed_area(ring) > outline.signed_area(unsharp)
+
+
+def test_an_inset_outline_does_not_depend_on_the_empty_canvas_around_it():
+    # The distances are taken on the labelling's box only: the same shape with more
+    # canvas around it, or touching the canvas's edge, gives the same outlines.
+    glyph = samples.glyphs("Title", 256, "sans-bold").astype(float)
+    rows, cols = np.flatnonzero(glyph.any(axis=1)), np.flatnonzero(glyph.any(axis=0))
+    tight = glyph[rows[0] : rows[-1] + 1, cols[0] + 3 : cols[-1] + 1]  # cut at the left
+    big = np.pad(tight, ((40, 7), (0, 60)))  # still at the left edge
+    for kw in ({"inset": 3.0}, {"inset": 3.0, "fillet": 2.5}):
+        small_rings, big_rings = outline.outlines(tight, **kw), outline.outlines(big, **kw)
+        shifted = [ring - (0, 40) for ring in big_rings]
+        assert len(small_rings) == len(shifted)  # (vertices may differ where ties break)
+        filled = outline.fill(small_rings, tight.shape)
+        assert filled.sum() > 0.3 * (tight > 0).sum()
+        # The same but for a few pixel centres on the outline, where ties break otherwise.
+        assert (filled ^ outline.fill(shifted, tight.shape)).sum() <= 0.005 * filled.sum()
+
+
+def test_a_fillet_rounds_only_the_inner_corners_of_an_inset_outline():
+    inset, fillet = 6, 2
+    rect = np.zeros((60, 80))
+    rect[10:50, 10:70] = 1.0
+    # No inner corner: the fillet changes nothing.
+    plain = outline.outlines(rect, inset=inset)
+    filleted = outline.outlines(rect, inset=inset, fillet=fillet)
+    assert len(plain) == len(filleted) == 1 and np.array_equal(plain[0], filleted[0])
+    # An L (the rectangle less its top right quarter): one inner corner, at (40, 30).
+    ell = rect.copy()
+    ell[10:30, 40:70] = 0.0
+    labels = ell >= 0.5
+    y, x = np.ogrid[-inset - 1 : inset + 2, -inset - 1 : inset + 2]
+    disk = x * x + y * y <= (inset + 0.5) ** 2
+    grown = {}
+    for f in (0.0, fillet):
+        rings = outline.outlines(ell, inset=inset, fillet=f)
+        grown[f] = ndimage.binary_dilation(outline.fill(rings, labels.shape), disk)
+    # Grown back by the inset (a disk, which also rounds the outer corners), the exact
+    # erosion keeps the L's inner corner a point, where a bevel folds; the filleted one
+    # is the same but for that corner, filled in.
+    assert not (grown[0.0] & ~labels).any() and _iou(grown[0.0], labels) >= 0.97
+    assert not (grown[0.0] & ~grown[fillet]).any()
+    rows, cols = np.nonzero(grown[fillet] & ~grown[0.0])
+    assert len(rows) >= 2 and np.hypot(cols + 0.5 - 40, rows + 0.5 - 30).max() <= 2 * fillet
+
+
 @pytest.fixture(scope="module")
 def morph_frames():
     """Every sample pair morphed at 256 x 256, 24 frames."""
