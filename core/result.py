@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from typing import Protocol
@@ -38,10 +39,39 @@ class FrameSource(Protocol):
     def blend(self, i: int) -> np.ndarray: ...
 
 
+def available_memory() -> int | None:
+    """Bytes of memory a new array can take without swapping (None: not known here)."""
+    # MemAvailable counts the page cache the kernel can drop; free pages alone do not.
+    try:
+        with open("/proc/meminfo") as info:
+            for line in info:
+                if line.startswith("MemAvailable:"):
+                    return int(line.split()[1]) * 1024
+    except (OSError, ValueError, IndexError):
+        pass
+    try:  # elsewhere (macOS, BSD) at least the installed memory
+        return os.sysconf("SC_PHYS_PAGES") * os.sysconf("SC_PAGE_SIZE")
+    except (AttributeError, ValueError, OSError):
+        return None  # Windows: not checked
+
+
 def _stack(
     count: int, shape: tuple[int, int], make: Callable[[int], np.ndarray], dtype: type
 ) -> np.ndarray:
-    """The (count, H, W) stack of make(0), make(1), ... filled in place (no list of frames)."""
+    """The (count, H, W) stack of make(0), make(1), ... filled in place (no list of frames).
+
+    Refused (MemoryError) when it would not fit in the memory there is: the operating
+    system hands out the array at once and kills the process (a Blender session with it)
+    only once the frames fill it.
+    """
+    need = count * shape[0] * shape[1] * np.dtype(dtype).itemsize
+    room = available_memory()
+    if room is not None and need > room:
+        raise MemoryError(
+            f"the {count} frames of {shape[1]} x {shape[0]} would take {need / 2**30:.1f} GiB "
+            f"and {room / 2**30:.1f} GiB are free: make them one at a time with "
+            "frame(i) or by iterating the result (for frame in result: ...)"
+        )
     out = np.empty((count, *shape), dtype)
     for i in range(count):
         out[i] = make(i)

@@ -69,3 +69,23 @@ def test_the_alphas_given_are_kept_as_they_were():
     m = core.morph(samples.disk(N), samples.annulus(N), alphas, clusters=40)
     alphas[:] = 0.5  # the caller's array, reused
     assert m.alphas.tolist() == [0.0, 0.25, 1.0]
+
+
+def test_a_stack_that_would_not_fit_is_refused_and_frames_still_stream(monkeypatch):
+    # An anagram's letters are all carried, so no working-grid budget stops a long 4K
+    # morph; its `frames` would be handed out at once and filled until the system kills
+    # the process. Beyond the memory there is, the stack is refused with what to do.
+    from core import result
+
+    assert (result.available_memory() or 1) > 0
+    s = samples.two_disks(N)
+    m = core.morph(s, np.roll(s, 6, axis=1), 5)
+    monkeypatch.setattr(result, "available_memory", lambda: 5 * N * N - 1)  # < 1 byte a pixel
+    for stack in ("frames", "binary", "blend"):
+        with pytest.raises(MemoryError, match=r"frame\(i\) or by iterating"):
+            getattr(m, stack)
+    # One frame at a time still works, and the whole stack once it fits.
+    made = [f.copy() for f in m]
+    assert len(made) == 5 and made[2].shape == (N, N)
+    monkeypatch.setattr(result, "available_memory", lambda: 5 * N * N * 4)
+    assert np.array_equal(m.frames[2], made[2])
