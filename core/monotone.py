@@ -104,6 +104,6 @@ def moves(
     total, centre, which = _pooled(points, mass.astype(np.float64), BLOCK)
     cost = _cost(centre, means)
     a = total / total.sum()
-    f, g = _sinkhorn(cost, a, b, _rows(cost, g, a, eps), g, [(eps, REFINE_ITERATIONS)])
+    _, g = _sinkhorn(cost, a, b, _rows(cost, g, a, eps), g, [(eps, REFINE_ITERATIONS)])
     plan = np.exp((_rows(cost, g, a, eps)[:, None] + g[None, :] - cost) / eps)
     return (plan @ means / plan.sum(1)[:, None] - centre)[which]
