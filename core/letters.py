@@ -20,6 +20,7 @@ from .groups import Composite, fit_group, grown, in_place, joined_flows, morph_g
 from .inputs import as_alphas, as_mask, check_pair, check_real, check_settings
 from .pairing import pair
 from .parts import check_parts
+from .pieces import split
 from .progress import CancelledError, Progress
 from .result import MorphResult
 from .topology import speck_size
@@ -72,6 +73,8 @@ def morph(
         one side is carried, the other side's extra parts grow from nothing (or shrink
         away) where they stand. "whole" morphs the shapes as one; or a list of
         (source ids, target ids) groups using every part once. Flows never cross groups.
+        Unless "whole", a group with as many pieces on both sides (; -> :, % -> ÷) morphs
+        piece by piece, each with the piece at its place (`core.pieces`).
     stagger : in [0, 1); groups start one after another in reading order, each taking
         1 - stagger of the transition (0: all together). The ends stay exact.
     Every other parameter is `core.pipeline.morph`'s, applied to each group.
@@ -128,7 +131,12 @@ def morph(
     # Pairing a long text takes seconds before the first group: Esc is heard meanwhile.
     report = Progress(progress)
     groups = pair(labels_s, labels_d, pairing, lambda: report(0.0))
-    if len(groups) == 1 and stagger == 0:
+    # Pieces of a group pair with the pieces at their places (the dot of an i with the
+    # dot of a j), unless the shapes are morphed whole.
+    units, parents = groups, list(range(len(groups)))
+    if pairing != "whole":
+        labels_s, labels_d, units, parents = split(labels_s, labels_d, groups, min_feature)
+    if len(units) == 1 and stagger == 0:
         # Fitted on the shapes' box, as every group is (not on a 4K canvas).
         sim, iou, _, crop_s, crop_d, _ = fit_group(s, d)
         # The same shape at both ends is carried (it stays as it is): the plain morph
@@ -138,7 +146,9 @@ def morph(
             result = pipeline.morph(s, d, alphas, progress=progress, **options)
             result.groups = [(g.source, g.target) for g in groups]
             return result
-    return _compose(s, d, labels_s, labels_d, groups, alphas, stagger, options, progress)
+    result = _compose(s, d, labels_s, labels_d, units, parents, alphas, stagger, options, progress)
+    result.groups = [(g.source, g.target) for g in groups]
+    return result
 
 
 class _Report:
@@ -156,8 +166,15 @@ class _Report:
         return lambda f: self.callback(lo + (hi - lo) * f)
 
 
-def _compose(s, d, labels_s, labels_d, groups, alphas, stagger, options, progress) -> MorphResult:
-    """Morph every group on its own and lay their frames over each other."""
+def _compose(
+    s, d, labels_s, labels_d, groups, parents, alphas, stagger, options, progress
+) -> MorphResult:
+    """Morph every group on its own and lay their frames over each other.
+
+    parents: each group's place in the reading order (the pieces of one letter share it),
+    which sets its start when staggered.
+    """
+    count = max(parents) + 1
     total_s, total_d = float(s.sum()), float(d.sum())
     weights = []
     masks = []
@@ -168,7 +185,7 @@ def _compose(s, d, labels_s, labels_d, groups, alphas, stagger, options, progres
     report = _Report(progress, weights)
     morphs = []
     for rank, (g, (gs, gd)) in enumerate(zip(groups, masks, strict=True)):
-        times = _local_times(alphas, rank, len(groups), stagger)
+        times = _local_times(alphas, parents[rank], count, stagger)
         share = min(gs.sum(), gd.sum()) / min(total_s, total_d)
         opts = dict(options)
         opts["min_feature"] = min(
@@ -190,5 +207,4 @@ def _compose(s, d, labels_s, labels_d, groups, alphas, stagger, options, progres
         # Seconds per stage, summed over the groups' morphs (carried groups take none).
         timings=summed([gm.timings for gm in morphs]),
     )
-    result.groups = [(g.source, g.target) for g in groups]
     return result

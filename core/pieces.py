@@ -1,0 +1,93 @@
+"""Groups whose two sides have as many pieces morphed piece by piece (; -> :, i -> j, % -> ÷).
+
+A letter is one part even where it has several pieces (an i's dot, a semicolon's comma).
+Morphed whole, the mass of one piece travels across the empty gap to another where the
+two sides' pieces differ in size: half-way from ; to :, a blob of the comma rides up a
+hairline to the dot. Where both sides of a group have the same number of pieces, each
+piece pairs with the one at its place in the other side and the pair morphs on its own,
+so no mass crosses a gap; a dot that only moves or grows is carried as itself.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy import ndimage
+from scipy.optimize import linear_sum_assignment
+
+from .pairing import Group
+from .topology import pieces, speck_size
+
+# Groups with more pieces than this a side are morphed whole: a text cut into dozens of
+# pieces is a drawing, not a letter, and the assignment would pair them arbitrarily.
+MAX_PIECES = 8
+
+
+def _pieces_of(mask: np.ndarray, least: float) -> np.ndarray | None:
+    """Labels 1..k of a mask's pieces of at least `least` pixels, the smaller pieces given
+    to the nearest of them (so every pixel has one); None if it has none that large."""
+    lab, n = pieces(mask)
+    if n == 0:
+        return None
+    sizes = np.bincount(lab.ravel(), minlength=n + 1)
+    sizes[0] = 0
+    big = np.flatnonzero(sizes >= least)
+    if len(big) == 0:
+        return None
+    renumber = np.zeros(n + 1, np.int32)
+    renumber[big] = np.arange(1, len(big) + 1)
+    out = renumber[lab]
+    if len(big) < n:
+        # Specks (an antialiasing crumb) go with the nearest big piece.
+        _, (iy, ix) = ndimage.distance_transform_edt(out == 0, return_indices=True)
+        out = np.where(mask, out[iy, ix], 0)
+    return out
+
+
+def _places(labels: np.ndarray, k: int) -> np.ndarray:
+    """Each piece's centre, relative to the whole side's and over its size: (k, 2)."""
+    index = np.arange(1, k + 1)
+    centres = np.array(ndimage.center_of_mass(labels > 0, labels, index)).reshape(k, 2)
+    whole = np.array(ndimage.center_of_mass(labels > 0))
+    size = np.sqrt(float(np.count_nonzero(labels)))
+    return (centres - whole) / size
+
+
+def split(
+    labels_s: np.ndarray, labels_d: np.ndarray, groups: list[Group], fraction: float
+) -> tuple[np.ndarray, np.ndarray, list[Group], list[int]]:
+    """Groups with as many pieces on both sides, split into one group per pair of pieces.
+
+    Pieces count from `fraction` of the group's mean area (smaller ones are specks of the
+    piece nearest to them), as a group's morph counts its specks.
+
+    Returns the relabelled parts (a split group's pieces get new ids), the groups to
+    morph, and for each of them the index in `groups` of the group it came from.
+    """
+    out_s, out_d = labels_s.copy(), labels_d.copy()
+    next_s, next_d = int(labels_s.max()) + 1, int(labels_d.max()) + 1
+    units: list[Group] = []
+    parents: list[int] = []
+    for index, g in enumerate(groups):
+        pieces_s = pieces_d = None
+        if g.source and g.target and not g.same:
+            gs, gd = np.isin(labels_s, g.source), np.isin(labels_d, g.target)
+            least = max(1.0, speck_size(gs, gd, fraction))
+            pieces_s, pieces_d = _pieces_of(gs, least), _pieces_of(gd, least)
+        k = 0 if pieces_s is None or pieces_d is None else int(pieces_s.max())
+        if k < 2 or k > MAX_PIECES or int(pieces_d.max()) != k:
+            units.append(g)
+            parents.append(index)
+            continue
+        # Each piece goes to the one at its place in the other side (relative to the
+        # side's centre and size, so a group that moves or grows pairs the same).
+        places_s, places_d = _places(pieces_s, k), _places(pieces_d, k)
+        cost = ((places_s[:, None, :] - places_d[None, :, :]) ** 2).sum(axis=2)
+        rows, cols = linear_sum_assignment(cost)
+        for i, j in zip(rows, cols, strict=True):
+            out_s[pieces_s == i + 1] = next_s
+            out_d[pieces_d == j + 1] = next_d
+            units.append(Group((next_s,), (next_d,)))
+            parents.append(index)
+            next_s += 1
+            next_d += 1
+    return out_s, out_d, units, parents
