@@ -115,3 +115,41 @@ def test_a_limb_never_comes_off():
     m = core.morph(s, d, 12)
     least = 0.002 * 0.5 * (s.sum() + d.sum())
     assert all(int((q.piece_sizes(f >= 0.5) >= least).sum()) == 1 for f in m.frames)
+
+
+def test_a_bridge_over_a_flat_ridge_is_a_straight_neck_not_a_zigzag_thread():
+    # Two blocks offset diagonally, joined over a plateau of equal blend: every 8-step
+    # path is as short as the next, and the one that follows pixel ties zig-zags.
+    mask = np.zeros((60, 80), bool)
+    mask[5:17, 5:17] = True
+    mask[40:52, 60:72] = True
+    blend = np.where(mask, 1.0, 0.0).astype(np.float32)
+    blend[5:52, 5:72] = np.maximum(blend[5:52, 5:72], 0.4)
+    labels = np.stack([mask, mask, mask])
+    fixed = np.array([True, False, True])
+    out = bridges.join_pieces(labels, blend[None].repeat(3, 0), np.full(3, 0.5), fixed, 1, 10)
+    bridge = out[1] & ~mask
+    assert pieces(out[1])[1] == 1 and not holes(out[1]).any()
+    cols = [c for c in range(20, 58) if bridge[:, c].any()]
+    assert len(cols) > 30
+    # As wide as a neck (not one pixel) all along, on one straight line.
+    widths = np.array([bridge[:, c].sum() for c in cols])
+    assert widths.min() >= 2
+    centre = np.array([np.nonzero(bridge[:, c])[0].mean() for c in cols])
+    fit = np.polyval(np.polyfit(cols, centre, 1), cols)
+    assert np.abs(centre - fit).max() < 1.0
+
+
+def test_a_path_is_pulled_straight_within_its_region_and_keeps_its_bends():
+    # A staircase in an open corridor becomes one segment; in an L-shaped corridor the
+    # path keeps the corner it cannot cut.
+    stairs = np.array([(i // 2 + i % 2, i) for i in range(20)], float)
+    open_ = np.ones((12, 22), bool)
+    assert len(bridges.pulled(stairs, open_)) == 2
+    ell = np.array([(y, 1) for y in range(12)] + [(11, x) for x in range(2, 12)], float)
+    corridor = np.zeros((14, 14), bool)
+    corridor[0:13, 0:3] = True
+    corridor[10:13, 0:13] = True
+    out = bridges.pulled(ell, corridor)
+    assert 3 <= len(out) <= 4
+    assert tuple(out[0]) == (0.0, 1.0) and tuple(out[-1]) == (11.0, 11.0)
