@@ -225,6 +225,14 @@ def test_stability_is_largest_xor_over_max_area():
     assert q.stability_floor(a, c, steps=4) == pytest.approx(200 / 4 / 200)
 
 
+def test_swelling_is_the_thickest_frame_stroke_over_the_ends():
+    bar, wide = box(10, 14, 2, 40), box(10, 14, 2, 60)
+    assert q.swelling(stack(bar, wide, bar), bar, wide) == pytest.approx(1.0)
+    # A frame whose strokes melt into a lump three times as thick.
+    lump = box(6, 18, 10, 30)
+    assert q.swelling(stack(bar, lump, wide), bar, wide) == pytest.approx(3.0)
+
+
 def test_ends_exact():
     s, d = box(0, 10, 0, 10), box(0, 10, 0, 20)
     alphas = np.array([0.0, 0.5, 1.0])
@@ -323,6 +331,8 @@ def test_every_pair_builds_scale_free():
         ("8-i", (1, 2), (2, 0)),
         ("percent-and", (3, 1), (2, 1)),
         ("Hi-OK", (3, 2), (0, 1)),
+        ("semi-colon", (2, 2), (0, 0)),
+        ("percent-divide", (3, 3), (2, 0)),
     ],
 )
 def test_pair_topology(name, pieces, holes):
@@ -396,6 +406,7 @@ def test_runner_prints_the_table_and_writes_sheets(tmp_path, capsys):
     methods = ["emm", "whole", "sdf"]
     assert [ln.split()[1] for ln in lines] == methods + methods
     assert "perim" in out and "popup" in out and "wobbl" in out and "thin" in out
+    assert "swell" in out
     assert (tmp_path / "walker.png").is_file() and (tmp_path / "slide.png").is_file()
     assert (tmp_path / "metrics.json").is_file()
 

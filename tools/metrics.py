@@ -368,6 +368,7 @@ def evaluate(
         "stability_floor": stability_floor(s, d, len(frames) - 1),
         "pieces": pieces.tolist(),
         "holes": holes.tolist(),
+        "swelling": swelling(frames, s, d),
         **letter_metrics(frames, alphas, s, d, max(full.shape[-2:])),
         **_ideal_figures(ideal, alphas, small, full.shape, partial),
     }
@@ -490,6 +491,21 @@ def thin_area(mask: np.ndarray, radius: float) -> int:
     core = ndimage.distance_transform_edt(m) > radius
     opened = ndimage.distance_transform_edt(~core) <= radius if core.any() else core
     return int(np.count_nonzero(m & ~opened))
+
+
+def swelling(frames: np.ndarray, source: np.ndarray, target: np.ndarray) -> float:
+    """The thickest stroke of any frame over the thicker end's (largest inscribed radii).
+
+    A figure of melting, which no bound holds: unrelated letters morphed into each other
+    swell into lumps mid-way (1.4-1.9 on words outside the test set, where the pairs that
+    read well score 1.0-1.1), and the area, wobble and thin bounds barely see it.
+    """
+    def radius(mask: np.ndarray) -> float:
+        m = np.asarray(mask, bool)
+        return float(ndimage.distance_transform_edt(np.pad(m, 1)).max()) if m.any() else 0.0
+
+    ends = max(radius(source), radius(target))
+    return max(radius(m) for m in as_masks(frames)) / ends if ends else 1.0
 
 
 def thin_kept(frames, alphas, source, target, length=None) -> float | None:

@@ -534,6 +534,10 @@ def pairs() -> dict[str, Pair]:
         _word_pair("ABC-abc", "ABC", "abc", "sans"),
         _word_pair("hi-mom-dad", "Hi Mom", "Hi Dad", "sans", align="left", kept="same"),
         _text("hash-percent", "#", "sans", "%"),
+        # Glyphs of as many pieces on both sides, one part each as a title gives them: each
+        # piece morphs with the one at its place (no mass crosses the gaps between them).
+        _word_pair("semi-colon", ";", ":", "serif"),
+        _word_pair("percent-divide", "%", "\u00f7", "sans"),
         Pair("hand-fist", "open hand (thin fingers) -> fist", lambda s: (dr.hand(s), dr.fist(s))),
         Pair(
             "stick-step",
