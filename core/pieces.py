@@ -52,6 +52,15 @@ def _places(labels: np.ndarray, k: int) -> np.ndarray:
     return (centres - whole) / size
 
 
+def _box(objects: list, ids: tuple[int, ...]) -> tuple[slice, slice]:
+    """The box holding the parts `ids` (objects: ndimage.find_objects of the labels)."""
+    boxes = [objects[k - 1] for k in ids if k - 1 < len(objects) and objects[k - 1]]
+    return (
+        slice(min(b[0].start for b in boxes), max(b[0].stop for b in boxes)),
+        slice(min(b[1].start for b in boxes), max(b[1].stop for b in boxes)),
+    )
+
+
 def split(
     labels_s: np.ndarray, labels_d: np.ndarray, groups: list[Group], fraction: float
 ) -> tuple[np.ndarray, np.ndarray, list[Group], list[int]]:
@@ -63,14 +72,17 @@ def split(
     Returns the relabelled parts (a split group's pieces get new ids), the groups to
     morph, and for each of them the index in `groups` of the group it came from.
     """
-    out_s, out_d = labels_s.copy(), labels_d.copy()
+    out_s, out_d = labels_s, labels_d  # copied on the first split only
     next_s, next_d = int(labels_s.max()) + 1, int(labels_d.max()) + 1
+    # Each group is looked at in its own box: a 4K title's letters fill little of it.
+    objects_s, objects_d = ndimage.find_objects(labels_s), ndimage.find_objects(labels_d)
     units: list[Group] = []
     parents: list[int] = []
     for index, g in enumerate(groups):
         pieces_s = pieces_d = None
         if g.source and g.target and not g.same:
-            gs, gd = np.isin(labels_s, g.source), np.isin(labels_d, g.target)
+            box_s, box_d = _box(objects_s, g.source), _box(objects_d, g.target)
+            gs, gd = np.isin(labels_s[box_s], g.source), np.isin(labels_d[box_d], g.target)
             least = max(1.0, speck_size(gs, gd, fraction))
             pieces_s, pieces_d = _pieces_of(gs, least), _pieces_of(gd, least)
         k = 0 if pieces_s is None or pieces_d is None else int(pieces_s.max())
@@ -83,9 +95,11 @@ def split(
         places_s, places_d = _places(pieces_s, k), _places(pieces_d, k)
         cost = ((places_s[:, None, :] - places_d[None, :, :]) ** 2).sum(axis=2)
         rows, cols = linear_sum_assignment(cost)
+        if out_s is labels_s:
+            out_s, out_d = labels_s.copy(), labels_d.copy()
         for i, j in zip(rows, cols, strict=True):
-            out_s[pieces_s == i + 1] = next_s
-            out_d[pieces_d == j + 1] = next_d
+            out_s[box_s][pieces_s == i + 1] = next_s
+            out_d[box_d][pieces_d == j + 1] = next_d
             units.append(Group((next_s,), (next_d,)))
             parents.append(index)
             next_s += 1
