@@ -31,9 +31,8 @@ JOIN_ROUNDS = 2
 # The levels, as fractions of a frame's threshold, at which torn pieces are looked for
 # joins, highest first: a join is taken at the highest level that has one.
 LEVELS = np.linspace(0.95, 0.25, 15)
-# A bridge's half-width over the half-width of the thinner stroke it joins: a neck, not
-# a hairline (at 0.2 a join between two letters' strokes read as a thread).
-NECK = 0.35
+# A bridge's half-width over the half-width of the thinner stroke it joins.
+NECK = 0.2
 
 
 def significant(mask: np.ndarray, least: float) -> int:
@@ -183,58 +182,23 @@ def _bridge(src: np.ndarray, dst: np.ndarray, region: np.ndarray, field: np.ndar
     ys, xs = np.nonzero(hit)
     at = int(np.argmax(f[ys, xs]))
     y, x = int(ys[at]), int(xs[at])
-    path = [(y, x)]
+    path = np.zeros(reg.shape, bool)
     # Padded by one, so every voxel has eight neighbours to look at.
     dist = np.pad(dist, 1, constant_values=-1)
     high = np.pad(f, 1, constant_values=-np.inf)
     steps = [(dy, dx) for dy in (-1, 0, 1) for dx in (-1, 0, 1) if dy or dx]
     while k > 0:
+        path[y, x] = True
         k -= 1
         # Back one step towards the source, along the highest blend.
         near = [(y + dy, x + dx) for dy, dx in steps if dist[y + dy + 1, x + dx + 1] == k]
         y, x = max(near, key=lambda q: high[q[0] + 1, q[1] + 1])
-        path.append((y, x))
     # As thick as the thinner of the two strokes it joins, times NECK.
     half = max(1.0, NECK * min(_half_width(src), _half_width(dst)))
+    wide = ndimage.distance_transform_edt(~path) <= half
     out = np.zeros_like(region)
-    # The path steps from pixel to pixel along the highest blend, and zig-zags where the
-    # ridge is flat: pulled straight within the region it was found in.
-    line = pulled(np.array(path, np.float64), reg)
-    out[box] = _thick_line(line, reg.shape, half)
+    out[box] = wide
     return out
-
-
-def pulled(path: np.ndarray, inside: np.ndarray) -> np.ndarray:
-    """The fewest of the path's points whose straight segments stay `inside` (the string
-    pulled taut along the path): a path that zig-zags over a flat ridge becomes a line,
-    one that bends with the ridge keeps its bends."""
-
-    def clear(p: np.ndarray, q: np.ndarray) -> bool:
-        n = int(np.ceil(2 * np.abs(q - p).max())) + 1
-        y, x = np.rint(np.linspace(p, q, n)).astype(np.intp).T
-        return bool(inside[y, x].all())
-
-    out, i = [0], 0
-    while i < len(path) - 1:
-        j = len(path) - 1
-        while j > i + 1 and not clear(path[i], path[j]):
-            j -= 1
-        out.append(j)
-        i = j
-    return path[out]
-
-
-def _thick_line(vertices: np.ndarray, shape: tuple[int, int], half: float) -> np.ndarray:
-    """Pixels within `half` of the polyline through `vertices`."""
-    yy, xx = np.mgrid[0 : shape[0], 0 : shape[1]].astype(np.float64)
-    near = np.zeros(shape, bool)
-    if len(vertices) == 1:
-        vertices = np.vstack([vertices, vertices])
-    for (y0, x0), (y1, x1) in zip(vertices[:-1], vertices[1:], strict=True):
-        dy, dx = y1 - y0, x1 - x0
-        t = np.clip(((yy - y0) * dy + (xx - x0) * dx) / max(dy * dy + dx * dx, 1e-12), 0, 1)
-        near |= (yy - y0 - t * dy) ** 2 + (xx - x0 - t * dx) ** 2 <= half * half
-    return near
 
 
 def _half_width(mask: np.ndarray) -> float:
