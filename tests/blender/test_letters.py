@@ -90,6 +90,21 @@ new = last & ~near
 kept_iou = [float((f & near & first).sum() / max(1, ((f & near) | first).sum())) for f in frames]
 out["design"] = {"kept_iou": kept_iou,
                  "grown": [int((f & ~near).sum()) for f in frames], "new": int(new.sum())}
+
+# ; -> : (one part each, two pieces each): piece by piece, nothing crosses the gap.
+def rows_of(mask):
+    lab, n = ndimage.label(mask, np.ones((3, 3)))
+    boxes = sorted(ndimage.find_objects(lab), key=lambda b: b[0].start)
+    return boxes[0][0].stop, boxes[-1][0].start
+
+text("Title5", ";"), text("Title6", ":")
+pg.name = "semi_auto"
+bpy.ops.emm.bake(source="Title5", target="Title6")
+frames = [alpha(p) for p in sorted((tmp / "emm" / "semi_auto").iterdir())]
+(s_top, s_low), (d_top, d_low) = rows_of(frames[0]), rows_of(frames[-1])
+gap = slice(max(s_top, d_top) + 1, min(s_low, d_low) - 1)
+out["semi"] = {"gap_rows": gap.stop - gap.start, "in_gap": [int(f[gap].sum()) for f in frames],
+               "pieces": [pieces(f) for f in frames]}
 emit(out)
 """
 
@@ -135,3 +150,12 @@ def test_extra_letters_grow_beside_the_kept_ones(letters):
     assert grown[0] == 0 and grown[-1] == pytest.approx(d["new"], rel=0.05)
     assert all(b >= a for a, b in zip(grown, grown[1:], strict=False))  # only growing
     assert 0 < grown[len(grown) // 2] < d["new"]
+
+
+def test_a_semicolon_becomes_a_colon_piece_by_piece(letters):
+    # One part per character, two pieces each: the comma shrinks into the lower dot and
+    # the upper dot stays; no frame has a pixel in the gap between them, or a third piece.
+    semi = letters["semi"]
+    assert semi["gap_rows"] > 3
+    assert semi["in_gap"] == [0] * len(semi["in_gap"])
+    assert semi["pieces"] == [2] * len(semi["pieces"])
