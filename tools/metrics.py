@@ -500,6 +500,7 @@ def swelling(frames: np.ndarray, source: np.ndarray, target: np.ndarray) -> floa
     swell into lumps mid-way (1.4-1.9 on words outside the test set, where the pairs that
     read well score 1.0-1.1), and the area, wobble and thin bounds barely see it.
     """
+
     def radius(mask: np.ndarray) -> float:
         m = np.asarray(mask, bool)
         return float(ndimage.distance_transform_edt(np.pad(m, 1)).max()) if m.any() else 0.0
