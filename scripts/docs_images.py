@@ -156,6 +156,27 @@ def transports(size: int = 384) -> None:
     )
 
 
+# Letters of as many pieces on both sides: morphed whole, then piece by piece.
+PIECE_CASES = (("semi-colon", "; > :"), ("percent-divide", "% > divide"))
+
+
+def pieces(size: int = 256) -> None:
+    """Glyphs of several pieces morphed whole (upper row of each) and piece by piece."""
+    rows, labels, last = [], [], None
+    for name, label in PIECE_CASES:
+        p = pairs()[name]
+        s, d = p.masks(size)
+        ps, pd = p.parts(size)
+        for pairing, how in (("whole", "whole"), ("auto", "pieces")):
+            last = core.morph(s, d, 24, source_parts=ps, target_parts=pd, pairing=pairing)
+            rows.append(last.frames)
+            labels.append(f"{label}, {how}")
+    save_png(
+        DOCS / "pieces.png",
+        contact_sheet(rows, labels, columns=8, column_labels=alpha_labels(last)),
+    )
+
+
 def main() -> int:
     """Write the pictures."""
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
@@ -164,6 +185,7 @@ def main() -> int:
     paper_cases()
     before_after()
     transports()
+    pieces()
     if args.demo:
         blender_transition(args.demo)
     return 0
