@@ -73,8 +73,8 @@ def morph(
         one side is carried, the other side's extra parts grow from nothing (or shrink
         away) where they stand. "whole" morphs the shapes as one; or a list of
         (source ids, target ids) groups using every part once. Flows never cross groups.
-        Unless "whole", a group with as many pieces on both sides (; -> :, % -> ÷) morphs
-        piece by piece, each with the piece at its place (`core.pieces`).
+        Unless "whole", a letter with as many pieces as its counterpart (; -> :,
+        % -> ÷) morphs piece by piece, each with the piece at its place (`core.pieces`).
     stagger : in [0, 1); groups start one after another in reading order, each taking
         1 - stagger of the transition (0: all together). The ends stay exact.
     Every other parameter is `core.pipeline.morph`'s, applied to each group.

@@ -64,7 +64,8 @@ def _box(objects: list, ids: tuple[int, ...]) -> tuple[slice, slice]:
 def split(
     labels_s: np.ndarray, labels_d: np.ndarray, groups: list[Group], fraction: float
 ) -> tuple[np.ndarray, np.ndarray, list[Group], list[int]]:
-    """Groups with as many pieces on both sides, split into one group per pair of pieces.
+    """One-letter groups with as many pieces on both sides, split into one group per pair
+    of pieces.
 
     Pieces count from `fraction` of the group's mean area (smaller ones are specks of the
     piece nearest to them), as a group's morph counts its specks.
@@ -80,7 +81,9 @@ def split(
     parents: list[int] = []
     for index, g in enumerate(groups):
         pieces_s = pieces_d = None
-        if g.source and g.target and not g.same:
+        # One letter into one letter only: in a group that merges letters (two into
+        # one), pieces at their places would pair a letter with a dot of the other.
+        if len(g.source) == 1 and len(g.target) == 1 and not g.same:
             box_s, box_d = _box(objects_s, g.source), _box(objects_d, g.target)
             gs, gd = np.isin(labels_s[box_s], g.source), np.isin(labels_d[box_d], g.target)
             least = max(1.0, speck_size(gs, gd, fraction))

@@ -113,3 +113,17 @@ def test_the_pieces_of_one_letter_start_together_when_staggered():
     first = ndimage.binary_dilation(ps == 1, iterations=2)
     assert q.iou(frame & first, ps == 1) < 0.95
     assert sorted(m.groups) == [((1,), (1,)), ((2,), (2,))]
+
+
+def test_a_group_that_merges_letters_is_not_split_into_pieces():
+    # Two letters (two pieces) into an i (two pieces): a letter would pair with the dot.
+    labels_s = np.zeros((30, 30), np.int32)
+    labels_d = np.zeros((30, 30), np.int32)
+    labels_s[10:25, 2:10] = 1
+    labels_s[10:25, 18:26] = 2
+    labels_d[2:6, 12:16] = 1
+    labels_d[10:28, 12:16] = 1
+    groups = [Group((1, 2), (1,))]
+    out_s, out_d, units, parents = pieces.split(labels_s, labels_d, groups, 0.005)
+    assert units == groups and parents == [0]
+    assert out_s is labels_s and out_d is labels_d
