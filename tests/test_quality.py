@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from tools import metrics as q
-from tools import quality, samples
+from tools import quality, review, samples
 
 N = 64
 
@@ -436,3 +436,58 @@ def test_letters_kept_in_place_are_found_past_a_space():
     want = np.isin(la, [1, 2, 3]) & np.isin(lb, [1, 2, 3])
     assert want.any()
     assert np.array_equal(pair.ideal(size, 0.5), want)
+
+
+def test_the_review_set_runs_for_looking_and_exits_0_whatever_breaks(tmp_path, capsys):
+    # The drawn silhouettes need no system fonts; the bird loses thin legs (a broken
+    # bound), and the review still exits 0 and writes its sheet.
+    assert (
+        quality.main(
+            [
+                "--review",
+                "--out",
+                str(tmp_path),
+                "--size",
+                "96",
+                "--frames",
+                "6",
+                "--pairs",
+                "bird-fly",
+            ]
+        )  # fmt: skip
+        == 0
+    )
+    out = capsys.readouterr().out
+    assert "96 px wide" in out
+    assert [ln.split()[1] for ln in out.splitlines() if ln.startswith("bird-fly")] == [
+        "emm",
+        "whole",
+        "sdf",
+    ]
+    assert (tmp_path / "bird-fly.png").is_file()
+
+
+def test_review_silhouettes_build_scale_free_and_words_are_laid_wide():
+    reg = review.pairs()
+    assert len(reg) >= 20 and {"STAR-RATS", "bird-fly", "wave-down"} <= set(reg)
+    for name in ("bird-fly", "wave-down", "bicycle-glasses"):
+        (s1, d1), (s2, d2) = reg[name].masks(96), reg[name].masks(192)
+        for a, b in ((s1, s2), (d1, d2)):
+            assert a.shape == (96, 96) and b.shape == (192, 192)
+            assert b.sum() / a.sum() == pytest.approx(4, rel=0.15), name
+        assert not np.array_equal(s2, d2)
+    assert review._wide(512) == (288, 512) and review._wide((100, 200)) == (100, 200)
+
+
+def test_a_missing_system_font_says_which_package_to_install(monkeypatch, tmp_path):
+    monkeypatch.setattr(samples, "SYSTEM_FONT_DIRS", (tmp_path,))
+    samples.font_path.cache_clear()
+    with pytest.raises(ImportError, match="apt-get install fonts-urw-base35"):
+        samples.font_path("script")
+    # Found where it is installed.
+    (tmp_path / "urw").mkdir()
+    (tmp_path / "urw" / "Z003-MediumItalic.otf").write_bytes(b"")
+    assert samples.font_path("script") == tmp_path / "urw" / "Z003-MediumItalic.otf"
+    samples.font_path.cache_clear()
+    with pytest.raises(ValueError, match="font must be one of"):
+        samples.font_path("comic")

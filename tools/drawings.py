@@ -1,5 +1,7 @@
 """Drawn silhouettes of the test set's wider classes: a hand and a fist, stick figures,
-a bare tree and a cloud, a spinner of dots and a ring (coordinates are canvas units)."""
+a bare tree and a cloud, a spinner of dots and a ring; and of the outside review set
+(`tools.review`): a bird standing and flying, a person waving, a bicycle and glasses
+(coordinates are canvas units)."""
 
 from __future__ import annotations
 
@@ -86,3 +88,71 @@ def ring(size: Size) -> np.ndarray:
     """A thin ring (one piece, one hole)."""
     y, x = _grid(size)
     return _in_disk(y, x, (0.5, 0.5), 0.34) & ~_in_disk(y, x, (0.5, 0.5), 0.26)
+
+
+def bird(size: Size, pose: str = "stand") -> np.ndarray:
+    """A bird: body, head, beak and tail, on two thin legs ("stand") or with wings up and
+    its legs tucked ("fly")."""
+    y, x = _grid(size)
+    out = _in_ellipse(y, x, (0.48, 0.5), 0.1, 0.17, angle=-0.2)
+    out |= _in_disk(y, x, (0.33, 0.66), 0.06)
+    out |= _limb(y, x, [(0.32, 0.72), (0.34, 0.79)], 0.012)
+    out |= _limb(y, x, [(0.52, 0.36), (0.58, 0.22)], 0.03)
+    if pose == "stand":
+        for x0, x1 in ((0.47, 0.44), (0.54, 0.57)):
+            out |= _limb(y, x, [(0.56, x0), (0.72, (x0 + x1) / 2), (0.86, x1)], 0.007)
+            out |= _limb(y, x, [(0.86, x1), (0.87, x1 + 0.05)], 0.007)
+    else:
+        out |= _limb(y, x, [(0.44, 0.5), (0.28, 0.42), (0.14, 0.3)], 0.025)
+        out |= _limb(y, x, [(0.46, 0.55), (0.3, 0.5), (0.18, 0.44)], 0.018)
+        out |= _limb(y, x, [(0.56, 0.48), (0.62, 0.38), (0.63, 0.32)], 0.007)
+    return out
+
+
+def person(size: Size, pose: str = "wave") -> np.ndarray:
+    """A standing person, the right arm raised with its hand ("wave") or down ("down")."""
+    y, x = _grid(size)
+    out = _in_disk(y, x, (0.15, 0.5), 0.065)
+    out |= _in_ellipse(y, x, (0.4, 0.5), 0.16, 0.075)
+    for x0, x1 in ((0.47, 0.43), (0.53, 0.57)):
+        out |= _limb(y, x, [(0.54, x0), (0.72, (x0 + x1) / 2), (0.9, x1)], 0.022)
+    out |= _limb(y, x, [(0.28, 0.44), (0.42, 0.38), (0.55, 0.36)], 0.018)
+    if pose == "wave":
+        out |= _limb(y, x, [(0.28, 0.56), (0.2, 0.68), (0.08, 0.74)], 0.018)
+        out |= _in_disk(y, x, (0.06, 0.75), 0.028)
+    else:
+        out |= _limb(y, x, [(0.28, 0.56), (0.42, 0.62), (0.55, 0.64)], 0.018)
+        out |= _in_disk(y, x, (0.57, 0.645), 0.025)
+    return out
+
+
+def _in_ring(y, x, centre, r: float, width: float) -> np.ndarray:
+    return _in_disk(y, x, centre, r) & ~_in_disk(y, x, centre, r - width)
+
+
+def bicycle(size: Size) -> np.ndarray:
+    """Two thin wheels, a frame of thin bars, a saddle and handlebars."""
+    y, x = _grid(size)
+    out = _in_ring(y, x, (0.66, 0.25), 0.17, 0.02) | _in_ring(y, x, (0.66, 0.75), 0.17, 0.02)
+    at = {
+        "rear": (0.66, 0.25),
+        "front": (0.66, 0.75),
+        "crank": (0.66, 0.47),
+        "seat": (0.38, 0.4),
+        "head": (0.36, 0.68),
+    }
+    bars = (("rear", "crank"), ("rear", "seat"), ("crank", "seat"), ("seat", "head"),
+            ("crank", "head"), ("head", "front"))  # fmt: skip
+    for a, b in bars:
+        out |= _in_capsule(y, x, at[a], at[b], 0.01)
+    out |= _in_capsule(y, x, (0.34, 0.35), (0.34, 0.44), 0.016)
+    return out | _limb(y, x, [(0.36, 0.68), (0.3, 0.66), (0.3, 0.6)], 0.01)
+
+
+def glasses(size: Size) -> np.ndarray:
+    """Spectacles: two thick rims, a thin bridge and two thin arms."""
+    y, x = _grid(size)
+    out = _in_ring(y, x, (0.55, 0.3), 0.15, 0.035) | _in_ring(y, x, (0.55, 0.7), 0.15, 0.035)
+    out |= _limb(y, x, [(0.5, 0.44), (0.46, 0.5), (0.5, 0.56)], 0.012)
+    out |= _limb(y, x, [(0.5, 0.15), (0.42, 0.06), (0.46, 0.02)], 0.01)
+    return out | _limb(y, x, [(0.5, 0.85), (0.42, 0.94), (0.46, 0.98)], 0.01)

@@ -19,6 +19,7 @@ import numpy as np
 from core import morph, sdf_morph
 from core.imaging import contact_sheet, save_png
 
+from . import review
 from .metrics import evaluate, failures, letter_failures
 from .samples import pairs
 
@@ -207,15 +208,20 @@ def main(argv: list[str] | None = None) -> int:
     """The quality runner: a table of every metric per pair and method, and contact sheets."""
     known = pairs()
     ap = argparse.ArgumentParser(prog="python -m tools.quality", description=main.__doc__)
+    ap.add_argument(
+        "--review",
+        action="store_true",
+        help="run the outside review set (tools.review: other fonts and shapes) instead; "
+        "for looking: it exits 0 whatever bounds break",
+    )
     ap.add_argument("--out", default="out/quality", help="folder for sheets and metrics.json")
     ap.add_argument("--size", type=int, default=256, help="canvas side in pixels")
     ap.add_argument("--frames", type=int, default=24, help="frames per morph")
     ap.add_argument(
         "--pairs",
         nargs="+",
-        default=list(known),
         metavar="NAME",
-        help=f"pairs to run (default all): {' '.join(known)}",
+        help=f"pairs to run (default all): {' '.join(known)}; with --review, of that set",
     )
     ap.add_argument("--no-sheets", action="store_true", help="print the table only")
     ap.add_argument(
@@ -233,6 +239,9 @@ def main(argv: list[str] | None = None) -> int:
         help="core.morph keyword arguments, e.g. --set nor_weight=0.2 clusters=300",
     )
     args = ap.parse_args(argv)
+    if args.review:
+        known = review.pairs()
+    args.pairs = args.pairs or list(known)
     unknown = [p for p in args.pairs if p not in known]
     if unknown:
         ap.error(f"unknown pair(s) {', '.join(unknown)}; known: {' '.join(known)}")
@@ -244,7 +253,7 @@ def main(argv: list[str] | None = None) -> int:
             runs, results = run_pair(
                 known[name], args.size, args.frames, dict(args.set), args.stage
             )
-        except (TypeError, ValueError) as err:
+        except (TypeError, ValueError, ImportError) as err:
             ap.exit(2, f"error: {name}: {err}\n")
         rows += table_rows(name, runs)
         everything[name] = runs
@@ -253,8 +262,9 @@ def main(argv: list[str] | None = None) -> int:
         secs = ", ".join(f"{k} {v['seconds']:.2f} s" for k, v in runs.items())
         print(f"{name}: {secs}", file=sys.stderr, flush=True)
     extra = "".join(f", {k}={v!r}" for k, v in args.set)
+    canvas = f"{args.size} px wide (words 16:9)" if args.review else f"{args.size}x{args.size}"
     print(
-        f"{args.size}x{args.size}, {args.frames} frames, {args.stage}{extra}. '!': breaks a "
+        f"{canvas}, {args.frames} frames, {args.stage}{extra}. '!': breaks a "
         "bound of the title-grade issue (stab: > 1.2 x sdf, where sdf has no empty frame or "
         "pop-up). floor: the least stab any morph can have. pieces/holes: per-frame counts, "
         "repeats collapsed."
@@ -267,7 +277,7 @@ def main(argv: list[str] | None = None) -> int:
         total = sum(len(b) for b in broken.values())
         clean = sum(not b for b in broken.values())
         print(f"{method}: {clean}/{len(broken)} pairs within every bound, {total} bounds broken")
-        if method == "emm" and not args.set:
+        if method == "emm" and not args.set and not args.review:
             unexpected, known = unexpected_failures(everything, broken)
     (out / "metrics.json").write_text(json.dumps(everything, indent=1))
     for line in known:

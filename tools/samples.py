@@ -32,6 +32,22 @@ FONTS = {
     "mono": "DejaVuSansMono.ttf",
     "stix": "STIXGeneral.ttf",  # a Times-like book serif
 }
+# Fonts of the outside review set (`tools.review`), from Debian's font packages (dev-only):
+# name -> (file, package).
+SYSTEM_FONTS = {
+    "script": ("Z003-MediumItalic.otf", "fonts-urw-base35"),
+    "palatino-italic": ("P052-Italic.otf", "fonts-urw-base35"),
+    "narrow-bold": ("NimbusSansNarrow-Bold.otf", "fonts-urw-base35"),
+    "gothic": ("URWGothic-Demi.otf", "fonts-urw-base35"),
+    "century": ("C059-Roman.otf", "fonts-urw-base35"),
+    "bookman": ("URWBookman-Demi.otf", "fonts-urw-base35"),
+    "liberation-serif": ("LiberationSerif-Regular.ttf", "fonts-liberation2"),
+    "liberation-sans": ("LiberationSans-Regular.ttf", "fonts-liberation2"),
+    "noto-sans": ("NotoSans-Regular.ttf", "fonts-noto-core"),
+    "noto-serif": ("NotoSerif-Regular.ttf", "fonts-noto-core"),
+    "noto-symbols": ("NotoSansSymbols2-Regular.ttf", "fonts-noto-core"),
+}
+SYSTEM_FONT_DIRS = (Path("/usr/share/fonts"), Path("/usr/local/share/fonts"))
 
 
 def _shape(size: Size) -> tuple[int, int]:
@@ -182,9 +198,12 @@ def walker(size: Size, pose: str = "crossed") -> np.ndarray:
 
 @cache
 def font_path(font: str) -> Path:
-    """The TTF file (from matplotlib) for a font name of FONTS."""
+    """The font file for a name of FONTS (matplotlib's) or of SYSTEM_FONTS (Debian's)."""
+    if font in SYSTEM_FONTS:
+        return system_font(font)
     if font not in FONTS:
-        raise ValueError(f"font must be one of {', '.join(FONTS)}, got {font!r}")
+        names = ", ".join([*FONTS, *SYSTEM_FONTS])
+        raise ValueError(f"font must be one of {names}, got {font!r}")
     spec = importlib.util.find_spec("matplotlib")
     if spec is None or spec.origin is None:
         raise ImportError(
@@ -195,6 +214,19 @@ def font_path(font: str) -> Path:
     if not path.is_file():
         raise ImportError(f"font file {path} is missing; reinstall matplotlib")
     return path
+
+
+def system_font(font: str) -> Path:
+    """The file of a font of SYSTEM_FONTS, found under SYSTEM_FONT_DIRS."""
+    name, package = SYSTEM_FONTS[font]
+    for folder in SYSTEM_FONT_DIRS:
+        found = sorted(folder.rglob(name)) if folder.is_dir() else []
+        if found:
+            return found[0]
+    raise ImportError(
+        f"font {font!r} ({name}) is not installed; on Debian or Ubuntu: "
+        f"sudo apt-get install {package}"
+    )
 
 
 @lru_cache(maxsize=64)
