@@ -1,11 +1,12 @@
-"""Groups whose two sides have as many pieces morphed piece by piece (; -> :, i -> j, % -> ÷).
+"""A letter with as many pieces as its counterpart morphed piece by piece (; -> :, % -> ÷).
 
 A letter is one part even where it has several pieces (an i's dot, a semicolon's comma).
 Morphed whole, the mass of one piece travels across the empty gap to another where the
 two sides' pieces differ in size: half-way from ; to :, a blob of the comma rides up a
-hairline to the dot. Where both sides of a group have the same number of pieces, each
-piece pairs with the one at its place in the other side and the pair morphs on its own,
-so no mass crosses a gap; a dot that only moves or grows is carried as itself.
+hairline to the dot. Where one letter and its counterpart have the same number of
+pieces, each piece pairs with the one at its place in the other letter and the pair
+morphs on its own, so no mass crosses a gap; a dot that only moves or grows is carried
+as itself.
 """
 
 from __future__ import annotations

@@ -139,21 +139,27 @@ TRANSPORT_CASES = (
 )
 
 
-def transports(size: int = 384) -> None:
-    """Unrelated shapes morphed with each transport, the flows' row above the monotone's."""
+def _variants(file: str, cases, variants, size: int) -> None:
+    """A sheet of each case morphed once per variant: rows (case, variant label), in order.
+
+    variants: (label, core.morph keyword arguments) pairs.
+    """
     rows, labels, last = [], [], None
-    for name, label in TRANSPORT_CASES:
+    for name, label in cases:
         p = pairs()[name]
         s, d = p.masks(size)
         ps, pd = p.parts(size)
-        for transport in core.TRANSPORTS:
-            last = core.morph(s, d, 24, source_parts=ps, target_parts=pd, transport=transport)
+        for how, kwargs in variants:
+            last = core.morph(s, d, 24, source_parts=ps, target_parts=pd, **kwargs)
             rows.append(last.frames)
-            labels.append(f"{label}, {transport}")
-    save_png(
-        DOCS / "transports.png",
-        contact_sheet(rows, labels, columns=8, column_labels=alpha_labels(last)),
-    )
+            labels.append(f"{label}, {how}")
+    save_png(DOCS / file, contact_sheet(rows, labels, columns=8, column_labels=alpha_labels(last)))
+
+
+def transports(size: int = 384) -> None:
+    """Unrelated shapes morphed with each transport, the flows' row above the monotone's."""
+    variants = [(t, {"transport": t}) for t in core.TRANSPORTS]
+    _variants("transports.png", TRANSPORT_CASES, variants, size)
 
 
 # Letters of as many pieces on both sides: morphed whole, then piece by piece.
@@ -162,19 +168,8 @@ PIECE_CASES = (("semi-colon", "; > :"), ("percent-divide", "% > divide"))
 
 def pieces(size: int = 256) -> None:
     """Glyphs of several pieces morphed whole (upper row of each) and piece by piece."""
-    rows, labels, last = [], [], None
-    for name, label in PIECE_CASES:
-        p = pairs()[name]
-        s, d = p.masks(size)
-        ps, pd = p.parts(size)
-        for pairing, how in (("whole", "whole"), ("auto", "pieces")):
-            last = core.morph(s, d, 24, source_parts=ps, target_parts=pd, pairing=pairing)
-            rows.append(last.frames)
-            labels.append(f"{label}, {how}")
-    save_png(
-        DOCS / "pieces.png",
-        contact_sheet(rows, labels, columns=8, column_labels=alpha_labels(last)),
-    )
+    variants = [("whole", {"pairing": "whole"}), ("pieces", {"pairing": "auto"})]
+    _variants("pieces.png", PIECE_CASES, variants, size)
 
 
 def main() -> int:
