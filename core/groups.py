@@ -18,7 +18,7 @@ from scipy import ndimage
 from . import pipeline
 from .pairing import Group
 from .result import Flows
-from .similarity import Similarity, filled, fit, warp
+from .similarity import Similarity, filled, fit, iou_at, warp
 from .topology import FOUR, holes
 
 # A group whose source, once moved, overlaps its target this much is carried by the
@@ -173,17 +173,26 @@ def _clean(frame: np.ndarray, speck: float) -> np.ndarray:
     return frame
 
 
-def fit_group(gs: np.ndarray, gd: np.ndarray):
+def fit_group(gs: np.ndarray, gd: np.ndarray, given: Similarity | None = None):
     """The group's similarity (canvas pixels) and IoU, fitted on the box of both shapes.
 
     Returns (sim, iou, box, source crop, target crop, margin): the box holds both shapes
-    plus room for the blend's blur, in proportion to the group's size.
+    plus room for the blend's blur, in proportion to the group's size. given: the
+    similarity to use (canvas pixels) instead of the fitted one.
     """
     margin = 2 + int(0.15 * max(s for m in (gs, gd) for s in np.ptp(np.nonzero(m), axis=1)))
     box = _union(_box(gs, margin), _box(gd, margin))
     crop_s, crop_d = _cut(gs, box), _cut(gd, box)
-    local, iou = fit(crop_s, crop_d)
     origin = np.array(box[:2], np.float64)
+    if given is not None:
+        local = Similarity(
+            tuple(np.asarray(given.c_from) - origin),
+            tuple(np.asarray(given.c_to) - origin),
+            given.scale,
+            given.angle,
+        )
+        return given, iou_at(crop_s, crop_d, local), box, crop_s, crop_d, margin
+    local, iou = fit(crop_s, crop_d)
     sim = Similarity(
         tuple(np.asarray(local.c_from) + origin),
         tuple(np.asarray(local.c_to) + origin),
@@ -201,15 +210,19 @@ def morph_group(
     share: float,
     options: dict,
     progress,
+    given: Similarity | None = None,
 ) -> GroupMorph:
-    """One group's morph: carried by its similarity, or its residual morphed and carried."""
-    sim, iou, box, crop_s, crop_d, margin = fit_group(gs, gd)
+    """One group's morph: carried by its similarity, or its residual morphed and carried.
+
+    given: the group's similarity (a limb's swing about its joint) instead of the fitted one.
+    """
+    sim, iou, box, crop_s, crop_d, margin = fit_group(gs, gd, given)
     # The ends are kept as the group's box only (a 4K canvas per group would add up).
     org = (int(box[0]), int(box[1]))
     soft_s, soft_d = crop_s.astype(np.float32), crop_d.astype(np.float32)
     if iou >= CARRY_IOU:
         return _carried(group, times, sim, crop_s, org, soft_s, soft_d, margin, progress)
-    if in_place(sim, crop_s, iou, crop_d):
+    if given is None and in_place(sim, crop_s, iou, crop_d):
         sim = Similarity(sim.c_from, sim.c_from)
     # The residual is morphed in the frame of the larger shape, so neither end loses
     # detail to being shrunk before the morph.

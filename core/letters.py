@@ -15,14 +15,24 @@ from collections.abc import Callable, Sequence
 
 import numpy as np
 
-from . import pipeline
-from .groups import Composite, fit_group, grown, in_place, joined_flows, morph_group, summed
+from . import limbs, pipeline
+from .groups import (
+    CARRY_IOU,
+    Composite,
+    fit_group,
+    grown,
+    in_place,
+    joined_flows,
+    morph_group,
+    summed,
+)
 from .inputs import as_alphas, as_mask, check_pair, check_real, check_settings
 from .pairing import pair
 from .parts import check_parts
 from .pieces import split
 from .progress import CancelledError, Progress
 from .result import MorphResult
+from .similarity import Similarity
 from .topology import speck_size
 
 
@@ -136,7 +146,9 @@ def morph(
     units, parents = groups, list(range(len(groups)))
     if pairing != "whole":
         labels_s, labels_d, units, parents = split(labels_s, labels_d, groups, min_feature)
-    if len(units) == 1 and stagger == 0:
+    # Limbs swing on their own unless the shapes are morphed whole (`core.limbs`).
+    swing = pairing != "whole"
+    if len(units) == 1 and stagger == 0 and not (swing and len(_with_limbs(s, d)) > 1):
         # Fitted on the shapes' box, as every group is (not on a 4K canvas).
         sim, iou, _, crop_s, crop_d, _ = fit_group(s, d)
         # The same shape at both ends is carried (it stays as it is): the plain morph
@@ -146,9 +158,39 @@ def morph(
             result = pipeline.morph(s, d, alphas, progress=progress, **options)
             result.groups = [(g.source, g.target) for g in groups]
             return result
-    result = _compose(s, d, labels_s, labels_d, units, parents, alphas, stagger, options, progress)
+    result = _compose(
+        s, d, labels_s, labels_d, units, parents, alphas, stagger, options, progress, swing
+    )
     result.groups = [(g.source, g.target) for g in groups]
     return result
+
+
+def _with_limbs(gs: np.ndarray, gd: np.ndarray) -> list:
+    """A group's shapes as [(source, target, None)], or its body and its paired limbs
+    [(body s, body d, None), (limb s, limb d, swing), ...] (`core.limbs`)."""
+    both = gs | gd
+    rows, cols = np.flatnonzero(both.any(axis=1)), np.flatnonzero(both.any(axis=0))
+    y0, x0 = max(rows[0] - 2, 0), max(cols[0] - 2, 0)
+    box = (slice(y0, rows[-1] + 3), slice(x0, cols[-1] + 3))
+    found = limbs.pair(gs[box], gd[box])
+    # A letter that is one shape moved is carried whole: cut in two, its limb's swing
+    # and its body's move would part at the joint.
+    if not found or fit_group(gs, gd)[1] >= CARRY_IOU:
+        return [(gs, gd, None)]
+    body_s, body_d = gs.copy(), gd.copy()
+    out = []
+    for a, b, sim in found:
+        ms, md = np.zeros_like(gs), np.zeros_like(gd)
+        ms[box], md[box] = a.mask, b.mask
+        body_s[box] &= ~a.own
+        body_d[box] &= ~b.own
+        shift = np.array([y0, x0], np.float64)
+        moved = Similarity(
+            tuple(np.asarray(sim.c_from) + shift), tuple(np.asarray(sim.c_to) + shift),
+            sim.scale, sim.angle,
+        )  # fmt: skip
+        out.append((ms, md, moved))
+    return [(body_s, body_d, None), *out]
 
 
 class _Report:
@@ -167,25 +209,28 @@ class _Report:
 
 
 def _compose(
-    s, d, labels_s, labels_d, groups, parents, alphas, stagger, options, progress
+    s, d, labels_s, labels_d, groups, parents, alphas, stagger, options, progress, swing
 ) -> MorphResult:
     """Morph every group on its own and lay their frames over each other.
 
     parents: each group's place in the reading order (the pieces of one letter share it),
-    which sets its start when staggered.
+    which sets its start when staggered. swing: limbs both sides of a group have morph on
+    their own, swung about their joints.
     """
     count = max(parents) + 1
     total_s, total_d = float(s.sum()), float(d.sum())
     weights = []
-    masks = []
-    for g in groups:
+    units = []  # (group, source mask, target mask, reading rank, similarity or None)
+    for g, parent in zip(groups, parents, strict=True):
         gs, gd = np.isin(labels_s, g.source), np.isin(labels_d, g.target)
-        masks.append((gs, gd))
-        weights.append(float(gs.sum() + gd.sum()))
+        split_up = swing and g.source and g.target
+        for ms, md, given in _with_limbs(gs, gd) if split_up else [(gs, gd, None)]:
+            units.append((g, ms, md, parent, given))
+            weights.append(float(ms.sum() + md.sum()))
     report = _Report(progress, weights)
     morphs = []
-    for rank, (g, (gs, gd)) in enumerate(zip(groups, masks, strict=True)):
-        times = _local_times(alphas, parents[rank], count, stagger)
+    for rank, (g, gs, gd, parent, given) in enumerate(units):
+        times = _local_times(alphas, parent, count, stagger)
         share = min(gs.sum(), gd.sum()) / min(total_s, total_d)
         opts = dict(options)
         opts["min_feature"] = min(
@@ -194,7 +239,7 @@ def _compose(
         if not g.source or not g.target:
             morphs.append(grown(g, times, gd if g.target else gs, appear=bool(g.target)))
             continue
-        morphs.append(morph_group(g, gs, gd, times, share, opts, report.for_group(rank)))
+        morphs.append(morph_group(g, gs, gd, times, share, opts, report.for_group(rank), given))
     if progress is not None and progress(1.0) is False:
         raise CancelledError("the morph was cancelled")
 

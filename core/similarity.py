@@ -140,6 +140,11 @@ def _iou_at(src, dst, sim, zoom) -> float:
     return np.count_nonzero(moved & want) / union if union else 1.0
 
 
+def iou_at(source: np.ndarray, target: np.ndarray, sim: Similarity) -> float:
+    """IoU of `source` moved by `sim` with `target` (masks of one canvas)."""
+    return _iou_at(source, target, sim, 1.0)
+
+
 def _box_guess(source: np.ndarray, target: np.ndarray) -> Similarity:
     """Box centres and the ratio of box sizes: the natural move between unrelated shapes
     (a letter's holes or an open side do not shift or shrink it)."""
