@@ -23,8 +23,10 @@ from .similarity import Similarity, warp
 # reach (a morphological opening); what it cannot are the thin parts.
 LIMB_DEPTH = 0.5
 # A limb holds at least this share of its shape's area and is this many times longer than
-# wide; a shorter nub (a serif, a corner left by the opening) stays with the body.
+# wide; a shorter nub (a serif, a corner left by the opening) stays with the body. It holds
+# at most MAX_SHARE: a shape that is mostly thin (a stick figure) is its own body.
 MIN_SHARE = 0.01
+MAX_SHARE = 0.5
 ELONGATION = 4.0
 # Two limbs pair when one laid on the other overlaps it this much (both widened by half
 # the limb's width, so that a thin limb a little bent still counts) and their joints are
@@ -77,7 +79,7 @@ def find(mask: np.ndarray) -> list[Limb]:
     for k, box in enumerate(ndimage.find_objects(labels), start=1):
         own_box = labels[box] == k
         size = float(own_box.sum())
-        if size < MIN_SHARE * area:
+        if not MIN_SHARE * area <= size <= MAX_SHARE * area:
             continue
         contact = own_box & touching[box]
         if not contact.any():
@@ -86,18 +88,20 @@ def find(mask: np.ndarray) -> list[Limb]:
         joint = np.array(np.nonzero(contact), np.float64).mean(axis=1) + origin
         ys, xs = np.nonzero(own_box)
         ys, xs = ys + origin[0], xs + origin[1]
-        far = np.argmax((ys - joint[0]) ** 2 + (xs - joint[1]) ** 2)
-        tip = np.array([ys[far], xs[far]], np.float64)
+        reach = np.hypot(ys - joint[0], xs - joint[1])
+        width = size / max(float(reach.max()), 1.0)
+        # The tip is the middle of the far end (not its corner, which would tilt the limb).
+        far = reach >= reach.max() - width
+        tip = np.array([ys[far].mean(), xs[far].mean()])
         length = float(np.hypot(*(tip - joint)))
-        width = size / max(length, 1.0)
         if length < ELONGATION * width:
             continue
         own = np.zeros_like(inside)
         own[box] = own_box
         # The root: the body within ROOT widths of the joint's pixels, looked at near them.
-        reach = int(np.ceil(ROOT * width)) + 1
+        pad = int(np.ceil(ROOT * width)) + 1
         near = tuple(
-            slice(max(0, s.start - reach), min(n, s.stop + reach))
+            slice(max(0, s.start - pad), min(n, s.stop + pad))
             for s, n in zip(box, inside.shape, strict=True)
         )
         touch = np.zeros_like(inside)
