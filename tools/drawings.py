@@ -126,6 +126,23 @@ def person(size: Size, pose: str = "wave") -> np.ndarray:
     return out
 
 
+def dancer(size: Size, pose: str = "stand") -> np.ndarray:
+    """A figure standing, arms down ("stand"), or kicking its right leg up to the side and
+    raising its left arm over its head ("kick"): two limbs swung about hip and shoulder."""
+    y, x = _grid(size)
+    out = _in_disk(y, x, (0.16, 0.46), 0.055)
+    out |= _in_ellipse(y, x, (0.38, 0.46), 0.15, 0.065, angle=0.05)
+    out |= _limb(y, x, [(0.52, 0.44), (0.7, 0.42), (0.88, 0.41)], 0.02)  # left leg, kept
+    out |= _limb(y, x, [(0.27, 0.51), (0.37, 0.58), (0.46, 0.62)], 0.016)  # right arm, kept
+    if pose == "stand":
+        out |= _limb(y, x, [(0.52, 0.49), (0.7, 0.5), (0.88, 0.52)], 0.02)
+        out |= _limb(y, x, [(0.27, 0.41), (0.37, 0.34), (0.46, 0.3)], 0.016)
+    else:
+        out |= _limb(y, x, [(0.52, 0.49), (0.6, 0.64), (0.64, 0.82)], 0.02)
+        out |= _limb(y, x, [(0.27, 0.41), (0.15, 0.35), (0.04, 0.33)], 0.016)
+    return out
+
+
 def _in_ring(y, x, centre, r: float, width: float) -> np.ndarray:
     return _in_disk(y, x, centre, r) & ~_in_disk(y, x, centre, r - width)
 

@@ -582,5 +582,12 @@ def pairs() -> dict[str, Pair]:
             lambda s: (dr.tree(s), dr.cloud(s)),
         ),
         Pair("spinner-ring", "eight dots -> a thin ring", lambda s: (dr.spinner(s), dr.ring(s))),
+        # Limbs that swing about their joints (a leg kicked up, an arm raised) while the
+        # rest of the figure stays.
+        Pair(
+            "dancer-kick",
+            "figure kicking a leg up and raising an arm",
+            lambda s: (dr.dancer(s), dr.dancer(s, "kick")),
+        ),
     ]
     return {p.name: p for p in items}
