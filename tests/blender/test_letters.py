@@ -105,6 +105,44 @@ frames = [alpha(p) for p in sorted((tmp / "emm" / "semi_auto").iterdir())]
 gap = slice(max(s_top, d_top) + 1, min(s_low, d_low) - 1)
 out["semi"] = {"gap_rows": gap.stop - gap.start, "in_gap": [int(f[gap].sum()) for f in frames],
                "pieces": [pieces(f) for f in frames]}
+
+# A figure's arm swings from straight up to held out (filled curves, one island each):
+# with Letters the arm is a limb that swings about the shoulder, so half-way it points
+# up and out; morphed whole it melts into the shoulder.
+def filled_curve(name, pts):
+    cu = bpy.data.curves.new(name, "CURVE")
+    cu.dimensions, cu.fill_mode = "2D", "BOTH"
+    s = cu.splines.new("POLY")
+    s.points.add(len(pts) - 1)
+    for p, (x, y) in zip(s.points, pts):
+        p.co = (x, y, 0, 1)
+    s.use_cyclic_u = True
+    obj = bpy.data.objects.new(name, cu)
+    bpy.context.scene.collection.objects.link(obj)
+    return obj
+
+filled_curve("ArmUp", [(0, 0), (1, 0), (1, 4.5), (0.7, 4.5), (0.7, 3), (0, 3)])
+filled_curve("ArmOut", [(0, 0), (1, 0), (1, 2.7), (2.5, 2.7), (2.5, 3), (0, 3)])
+out["arm"] = {}
+for pairing in ("auto", "whole"):
+    pg.pairing, pg.name = pairing, f"arm_{pairing}"
+    bpy.ops.emm.bake(source="ArmUp", target="ArmOut")
+    frames = [alpha(p) for p in sorted((tmp / "emm" / pg.name).iterdir())]
+    first, last = frames[0], frames[-1]
+    rows, cols = np.nonzero(first & last)  # the torso
+    top, right = rows.min(), cols.max()
+    ends = ndimage.binary_dilation(first | last, iterations=2)
+    # Up and out of the shoulder, where neither end's arm is: the arm half-way round.
+    corner = np.zeros_like(first)
+    corner[: top - 2, right + 3 :] = True
+    corner &= ~ends
+    mid = frames[len(frames) // 2]
+    ys, xs = np.nonzero(mid & corner)
+    arm_rows = np.flatnonzero((first & ~last).any(axis=1))
+    out["arm"][pairing] = {"corner": int((mid & corner).sum()),
+                           "arm": int((first & ~last).sum()), "pieces": pieces(mid),
+                           "reach": float(np.hypot(ys - top, xs - right).max()) if len(ys) else 0.0,
+                           "length": int(arm_rows.max() - arm_rows.min() + 1)}
 emit(out)
 """
 
@@ -159,3 +197,14 @@ def test_a_semicolon_becomes_a_colon_piece_by_piece(letters):
     assert semi["gap_rows"] > 3
     assert semi["in_gap"] == [0] * len(semi["in_gap"])
     assert semi["pieces"] == [2] * len(semi["pieces"])
+
+
+def test_an_arm_swings_about_its_shoulder(letters):
+    # Half-way from straight up to held out, the arm points up and out: most of its pixels
+    # are in the corner beyond the shoulder that neither end covers, reaching nearly its
+    # length from the shoulder, one piece with the torso. Morphed whole, the arm melts
+    # into the shoulder: it reaches not much more than half as far.
+    auto, whole = letters["arm"]["auto"], letters["arm"]["whole"]
+    assert auto["corner"] > 0.5 * auto["arm"]
+    assert auto["reach"] > 0.8 * auto["length"] and auto["pieces"] == 1
+    assert whole["reach"] < 0.6 * whole["length"]
