@@ -193,6 +193,12 @@ def fit_group(gs: np.ndarray, gd: np.ndarray, given: Similarity | None = None):
         )
         return given, iou_at(crop_s, crop_d, local), box, crop_s, crop_d, margin
     local, iou = fit(crop_s, crop_d)
+    # A shape a little changed where it stands (a tooth of a comb longer) overlaps
+    # itself best in place: centres and sizes shift with the change.
+    union = np.count_nonzero(crop_s | crop_d)
+    here = np.count_nonzero(crop_s & crop_d) / union if union else 1.0
+    if here >= iou:
+        local, iou = Similarity(local.c_from, local.c_from), here
     sim = Similarity(
         tuple(np.asarray(local.c_from) + origin),
         tuple(np.asarray(local.c_to) + origin),
@@ -312,16 +318,36 @@ def _sharpened(level: np.ndarray, width: float) -> np.ndarray:
     return np.clip(0.5 + level * width * np.sqrt(2 * np.pi), 0.0, 1.0)
 
 
-def _carried(group, times, sim, crop_s, org, soft_s, soft_d, margin, progress) -> GroupMorph:
-    """A group that is one shape moved: carried by the similarity, its ends cross-faded.
+def _signed_distance(mask: np.ndarray) -> np.ndarray:
+    """Pixels to the outline, negative inside (the outline half a pixel past the edge
+    pixels' centres)."""
+    inside = np.asarray(mask, bool)
+    return np.where(
+        inside,
+        0.5 - ndimage.distance_transform_edt(inside),
+        ndimage.distance_transform_edt(~inside) - 0.5,
+    ).astype(np.float32)
 
-    The ends are smoothed a little, moved, and faded into each other; the outline is the
-    half level, and the edge is sharpened back to about a pixel's width.
+
+# Signed distance taken for "outside" beyond a carried end's box.
+FAR = 1e4
+
+
+def _carried(group, times, sim, crop_s, org, soft_s, soft_d, margin, progress) -> GroupMorph:
+    """A group that is one shape moved: carried by the similarity, its ends blended.
+
+    The ends are smoothed a little and moved; where they agree (one letter moved) the
+    outline is their half level, its edge sharpened back to about a pixel's width.
+    Where they differ (the same letter in two weights, a pose retouched) a cross-fade
+    would show both outlines, half transparent, on the way: there the ends' signed
+    distances are blended instead, so the outline moves from one to the other.
     """
     back = sim.inverse()
     sigma = CARRY_SMOOTHING
     smooth_s = ndimage.gaussian_filter(soft_s, sigma)
     smooth_d = ndimage.gaussian_filter(soft_d, sigma)
+    dist_s = _signed_distance(soft_s >= 0.5)
+    dist_d = _signed_distance(soft_d >= 0.5)
     # The same shape in the same place stays exactly as it is: smoothed, its thin parts
     # would soften on the way (a repeated pose of a gait).
     unchanged = sim.is_identity and np.array_equal(soft_s, soft_d)
@@ -338,9 +364,17 @@ def _carried(group, times, sim, crop_s, org, soft_s, soft_d, margin, progress) -
         shape = (out_box[2] - out_box[0], out_box[3] - out_box[1])
         a = warp(smooth_s, step, shape, out_box[:2], org)
         b = warp(smooth_d, to_d, shape, out_box[:2], org)
-        level = (1 - t) * a + t * b - 0.5
         width = sigma * ((1 - t) * step.scale + t * to_d.scale)
-        return _sharpened(level, width), out_box[:2]
+        faded = _sharpened((1 - t) * a + t * b - 0.5, width)
+        differ = np.abs(a - b)
+        if differ.max() < 0.5:
+            return faded, out_box[:2]
+        # Distances are in each end's own pixels: scaled by its move into canvas pixels.
+        da = warp(dist_s, step, shape, out_box[:2], org, cval=FAR) * step.scale
+        db = warp(dist_d, to_d, shape, out_box[:2], org, cval=FAR) * to_d.scale
+        blended = np.clip(0.5 - ((1 - t) * da + t * db), 0.0, 1.0)
+        w = np.clip(2.0 * differ - 0.5, 0.0, 1.0)
+        return (1 - w) * faded + w * blended, out_box[:2]
 
     if progress is not None:
         progress(1.0)

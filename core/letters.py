@@ -153,7 +153,7 @@ def morph(
         sim, iou, _, crop_s, crop_d, _ = fit_group(s, d)
         # The same shape at both ends is carried (it stays as it is): the plain morph
         # would soften it mid-way, a gait's repeated pose too.
-        if in_place(sim, crop_s, iou, crop_d) and not np.array_equal(crop_s, crop_d):
+        if in_place(sim, crop_s, iou, crop_d) and iou < CARRY_IOU:
             # One group that does not move: the plain morph, bit for bit.
             result = pipeline.morph(s, d, alphas, progress=progress, **options)
             result.groups = [(g.source, g.target) for g in groups]

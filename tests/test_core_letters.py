@@ -184,6 +184,34 @@ def test_the_same_shape_at_both_ends_stays_as_it_is(pairing):
         assert np.array_equal(frame >= 0.5, s)
 
 
+def _comb(longer: bool) -> np.ndarray:
+    """A spine with 17 teeth 3 px wide and 4 px apart; `longer`: the fifth is 8 px longer."""
+    m = np.zeros((160, 160), bool)
+    m[40:60, 20:140] = True
+    for k, x in enumerate(range(24, 140, 7)):
+        m[60 : 110 + (8 if longer and k == 4 else 0), x : x + 3] = True
+    return m
+
+
+@pytest.mark.parametrize("pairing", ["auto", "whole"])
+def test_a_shape_retouched_keeps_its_fine_detail(pairing):
+    # A shape and the same shape a little changed (IoU 0.995, a pose of a gait a frame
+    # later): the plain morph's blur filled the gaps between the teeth mid-way (no tooth
+    # apart from frame 2 to 6 of 9); carried, every tooth stays apart, the longer one
+    # grows steadily, and no frame shows the two ends half transparent over each other.
+    s, d = _comb(False), _comb(True)
+    m = core.morph(s, d, 9, pairing=pairing)
+    teeth = [ndimage.label(f[70:100] >= 0.5)[1] for f in m.frames]
+    assert teeth == [17] * 9
+    grown = [int((f[110:118, 52:55] >= 0.5).sum()) for f in m.frames]
+    assert grown[0] == 0 and grown[-1] == 24
+    assert all(b >= a for a, b in zip(grown, grown[1:], strict=False))
+    # Where the ends differ (the tooth's 8 px more), the tooth's end moves down, a few
+    # soft pixels at its edge; a cross-fade would show all 24 px half transparent.
+    soft = [int(((f > 0.2) & (f < 0.8))[108:120, 50:57].sum()) for f in m.frames]
+    assert soft[4] <= 6 and max(soft) <= 12
+
+
 def test_letters_left_unchanged_in_place_stay_exact():
     # v1.2 -> v1.3: the v, the 1 and the dot were carried smoothed (IoU 0.9989).
     pair = pairs()["v1.2-v1.3"]
