@@ -102,6 +102,14 @@ def check_title(obj: bpy.types.Object, role: str) -> None:
             f"(Object > Library Override > Make) and bake that"
         )
     anim = obj.animation_data
+    action = anim.action if anim is not None else None
+    if action is not None and action.library is not None:
+        # The morph's keys go into the title's action, which a linked one cannot take.
+        raise VisibilityError(
+            f"the {role} {obj.name!r} is animated by the action {action.name!r}, linked from "
+            f"{action.library.filepath!r}, which the morph cannot add its visibility keys to; "
+            f"make the action local (or give the title a local copy of it) and bake again"
+        )
     if anim is not None and any(d.data_path in VIS_PATHS for d in anim.drivers):
         raise VisibilityError(
             f"the {role} {obj.name!r} has a driver on its visibility, which would override "

@@ -70,5 +70,13 @@ def test_linked_titles_are_refused(failures):
     assert failures["override_keys_saved"] == [0.0, 10.0]  # first keys: source 0, target 10
 
 
+def test_a_title_animated_by_a_linked_action_is_refused_before_any_change(failures):
+    # Its keys would have to go into the library's action: on 5.0 the bake failed with a
+    # traceback after making the plane, and left it behind.
+    refused(failures["linked_action"], "animated by the action 'FlyIn', linked from")
+    assert "make the action local" in failures["linked_action"]["message"]
+    assert failures["linked_action"]["objects"] == ["AnimA", "AnimB"]
+
+
 def test_a_title_with_visibility_keys_of_its_own_is_refused(failures):
     refused(failures["users_visibility_keys"], "has keys of its own on its visibility")

@@ -166,4 +166,24 @@ out["override_keys_saved"] = sorted(
     for o in bpy.data.objects
     if o.library is None and o.override_library is not None
 )
+
+# A local title animated by an action linked from another file: the morph's visibility
+# keys cannot go into that action, so the bake is refused before it changes anything.
+new_file()
+fly = text("Fly", "x")
+fly.keyframe_insert("location", frame=1)
+fly.animation_data.action.name = "FlyIn"
+fly.animation_data.action.use_fake_user = True
+bpy.ops.wm.save_as_mainfile(filepath=str(tmp / "actions.blend"))
+new_file()
+bpy.ops.wm.save_as_mainfile(filepath=str(tmp / "animated.blend"))
+with bpy.data.libraries.load(str(tmp / "actions.blend"), link=True) as (src, dst):
+    dst.actions = ["FlyIn"]
+anim_a, anim_b = text("AnimA", "AB"), text("AnimB", "CD")
+anim_a.animation_data_create().action = dst.actions[0]
+if hasattr(anim_a.animation_data, "action_suitable_slots") and anim_a.animation_data.action_suitable_slots:
+    anim_a.animation_data.action_slot = anim_a.animation_data.action_suitable_slots[0]
+settings()
+attempt("linked_action", lambda: bpy.ops.emm.bake(source="AnimA", target="AnimB"))
+out["linked_action"]["objects"] = sorted(o.name for o in bpy.data.objects)
 emit(out)
