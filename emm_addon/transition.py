@@ -7,6 +7,7 @@ builds the result afterwards.
 
 from __future__ import annotations
 
+import contextlib
 import math
 import os
 from dataclasses import dataclass, replace
@@ -209,17 +210,31 @@ def _depsgraph(context) -> bpy.types.Depsgraph:
     return depsgraph
 
 
-def _triangles_at(context, obj: bpy.types.Object, frame: int) -> np.ndarray:
-    """The object's world triangles at `frame` (an animated title is read where it shows)."""
+@contextlib.contextmanager
+def at_frame(context, frame: int):
+    """The scene at `frame` for the block, then back at the frame it was on.
+
+    A title animated in (scaled up, turned, faded, slid) meets the morph where its
+    transition starts or ends, not where the playhead happens to be: everything read
+    of it, not only its outline, is read there.
+    """
     scene = context.scene
-    old = scene.frame_current
+    old = scene.frame_current, scene.frame_subframe
+    # Under Time Remapping, keys (the morph's too) meet `frame` at the scene frame
+    # whose remapped time it is, a fraction of a frame where the ratio is not whole.
+    at = frame * scene.render.frame_map_new / scene.render.frame_map_old
+    scene.frame_set(math.floor(at), subframe=at - math.floor(at))
+    try:
+        yield
+    finally:
+        scene.frame_set(old[0], subframe=old[1])
+
+
+def _triangles_at(context, obj: bpy.types.Object) -> np.ndarray:
+    """The object's world triangles at the scene's frame, hidden or not."""
     # Hidden objects are not evaluated: show it for the read, as the user sees it unhidden.
     hidden = obj.hide_viewport, obj.hide_get(view_layer=_view_layer(context))
     try:
-        # Under Time Remapping, keys (the morph's too) meet `frame` at the scene frame
-        # whose remapped time it is, a fraction of a frame where the ratio is not whole.
-        at = frame * scene.render.frame_map_new / scene.render.frame_map_old
-        scene.frame_set(math.floor(at), subframe=at - math.floor(at))
         obj.hide_viewport = False
         obj.hide_set(False, view_layer=_view_layer(context))
         with geometry.as_rendered(obj):
@@ -227,13 +242,12 @@ def _triangles_at(context, obj: bpy.types.Object, frame: int) -> np.ndarray:
     finally:
         obj.hide_viewport = hidden[0]
         obj.hide_set(hidden[1], view_layer=_view_layer(context))
-        scene.frame_set(old)
 
 
-def _shape_triangles(obj: bpy.types.Object, role: str, context, frame: int) -> np.ndarray:
+def _shape_triangles(obj: bpy.types.Object, role: str, context) -> np.ndarray:
     if obj.type == "FONT" and not obj.data.body.strip():
         raise InputError(f"the {role} text {obj.name!r} is empty; type some text into it")
-    tris = _triangles_at(context, obj, frame)
+    tris = _triangles_at(context, obj)
     if len(tris) == 0:
         hint = {
             "CURVE": "close the curve and set its Fill Mode to Both (2D) so it has area",
@@ -340,10 +354,16 @@ def plan(
     """
     check_timing(settings)
     check_overlaps(src, tgt, settings, plane)
-    tris_s = _shape_triangles(src, "source", context, settings.start)
-    tris_t = _shape_triangles(tgt, "target", context, settings.start + settings.length - 1)
-    n_s = geometry.object_normal(src, tris_s)
-    n_t = geometry.object_normal(tgt, tris_t)
+    first, last = settings.start, settings.start + settings.length - 1
+    with at_frame(context, first):
+        tris_s = _shape_triangles(src, "source", context)
+        n_s = geometry.object_normal(src, tris_s)
+        origin = geometry.object_plane_point(src, tris_s)
+        axis_x = geometry.object_axis_x(src)
+    with at_frame(context, last):
+        tris_t = _shape_triangles(tgt, "target", context)
+        n_t = geometry.object_normal(tgt, tris_t)
+        point_t = geometry.object_plane_point(tgt, tris_t)
     if n_s is None or n_t is None:
         raise InputError("the source or the target has no filled area")
     if abs(float(np.dot(n_s, n_t))) < raster.PARALLEL_COS:
@@ -352,10 +372,9 @@ def plan(
             f"{src.name!r} and {tgt.name!r} lie in planes {angle:.1f} degrees apart; "
             f"rotate them into parallel planes"
         )
-    origin = geometry.object_plane_point(src, tris_s)
-    u, v = raster.plane_basis(n_s, geometry.object_axis_x(src))
+    u, v = raster.plane_basis(n_s, axis_x)
     n = np.cross(u, v)
-    apart = float(np.dot(geometry.object_plane_point(tgt, tris_t) - origin, n))
+    apart = float(np.dot(point_t - origin, n))
     flat_s = raster.project(tris_s, origin, u, v)
     flat_t = raster.project(tris_t, origin, u, v)
     for role, obj, flat in (("source", src, flat_s), ("target", tgt, flat_t)):
@@ -382,28 +401,31 @@ def plan(
                 f"lower the clusters"
             )
     alphas = easing.alphas(settings.length, settings.easing)
+    # Colours, opacities and letters are read where each title meets the morph, too.
+    # One part per character (text), spline island (curve) or piece (mesh), so that the
+    # morph pairs letters and moves each on its own (core.morph's Letters correspondence).
+    with at_frame(context, first):
+        color_s, o0 = geometry.object_color(src), geometry.object_alpha(src)
+        parts_s = parts.part_labels(src, _depsgraph(context), canvas, mask_s)
+        look = curves.look_of(src) if settings.kind == "GEOMETRY" else None
+    with at_frame(context, last):
+        color_t, o1 = geometry.object_color(tgt), geometry.object_alpha(tgt)
+        parts_t = parts.part_labels(tgt, _depsgraph(context), canvas, mask_t)
     if settings.use_object_colors:
-        c0, c1 = geometry.object_color(src), geometry.object_color(tgt)
-        settings = replace(settings, source_color=c0, target_color=c1)
+        settings = replace(settings, source_color=color_s, target_color=color_t)
     c0 = np.array(settings.source_color[:3], np.float64)
     c1 = np.array(settings.target_color[:3], np.float64)
     colors = (1 - alphas)[:, None] * c0 + alphas[:, None] * c1
     # Titles of part opacity (their material's Alpha) are met at it, as their colours are.
-    o0, o1 = geometry.object_alpha(src), geometry.object_alpha(tgt)
     fade = None if min(o0, o1) >= 1.0 else (1 - alphas) * o0 + alphas * o1
     if name is None:
         name = transition_name(src, tgt, settings)
-    look = None
     if settings.kind == "GEOMETRY":
         # No frames on disk: no folder to check, and nothing goes to a temporary one.
         folder, folder_path, warning = None, "", ""
-        look = curves.look_of(src)
     else:
         folder, folder_path, warning = frames_folder(settings.output_dir, name, reuse)
         folders.check_final(folder)
-    # One part per character (text), spline island (curve) or piece (mesh), so that the
-    # morph pairs letters and moves each on its own (core.morph's Letters correspondence).
-    graph = _depsgraph(context)
     job = MorphJob(
         source=mask_s,
         target=mask_t,
@@ -411,8 +433,8 @@ def plan(
         colors=colors,
         folder=folder,
         morph_options=settings.morph_options(),
-        source_parts=parts.part_labels(src, graph, canvas, mask_s),
-        target_parts=parts.part_labels(tgt, graph, canvas, mask_t),
+        source_parts=parts_s,
+        target_parts=parts_t,
         outline_inset=None if look is None else look.inset_pixels(canvas),
         outline_fillet=0.0 if look is None else look.fillet_pixels(canvas),
         blend=bpy.data.filepath,

@@ -137,7 +137,8 @@ bpy.context.view_layer.update()
 out["planes"] = []
 for title in (leaning, flat_text):
     p = plan(title, title, resolution=200)
-    tris = transition._triangles_at(bpy.context, title, 1)
+    with transition.at_frame(bpy.context, 1):
+        tris = transition._triangles_at(bpy.context, title)
     e1, e2 = tris[:, 1] - tris[:, 0], tris[:, 2] - tris[:, 0]
     n = np.cross(e1, e2)
     n = n[np.linalg.norm(n, axis=1) > 1e-12]
