@@ -1,4 +1,5 @@
-"""Re-make the README's pictures of the core morph: paper-cases, before-after, transports (docs/).
+"""Re-make the README's pictures of the core morph: paper-cases, before-after, transports,
+pieces, limbs (docs/).
 
 Usage: python scripts/docs_images.py [--demo out/demo]
 
@@ -21,6 +22,7 @@ sys.path.insert(0, str(ROOT))
 import core  # noqa: E402
 import core.pipeline  # noqa: E402
 from core.imaging import contact_sheet, require_pillow, save_png  # noqa: E402
+from tools import review  # noqa: E402
 from tools.samples import pairs  # noqa: E402
 
 DOCS = ROOT / "docs"
@@ -145,8 +147,9 @@ def _variants(file: str, cases, variants, size: int) -> None:
     variants: (label, core.morph keyword arguments) pairs.
     """
     rows, labels, last = [], [], None
+    known = {**pairs(), **review.pairs()}
     for name, label in cases:
-        p = pairs()[name]
+        p = known[name]
         s, d = p.masks(size)
         ps, pd = p.parts(size)
         for how, kwargs in variants:
@@ -172,6 +175,16 @@ def pieces(size: int = 256) -> None:
     _variants("pieces.png", PIECE_CASES, variants, size)
 
 
+# Figures whose limbs swing: morphed whole, then with the limbs swung about their joints.
+LIMB_CASES = (("dancer-kick", "kick"), ("wave-down", "wave"))
+
+
+def limbs(size: int = 256) -> None:
+    """Figures morphed whole (upper row of each) and with their limbs swung (core.limbs)."""
+    variants = [("whole", {"pairing": "whole"}), ("limbs", {"pairing": "auto"})]
+    _variants("limbs.png", LIMB_CASES, variants, size)
+
+
 def main() -> int:
     """Write the pictures."""
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
@@ -181,6 +194,7 @@ def main() -> int:
     before_after()
     transports()
     pieces()
+    limbs()
     if args.demo:
         blender_transition(args.demo)
     return 0
