@@ -225,7 +225,7 @@ def silhouette(scene, strip, frame: int, role: str) -> Silhouette:
             f"the {role} strip {strip.name!r} shows nothing opaque at frame {frame} at "
             f"{w}x{h}; {hint}"
         )
-    if strip.type in NEEDS_ALPHA and _is_box(mask):
+    if strip.type in NEEDS_ALPHA and _is_box(mask) and not _clear_somewhere(strip):
         hint = (
             "render that scene with Film > Transparent"
             if strip.type == "SCENE"
@@ -242,6 +242,24 @@ def silhouette(scene, strip, frame: int, role: str) -> Silhouette:
         mean = (rgba[..., :3] * weight[..., None]).sum(axis=(0, 1)) / weight.sum()
         color = srgb_to_linear(mean)
     return Silhouette(mask=mask, color=color)
+
+
+def _clear_somewhere(strip) -> bool:
+    """Whether the strip's own picture has transparency, so that a rectangle it renders is
+    a shape (a lower-third bar in a transparent PNG, a card rendered on a transparent
+    film), not footage without alpha."""
+    if strip.type == "SCENE":
+        return bool(strip.scene is not None and strip.scene.render.film_transparent)
+    if strip.type != "IMAGE":
+        return False
+    path = bpy.path.abspath(strip.directory + strip.elements[0].filename)
+    img = bpy.data.images.load(path, check_existing=False)
+    try:
+        px = np.empty(img.size[0] * img.size[1] * 4, np.float32)
+        img.pixels.foreach_get(px)
+    finally:
+        bpy.data.images.remove(img)
+    return bool((px[3::4] < 0.5).any())
 
 
 def _is_box(mask: np.ndarray) -> bool:

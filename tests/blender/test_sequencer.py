@@ -424,3 +424,9 @@ def test_modal_morph_cancels_with_esc_and_finishes_on_timer_steps(blender):
     assert "Morphed 'Title1' into 'Title2' over frames 21 to 30" in r["done_reports"][-1][1]
     assert r["done_strips"] == ["Title1", "Title1_to_Title2", "Title2"]
     assert r["active"] == "Title1_to_Title2"
+
+
+def test_a_transparent_image_showing_a_rectangle_morphs(more):
+    # A lower-third bar (a PNG, clear but for one opaque rectangle) was refused as "a
+    # solid rectangle: it has no transparency", the opaque movie's refusal.
+    assert more["bar"] == ["FINISHED"]

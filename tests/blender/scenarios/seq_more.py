@@ -3,6 +3,7 @@
 from pathlib import Path
 
 import bpy
+import numpy as np
 from bscene import emit
 from seq_helpers import (
     H,
@@ -128,4 +129,20 @@ try:
 except RuntimeError as exc:
     out["opaque"] = str(exc)
 out["opaque_strips"] = sorted(s.name for s in compat.sequencer_strips(scene))
+
+# A lower-third bar: a transparent PNG whose only opaque part is a rectangle. It renders
+# as a rectangle, as opaque footage would, but it is a shape: it morphs.
+w, h = scene.render.resolution_x, scene.render.resolution_y
+bar = bpy.data.images.new("bar", w, h, alpha=True)
+px = np.zeros((h, w, 4), np.float32)
+px[h // 8 : h // 3, w // 10 : 2 * w // 3] = (0.1, 0.2, 0.8, 1.0)  # rows from the bottom
+bar.pixels.foreach_set(px.ravel())
+bar.filepath_raw, bar.file_format = str(tmp / "bar.png"), "PNG"
+bar.save()
+strips.new_image("Bar", str(tmp / "bar.png"), 7, 100, fit_method="FIT").frame_final_duration = 20
+text_strip("Name", "OK", 8, 110, 20, (1.0, 1.0, 1.0))
+try:
+    out["bar"] = sorted(bpy.ops.emm.sequencer_morph(first="Bar", second="Name"))
+except RuntimeError as exc:
+    out["bar"] = str(exc)
 emit(out)
