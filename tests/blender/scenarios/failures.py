@@ -180,9 +180,10 @@ bpy.ops.wm.save_as_mainfile(filepath=str(tmp / "animated.blend"))
 with bpy.data.libraries.load(str(tmp / "actions.blend"), link=True) as (src, dst):
     dst.actions = ["FlyIn"]
 anim_a, anim_b = text("AnimA", "AB"), text("AnimB", "CD")
-anim_a.animation_data_create().action = dst.actions[0]
-if hasattr(anim_a.animation_data, "action_suitable_slots") and anim_a.animation_data.action_suitable_slots:
-    anim_a.animation_data.action_slot = anim_a.animation_data.action_suitable_slots[0]
+anim = anim_a.animation_data_create()
+anim.action = dst.actions[0]
+if getattr(anim, "action_suitable_slots", None):  # 5.0: the action's slot for the object
+    anim.action_slot = anim.action_suitable_slots[0]
 settings()
 attempt("linked_action", lambda: bpy.ops.emm.bake(source="AnimA", target="AnimB"))
 out["linked_action"]["objects"] = sorted(o.name for o in bpy.data.objects)
