@@ -17,7 +17,7 @@ from . import compat, crop, easing, folders, opacity, options, overlap, strips
 from .opacity import record_of
 from .runner import MorphJob
 from .settings import ROWS, STRIP_ROWS
-from .transition import InputError, folder_taken, frames_folder, other_blend
+from .transition import InputError, folder_taken, frames_folder, other_blend, undo_safe_folder
 
 MAX_CHANNEL = 128
 MAX_NAME = 61  # bytes of a strip name (a char[64] that starts with a 2-letter code)
@@ -206,6 +206,8 @@ def plan(
     if not name:
         name = unique_name(scene, f"{first.name}_to_{second.name}", values["output_dir"])
     folder, folder_path, warning = frames_folder(values["output_dir"], name, reuse)
+    if result is None and not warning:
+        folder, folder_path = undo_safe_folder(values["output_dir"], name, folder, folder_path)
     folders.check_final(folder)
     morph_options = options.morph_kwargs(ROWS, SimpleNamespace(**values))
     box = crop.frame_box(a.mask, b.mask)

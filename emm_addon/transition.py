@@ -318,6 +318,31 @@ def other_blend(folder: Path, folder_path: str) -> str:
     return blend if os.path.realpath(theirs) == os.path.realpath(folder) else ""
 
 
+def _kept_for_undo(folder: Path) -> bool:
+    """Whether `folder` holds frames this file baked that no result of it shows now: a
+    result removed (or deleted) since, whose frames stay so that Undo brings it back."""
+    here = bpy.data.filepath
+    if not here or not (folder / frame_name(0)).is_file():
+        return False
+    blend = owner.read(folder / frame_name(0))
+    return bool(blend) and os.path.realpath(blend) == os.path.realpath(here)
+
+
+def undo_safe_folder(
+    output_dir: str, name: str, folder: Path, folder_path: str
+) -> tuple[Path, str]:
+    """The frames folder of a new result named `name`: its own, unless that holds the
+    frames of a removed result that Undo would bring back (then name_2, name_3, ...)."""
+    _, paths = _taken()
+    i = 1
+    while _kept_for_undo(folder):
+        i += 1
+        while folder_taken(output_dir, f"{name}_{i}", paths):
+            i += 1
+        folder, folder_path, _ = frames_folder(output_dir, f"{name}_{i}")
+    return folder, folder_path
+
+
 def frames_folder(output_dir: str, name: str, reuse: str = "") -> tuple[Path, str, str]:
     """(absolute folder, Blender path of it, warning) for the frames of transition `name`.
 
@@ -425,6 +450,8 @@ def plan(
         folder, folder_path, warning = None, "", ""
     else:
         folder, folder_path, warning = frames_folder(settings.output_dir, name, reuse)
+        if plane is None and not warning:
+            folder, folder_path = undo_safe_folder(settings.output_dir, name, folder, folder_path)
         folders.check_final(folder)
     job = MorphJob(
         source=mask_s,
