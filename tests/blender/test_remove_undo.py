@@ -15,11 +15,13 @@ out = {}
 
 def digest(folder, names):
     here = [n for n in names if (folder / n).is_file()]
-    return [len(names), len(here), hashlib.sha1(b"".join((folder / n).read_bytes() for n in here)).hexdigest()]
+    data = b"".join((folder / n).read_bytes() for n in here)
+    return [len(names), len(here), hashlib.sha1(data).hexdigest()]
 
 def plane_digest(p):
     from emm_src.emm_addon.pngio import frame_name
-    return digest(Path(bpy.path.abspath(p.emm.folder)), [frame_name(i) for i in range(p.emm.keyed_length)])
+    names = [frame_name(i) for i in range(p.emm.keyed_length)]
+    return digest(Path(bpy.path.abspath(p.emm.folder)), names)
 
 # 3D: bake A -> B, Remove it, bake A -> B again (another length), Undo back to the first.
 new_file()
