@@ -1,7 +1,9 @@
 """Checks that every baked morph in a scene still has its frames on disk.
 
-A .blend copied to a render farm without its `emm/` folder renders the morphs as
-nothing; this says so before rendering, in the render's log, and in the panels.
+A .blend copied to a render farm without its `emm/` folder renders each morph's plane
+in Blender's missing-texture colour (an opaque magenta box over the transition); this
+says which morph lacks what, and how to re-bake it, before rendering, in the render's
+log, and in the panels.
 
 The disk is read when a file is loaded, before a render, after each bake or removal and
 every few seconds from a timer, never from a panel's draw(): panels read the last
