@@ -109,35 +109,103 @@ def object_plane_point(obj: bpy.types.Object, triangles: np.ndarray) -> np.ndarr
     return np.array(obj.matrix_world.translation, dtype=np.float64)
 
 
-def _principled_color(material: bpy.types.Material) -> tuple[float, float, float] | None:
-    tree = material.node_tree
-    if tree is None:
-        return None
-    for node in tree.nodes:
-        if node.type == "BSDF_PRINCIPLED":
-            sock = node.inputs["Base Color"]
-            if not sock.is_linked:
-                return tuple(sock.default_value)[:3]
-        elif node.type == "EMISSION":
-            sock = node.inputs["Color"]
-            if not sock.is_linked:
-                return tuple(sock.default_value)[:3]
+def _linked_color(sock) -> tuple[float, float, float] | None:
+    """A colour input's value: its own, or an RGB node's it is linked to (else None)."""
+    if not sock.is_linked:
+        return tuple(sock.default_value)[:3]
+    node = sock.links[0].from_node
+    if node.type == "RGB":
+        return tuple(node.outputs[0].default_value)[:3]
     return None
 
 
+def _surface_shader(tree) -> bpy.types.Node | None:
+    """The shader the material's active output shows (through mix shaders, the larger share)."""
+    outputs = [n for n in tree.nodes if n.type == "OUTPUT_MATERIAL"]
+    active = [n for n in outputs if n.is_active_output] or outputs
+    if not active or not active[0].inputs["Surface"].is_linked:
+        return None
+    node = active[0].inputs["Surface"].links[0].from_node
+    for _ in range(16):  # a chain of mix shaders, never a loop
+        if node.type == "MIX_SHADER":
+            fac = node.inputs[0]
+            share = 0.5 if fac.is_linked else float(fac.default_value)
+            sock = node.inputs[2] if share > 0.5 else node.inputs[1]
+        elif node.type == "ADD_SHADER":
+            sock = node.inputs[0]
+        else:
+            return node
+        if not sock.is_linked:
+            return None
+        node = sock.links[0].from_node
+    return None
+
+
+def _shader_color(node) -> tuple[float, float, float] | None:
+    for name in ("Base Color", "Color"):
+        if name in node.inputs:
+            return _linked_color(node.inputs[name])
+    return None
+
+
+def _material_color(material: bpy.types.Material) -> tuple[float, float, float] | None:
+    """The colour the material shows: its surface shader's (Principled Base Color, Emission
+    or Diffuse Color, a plain value or an RGB node), else its first Principled's."""
+    tree = material.node_tree
+    # Before 5.0 a material can keep a node tree it does not use.
+    if tree is None or (bpy.app.version < (5, 0, 0) and not material.use_nodes):
+        return None
+    shader = _surface_shader(tree)
+    if shader is not None:
+        col = _shader_color(shader)
+        if col is not None:
+            return col
+    for node in tree.nodes:
+        if node.type in ("BSDF_PRINCIPLED", "EMISSION"):
+            col = _shader_color(node)
+            if col is not None:
+                return col
+    return None
+
+
+def shown_material(obj: bpy.types.Object) -> bpy.types.Material | None:
+    """The material most of the object's letters, splines or faces use (the active slot
+    is only what the Material panel shows)."""
+    slots = obj.material_slots
+    if len(slots) <= 1:
+        return obj.active_material
+    counts = np.zeros(len(slots), np.int64)
+    data = obj.data
+    last = len(slots) - 1
+    if obj.type == "FONT":
+        for ch, fmt in zip(data.body, data.body_format, strict=False):
+            if not ch.isspace():
+                counts[min(fmt.material_index, last)] += 1
+    elif obj.type == "CURVE":
+        for spline in data.splines:
+            counts[min(spline.material_index, last)] += 1
+    elif obj.type == "MESH" and len(data.polygons):
+        index = np.empty(len(data.polygons), np.int64)
+        data.polygons.foreach_get("material_index", index)
+        counts += np.bincount(np.clip(index, 0, last), minlength=len(slots))
+    if not counts.any():
+        return obj.active_material
+    return slots[int(np.argmax(counts))].material
+
+
 def object_color(obj: bpy.types.Object) -> tuple[float, float, float]:
-    """The object's base colour (linear RGB): its material's Principled or display colour."""
-    mat = obj.active_material
+    """The object's base colour (linear RGB): its shown material's, or its display colour."""
+    mat = shown_material(obj)
     if mat is None:
         # Blender renders objects without a material in a light grey.
         return (0.8, 0.8, 0.8)
-    col = _principled_color(mat)
+    col = _material_color(mat)
     return col if col is not None else tuple(mat.diffuse_color)[:3]
 
 
 def object_alpha(obj: bpy.types.Object) -> float:
-    """The object's opacity: its material's Principled Alpha where that is a plain value."""
-    mat = obj.active_material
+    """The object's opacity: its shown material's Principled Alpha where that is a value."""
+    mat = shown_material(obj)
     tree = mat.node_tree if mat is not None else None
     for node in tree.nodes if tree is not None else ():
         if node.type == "BSDF_PRINCIPLED" and not node.inputs["Alpha"].is_linked:

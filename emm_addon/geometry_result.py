@@ -105,7 +105,7 @@ def apply(context, plan_) -> bpy.types.Object:
     holder.emm.material = None
     src = plan_.source
     blend = curves.blend_material(
-        src.active_material, geometry.object_color(src), COLLECTION_PREFIX + plan_.name
+        geometry.shown_material(src), geometry.object_color(src), COLLECTION_PREFIX + plan_.name
     )
     look = replace(plan_.look, materials=(blend,))
     curves.build(
