@@ -47,7 +47,7 @@ def frame_objects(holder: bpy.types.Object) -> list[bpy.types.Object]:
 
 def _new_holder(context, plan_) -> bpy.types.Object:
     coll = bpy.data.collections.new(COLLECTION_PREFIX + plan_.name)
-    context.scene.collection.children.link(coll)
+    plane.title_home(context.scene, plan_.source).children.link(coll)
     holder = bpy.data.objects.new(plan_.name, None)
     holder.empty_display_type = "ARROWS"
     holder.empty_display_size = HOLDER_SIZE

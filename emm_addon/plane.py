@@ -103,6 +103,16 @@ def _set_sequence(plane: bpy.types.Object, plan_) -> None:
     user.use_auto_refresh = True
 
 
+def title_home(scene: bpy.types.Scene, title: bpy.types.Object) -> bpy.types.Collection:
+    """Where a result of `title` goes: a collection of the title's in this scene (so the
+    morph is excluded, held out, light-linked and hidden with it), else the scene's own."""
+    inside = set(scene.collection.children_recursive)
+    for coll in title.users_collection:
+        if coll in inside and coll.library is None and not coll.name.startswith(COLLECTION_PREFIX):
+            return coll
+    return scene.collection
+
+
 def show_in_title_scenes(result: bpy.types.Object, src, tgt) -> None:
     """Link the result's collections into every scene that holds both titles, and into
     every instanced collection that does: their keys hide them in all those places, so
@@ -146,7 +156,7 @@ def apply(context, plan_) -> bpy.types.Object:
     plane = plan_.plane
     if plane is None:
         coll = bpy.data.collections.new(COLLECTION_PREFIX + plan_.name)
-        scene.collection.children.link(coll)
+        title_home(scene, src).children.link(coll)
         plane = bpy.data.objects.new(plan_.name, _plane_mesh(plan_.name, plan_.canvas))
         coll.objects.link(plane)
         plane.emm.is_result = True
