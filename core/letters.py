@@ -33,7 +33,7 @@ from .pieces import split
 from .progress import CancelledError, Progress
 from .result import MorphResult
 from .similarity import Similarity
-from .topology import speck_size
+from .topology import hole_sizes, pieces, speck_size
 
 
 def _local_times(alphas: np.ndarray, rank: int, count: int, stagger: float) -> np.ndarray:
@@ -153,7 +153,11 @@ def morph(
         sim, iou, _, crop_s, crop_d, _ = fit_group(s, d)
         # The same shape at both ends is carried (it stays as it is): the plain morph
         # would soften it mid-way, a gait's repeated pose too.
-        if in_place(sim, crop_s, iou, crop_d) and iou < CARRY_IOU:
+        # A shape a little changed where it stands (a pose a frame later) is carried, its
+        # outline blended; unless a hole or a piece comes or goes, which the morph opens
+        # steadily (a blend of outlines opens a hole late, or at once).
+        carried = iou >= CARRY_IOU and _same_topology(crop_s, crop_d)
+        if in_place(sim, crop_s, iou, crop_d) and not carried:
             # One group that does not move: the plain morph, bit for bit.
             result = pipeline.morph(s, d, alphas, progress=progress, **options)
             result.groups = [(g.source, g.target) for g in groups]
@@ -163,6 +167,11 @@ def morph(
     )
     result.groups = [(g.source, g.target) for g in groups]
     return result
+
+
+def _same_topology(a: np.ndarray, b: np.ndarray) -> bool:
+    """Whether two masks have as many pieces and as many holes."""
+    return pieces(a)[1] == pieces(b)[1] and len(hole_sizes(a)) == len(hole_sizes(b))
 
 
 def _with_limbs(gs: np.ndarray, gd: np.ndarray) -> list:
