@@ -12,13 +12,14 @@ findings (``last_problem``).
 
 from __future__ import annotations
 
+import os
 import sys
 from pathlib import Path
 
 import bpy
 from bpy.app.handlers import persistent
 
-from . import compat, handlers
+from . import compat, handlers, plane
 from .folders import missing_frames
 from .pngio import frame_name
 
@@ -30,7 +31,18 @@ def object_problem(obj: bpy.types.Object) -> str | None:
         return None
     # The baked length: Length on the panel may have been edited since without a re-bake.
     names = [frame_name(i) for i in range(pg.keyed_length)]
-    return missing_frames(Path(bpy.path.abspath(pg.folder)), names)
+    return missing_frames(Path(bpy.path.abspath(_shown_folder(obj))), names)
+
+
+def _shown_folder(obj: bpy.types.Object) -> str:
+    """Where the plane's renders read its frames: its image's folder. Save As into another
+    folder (or Append into another file) remaps the image's relative path, not the folder
+    the result recorded when it was baked."""
+    node = plane.texture_node(obj)
+    image = node.image if node is not None else None
+    if image is not None and image.filepath and image.source == "SEQUENCE":
+        return os.path.dirname(image.filepath)
+    return obj.emm.folder
 
 
 def strip_problem(strip) -> str | None:

@@ -47,6 +47,14 @@ shutil.move(str(folder), str(tmp / "elsewhere"))
 # The panel shows what the last check found (the render's, here).
 log = render_log()
 out["gone"] = [checks.scene_problems(bpy.context.scene), panel_errors(), log]
+shutil.move(str(tmp / "elsewhere"), str(folder))
+(folder / "emm_0004.png").write_bytes((folder / "emm_0003.png").read_bytes())
+
+# Save As into a sub-folder: Blender remaps the image's relative path, and the frames,
+# still beside the first file, render; they are not reported missing.
+(tmp / "shots").mkdir()
+bpy.ops.wm.save_as_mainfile(filepath=str(tmp / "shots" / "farm_v2.blend"))
+out["saved_elsewhere"] = [checks.scene_problems(bpy.context.scene), render_log()]
 emit(out)
 """
 
@@ -64,3 +72,11 @@ def test_missing_frames_are_reported_before_rendering(blender):
     assert f"-c emm rebake --result {name}" in problems[0]
     assert errors == ["Frames missing on disk: copy them back or re-bake"]
     assert f"Earth Mover's Morphing: the morph {name!r}" in log
+
+
+def test_a_file_saved_into_another_folder_finds_its_frames(blender):
+    # Its result kept //emm/<name> and reported the frames missing at every render,
+    # though its image (remapped by Save As) rendered them.
+    r = blender(SCENARIO, name="checks")
+    problems, log = r["saved_elsewhere"]
+    assert problems == [] and "Earth Mover" not in log
