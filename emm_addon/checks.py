@@ -54,6 +54,24 @@ def strip_problem(strip) -> str | None:
     return missing_frames(Path(bpy.path.abspath(strip.directory)), names)
 
 
+def strip_moved(strip) -> str | None:
+    """Where a morph strip was moved or trimmed off the frames it was made for, or None.
+
+    Its inputs' opacity keys hand over to it at those frames: moved, it shows blank
+    frames on one side and plays over its second input on the other.
+    """
+    pg = getattr(strip, "emm", None)
+    if pg is None or not pg.is_result or pg.end <= pg.start:
+        return None
+    now = strip.frame_final_start, strip.frame_final_end
+    if now == (pg.start, pg.end):
+        return None
+    return (
+        f"it was moved or trimmed to frames {now[0]} to {now[1] - 1}, but was made for "
+        f"{pg.start} to {pg.end - 1}, where its inputs hand over to it"
+    )
+
+
 # The last findings: ('object' | 'strip', name) -> what is missing (None: all there).
 _found: dict[tuple[str, str], str | None] = {}
 REFRESH_SECONDS = 5.0
@@ -82,6 +100,12 @@ def scene_problems(scene: bpy.types.Scene) -> list[str]:
             out.append(
                 f"the morph strip {strip.name!r}: {problem}; copy the frames along with "
                 f"the .blend, or re-bake it (-c emm sequencer --rebake {strip.name})"
+            )
+        moved = strip_moved(strip)
+        if moved:
+            out.append(
+                f"the morph strip {strip.name!r}: {moved}; move it back, or re-bake it "
+                f"to put it there again (-c emm sequencer --rebake {strip.name})"
             )
     return out
 

@@ -212,6 +212,8 @@ class EMM_PT_sequencer(bpy.types.Panel):
         if active is not None and active.emm.is_result:
             pg = active.emm
             problems = [MISSING] if checks.last_problem("strip", active.name) else []
+            if checks.strip_moved(active):
+                problems.append("Moved off its frames: move it back or re-bake")
             if tuple(pg.size) != render_size(scene):
                 problems.append("The render size changed: re-bake")
             ops = (("emm.sequencer_rebake", "FILE_REFRESH"), ("emm.sequencer_remove", "TRASH"))
