@@ -453,6 +453,15 @@ def plan(
         if plane is None and not warning:
             folder, folder_path = undo_safe_folder(settings.output_dir, name, folder, folder_path)
         folders.check_final(folder)
+    scene = context.scene
+    if last < scene.frame_start or first > scene.frame_end:
+        # Not refused (a shot's range may be set later), but the render would miss it.
+        outside = (
+            f"the transition (frames {first} to {last}) lies outside the scene's frame "
+            f"range ({scene.frame_start} to {scene.frame_end}), so a render of the "
+            f"scene will not show it; set Start within the range and re-bake"
+        )
+        warning = f"{warning}; {outside}" if warning else outside
     job = MorphJob(
         source=mask_s,
         target=mask_t,

@@ -61,13 +61,21 @@ scene.frame_set(1)
 job = transition.plan(bpy.context, slide, bpy.data.objects["SlideTo"], Settings.from_pg(pg)).job
 out["slide"] = {"parts": [int(job.source_parts.max()), int(job.target_parts.max())],
                 "playhead": scene.frame_current}
+
+# A shot whose frames are 1001-1100, the transition left at its default Start 1.
+scene.frame_start, scene.frame_end = 1001, 1100
+text("Shot", "Hi", location=(0, 12, 0)), text("ShotTo", "OK", location=(0.1, 12, 0))
+pg.start = 1
+bake("outside", "Shot", "ShotTo")
 emit(out)
 """
 
 
 @pytest.fixture(scope="module")
 def animated(blender_module):
-    return blender_module(SCENARIO, name="animated")
+    facts = blender_module(SCENARIO, name="animated")
+    facts["stdout"] = blender_module.stdout
+    return facts
 
 
 def test_a_title_scaled_in_is_baked_as_it_is_when_the_morph_starts(animated):
@@ -84,3 +92,10 @@ def test_a_title_faded_in_gives_opaque_frames(animated):
 
 def test_a_title_slid_in_keeps_one_part_per_letter(animated):
     assert animated["slide"] == {"parts": [5, 5], "playhead": 1}
+
+
+def test_a_transition_outside_the_scenes_frames_is_baked_with_a_warning(animated):
+    # Start defaults to 1: in a shot of frames 1001-1100 the morph landed before the
+    # shot, and nothing said so.
+    assert animated["outside"]["result"] == ["FINISHED"]
+    assert "lies outside the scene's frame range (1001 to 1100)" in animated["stdout"]
