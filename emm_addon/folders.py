@@ -17,6 +17,28 @@ FRAME_FILE = re.compile(r"emm_\d{4,}\.png")
 TEMP_HOLDER = re.compile(r"emm-unsaved-[0-9a-f]{8}")
 
 
+# Folders of results removed (Remove, X, a Redo of either) in this session: their frames
+# stay on disk because Undo can bring the result back, so a new bake must not write
+# there. An undone bake is not among them: a new bake after it clears the Redo history.
+# Cleared when a file is opened (its Undo history starts empty).
+_released: set[str] = set()
+
+
+def release(folder: Path | str) -> None:
+    """Record that `folder`'s result was removed: Undo may bring it back."""
+    _released.add(os.path.realpath(folder))
+
+
+def is_released(folder: Path | str) -> bool:
+    """Whether `folder` holds the frames of a removed result that Undo may bring back."""
+    return os.path.realpath(folder) in _released
+
+
+def forget_released() -> None:
+    """A file was opened: no Undo step of another file brings a result back here."""
+    _released.clear()
+
+
 class FolderError(Exception):
     """The output folder cannot be used; the message says why and what to do."""
 

@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 
 import bpy
 
-from . import curves, plane
+from . import curves, folders, plane
 from .curves import FRAME_MARK
 from .plane import COLLECTION_PREFIX
 
@@ -25,6 +25,7 @@ class Results:
 
     frames: dict[str, list[str]] = field(default_factory=dict)
     collections: dict[str, list[str]] = field(default_factory=dict)
+    folders: dict[str, str] = field(default_factory=dict)  # absolute, image results only
 
 
 def seen() -> Results:
@@ -36,6 +37,8 @@ def seen() -> Results:
             out.collections[obj.name] = [
                 c.name for c in obj.users_collection if c.name.startswith(COLLECTION_PREFIX)
             ]
+            if obj.emm.folder:
+                out.folders[obj.name] = bpy.path.abspath(obj.emm.folder)
     return out
 
 
@@ -58,3 +61,12 @@ def drop(before: Results) -> None:
         if (coll := bpy.data.collections.get(c)) is not None and not coll.children
     ]
     plane.drop_leftovers(None, colls)
+
+
+def release_gone(before: Results) -> None:
+    """Record the folders of the results in `before` that are gone now (removed or
+    deleted, not undone): their frames are Undo's to bring back (`folders.release`)."""
+    objs = bpy.data.objects
+    for name, folder in before.folders.items():
+        if objs.get(name) is None:
+            folders.release(folder)

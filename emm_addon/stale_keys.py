@@ -15,16 +15,18 @@ from __future__ import annotations
 import bpy
 from bpy.app.handlers import persistent
 
-from . import handlers, leftovers, visibility
+from . import folders, handlers, leftovers, visibility
 
 _seen: int | None = None  # the object count the last check saw
 _results = leftovers.Results()  # the results the last check saw
 
 
-def _check(deletions: bool = True) -> None:
+def _check(deletions: bool = True, released: bool = True) -> None:
     global _seen, _results
     if deletions:
         leftovers.drop(_results)
+    if released:
+        leftovers.release_gone(_results)
     _seen = len(bpy.data.objects)
     _results = leftovers.seen()
     visibility.sync_all()
@@ -37,21 +39,29 @@ def _on_update(_scene, _depsgraph) -> None:
 
 
 @persistent
-def _on_undo_or_redo(*_args) -> None:
+def _on_undo(*_args) -> None:
+    # A result Undo takes away is a bake undone: a new bake clears the Redo history, so
+    # its folder may be used again.
+    _check(released=False)
+
+
+@persistent
+def _on_redo(*_args) -> None:
     _check()
 
 
 @persistent
 def _on_open(*_args) -> None:
     # Another file: what the last one had is no deletion of this one's.
-    _check(deletions=False)
+    folders.forget_released()
+    _check(deletions=False, released=False)
 
 
 HANDLERS = (
     ("depsgraph_update_post", _on_update),
     ("load_post", _on_open),
-    ("undo_post", _on_undo_or_redo),
-    ("redo_post", _on_undo_or_redo),
+    ("undo_post", _on_undo),
+    ("redo_post", _on_redo),
 )
 
 

@@ -9,7 +9,9 @@ from __future__ import annotations
 
 import uuid
 
-from . import compat, opacity, temp_frames
+import bpy
+
+from . import compat, folders, opacity, temp_frames
 from .opacity import record_of
 from .pngio import frame_name
 from .strip_transition import Plan, hidden_by, twins
@@ -98,6 +100,8 @@ def remove(context, result) -> None:
     folder = result.emm.folder
     # The user may have grouped the morph into a meta strip since (Ctrl+G).
     compat.strips_holding(scene, result).remove(result)
+    if folder:
+        folders.release(bpy.path.abspath(folder))  # Undo may bring the strip back
     temp_frames.release(folder)
     scene.frame_set(scene.frame_current)
 

@@ -319,13 +319,9 @@ def other_blend(folder: Path, folder_path: str) -> str:
 
 
 def _kept_for_undo(folder: Path) -> bool:
-    """Whether `folder` holds frames this file baked that no result of it shows now: a
-    result removed (or deleted) since, whose frames stay so that Undo brings it back."""
-    here = bpy.data.filepath
-    if not here or not (folder / frame_name(0)).is_file():
-        return False
-    blend = owner.read(folder / frame_name(0))
-    return bool(blend) and os.path.realpath(blend) == os.path.realpath(here)
+    """Whether `folder` holds frames of a result removed since the file was opened, which
+    Undo would bring back showing them."""
+    return folders.is_released(folder) and (folder / frame_name(0)).is_file()
 
 
 def undo_safe_folder(

@@ -200,7 +200,8 @@ render(tmp / "deleted_5.png", 5, "BLENDER_WORKBENCH")
 bpy.data.objects.remove(bpy.data.objects["Cam"])
 undo_and_redo(out, state)
 
-# A plane deleted by X, then the same pair baked again: the name and folder are free.
+# A plane deleted by X, then the same pair baked again: the name is free (the folder
+# holds the deleted plane's frames, for Undo).
 def result():
     return next(o for o in bpy.data.objects if o.emm.is_result)
 
@@ -260,13 +261,15 @@ def test_undo_brings_a_deleted_geometry_result_back_whole_and_redo_deletes_it(ge
     assert geometry_deleted["redone"] == geometry_deleted["deleted"]
 
 
-def test_a_pair_baked_again_after_x_gets_its_name_collection_and_folder_back(geometry_deleted):
+def test_a_pair_baked_again_after_x_gets_its_name_and_collection_back(geometry_deleted):
+    # ... and frames of its own: the deleted plane's stay where they are, so that Ctrl+Z
+    # brings back a plane that still shows them (test_remove_undo.py).
     again = geometry_deleted["again"]
     assert again["results"] == ["A_to_B"]
     assert again["collections"] == ["EMM A_to_B"]
     first, second = geometry_deleted["folders"]
-    assert first == second
-    assert geometry_deleted["on_disk"] == ["A_to_B"]
+    assert (first, second) == ("//emm/A_to_B", "//emm/A_to_B_2")
+    assert geometry_deleted["on_disk"] == ["A_to_B", "A_to_B_2"]
 
 
 def test_a_frame_object_unparented_from_a_live_result_is_left_alone(geometry_deleted):
