@@ -42,12 +42,13 @@ def test_a_chain_removed_gives_back_each_titles_own_state(twins):
 
 
 def test_a_copied_result_rebakes_into_its_own_folder(twins):
-    name, same_uid, folder = twins["copy_shares"]
-    assert name == "A_to_B.001" and same_uid and folder == "//emm/A_to_B"
+    name, same_uid, same_folder = twins["copy_shares"]
+    assert name == "A_to_B.001" and same_uid and same_folder
     r = twins["copy_rebaked"]
     assert r["original_frames_same"] and r["own_uid"] and r["own_material"]
     assert r["copy_folder"] == "//emm/A_to_B_001" and r["copy_files"] == 10
-    assert r["original_image"] == "//emm/A_to_B/emm_0001.png"
+    # (Its folder is not //emm/A_to_B: the results removed before keep theirs for Undo.)
+    assert r["original_image"] == r["original_folder"] + "/emm_0001.png"
 
 
 def test_removing_a_copy_keeps_the_originals_keys_and_frames(twins):

@@ -76,7 +76,8 @@ bpy.ops.emm.remove(result="Back")
 # original's keys and frames.
 bpy.ops.emm.bake(source="A", target="B", start=1, length=10)
 orig = bpy.data.objects["A_to_B"]
-folder = tmp / "emm" / "A_to_B"
+# Not //emm/A_to_B: the results removed above keep theirs for Undo.
+folder = Path(bpy.path.abspath(orig.emm.folder))
 before = hashes(folder)
 
 
@@ -93,7 +94,7 @@ def duplicate(obj, frame=5, linked=False):
 
 
 copy = duplicate(orig)
-out["copy_shares"] = [copy.name, copy.emm.uid == orig.emm.uid, copy.emm.folder]
+out["copy_shares"] = [copy.name, copy.emm.uid == orig.emm.uid, copy.emm.folder == orig.emm.folder]
 copy.emm.seed, copy.emm.start = 3, 2
 bpy.ops.emm.rebake(result=copy.name)
 out["copy_rebaked"] = {
@@ -103,6 +104,7 @@ out["copy_rebaked"] = {
     "own_uid": copy.emm.uid != orig.emm.uid,
     "own_material": copy.active_material != orig.active_material,
     "original_image": orig.active_material.node_tree.nodes["Image Texture"].image.filepath,
+    "original_folder": orig.emm.folder,
 }
 bpy.ops.emm.remove(result=copy.name)
 out["copy_removed"] = {
