@@ -39,14 +39,14 @@ def _on_update(_scene, _depsgraph) -> None:
 
 
 @persistent
-def _on_undo(*_args) -> None:
+def _after_undo(*_args) -> None:
     # A result Undo takes away is a bake undone: a new bake clears the Redo history, so
     # its folder may be used again.
     _check(released=False)
 
 
 @persistent
-def _on_redo(*_args) -> None:
+def _after_redo(*_args) -> None:
     _check()
 
 
@@ -60,8 +60,8 @@ def _on_open(*_args) -> None:
 HANDLERS = (
     ("depsgraph_update_post", _on_update),
     ("load_post", _on_open),
-    ("undo_post", _on_undo),
-    ("redo_post", _on_redo),
+    ("undo_post", _after_undo),
+    ("redo_post", _after_redo),
 )
 
 

@@ -42,11 +42,11 @@ def test_register_unregister(blender):
         "load_post:_on_load",  # missing frames
         "load_post:_on_open",  # stale keys and deleted results' leftovers
         "load_pre:_on_close",  # temporary frame folders results left
+        "redo_post:_after_redo",  # stale keys; a result Redo removes again keeps its folder
         "redo_post:_on_undo",
-        "redo_post:_on_undo_or_redo",
         "render_init:warn_before_render",
+        "undo_post:_after_undo",  # stale keys (a bake undone frees its folder)
         "undo_post:_on_undo",
-        "undo_post:_on_undo_or_redo",
     ]
     everything = {
         "ops": [True] * 3,
