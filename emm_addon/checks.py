@@ -20,7 +20,7 @@ import bpy
 from bpy.app.handlers import persistent
 
 from . import compat, handlers, plane
-from .folders import missing_frames
+from .folders import is_temp, missing_frames
 from .pngio import frame_name
 
 
@@ -52,6 +52,18 @@ def strip_problem(strip) -> str | None:
         return None
     names = [e.filename for e in strip.elements]
     return missing_frames(Path(bpy.path.abspath(strip.directory)), names)
+
+
+def in_temp(folder: str) -> str | None:
+    """Why frames in `folder` are at risk once the file is saved (a temporary folder the
+    bake used while it was not), or None. Reads no disk: panels may ask."""
+    if not folder or not bpy.data.filepath or not is_temp(Path(bpy.path.abspath(folder))):
+        return None
+    return (
+        f"its frames are in the temporary folder {bpy.path.abspath(folder)!r} (it was "
+        f"baked before the file was saved), which the system may empty and another "
+        f"machine does not have"
+    )
 
 
 def strip_moved(strip) -> str | None:
@@ -93,6 +105,11 @@ def scene_problems(scene: bpy.types.Scene) -> list[str]:
                 f"the morph {obj.name!r}: {problem}; copy the frames along with the .blend, "
                 f"or re-bake it (Morph panel > Re-bake, or -c emm rebake --result {obj.name})"
             )
+        elif obj.emm.is_result and (temp := in_temp(obj.emm.folder)):
+            out.append(
+                f"the morph {obj.name!r}: {temp}; re-bake it to keep them beside the .blend "
+                f"(Morph panel > Re-bake, or -c emm rebake --result {obj.name})"
+            )
     for strip in compat.all_strips(scene):
         problem = strip_problem(strip)
         _found[("strip", strip.name)] = problem
@@ -100,6 +117,13 @@ def scene_problems(scene: bpy.types.Scene) -> list[str]:
             out.append(
                 f"the morph strip {strip.name!r}: {problem}; copy the frames along with "
                 f"the .blend, or re-bake it (-c emm sequencer --rebake {strip.name})"
+            )
+        pg = getattr(strip, "emm", None)
+        temp = None if problem or pg is None or not pg.is_result else in_temp(pg.folder)
+        if temp:
+            out.append(
+                f"the morph strip {strip.name!r}: {temp}; re-bake it to keep them beside "
+                f"the .blend (-c emm sequencer --rebake {strip.name})"
             )
         moved = strip_moved(strip)
         if moved:

@@ -21,7 +21,7 @@ from .strip_transition import (
     unique_name,
     values,
 )
-from .ui import MISSING, draw_options, draw_result
+from .ui import IN_TEMP, MISSING, draw_options, draw_result
 
 # -- operators ----------------------------------------------------------------------------
 
@@ -212,6 +212,8 @@ class EMM_PT_sequencer(bpy.types.Panel):
         if active is not None and active.emm.is_result:
             pg = active.emm
             problems = [MISSING] if checks.last_problem("strip", active.name) else []
+            if not problems and checks.in_temp(pg.folder):
+                problems.append(IN_TEMP)
             if checks.strip_moved(active):
                 problems.append("Moved off its frames: move it back or re-bake")
             if tuple(pg.size) != render_size(scene):

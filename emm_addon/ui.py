@@ -39,6 +39,7 @@ def draw_result(layout, pg, role: str, inputs: str, problems: list[str], ops: tu
 
 
 MISSING = "Frames missing on disk: copy them back or re-bake"
+IN_TEMP = "Frames in a temporary folder: re-bake to keep them beside the file"
 
 
 def draw_settings(layout, pg, with_objects: bool) -> None:
@@ -92,6 +93,8 @@ class EMM_PT_result(bpy.types.Panel):
         pg = result.emm
         names = (getattr(pg.source, "name", "?"), getattr(pg.target, "name", "?"))
         problems = [MISSING] if checks.last_problem("object", result.name) else []
+        if not problems and checks.in_temp(pg.folder):
+            problems.append(IN_TEMP)
         ops = (("emm.rebake", "FILE_REFRESH"), ("emm.remove", "TRASH"))
         draw_result(layout, pg, options.OBJECT, " \u2192 ".join(names), problems, ops)
 

@@ -58,8 +58,11 @@ out["copy_removed_kept"] = files(copy_folder) is not None  # Undo may bring it b
 # Saved, then re-baked: the frames go beside the .blend; the temporary folder stays
 # while Undo can bring it back, and Undo does.
 bpy.ops.wm.save_as_mainfile(filepath=str(tmp / "saved.blend"))
+from emm_src.emm_addon import checks
+out["saved_warning"] = checks.scene_problems(bpy.context.scene)
 bpy.ops.ed.undo_push(message="saved")
 bpy.ops.emm.rebake(result="A_to_B")
+out["rebaked_warning"] = checks.scene_problems(bpy.context.scene)
 bpy.ops.ed.undo_push(message="Re-bake Morph")
 out["saved_rebake"] = {"folder": result("A_to_B").emm.folder, "temp_kept": files(first)}
 bpy.ops.ed.undo()
@@ -170,3 +173,13 @@ def test_quitting_deletes_the_temporary_folders_results_left(tmp_path):
     assert there == "True"  # removed, but Undo could still bring it back
     # (bpy 4.2 may crash tearing down its GPU context after that: the code is not checked)
     assert not Path(folder).exists() and not Path(folder).parent.exists()
+
+
+def test_a_saved_file_whose_morph_is_in_a_temporary_folder_says_so(temp):
+    # Baked before the first save, the frames stayed in /tmp after it, silently: a farm
+    # (or the system emptying /tmp) would lose them. The re-bake moves them, and the
+    # warning goes.
+    (warning,) = temp["saved_warning"]
+    assert "'A_to_B': its frames are in the temporary folder" in warning
+    assert "re-bake it to keep them beside the .blend" in warning
+    assert temp["rebaked_warning"] == []
