@@ -108,6 +108,10 @@ class EMM_PG_title(bpy.types.PropertyGroup):
     keyed_by: StringProperty(default="", options={"HIDDEN"})
     hide_viewport: BoolProperty(default=False, options={"HIDDEN"})
     hide_render: BoolProperty(default=False, options={"HIDDEN"})
+    # The name of the action it had then (kept on Remove, empty or not; a name, so that
+    # keeping it adds no user to the action) and whether it had animation data at all.
+    action: StringProperty(default="", options={"HIDDEN"})
+    animated: BoolProperty(default=False, options={"HIDDEN"})
 
 
 add_options(EMM_PG_object_defaults, options.OBJECT)

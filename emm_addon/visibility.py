@@ -180,15 +180,21 @@ def derived_keys(spans: list[Span]) -> list[tuple[int, bool]]:
 
 
 def _drop_empty_animation(obj: bpy.types.Object) -> None:
-    """Remove an action left with no curves, and animation data left with nothing."""
+    """Remove an action left with no curves, and animation data left with nothing,
+    unless the title had them before its first morph (an empty action of the user's)."""
     anim = obj.animation_data
     if anim is None:
         return
+    own = obj.emm_title
     if anim.action is not None and compat.action_is_empty(anim.action):
         action = anim.action
+        if own.kept and own.action and action.name == own.action:
+            return
         anim.action = None
         if action.users == 0:
             bpy.data.actions.remove(action)
+    if own.kept and own.animated:
+        return
     if anim.action is None and not anim.drivers and not anim.nla_tracks:
         obj.animation_data_clear()
 
@@ -212,15 +218,21 @@ def sync(obj: bpy.types.Object | None, spans: list[Span] | None = None) -> None:
         spans = _all_spans().get(obj.as_pointer(), [])
     own = obj.emm_title
     keys = derived_keys(spans)
-    if keys and not own.kept:
+    first = keys and not own.kept
+    if first:
         own.kept = True
         own.hide_viewport, own.hide_render = obj.hide_viewport, obj.hide_render
     base = {"hide_viewport": own.hide_viewport, "hide_render": own.hide_render}
     _own_action(obj)
+    if first:
+        anim = obj.animation_data
+        own.animated = anim is not None
+        own.action = anim.action.name if anim is not None and anim.action is not None else ""
     compat.remove_fcurves(obj, set(VIS_PATHS))
     own.keyed_by = _signature(spans)
     if not keys:
         _drop_empty_animation(obj)
+        own.action = ""
         if own.kept:
             obj.hide_viewport, obj.hide_render = base["hide_viewport"], base["hide_render"]
             own.kept = False

@@ -67,6 +67,17 @@ scene.frame_start, scene.frame_end = 1001, 1100
 text("Shot", "Hi", location=(0, 12, 0)), text("ShotTo", "OK", location=(0.1, 12, 0))
 pg.start = 1
 bake("outside", "Shot", "ShotTo")
+
+# A title with an empty action of the user's (made for keys to come): Remove gives it back.
+scene.frame_start, scene.frame_end = 1, 250
+own = text("Own", "Hi", location=(0, 16, 0))
+own.animation_data_create().action = bpy.data.actions.new("ForLater")
+text("OwnTo", "OK", location=(0.1, 16, 0))
+pg.start = 30
+bake("own_action", "Own", "OwnTo")
+bpy.ops.emm.remove(result="own_action")
+anim = own.animation_data
+out["own_action"]["after_remove"] = anim.action.name if anim and anim.action else None
 emit(out)
 """
 
@@ -99,3 +110,9 @@ def test_a_transition_outside_the_scenes_frames_is_baked_with_a_warning(animated
     # shot, and nothing said so.
     assert animated["outside"]["result"] == ["FINISHED"]
     assert "lies outside the scene's frame range (1001 to 1100)" in animated["stdout"]
+
+
+def test_remove_gives_a_title_back_its_own_empty_action(animated):
+    # Remove dropped every empty action on its titles, the user's too.
+    assert animated["own_action"]["result"] == ["FINISHED"]
+    assert animated["own_action"]["after_remove"] == "ForLater"
