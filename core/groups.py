@@ -185,13 +185,7 @@ def fit_group(gs: np.ndarray, gd: np.ndarray, given: Similarity | None = None):
     crop_s, crop_d = _cut(gs, box), _cut(gd, box)
     origin = np.array(box[:2], np.float64)
     if given is not None:
-        local = Similarity(
-            tuple(np.asarray(given.c_from) - origin),
-            tuple(np.asarray(given.c_to) - origin),
-            given.scale,
-            given.angle,
-        )
-        return given, iou_at(crop_s, crop_d, local), box, crop_s, crop_d, margin
+        return given, iou_at(crop_s, crop_d, given.shifted(-origin)), box, crop_s, crop_d, margin
     local, iou = fit(crop_s, crop_d)
     # A shape a little changed where it stands (a tooth of a comb longer) overlaps
     # itself best in place: centres and sizes shift with the change.
@@ -199,13 +193,7 @@ def fit_group(gs: np.ndarray, gd: np.ndarray, given: Similarity | None = None):
     here = np.count_nonzero(crop_s & crop_d) / union if union else 1.0
     if here >= iou:
         local, iou = Similarity(local.c_from, local.c_from), here
-    sim = Similarity(
-        tuple(np.asarray(local.c_from) + origin),
-        tuple(np.asarray(local.c_to) + origin),
-        local.scale,
-        local.angle,
-    )
-    return sim, iou, box, crop_s, crop_d, margin
+    return local.shifted(origin), iou, box, crop_s, crop_d, margin
 
 
 def morph_group(

@@ -32,7 +32,6 @@ from .parts import check_parts
 from .pieces import split
 from .progress import CancelledError, Progress
 from .result import MorphResult
-from .similarity import Similarity
 from .topology import hole_sizes, pieces, speck_size
 
 
@@ -84,7 +83,8 @@ def morph(
         away) where they stand. "whole" morphs the shapes as one; or a list of
         (source ids, target ids) groups using every part once. Flows never cross groups.
         Unless "whole", a letter with as many pieces as its counterpart (; -> :,
-        % -> ÷) morphs piece by piece, each with the piece at its place (`core.pieces`).
+        % -> ÷) morphs piece by piece, each with the piece at its place (`core.pieces`),
+        and limbs both sides of a group have swing about their joints (`core.limbs`).
     stagger : in [0, 1); groups start one after another in reading order, each taking
         1 - stagger of the transition (0: all together). The ends stay exact.
     Every other parameter is `core.pipeline.morph`'s, applied to each group.
@@ -148,7 +148,9 @@ def morph(
         labels_s, labels_d, units, parents = split(labels_s, labels_d, groups, min_feature)
     # Limbs swing on their own unless the shapes are morphed whole (`core.limbs`).
     swing = pairing != "whole"
-    if len(units) == 1 and stagger == 0 and not (swing and len(_with_limbs(s, d)) > 1):
+    # A lone silhouette's limbs are looked for once, here, and handed on.
+    limbed = _with_limbs(s, d) if swing and len(units) == 1 else None
+    if len(units) == 1 and stagger == 0 and not (limbed and len(limbed) > 1):
         # Fitted on the shapes' box, as every group is (not on a 4K canvas).
         sim, iou, _, crop_s, crop_d, _ = fit_group(s, d)
         # The same shape at both ends is carried (it stays as it is): the plain morph
@@ -163,8 +165,9 @@ def morph(
             result.groups = [(g.source, g.target) for g in groups]
             return result
     result = _compose(
-        s, d, labels_s, labels_d, units, parents, alphas, stagger, options, progress, swing
-    )
+        s, d, labels_s, labels_d, units, parents, alphas, stagger, options, progress, swing,
+        limbed,
+    )  # fmt: skip
     result.groups = [(g.source, g.target) for g in groups]
     return result
 
@@ -193,12 +196,7 @@ def _with_limbs(gs: np.ndarray, gd: np.ndarray) -> list:
         ms[box], md[box] = a.mask, b.mask
         body_s[box] &= ~a.own
         body_d[box] &= ~b.own
-        shift = np.array([y0, x0], np.float64)
-        moved = Similarity(
-            tuple(np.asarray(sim.c_from) + shift), tuple(np.asarray(sim.c_to) + shift),
-            sim.scale, sim.angle,
-        )  # fmt: skip
-        out.append((ms, md, moved))
+        out.append((ms, md, sim.shifted((y0, x0))))
     return [(body_s, body_d, None), *out]
 
 
@@ -218,13 +216,14 @@ class _Report:
 
 
 def _compose(
-    s, d, labels_s, labels_d, groups, parents, alphas, stagger, options, progress, swing
-) -> MorphResult:
+    s, d, labels_s, labels_d, groups, parents, alphas, stagger, options, progress, swing,
+    limbed=None,
+) -> MorphResult:  # fmt: skip
     """Morph every group on its own and lay their frames over each other.
 
     parents: each group's place in the reading order (the pieces of one letter share it),
     which sets its start when staggered. swing: limbs both sides of a group have morph on
-    their own, swung about their joints.
+    their own, swung about their joints; limbed: the sole group's `_with_limbs`, if known.
     """
     count = max(parents) + 1
     total_s, total_d = float(s.sum()), float(d.sum())
@@ -232,8 +231,11 @@ def _compose(
     units = []  # (group, source mask, target mask, reading rank, similarity or None)
     for g, parent in zip(groups, parents, strict=True):
         gs, gd = np.isin(labels_s, g.source), np.isin(labels_d, g.target)
-        split_up = swing and g.source and g.target
-        for ms, md, given in _with_limbs(gs, gd) if split_up else [(gs, gd, None)]:
+        if not (swing and g.source and g.target):
+            split = [(gs, gd, None)]
+        else:
+            split = limbed if limbed is not None and len(groups) == 1 else _with_limbs(gs, gd)
+        for ms, md, given in split:
             units.append((g, ms, md, parent, given))
             weights.append(float(ms.sum() + md.sum()))
     report = _Report(progress, weights)

@@ -101,8 +101,8 @@ def find(mask: np.ndarray) -> list[Limb]:
         # The root: the body within ROOT widths of the joint's pixels, looked at near them.
         pad = int(np.ceil(ROOT * width)) + 1
         near = tuple(
-            slice(max(0, s.start - pad), min(n, s.stop + pad))
-            for s, n in zip(box, inside.shape, strict=True)
+            slice(max(0, side.start - pad), min(extent, side.stop + pad))
+            for side, extent in zip(box, inside.shape, strict=True)
         )
         touch = np.zeros_like(inside)
         touch[box] = contact

@@ -43,6 +43,14 @@ class Similarity:
         p = np.asarray(points, np.float64) - np.asarray(self.c_from)
         return p @ self.matrix().T + np.asarray(self.c_to)
 
+    def shifted(self, offset) -> Similarity:
+        """The same map in coordinates whose origin lies at -offset (a crop's to the canvas's)."""
+        off = np.asarray(offset, np.float64)
+        return Similarity(
+            tuple(np.asarray(self.c_from) + off), tuple(np.asarray(self.c_to) + off),
+            self.scale, self.angle,
+        )  # fmt: skip
+
     def inverse(self) -> Similarity:
         """The map back."""
         return Similarity(self.c_to, self.c_from, 1.0 / self.scale, -self.angle)

@@ -333,9 +333,8 @@ def undo_safe_folder(
     i = 1
     while _kept_for_undo(folder):
         i += 1
-        while folder_taken(output_dir, f"{name}_{i}", paths):
-            i += 1
-        folder, folder_path, _ = frames_folder(output_dir, f"{name}_{i}")
+        if not folder_taken(output_dir, f"{name}_{i}", paths):
+            folder, folder_path, _ = frames_folder(output_dir, f"{name}_{i}")
     return folder, folder_path
 
 
