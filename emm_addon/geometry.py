@@ -203,6 +203,49 @@ def object_color(obj: bpy.types.Object) -> tuple[float, float, float]:
     return col if col is not None else tuple(mat.diffuse_color)[:3]
 
 
+# Principled inputs the plane does not take from a title: the frames carry its colour and
+# opacity, and a flat plane has no normals or tangents of the title's to follow.
+NOT_CARRIED = frozenset({"Base Color", "Alpha", "Normal", "Tangent", "Coat Normal", "Weight"})
+
+
+BASE = "base colour"  # surface_values: this colour input holds the title's colour
+
+
+def surface_values(obj: bpy.types.Object) -> tuple[str, dict[str, float | tuple | str]]:
+    """How the object's shown material shades it: ("PRINCIPLED", the Principled's plain
+    inputs by identifier, BASE for those equal to its colour), ("EMISSION", its strength)
+    or ("", {}) for anything else."""
+    mat = shown_material(obj)
+    tree = mat.node_tree if mat is not None else None
+    if tree is None or (bpy.app.version < (5, 0, 0) and not mat.use_nodes):
+        return "", {}
+    shader = _surface_shader(tree)
+    if shader is None:
+        return "", {}
+    if shader.type == "EMISSION":
+        strength = shader.inputs["Strength"]
+        return "EMISSION", {} if strength.is_linked else {
+            "Emission Strength": float(strength.default_value)
+        }
+    if shader.type != "BSDF_PRINCIPLED":
+        return "", {}
+    values: dict[str, float | tuple | str] = {}
+    base = shader.inputs["Base Color"]
+    base_value = None if base.is_linked else tuple(base.default_value)[:3]
+    for sock in shader.inputs:
+        if sock.is_linked or sock.name in NOT_CARRIED or not sock.enabled:
+            continue
+        if sock.type == "VALUE":
+            values[sock.identifier] = float(sock.default_value)
+        elif sock.type == "RGBA":
+            rgba = tuple(float(c) for c in sock.default_value)
+            # A glow (or sheen, coat tint) in the title's own colour follows the frames'
+            # colour, as the colour itself does.
+            same = base_value is not None and np.allclose(rgba[:3], base_value, atol=1e-4)
+            values[sock.identifier] = BASE if same else rgba
+    return "PRINCIPLED", values
+
+
 def object_alpha(obj: bpy.types.Object) -> float:
     """The object's opacity: its shown material's Principled Alpha where that is a value."""
     mat = shown_material(obj)

@@ -10,8 +10,9 @@ from __future__ import annotations
 import uuid
 
 import bpy
+import numpy as np
 
-from . import compat, curves, depth, raster, temp_frames, visibility
+from . import compat, curves, depth, geometry, raster, temp_frames, visibility
 from .pngio import frame_name
 from .settings import Settings
 
@@ -48,7 +49,21 @@ def _material(name: str, image: bpy.types.Image, settings: Settings) -> bpy.type
     tex.interpolation = "Linear"
     tex.extension = "CLIP"
     shader = tree.nodes.new("ShaderNodeBsdfPrincipled")
-    if settings.shader == "EMISSION":
+    _wire(tree, shader, tex, settings.shader == "EMISSION")
+    tree.links.new(out.inputs["Surface"], shader.outputs[0])
+    tree.nodes.active = tex  # Workbench's Texture colour mode shows the active image node
+    return mat
+
+
+def _wire(tree, shader, tex, emits: bool) -> None:
+    """Feed the frames' colour to the plane's Principled as a lit colour or as emission."""
+    # The links of an earlier bake's wiring go first (the frames' colour into the shader).
+    for link in list(tree.links):
+        if link.to_node == shader and (
+            link.from_node == tex or link.to_socket.name in ("Base Color", "Emission Color")
+        ):
+            tree.links.remove(link)
+    if emits:
         shader.inputs["Base Color"].default_value = (0.0, 0.0, 0.0, 1.0)
         shader.inputs["Emission Strength"].default_value = 1.0
         shader.inputs["Specular IOR Level"].default_value = 0.0
@@ -56,9 +71,61 @@ def _material(name: str, image: bpy.types.Image, settings: Settings) -> bpy.type
     else:
         tree.links.new(shader.inputs["Base Color"], tex.outputs["Color"])
     tree.links.new(shader.inputs["Alpha"], tex.outputs["Alpha"])
-    tree.links.new(out.inputs["Surface"], shader.outputs[0])
-    tree.nodes.active = tex  # Workbench's Texture colour mode shows the active image node
-    return mat
+
+
+def _shade(plane: bpy.types.Object, plan_) -> None:
+    """Give the plane's Principled the titles' own surface (metal, roughness, coat, glow):
+    the source's at the first frame, the target's at the last, keyed frame by frame where
+    they differ, as the frames' colour goes from one to the other."""
+    mat = plane.active_material
+    tree = mat.node_tree if mat is not None else None
+    shader = next((n for n in tree.nodes if n.type == "BSDF_PRINCIPLED"), None) if tree else None
+    tex = texture_node(plane)
+    if shader is None or tex is None:
+        return
+    _drop_keys(tree)
+    if plan_.surface is None:  # Flat, or colours of the user's own: the plane's own surface
+        return
+    (kind_s, first), (kind_t, last) = plan_.surface
+    # A glowing title (an Emission shader) makes a glowing plane, at its strength.
+    emits = kind_s == "EMISSION"
+    _wire(tree, shader, tex, emits)
+    if kind_s != kind_t:
+        last = first  # a lit title into a glowing one: the source's surface throughout
+    sockets = {sock.identifier: sock for sock in shader.inputs}
+    start, alphas = plan_.settings.start, plan_.job.alphas
+    for ident, value in first.items():
+        sock = sockets.get(ident)
+        if sock is None or sock.is_linked:
+            continue
+        if value == geometry.BASE:
+            tree.links.new(sock, tex.outputs["Color"])
+            continue
+        sock.default_value = value
+        other = last.get(ident, value)
+        if other == geometry.BASE:
+            other = value
+        if np.allclose(np.atleast_1d(value), np.atleast_1d(other)):
+            continue
+        a, b = np.atleast_1d(value), np.atleast_1d(other)
+        for i, alpha in enumerate(alphas):
+            mix = (1 - alpha) * a + alpha * b
+            sock.default_value = float(mix[0]) if np.ndim(value) == 0 else tuple(mix)
+            sock.keyframe_insert("default_value", frame=start + i)
+        sock.default_value = value
+    for fc in compat.action_fcurves(tree):
+        for kp in fc.keyframe_points:
+            kp.interpolation = "CONSTANT"  # one frame image per frame, as the plane's moves
+        fc.update()
+
+
+def _drop_keys(tree) -> None:
+    """Remove the keys a bake gave the plane's material (its action too, if unused)."""
+    anim = tree.animation_data
+    action = anim.action if anim is not None else None
+    tree.animation_data_clear()
+    if action is not None and action.users == 0:
+        bpy.data.actions.remove(action)
 
 
 def texture_node(plane: bpy.types.Object) -> bpy.types.ShaderNodeTexImage | None:
@@ -173,6 +240,7 @@ def apply(context, plan_) -> bpy.types.Object:
         if plan_.independent or plane.active_material is None:
             _give_material(plane, plan_)
         plane.active_material.diffuse_color = (*settings.source_color[:3], 1.0)
+    _shade(plane, plan_)
     if plan_.independent or not plane.emm.uid:
         plane.emm.uid = uuid.uuid4().hex
     plane.matrix_world = curves.frame_matrix(plan_.canvas)
@@ -208,6 +276,8 @@ def remove(plane: bpy.types.Object) -> None:
     mat = plane.active_material
     tex = texture_node(plane)
     image = tex.image if tex is not None else None
+    tree = mat.node_tree if mat is not None else None
+    shading = tree.animation_data.action if tree and tree.animation_data else None
     mesh = plane.data
     action = plane.animation_data.action if plane.animation_data is not None else None
     colls = list(plane.users_collection)
@@ -220,6 +290,8 @@ def remove(plane: bpy.types.Object) -> None:
         bpy.data.meshes.remove(mesh)
     if mat is not None and mat.users == 0:
         bpy.data.materials.remove(mat)
+        if shading is not None and shading.users == 0:
+            bpy.data.actions.remove(shading)
     if image is not None and image.users == 0:
         bpy.data.images.remove(image)
     drop_leftovers(action, colls)

@@ -48,6 +48,8 @@ class Plan:
     look: curves.Look | None = None  # the geometry output: the source's curve settings
     # World offset from the source's plane to the target's (parallel), along the normal.
     depth: np.ndarray | None = None
+    # The titles' surfaces (geometry.surface_values) the plane takes on; None: its own.
+    surface: tuple | None = None
 
     def check_alive(self) -> None:
         """Raise InputError if an object of the plan was deleted since (e.g. during a bake)."""
@@ -426,13 +428,16 @@ def plan(
     # morph pairs letters and moves each on its own (core.morph's Letters correspondence).
     with at_frame(context, first):
         color_s, o0 = geometry.object_color(src), geometry.object_alpha(src)
+        surface_s = geometry.surface_values(src)
         parts_s = parts.part_labels(src, _depsgraph(context), canvas, mask_s)
         look = curves.look_of(src) if settings.kind == "GEOMETRY" else None
     with at_frame(context, last):
         color_t, o1 = geometry.object_color(tgt), geometry.object_alpha(tgt)
+        surface_t = geometry.surface_values(tgt)
         parts_t = parts.part_labels(tgt, _depsgraph(context), canvas, mask_t)
     if settings.use_object_colors:
         settings = replace(settings, source_color=color_s, target_color=color_t)
+    lit_like_titles = settings.use_object_colors and settings.shader == "PRINCIPLED"
     c0 = np.array(settings.source_color[:3], np.float64)
     c1 = np.array(settings.target_color[:3], np.float64)
     colors = (1 - alphas)[:, None] * c0 + alphas[:, None] * c1
@@ -483,6 +488,7 @@ def plan(
         plane=plane,
         look=look,
         depth=depth,
+        surface=(surface_s, surface_t) if lit_like_titles else None,
     )
 
 
