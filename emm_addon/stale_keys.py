@@ -2,7 +2,8 @@
 
 The add-on's own bake, re-bake and remove re-derive every title whose results changed
 (``visibility.sync_all``). Here the same runs when the file's object count changes (a
-depsgraph update after a delete; counting is cheap, so a drag costs nothing), after a
+depsgraph update after a delete, of an object or of a collection; counting is cheap, so a
+drag costs nothing), after a
 file is opened, and after Undo and Redo, which bring back or take away a result.
 Writing only happens where a title's recorded transitions differ from its results', so
 the write's own depsgraph update finds nothing to do. What a deleted result leaves
@@ -17,7 +18,7 @@ from bpy.app.handlers import persistent
 
 from . import folders, handlers, leftovers, visibility
 
-_seen: int | None = None  # the object count the last check saw
+_seen: tuple[int, int] | None = None  # the object and collection counts the last check saw
 _results = leftovers.Results()  # the results the last check saw
 
 
@@ -27,14 +28,20 @@ def _check(deletions: bool = True, released: bool = True) -> None:
         leftovers.drop(_results)
     if released:
         leftovers.release_gone(_results)
-    _seen = len(bpy.data.objects)
+    _seen = _counts()
     _results = leftovers.seen()
     visibility.sync_all()
 
 
+def _counts() -> tuple[int, int]:
+    # A collection deleted by a script leaves its objects in the file, unused: the count
+    # of collections changes, not of objects.
+    return len(bpy.data.objects), len(bpy.data.collections)
+
+
 @persistent
 def _on_update(_scene, _depsgraph) -> None:
-    if len(bpy.data.objects) != _seen:
+    if _counts() != _seen:
         _check()
 
 

@@ -36,7 +36,9 @@ def _all_spans() -> dict[int, list[Span]]:
     """The transitions of every title (by pointer), from every result in the file."""
     out: dict[int, list[Span]] = {}
     for r in bpy.data.objects:
-        if not r.emm.is_result:
+        # A result no collection holds any more (its collection deleted by a script) is
+        # gone from every scene; Blender drops it on saving.
+        if not r.emm.is_result or r.users == 0:
             continue
         s, e = r.emm.keyed_start, r.emm.keyed_start + r.emm.keyed_length
         for role in ("source", "target"):
