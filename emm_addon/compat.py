@@ -14,11 +14,25 @@ def eevee_engine_id() -> str:
 
 def set_alpha_blended(material: bpy.types.Material) -> None:
     """Make EEVEE blend the alpha (surface_render_method from 4.2; blend_method in 4.2)."""
+    set_render_method(material, "BLENDED")
+
+
+def set_render_method(material: bpy.types.Material, method: str) -> None:
+    """Make EEVEE render `material` DITHERED (deferred) or BLENDED (forward)."""
     if hasattr(material, "surface_render_method"):
-        material.surface_render_method = "BLENDED"
+        material.surface_render_method = method
     # Legacy EEVEE paths of 4.2 read blend_method; 5.0 keeps it as a deprecated alias.
     if hasattr(material, "blend_method"):
-        material.blend_method = "BLEND"
+        material.blend_method = "BLEND" if method == "BLENDED" else "HASHED"
+
+
+def render_method(material: bpy.types.Material | None) -> str:
+    """How EEVEE renders `material`: DITHERED (the default of a new material) or BLENDED."""
+    if material is None:
+        return "DITHERED"
+    if hasattr(material, "surface_render_method"):
+        return material.surface_render_method
+    return "BLENDED" if material.blend_method == "BLEND" else "DITHERED"
 
 
 def action_fcurves(id_data: bpy.types.ID) -> list:

@@ -208,6 +208,8 @@ def object_color(obj: bpy.types.Object) -> tuple[float, float, float]:
 NOT_CARRIED = frozenset({"Base Color", "Alpha", "Normal", "Tangent", "Coat Normal", "Weight"})
 
 
+# The Principled's own choices, carried with its inputs (keyed by property name).
+NODE_CHOICES = ("distribution", "subsurface_method")
 BASE = "base colour"  # surface_values: this colour input holds the title's colour
 
 
@@ -243,6 +245,8 @@ def surface_values(obj: bpy.types.Object) -> tuple[str, dict[str, float | tuple 
             # colour, as the colour itself does.
             same = base_value is not None and np.allclose(rgba[:3], base_value, atol=1e-4)
             values[sock.identifier] = BASE if same else rgba
+    for prop in NODE_CHOICES:
+        values[prop] = getattr(shader, prop)
     return "PRINCIPLED", values
 
 

@@ -31,12 +31,15 @@ def _plane_mesh(name: str, canvas: raster.Canvas) -> bpy.types.Mesh:
     return mesh
 
 
-def _material(name: str, image: bpy.types.Image, settings: Settings) -> bpy.types.Material:
-    """An image-sequence material after Blender's Import Images as Planes."""
+def _material(
+    name: str, image: bpy.types.Image, settings: Settings, method: str
+) -> bpy.types.Material:
+    """An image-sequence material after Blender's Image as Planes, rendered by EEVEE as
+    the source is (`method`: Dithered, the default, or Blended)."""
     mat = bpy.data.materials.new(name)
     if bpy.app.version < (5, 0, 0):
         mat.use_nodes = True
-    compat.set_alpha_blended(mat)
+    compat.set_render_method(mat, method)
     # Viewport solid mode shows this colour; the texture carries the real one.
     mat.diffuse_color = (*settings.source_color[:3], 1.0)
     tree = mat.node_tree
@@ -94,6 +97,9 @@ def _shade(plane: bpy.types.Object, plan_) -> None:
         last = first  # a lit title into a glowing one: the source's surface throughout
     sockets = {sock.identifier: sock for sock in shader.inputs}
     start, alphas = plan_.settings.start, plan_.job.alphas
+    for prop in geometry.NODE_CHOICES:
+        if prop in first:
+            setattr(shader, prop, first[prop])
     for ident, value in first.items():
         sock = sockets.get(ident)
         if sock is None or sock.is_linked:
@@ -145,7 +151,7 @@ def _new_image(plan_) -> bpy.types.Image:
 def _give_material(plane: bpy.types.Object, plan_) -> None:
     """A new material of the result's own in its first slot (new, copied or emptied)."""
     name = COLLECTION_PREFIX + plan_.name
-    mat = _material(name, _new_image(plan_), plan_.settings)
+    mat = _material(name, _new_image(plan_), plan_.settings, plan_.render_method)
     mesh = plane.data
     if len(mesh.materials):
         mesh.materials[0] = mat

@@ -50,6 +50,8 @@ class Plan:
     depth: np.ndarray | None = None
     # The titles' surfaces (geometry.surface_values) the plane takes on; None: its own.
     surface: tuple | None = None
+    # How EEVEE renders the source (compat.render_method), which the plane's material takes.
+    render_method: str = "DITHERED"
 
     def check_alive(self) -> None:
         """Raise InputError if an object of the plan was deleted since (e.g. during a bake)."""
@@ -429,6 +431,7 @@ def plan(
     with at_frame(context, first):
         color_s, o0 = geometry.object_color(src), geometry.object_alpha(src)
         surface_s = geometry.surface_values(src)
+        method = compat.render_method(geometry.shown_material(src))
         parts_s = parts.part_labels(src, _depsgraph(context), canvas, mask_s)
         look = curves.look_of(src) if settings.kind == "GEOMETRY" else None
     with at_frame(context, last):
@@ -489,6 +492,7 @@ def plan(
         look=look,
         depth=depth,
         surface=(surface_s, surface_t) if lit_like_titles else None,
+        render_method=method,
     )
 
 

@@ -132,7 +132,8 @@ def test_result_data(baked):
     sw, sh = baked["plane_size"]
     assert abs(sw / sh - w / h) < 0.02 and sw > 1.0
     if baked["render_method"] is not None:
-        assert baked["render_method"] == "BLENDED"
+        # As the titles' new materials render, and as Blender's Image as Planes makes them.
+        assert baked["render_method"] == "DITHERED"
     loc_a, body_a, loc_b, body_b, n_a, n_b = baked["titles_unchanged"]
     assert np.allclose(loc_a, [0, 0, 0]) and np.allclose(loc_b, [0.3, -0.1, 0.0], atol=1e-6)
     assert (body_a, body_b, n_a, n_b) == ("EMM", "OK", 1, 1)

@@ -20,7 +20,14 @@ plane = bpy.data.objects["Title1_to_Title2"]
 img = tmp / "emm" / "Title1_to_Title2" / "emm_0005.png"
 px = load_png(img)
 camera_over(plane, px.shape[1], px.shape[0])
-render(tmp / "eevee_5.png", 5, compat.eevee_engine_id())
+scene = bpy.context.scene
+scene.render.engine = compat.eevee_engine_id()
+# The plane is Dithered, as the titles are: its soft edges need more than the 4 samples
+# the other renders take (EEVEE's default is 64).
+scene.eevee.taa_render_samples = 16
+scene.frame_set(5)
+scene.render.filepath = str(tmp / "eevee_5.png")
+bpy.ops.render.render(write_still=True)
 emit({"engine": bpy.context.scene.render.engine})
 """
 

@@ -7,6 +7,7 @@ import pytest
 
 SCENARIO = """
 load_addon()
+from emm_src.emm_addon import compat
 tmp = saved_file("surface")
 settings(resolution=64, clusters=30)
 out = {}
@@ -26,9 +27,11 @@ def plane_bsdf(name):
 
 # Gold into steel: metal and coat change, roughness stays.
 lit("Gold", "Hi", Metallic=1.0, Roughness=0.25, Coat_Weight=0.5)
+bpy.data.objects["Gold"].active_material.node_tree.nodes["Principled BSDF"].distribution = "GGX"
 lit("Steel", "OK", location=(0.1, 0, 0), Metallic=0.2, Roughness=0.25, Coat_Weight=0.0)
 bpy.ops.emm.bake(source="Gold", target="Steel", start=1, length=9)
 tree, bsdf = plane_bsdf("Gold_to_Steel")
+methods = {"dithered": compat.render_method(bpy.data.objects["Gold_to_Steel"].active_material)}
 seen = {}
 for f in (1, 5, 9):
     bpy.context.scene.frame_set(f)
@@ -36,6 +39,7 @@ for f in (1, 5, 9):
     seen[f] = [round(bsdf.inputs[k].default_value, 3) for k in keys]
 out["gold"] = seen
 out["base_linked"] = bsdf.inputs["Base Color"].is_linked
+out["distribution"] = bsdf.distribution
 keys = tree.animation_data.action.name
 bpy.ops.ed.undo_push(message="baked")
 bpy.ops.emm.remove(result="Gold_to_Steel")
@@ -81,6 +85,13 @@ base = bsdf.inputs["Base Color"]
 out["sign"] = [bool(link), round(bsdf.inputs["Emission Strength"].default_value, 3),
                base.is_linked, list(base.default_value)[:3]]
 
+# A Blended title makes a Blended plane (EEVEE leaves both out of depth of field alike).
+compat.set_render_method(bpy.data.objects["Sign"].active_material, "BLENDED")
+settings(name="blended")
+bpy.ops.emm.bake(source="Sign", target="Dot", start=41, length=6)
+methods["blended"] = compat.render_method(bpy.data.objects["blended"].active_material)
+out["methods"] = methods
+
 # Flat keeps its own flat emission, whatever the titles are.
 settings(shader="EMISSION", name="flat")
 bpy.ops.emm.bake(source="Gold", target="Steel", start=31, length=6)
@@ -103,6 +114,7 @@ def test_a_metal_title_makes_a_metal_plane_that_turns_into_the_targets(surface):
     assert gold["9"] == pytest.approx([0.2, 0.25, 0.0], abs=1e-3)
     assert 0.2 < gold["5"][0] < 1.0 and 0.0 < gold["5"][2] < 0.5
     assert surface["base_linked"]  # the colour still comes from the frames
+    assert surface["distribution"] == "GGX"  # a new Principled's is Multiscatter GGX
 
 
 def test_remove_drops_the_surface_keys_and_undo_brings_them_back(surface):
@@ -123,6 +135,11 @@ def test_an_emission_shader_title_makes_a_plane_that_emits_at_its_strength(surfa
     linked, strength, base_linked, base = surface["sign"]
     assert linked and strength == pytest.approx(3.0)
     assert not base_linked and base == pytest.approx([0, 0, 0])
+
+
+def test_eevee_renders_the_plane_as_it_renders_the_source(surface):
+    # Before, every plane was Blended: no depth, so no depth of field or motion blur.
+    assert surface["methods"] == {"dithered": "DITHERED", "blended": "BLENDED"}
 
 
 def test_flat_shading_keeps_its_own_surface(surface):
