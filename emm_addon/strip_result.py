@@ -72,7 +72,9 @@ def apply(context, plan_: Plan):
             fit_method="ORIGINAL",
         )
         _set_frames(strip, plan_)
-    strip.blend_type = "ALPHA_OVER"
+    # Blended as the strips it stands in for (Add, Screen... over footage), so it does not
+    # pop to Alpha Over where it takes over; of two modes, the first strip's.
+    strip.blend_type = first.blend_type
     strip.blend_alpha = 1.0
     pg = strip.emm
     for k, v in plan_.values.items():
