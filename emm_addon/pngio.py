@@ -23,7 +23,7 @@ def linear_to_srgb(c: np.ndarray) -> np.ndarray:
 
 
 class FrameWriter:
-    """Writes coverage frames as straight-alpha RGBA PNGs of one colour each, one call per frame."""
+    """Writes coverage frames as straight-alpha RGBA PNGs, one call per frame."""
 
     def __init__(self, width: int, height: int) -> None:
         self.image = bpy.data.images.new("EMM frame writer", width, height, alpha=True)
@@ -31,8 +31,15 @@ class FrameWriter:
         self.buffer = np.empty((height, width, 4), np.float32)
 
     def write(self, path: Path, coverage: np.ndarray, color_linear: np.ndarray) -> None:
-        """Save one frame: colour everywhere (no dark fringe when filtered), alpha = coverage."""
-        self.buffer[..., :3] = linear_to_srgb(np.asarray(color_linear, np.float64)[:3])
+        """Save one frame: colour everywhere (no dark fringe when filtered), alpha = coverage.
+
+        color_linear: (3,) one colour, or (H, W, 3) a colour per pixel, row 0 on top.
+        """
+        color = np.asarray(color_linear)
+        if color.ndim == 3:
+            self.buffer[..., :3] = linear_to_srgb(color[::-1])
+        else:
+            self.buffer[..., :3] = linear_to_srgb(color.astype(np.float64)[:3])
         # Blender's pixel rows start at the bottom; masks start at the top.
         self.buffer[..., 3] = coverage[::-1]
         self.image.pixels.foreach_set(self.buffer.ravel())

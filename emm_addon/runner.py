@@ -49,6 +49,17 @@ class MorphJob:
     blend: str = ""
     # (T,) opacity each frame's coverage is multiplied by (None: fully opaque).
     opacity: np.ndarray | None = None
+    # float32 (H, W, 3) linear RGB of the source's and the target's colours, where they
+    # have several (strips.Silhouette.picture): frame i's colour is their blend by its
+    # alpha, instead of colors[i].
+    pictures: tuple[np.ndarray, np.ndarray] | None = None
+
+    def color(self, i: int) -> np.ndarray:
+        """Frame i's colour: (3,) linear RGB, or (H, W, 3) where the job has pictures."""
+        if self.pictures is None:
+            return self.colors[i]
+        a = np.float32(self.alphas[i])
+        return (1 - a) * self.pictures[0] + a * self.pictures[1]
 
     @property
     def writes_frames(self) -> bool:
@@ -167,7 +178,7 @@ class MorphTask:
             if self.job.opacity is not None:
                 coverage = coverage * float(self.job.opacity[self._next])
             self._writer.write(
-                self._staging / frame_name(self._next), coverage, self.job.colors[self._next]
+                self._staging / frame_name(self._next), coverage, self.job.color(self._next)
             )
             self._next += 1
             self.status = f"Writing frame {self._next} of {total}"

@@ -211,6 +211,15 @@ def plan(
     folders.check_final(folder)
     morph_options = options.morph_kwargs(ROWS, SimpleNamespace(**values))
     box = crop.frame_box(a.mask, b.mask)
+    pictures = None
+    if a.picture is not None or b.picture is not None:
+        # A strip of several colours keeps them: each frame blends the two pictures.
+        pictures = tuple(
+            box.take(s.picture)
+            if s.picture is not None
+            else np.broadcast_to(s.color.astype(np.float32), (box.h, box.w, 3))
+            for s in (a, b)
+        )
     job = MorphJob(
         source=box.take(a.mask),
         target=box.take(b.mask),
@@ -220,6 +229,7 @@ def plan(
         morph_options=morph_options,
         blend=bpy.data.filepath,
         opacity=fade,
+        pictures=pictures,
     )
     return Plan(
         scene=scene,

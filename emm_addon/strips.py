@@ -16,6 +16,7 @@ from pathlib import Path
 
 import bpy
 import numpy as np
+from scipy import ndimage
 
 from . import compat
 from .transition import InputError
@@ -31,6 +32,9 @@ class Silhouette:
 
     mask: np.ndarray  # bool (H, W), row 0 on top
     color: np.ndarray  # (3,) linear RGB
+    # float32 (H, W, 3) linear RGB of a strip of several colours (a text strip's box and
+    # text, a logo), each pixel outside the shape the nearest inside one's; None: one colour.
+    picture: np.ndarray | None = None
 
 
 def srgb_to_linear(c: np.ndarray) -> np.ndarray:
@@ -235,13 +239,32 @@ def silhouette(scene, strip, frame: int, role: str) -> Silhouette:
             f"the {role} strip {strip.name!r} renders as a solid rectangle: it has no "
             f"transparency, so it has no shape to morph; {hint}"
         )
-    if strip.type in ("TEXT", "COLOR"):
+    picture = _picture(rgba, mask)
+    if strip.type in ("TEXT", "COLOR") and picture is None:
         color = srgb_to_linear(np.asarray(strip.color[:3]))
     else:
         weight = rgba[..., 3] * mask
         mean = (rgba[..., :3] * weight[..., None]).sum(axis=(0, 1)) / weight.sum()
         color = srgb_to_linear(mean)
-    return Silhouette(mask=mask, color=color)
+    return Silhouette(mask=mask, color=color, picture=picture)
+
+
+# A strip whose opaque pixels differ by no more than this (sRGB, 0-1) has one colour: a
+# plain text's anti-aliased edge keeps its colour in straight alpha.
+ONE_COLOUR = 2.0 / 255
+
+
+def _picture(rgba: np.ndarray, mask: np.ndarray) -> np.ndarray | None:
+    """The strip's colours (linear), spread outward from its shape; None if it has one."""
+    solid = rgba[..., 3] > 0.99
+    inside = rgba[solid][:, :3] if solid.any() else rgba[mask][:, :3]
+    if np.ptp(inside, axis=0).max() <= ONE_COLOUR:
+        return None
+    # Outside the shape each pixel takes the nearest opaque one's colour, so that the
+    # morph, which moves the shape, finds a colour wherever it goes.
+    source = solid if solid.any() else mask
+    _, (iy, ix) = ndimage.distance_transform_edt(~source, return_indices=True)
+    return srgb_to_linear(rgba[iy, ix, :3]).astype(np.float32)
 
 
 def _clear_somewhere(strip) -> bool:
