@@ -29,7 +29,7 @@ import numpy as np
 from mathutils import Matrix
 
 from ..core import outline
-from . import raster, visibility
+from . import raster, surface, visibility
 from .visibility import VIS_PATHS
 
 # Shrinking by exactly the bevel's depth rounds every inner corner to the bevel's radius,
@@ -179,7 +179,8 @@ def blend_material(
     Every unlinked colour input holding `color` (the title's colour, as the plane reads
     it: Principled Base Color, a flat emission) is fed by the object's COLOR_PROP, so objects
     with colours from the source's to the target's go through them as the plane does.
-    Everything else (roughness, metal, node setups) stays the source's.
+    Everything else (roughness, metal, node setups) stays the source's, unless the bake
+    keys it towards the target's (`surface.key_inputs`).
     """
     if material is None:
         mat = bpy.data.materials.new(name)
@@ -291,4 +292,5 @@ def remove(objects: Sequence[bpy.types.Object]) -> None:
             bpy.data.actions.remove(action)
     for mat in materials:
         if mat.users == 0:
+            surface.drop_keys(mat.node_tree)
             bpy.data.materials.remove(mat)

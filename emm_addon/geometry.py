@@ -119,7 +119,7 @@ def _linked_color(sock) -> tuple[float, float, float] | None:
     return None
 
 
-def _surface_shader(tree) -> bpy.types.Node | None:
+def surface_shader(tree) -> bpy.types.Node | None:
     """The shader the material's active output shows (through mix shaders, the larger share)."""
     outputs = [n for n in tree.nodes if n.type == "OUTPUT_MATERIAL"]
     active = [n for n in outputs if n.is_active_output] or outputs
@@ -155,7 +155,7 @@ def _material_color(material: bpy.types.Material) -> tuple[float, float, float] 
     # Before 5.0 a material can keep a node tree it does not use.
     if tree is None or (bpy.app.version < (5, 0, 0) and not material.use_nodes):
         return None
-    shader = _surface_shader(tree)
+    shader = surface_shader(tree)
     if shader is not None:
         col = _shader_color(shader)
         if col is not None:
@@ -221,7 +221,7 @@ def surface_values(obj: bpy.types.Object) -> tuple[str, dict[str, float | tuple 
     tree = mat.node_tree if mat is not None else None
     if tree is None or (bpy.app.version < (5, 0, 0) and not mat.use_nodes):
         return "", {}
-    shader = _surface_shader(tree)
+    shader = surface_shader(tree)
     if shader is None:
         return "", {}
     if shader.type == "EMISSION":

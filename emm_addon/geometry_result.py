@@ -21,7 +21,7 @@ from dataclasses import replace
 
 import bpy
 
-from . import curves, depth, geometry, plane, visibility
+from . import curves, depth, geometry, plane, surface, visibility
 from .curves import FRAME_MARK
 from .plane import COLLECTION_PREFIX
 
@@ -107,6 +107,13 @@ def apply(context, plan_) -> bpy.types.Object:
     blend = curves.blend_material(
         geometry.shown_material(src), geometry.object_color(src), COLLECTION_PREFIX + plan_.name
     )
+    if plan_.surface is not None:
+        (kind_s, first), (kind_t, last) = plan_.surface
+        shader = geometry.surface_shader(blend.node_tree) if blend.node_tree else None
+        # The copy is the source's; only the inputs the target has otherwise are keyed
+        # (its colour is fed by each frame object's, as blend_material wired it).
+        if kind_s == kind_t == "PRINCIPLED" and shader is not None:
+            surface.key_inputs(blend.node_tree, shader, first, last, settings.start, job.alphas)
     look = replace(plan_.look, materials=(blend,))
     curves.build(
         job.outlines,

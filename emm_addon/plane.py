@@ -10,9 +10,8 @@ from __future__ import annotations
 import uuid
 
 import bpy
-import numpy as np
 
-from . import compat, curves, depth, geometry, raster, temp_frames, visibility
+from . import compat, curves, depth, raster, surface, temp_frames, visibility
 from .pngio import frame_name
 from .settings import Settings
 
@@ -86,7 +85,7 @@ def _shade(plane: bpy.types.Object, plan_) -> None:
     tex = texture_node(plane)
     if shader is None or tex is None:
         return
-    _drop_keys(tree)
+    surface.drop_keys(tree)
     if plan_.surface is None:  # Flat, or colours of the user's own: the plane's own surface
         return
     (kind_s, first), (kind_t, last) = plan_.surface
@@ -95,43 +94,10 @@ def _shade(plane: bpy.types.Object, plan_) -> None:
     _wire(tree, shader, tex, emits)
     if kind_s != kind_t:
         last = first  # a lit title into a glowing one: the source's surface throughout
-    sockets = {sock.identifier: sock for sock in shader.inputs}
-    start, alphas = plan_.settings.start, plan_.job.alphas
-    for prop in geometry.NODE_CHOICES:
-        if prop in first:
-            setattr(shader, prop, first[prop])
-    for ident, value in first.items():
-        sock = sockets.get(ident)
-        if sock is None or sock.is_linked:
-            continue
-        if value == geometry.BASE:
-            tree.links.new(sock, tex.outputs["Color"])
-            continue
-        sock.default_value = value
-        other = last.get(ident, value)
-        if other == geometry.BASE:
-            other = value
-        if np.allclose(np.atleast_1d(value), np.atleast_1d(other)):
-            continue
-        a, b = np.atleast_1d(value), np.atleast_1d(other)
-        for i, alpha in enumerate(alphas):
-            mix = (1 - alpha) * a + alpha * b
-            sock.default_value = float(mix[0]) if np.ndim(value) == 0 else tuple(mix)
-            sock.keyframe_insert("default_value", frame=start + i)
-        sock.default_value = value
-    for fc in compat.action_fcurves(tree):
-        for kp in fc.keyframe_points:
-            kp.interpolation = "CONSTANT"  # one frame image per frame, as the plane's moves
-        fc.update()
-
-
-def _drop_keys(tree) -> None:
-    """Remove the keys a bake gave the plane's material (its action too, if unused)."""
-    anim = tree.animation_data
-    action = anim.action if anim is not None else None
-    tree.animation_data_clear()
-    if action is not None and action.users == 0:
-        bpy.data.actions.remove(action)
+    for sock in surface.key_inputs(
+        tree, shader, first, last, plan_.settings.start, plan_.job.alphas
+    ):
+        tree.links.new(sock, tex.outputs["Color"])
 
 
 def texture_node(plane: bpy.types.Object) -> bpy.types.ShaderNodeTexImage | None:
@@ -283,7 +249,7 @@ def remove(plane: bpy.types.Object) -> None:
     tex = texture_node(plane)
     image = tex.image if tex is not None else None
     tree = mat.node_tree if mat is not None else None
-    shading = tree.animation_data.action if tree and tree.animation_data else None
+    shading = tree.animation_data.action if tree and tree.animation_data else None  # keys
     mesh = plane.data
     action = plane.animation_data.action if plane.animation_data is not None else None
     colls = list(plane.users_collection)

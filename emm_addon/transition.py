@@ -440,7 +440,9 @@ def plan(
         parts_t = parts.part_labels(tgt, _depsgraph(context), canvas, mask_t)
     if settings.use_object_colors:
         settings = replace(settings, source_color=color_s, target_color=color_t)
-    lit_like_titles = settings.use_object_colors and settings.shader == "PRINCIPLED"
+    lit_like_titles = settings.use_object_colors and (
+        settings.kind == "GEOMETRY" or settings.shader == "PRINCIPLED"
+    )
     c0 = np.array(settings.source_color[:3], np.float64)
     c1 = np.array(settings.target_color[:3], np.float64)
     colors = (1 - alphas)[:, None] * c0 + alphas[:, None] * c1

@@ -92,6 +92,24 @@ bpy.ops.emm.bake(source="Sign", target="Dot", start=41, length=6)
 methods["blended"] = compat.render_method(bpy.data.objects["blended"].active_material)
 out["methods"] = methods
 
+# Output: Geometry copies the source's material: its metal goes to the target's too.
+settings(name="geo", kind="GEOMETRY")
+bpy.ops.emm.bake(source="Gold", target="Steel", start=51, length=9)
+holder = bpy.data.objects["geo"]
+frame = next(o for o in holder.children if o.data.materials)
+mat = frame.data.materials[0]
+tree = mat.node_tree
+bsdf = next(n for n in tree.nodes if n.type == "BSDF_PRINCIPLED")
+geo = []
+for f in (51, 55, 59):
+    bpy.context.scene.frame_set(f)
+    geo.append(round(bsdf.inputs["Metallic"].default_value, 3))
+out["geometry"] = geo
+keys, name = tree.animation_data.action.name, mat.name
+bpy.ops.emm.remove(result="geo")
+out["geometry_left"] = [keys in bpy.data.actions, name in bpy.data.materials]
+settings(kind="PLANE")
+
 # Flat keeps its own flat emission, whatever the titles are.
 settings(shader="EMISSION", name="flat")
 bpy.ops.emm.bake(source="Gold", target="Steel", start=31, length=6)
@@ -140,6 +158,13 @@ def test_an_emission_shader_title_makes_a_plane_that_emits_at_its_strength(surfa
 def test_eevee_renders_the_plane_as_it_renders_the_source(surface):
     # Before, every plane was Blended: no depth, so no depth of field or motion blur.
     assert surface["methods"] == {"dithered": "DITHERED", "blended": "BLENDED"}
+
+
+def test_the_geometry_output_goes_from_the_sources_surface_to_the_targets(surface):
+    first, mid, last = surface["geometry"]
+    # Before, it kept the source's gold metal to the end, then popped.
+    assert first == pytest.approx(1.0) and last == pytest.approx(0.2) and 0.2 < mid < 1.0
+    assert surface["geometry_left"] == [False, False]
 
 
 def test_flat_shading_keeps_its_own_surface(surface):
