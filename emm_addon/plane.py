@@ -60,17 +60,22 @@ def _material(
 def _wire(tree, shader, tex, emits: bool) -> None:
     """Feed the frames' colour to the plane's Principled as a lit colour or as emission."""
     # The links of an earlier bake's wiring go first (the frames' colour into the shader).
+    was_flat = any(link.from_node == tex for link in shader.inputs["Emission Color"].links)
     for link in list(tree.links):
         if link.to_node == shader and (
             link.from_node == tex or link.to_socket.name in ("Base Color", "Emission Color")
         ):
             tree.links.remove(link)
     if emits:
-        shader.inputs["Base Color"].default_value = (0.0, 0.0, 0.0, 1.0)
-        shader.inputs["Emission Strength"].default_value = 1.0
-        shader.inputs["Specular IOR Level"].default_value = 0.0
+        if not was_flat:  # a strength of the user's on a Flat plane stays theirs
+            shader.inputs["Base Color"].default_value = (0.0, 0.0, 0.0, 1.0)
+            shader.inputs["Emission Strength"].default_value = 1.0
+            shader.inputs["Specular IOR Level"].default_value = 0.0
         tree.links.new(shader.inputs["Emission Color"], tex.outputs["Color"])
     else:
+        if was_flat:  # Flat re-baked as Principled: no glow, a Principled's own specular
+            shader.inputs["Emission Strength"].default_value = 0.0
+            shader.inputs["Specular IOR Level"].default_value = 0.5
         tree.links.new(shader.inputs["Base Color"], tex.outputs["Color"])
     tree.links.new(shader.inputs["Alpha"], tex.outputs["Alpha"])
 
@@ -86,12 +91,13 @@ def _shade(plane: bpy.types.Object, plan_) -> None:
     if shader is None or tex is None:
         return
     surface.drop_keys(tree)
+    flat = plan_.settings.shader == "EMISSION"
     if plan_.surface is None:  # Flat, or colours of the user's own: the plane's own surface
+        _wire(tree, shader, tex, flat)  # wired as Shading asks (a re-bake may change it)
         return
     (kind_s, first), (kind_t, last) = plan_.surface
     # A glowing title (an Emission shader) makes a glowing plane, at its strength.
-    emits = kind_s == "EMISSION"
-    _wire(tree, shader, tex, emits)
+    _wire(tree, shader, tex, flat or kind_s == "EMISSION")
     if kind_s != kind_t:
         last = first  # a lit title into a glowing one: the source's surface throughout
     for sock in surface.key_inputs(

@@ -110,6 +110,28 @@ bpy.ops.emm.remove(result="geo")
 out["geometry_left"] = [keys in bpy.data.actions, name in bpy.data.materials]
 settings(kind="PLANE")
 
+# A plane re-baked with the other Shading is wired anew (titles without a material).
+text("Bare", "Hi", location=(0, 9, 0))
+text("Bare2", "OK", location=(0.1, 9, 0))
+settings(name="switch", shader="EMISSION")
+bpy.ops.emm.bake(source="Bare", target="Bare2", start=61, length=6)
+plane = bpy.data.objects["switch"]
+
+def wiring():
+    tree, bsdf = plane_bsdf("switch")
+    return [bsdf.inputs["Base Color"].is_linked, bsdf.inputs["Emission Color"].is_linked,
+            round(bsdf.inputs["Emission Strength"].default_value, 3)]
+
+switch = [wiring()]
+plane.emm.shader = "PRINCIPLED"
+bpy.ops.emm.rebake(result="switch")
+switch.append(wiring())
+plane.emm.shader = "EMISSION"
+bpy.ops.emm.rebake(result="switch")
+switch.append(wiring())
+out["switch"] = switch
+settings(shader="PRINCIPLED")
+
 # Flat keeps its own flat emission, whatever the titles are.
 settings(shader="EMISSION", name="flat")
 bpy.ops.emm.bake(source="Gold", target="Steel", start=31, length=6)
@@ -165,6 +187,13 @@ def test_the_geometry_output_goes_from_the_sources_surface_to_the_targets(surfac
     # Before, it kept the source's gold metal to the end, then popped.
     assert first == pytest.approx(1.0) and last == pytest.approx(0.2) and 0.2 < mid < 1.0
     assert surface["geometry_left"] == [False, False]
+
+
+def test_a_rebake_with_the_other_shading_rewires_the_plane(surface):
+    # Before, a re-bake kept the first bake's wiring: Flat stayed flat under Principled.
+    flat, lit, flat_again = surface["switch"]
+    assert flat == [False, True, 1.0] and flat_again == flat
+    assert lit == [True, False, 0.0]
 
 
 def test_flat_shading_keeps_its_own_surface(surface):
