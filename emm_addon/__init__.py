@@ -25,7 +25,8 @@ Modules, by what they do:
   its frame curves, and the switch between it and the plane on re-bake).
 - ``cli``: ``-c emm ...``; ``checks``: missing frames, before rendering and in panels;
   ``temp_frames``: deleting the temporary frame folders (unsaved files) results left;
-  ``handlers``: installing the application handlers of those.
+  ``handlers``: installing the application handlers of those; ``cleanup``: File > Clean
+  Up > Unused Morph Frames.
 
 The Blender-facing modules are imported by register() only, in the order of MODULES, and
 unregistered in reverse; a new feature adds its module (with register()/unregister()).
@@ -52,6 +53,7 @@ MODULES = (
     "checks",
     "stale_keys",
     "temp_frames",
+    "cleanup",
 )
 
 

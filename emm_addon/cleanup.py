@@ -1,0 +1,142 @@
+"""File > Clean Up > Unused Morph Frames: the frame folders this file baked that no result
+uses any more (a result removed, deleted, or baked again into name_2) go from the disk.
+
+Removing a result keeps its frames, so that Undo can bring it back whole; over a session
+the folders of removed results pile up beside the file. Only folders whose first frame
+this saved file stamped (``owner``) and that no morph result of any scene reads are
+deleted; another file's frames and anything else in the folder stay. Files cannot be
+undone, so the interface asks first, and a result brought back by Undo afterwards shows
+Blender's missing-image magenta until it is re-baked.
+"""
+
+from __future__ import annotations
+
+import os
+import shutil
+from pathlib import Path
+
+import bpy
+
+from . import compat, owner
+from .options import DEFAULT_OUTPUT
+from .pngio import frame_name
+
+NOTHING = "No unused morph frames: every frame folder this file baked is in use"
+
+
+def _real(path: str | Path) -> str:
+    return os.path.realpath(str(path))
+
+
+def _used_folders() -> set[str]:
+    """The frame folders every result of the file reads (3D results and sequencer strips)."""
+    used = {bpy.path.abspath(o.emm.folder) for o in bpy.data.objects if o.emm.is_result}
+    for scene in bpy.data.scenes:
+        if scene.sequence_editor is not None:
+            used |= {
+                bpy.path.abspath(s.emm.folder) for s in compat.all_strips(scene) if s.emm.is_result
+            }
+    return {_real(f) for f in used if f}
+
+
+def _roots(used: set[str]) -> set[str]:
+    """The folders frame folders of this file may lie in: the output folders of the
+    scenes' settings, the default one and those of every result."""
+    roots = {bpy.path.abspath(DEFAULT_OUTPUT)}
+    for scene in bpy.data.scenes:
+        for pg in (getattr(scene, "emm_settings", None), getattr(scene, "emm_sequencer", None)):
+            if pg is not None and getattr(pg, "output_dir", ""):
+                roots.add(bpy.path.abspath(pg.output_dir))
+    roots |= {os.path.dirname(f) for f in used}
+    return {_real(r) for r in roots if r}
+
+
+def unused_folders() -> list[Path]:
+    """The frame folders this saved file baked that no result of it reads, sorted."""
+    here = bpy.data.filepath
+    if not here:
+        return []  # an unsaved file's frames are temporary (temp_frames deletes them)
+    used = _used_folders()
+    found = set()
+    for root in _roots(used):
+        if not os.path.isdir(root):
+            continue
+        for entry in os.scandir(root):
+            first = Path(entry.path) / frame_name(0)
+            if not entry.is_dir() or _real(entry.path) in used or not first.is_file():
+                continue
+            stamped = owner.read(first)
+            if stamped and _real(stamped) == _real(here):
+                found.add(Path(entry.path))
+    return sorted(found)
+
+
+def _size(folder: Path) -> int:
+    return sum(p.stat().st_size for p in folder.rglob("*") if p.is_file())
+
+
+class EMM_OT_clean_frames(bpy.types.Operator):
+    """Delete the frame folders this file baked that no morph result uses any more
+    (removed results' frames, kept for Undo). This cannot be undone"""
+
+    bl_idname = "emm.clean_frames"
+    bl_label = "Unused Morph Frames"
+    # No UNDO: files on disk do not come back with Ctrl+Z.
+    bl_options = {"REGISTER"}
+
+    def invoke(self, context, event):
+        folders = unused_folders()
+        if not folders:
+            self.report({"INFO"}, NOTHING)
+            return {"CANCELLED"}
+        mib = sum(_size(f) for f in folders) / 2**20
+        return context.window_manager.invoke_confirm(
+            self,
+            event,
+            title=f"Delete {len(folders)} unused morph frame folders ({mib:.1f} MiB)?",
+            message="Removed results brought back by Undo will need a re-bake",
+            confirm_text="Delete",
+        )
+
+    def execute(self, context):
+        if not bpy.data.filepath:
+            self.report({"ERROR"}, "Save the file first: an unsaved file's frames are temporary")
+            return {"CANCELLED"}
+        folders = unused_folders()
+        if not folders:
+            self.report({"INFO"}, NOTHING)
+            return {"CANCELLED"}
+        freed, failed = 0, []
+        for folder in folders:
+            size = _size(folder)
+            try:
+                shutil.rmtree(folder)
+            except OSError as exc:
+                failed.append(f"{folder.name} ({exc.strerror or exc})")
+            else:
+                freed += size
+        done = len(folders) - len(failed)
+        if failed:
+            kept = ", ".join(failed)
+            self.report({"WARNING"}, f"Deleted {done} folders; could not delete {kept}")
+        else:
+            self.report(
+                {"INFO"}, f"Deleted {done} unused morph frame folders ({freed / 2**20:.1f} MiB)"
+            )
+        return {"FINISHED"}
+
+
+def _menu(self, context) -> None:
+    self.layout.operator(EMM_OT_clean_frames.bl_idname)
+
+
+def register() -> None:
+    """Register the operator and its entry in File > Clean Up."""
+    bpy.utils.register_class(EMM_OT_clean_frames)
+    bpy.types.TOPBAR_MT_file_cleanup.append(_menu)
+
+
+def unregister() -> None:
+    """Undo register()."""
+    bpy.types.TOPBAR_MT_file_cleanup.remove(_menu)
+    bpy.utils.unregister_class(EMM_OT_clean_frames)

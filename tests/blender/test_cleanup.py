@@ -1,0 +1,50 @@
+"""File > Clean Up > Unused Morph Frames deletes the frame folders of this file that no
+result uses (kept for Undo after Remove), and nothing else."""
+
+from __future__ import annotations
+
+SCENARIO = """
+import shutil
+from pathlib import Path
+load_addon()
+from emm_src.emm_addon import owner
+from emm_src.emm_addon.pngio import frame_name
+from seq_helpers import text_strip
+tmp = saved_file("cleanup")
+settings(resolution=64, clusters=30, length=6)
+text("A", "Hi"); text("B", "OK", location=(0.1, 0, 0))
+bpy.ops.emm.bake(source="A", target="B", start=1)
+bpy.ops.emm.remove(result="A_to_B")
+bpy.ops.emm.bake(source="A", target="B", start=1)  # into A_to_B_2: A_to_B is Undo's
+emm = tmp / "emm"
+# A sequencer morph's folder is in use too.
+scene = bpy.context.scene
+scene.sequence_editor_create()
+scene.emm_sequencer.clusters, scene.emm_sequencer.length = 30, 6
+text_strip("S1", "EMM", 1, 1, 20, (1, 0, 0)); text_strip("S2", "OK", 2, 11, 20, (0, 0, 1))
+bpy.ops.emm.sequencer_morph(first="S1", second="S2")
+# Frames another file baked, and a folder of the user's.
+shutil.copytree(emm / "A_to_B", emm / "theirs")
+owner.stamp(emm / "theirs" / frame_name(0), str(tmp / "other.blend"))
+(emm / "notes").mkdir()
+(emm / "notes" / "todo.txt").write_text("keep me")
+before = sorted(p.name for p in emm.iterdir())
+assert bpy.ops.emm.clean_frames() == {"FINISHED"}
+after = sorted(p.name for p in emm.iterdir())
+again = bpy.ops.emm.clean_frames("INVOKE_DEFAULT")
+result = bpy.data.objects["A_to_B"]
+emit({"before": before, "after": after, "again": sorted(again),
+      "shown": (Path(bpy.path.abspath(result.emm.folder)) / frame_name(0)).is_file(),
+      "menu": [f.__module__.rsplit(".", 1)[-1] for f in
+               bpy.types.TOPBAR_MT_file_cleanup._dyn_ui_initialize()]})
+"""
+
+
+def test_clean_up_deletes_only_this_files_unused_frames(blender):
+    r = blender(SCENARIO, name="cleanup")
+    assert r["before"] == ["A_to_B", "A_to_B_2", "S1_to_S2", "notes", "theirs"]
+    # The removed result's frames go; the live results', another file's and yours stay.
+    assert r["after"] == ["A_to_B_2", "S1_to_S2", "notes", "theirs"]
+    assert r["again"] == ["CANCELLED"]  # nothing left to delete: nothing asked
+    assert r["shown"]
+    assert "cleanup" in r["menu"]  # File > Clean Up > Unused Morph Frames
