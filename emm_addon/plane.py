@@ -57,10 +57,13 @@ def _material(
     return mat
 
 
-def _wire(tree, shader, tex, emits: bool) -> None:
-    """Feed the frames' colour to the plane's Principled as a lit colour or as emission."""
+def _wire(tree, shader, tex, emits: bool, fresh: bool = False) -> None:
+    """Feed the frames' colour to the plane's Principled as a lit colour or as emission
+    (`fresh`: a new Principled, wired from its own values)."""
     # The links of an earlier bake's wiring go first (the frames' colour into the shader).
-    was_flat = any(link.from_node == tex for link in shader.inputs["Emission Color"].links)
+    was_flat = not fresh and any(
+        link.from_node == tex for link in shader.inputs["Emission Color"].links
+    )
     for link in list(tree.links):
         if link.to_node == shader and (
             link.from_node == tex or link.to_socket.name in ("Base Color", "Emission Color")
@@ -96,9 +99,12 @@ def _shade(plane: bpy.types.Object, plan_) -> None:
         _wire(tree, shader, tex, flat)  # wired as Shading asks (a re-bake may change it)
         return
     (kind_s, first), (kind_t, last) = plan_.surface
+    # From a new Principled's values, so that nothing of an earlier bake's stays.
+    shader = surface.fresh_principled(tree, shader)
     # A glowing title (an Emission shader) makes a glowing plane, at its strength.
-    _wire(tree, shader, tex, flat or kind_s == "EMISSION")
-    if kind_s != kind_t:
+    _wire(tree, shader, tex, flat or kind_s == "EMISSION", fresh=True)
+    # A title without a Principled of its own to read renders as a new one does.
+    if (kind_s or "PRINCIPLED") != (kind_t or "PRINCIPLED"):
         last = first  # a lit title into a glowing one: the source's surface throughout
     for sock in surface.key_inputs(
         tree, shader, first, last, plan_.settings.start, plan_.job.alphas

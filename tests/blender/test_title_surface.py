@@ -92,6 +92,18 @@ bpy.ops.emm.bake(source="Sign", target="Dot", start=41, length=6)
 methods["blended"] = compat.render_method(bpy.data.objects["blended"].active_material)
 out["methods"] = methods
 
+# The user keyed the source's roughness: the geometry output's copy must not key into it.
+gold = bpy.data.objects["Gold"].active_material.node_tree
+rough = next(n for n in gold.nodes if n.type == "BSDF_PRINCIPLED").inputs["Roughness"]
+for frame, value in ((1, 0.1), (100, 0.9)):
+    rough.default_value = value
+    rough.keyframe_insert("default_value", frame=frame)
+
+def title_curves():
+    return sorted((fc.data_path, len(fc.keyframe_points), fc.keyframe_points[0].interpolation)
+                  for fc in compat.action_fcurves(gold))
+
+out["title_curves_before"] = title_curves()
 # Output: Geometry copies the source's material: its metal goes to the target's too.
 settings(name="geo", kind="GEOMETRY")
 bpy.ops.emm.bake(source="Gold", target="Steel", start=51, length=9)
@@ -105,10 +117,29 @@ for f in (51, 55, 59):
     bpy.context.scene.frame_set(f)
     geo.append(round(bsdf.inputs["Metallic"].default_value, 3))
 out["geometry"] = geo
+out["title_curves_after"] = title_curves()
 keys, name = tree.animation_data.action.name, mat.name
 bpy.ops.emm.remove(result="geo")
 out["geometry_left"] = [keys in bpy.data.actions, name in bpy.data.materials]
 settings(kind="PLANE")
+
+# A title without a material renders as a new Principled: metal 0 into the target's 1,
+# and a re-bake after the titles lost their metal starts from a new Principled again.
+text("Nothing", "Hi", location=(0, 12, 0))
+lit("Metal", "OK", location=(0.1, 12, 0), Metallic=1.0)
+settings(name="none_to_metal")
+bpy.ops.emm.bake(source="Nothing", target="Metal", start=71, length=6)
+tree, bsdf = plane_bsdf("none_to_metal")
+ends = []
+for f in (71, 76):
+    bpy.context.scene.frame_set(f)
+    ends.append(round(bsdf.inputs["Metallic"].default_value, 3))
+bpy.data.objects["Metal"].data.materials.clear()
+bpy.ops.emm.rebake(result="none_to_metal")
+tree, bsdf = plane_bsdf("none_to_metal")
+bpy.context.scene.frame_set(76)
+ends.append(round(bsdf.inputs["Metallic"].default_value, 3))
+out["none_to_metal"] = ends
 
 # A plane re-baked with the other Shading is wired anew (titles without a material).
 text("Bare", "Hi", location=(0, 9, 0))
@@ -194,6 +225,20 @@ def test_a_rebake_with_the_other_shading_rewires_the_plane(surface):
     flat, lit, flat_again = surface["switch"]
     assert flat == [False, True, 1.0] and flat_again == flat
     assert lit == [True, False, 0.0]
+
+
+def test_the_geometry_output_leaves_the_titles_own_keys_alone(surface):
+    # Its copy of the material shared the title's action: the bake keyed metal into the
+    # title and made the user's Bezier roughness constant.
+    before = surface["title_curves_before"]
+    assert len(before) == 1 and before[0][1:] == [2, "BEZIER"]
+    assert surface["title_curves_after"] == before
+
+
+def test_a_title_without_a_material_meets_the_plane_as_a_new_principled(surface):
+    # Before: metal 0 at both ends (then the target's 1 popped in), and a re-bake kept the
+    # last bake's metal.
+    assert surface["none_to_metal"] == [0.0, 1.0, 0.0]
 
 
 def test_flat_shading_keeps_its_own_surface(surface):
