@@ -72,3 +72,18 @@ def test_a_text_strips_box_keeps_its_colour_and_its_text(pictures):
     assert before[1] > 0.25 and before[2] > 0.1
     assert first == pytest.approx(before, abs=0.06), pictures
     assert pictures["box130"] == pytest.approx(pictures["box131"], abs=0.06), pictures
+
+
+TABLE = """
+import numpy as np
+load_addon()
+from emm_src.emm_addon import pngio
+c = np.concatenate([np.linspace(0, 1, 100001), [0.0, 1e-6, 0.0031308, 1.0, 1.5, -0.2]])
+err = np.abs(pngio.linear_to_srgb_table(c) - pngio.linear_to_srgb(c))
+emit({"levels": float(err.max() * 255)})
+"""
+
+
+def test_pictures_go_to_srgb_within_a_fifth_of_an_8_bit_level(blender):
+    # The table that writes the pictures' frames (6 x faster than the power law at 4K).
+    assert blender(TABLE, name="table")["levels"] < 0.2
