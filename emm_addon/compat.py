@@ -12,11 +12,6 @@ def eevee_engine_id() -> str:
     return "BLENDER_EEVEE" if bpy.app.version >= (5, 0, 0) else "BLENDER_EEVEE_NEXT"
 
 
-def set_alpha_blended(material: bpy.types.Material) -> None:
-    """Make EEVEE blend the alpha (surface_render_method from 4.2; blend_method in 4.2)."""
-    set_render_method(material, "BLENDED")
-
-
 def set_render_method(material: bpy.types.Material, method: str) -> None:
     """Make EEVEE render `material` DITHERED (deferred) or BLENDED (forward)."""
     if hasattr(material, "surface_render_method"):

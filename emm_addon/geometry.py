@@ -214,23 +214,25 @@ BASE = "base colour"  # surface_values: this colour input holds the title's colo
 
 
 def surface_values(obj: bpy.types.Object) -> tuple[str, dict[str, float | tuple | str]]:
-    """How the object's shown material shades it: ("PRINCIPLED", the Principled's plain
-    inputs by identifier, BASE for those equal to its colour), ("EMISSION", its strength)
-    or ("", {}) for anything else."""
+    """How the object's shown material shades it: ("EMISSION", its strength) for an
+    Emission shader, else ("PRINCIPLED", the Principled's plain inputs by identifier, BASE
+    for those equal to its colour). A surface with nothing to read (no material, a node
+    group) gives ("PRINCIPLED", {}): Blender renders an object without one as a new
+    Principled."""
     mat = shown_material(obj)
     tree = mat.node_tree if mat is not None else None
     if tree is None or (bpy.app.version < (5, 0, 0) and not mat.use_nodes):
-        return "", {}
+        return "PRINCIPLED", {}
     shader = surface_shader(tree)
     if shader is None:
-        return "", {}
+        return "PRINCIPLED", {}
     if shader.type == "EMISSION":
         strength = shader.inputs["Strength"]
         return "EMISSION", {} if strength.is_linked else {
             "Emission Strength": float(strength.default_value)
         }
     if shader.type != "BSDF_PRINCIPLED":
-        return "", {}
+        return "PRINCIPLED", {}
     values: dict[str, float | tuple | str] = {}
     base = shader.inputs["Base Color"]
     base_value = None if base.is_linked else tuple(base.default_value)[:3]

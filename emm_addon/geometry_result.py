@@ -112,8 +112,7 @@ def apply(context, plan_) -> bpy.types.Object:
         shader = geometry.surface_shader(blend.node_tree) if blend.node_tree else None
         # The copy is the source's; only the inputs the target has otherwise are keyed
         # (its colour is fed by each frame object's, as blend_material wired it).
-        lit = (kind_s or "PRINCIPLED") == (kind_t or "PRINCIPLED") == "PRINCIPLED"
-        if lit and shader is not None and shader.type == "BSDF_PRINCIPLED":
+        if kind_s == kind_t == "PRINCIPLED" and getattr(shader, "type", "") == "BSDF_PRINCIPLED":
             surface.own_keys(blend.node_tree)
             surface.key_inputs(blend.node_tree, shader, first, last, settings.start, job.alphas)
     look = replace(plan_.look, materials=(blend,))

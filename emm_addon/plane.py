@@ -103,8 +103,7 @@ def _shade(plane: bpy.types.Object, plan_) -> None:
     shader = surface.fresh_principled(tree, shader)
     # A glowing title (an Emission shader) makes a glowing plane, at its strength.
     _wire(tree, shader, tex, flat or kind_s == "EMISSION", fresh=True)
-    # A title without a Principled of its own to read renders as a new one does.
-    if (kind_s or "PRINCIPLED") != (kind_t or "PRINCIPLED"):
+    if kind_s != kind_t:
         last = first  # a lit title into a glowing one: the source's surface throughout
     for sock in surface.key_inputs(
         tree, shader, first, last, plan_.settings.start, plan_.job.alphas
@@ -260,8 +259,6 @@ def remove(plane: bpy.types.Object) -> None:
     mat = plane.active_material
     tex = texture_node(plane)
     image = tex.image if tex is not None else None
-    tree = mat.node_tree if mat is not None else None
-    shading = tree.animation_data.action if tree and tree.animation_data else None  # keys
     mesh = plane.data
     action = plane.animation_data.action if plane.animation_data is not None else None
     colls = list(plane.users_collection)
@@ -273,9 +270,8 @@ def remove(plane: bpy.types.Object) -> None:
     if mesh.users == 0:
         bpy.data.meshes.remove(mesh)
     if mat is not None and mat.users == 0:
+        surface.drop_keys(mat.node_tree)
         bpy.data.materials.remove(mat)
-        if shading is not None and shading.users == 0:
-            bpy.data.actions.remove(shading)
     if image is not None and image.users == 0:
         bpy.data.images.remove(image)
     drop_leftovers(action, colls)

@@ -41,7 +41,7 @@ bake("pop", "Pop", "PopTo")
 # morph's frames were all transparent.
 fade = text("Fade", "Hi", location=(0, 4, 0))
 m = principled("FadeMat", (1, 0, 0))
-compat.set_alpha_blended(m)
+compat.set_render_method(m, "BLENDED")
 alpha = m.node_tree.nodes["Principled BSDF"].inputs["Alpha"]
 alpha.default_value = 0.0; alpha.keyframe_insert("default_value", frame=1)
 alpha.default_value = 1.0; alpha.keyframe_insert("default_value", frame=10)
