@@ -9,6 +9,8 @@ elsewhere). So a strip between two morphs, or two morphs of the same pair, agree
 
 from __future__ import annotations
 
+import json
+
 from . import compat
 from .overlap import Span
 from .transition import InputError
@@ -75,8 +77,109 @@ def _intervals(strip) -> list[tuple[int, int]]:
     return [(a, b) for a, b in out]
 
 
+def _lerp(a: tuple[float, float], b: tuple[float, float], t: float) -> tuple[float, float]:
+    return a[0] + (b[0] - a[0]) * t, a[1] + (b[1] - a[1]) * t
+
+
+def _bezier_points(k0, k1) -> list[tuple[float, float]]:
+    """The segment's control points as Blender evaluates it (handles kept within it)."""
+    p0, p1 = tuple(k0.co), tuple(k0.handle_right)
+    p2, p3 = tuple(k1.handle_left), tuple(k1.co)
+    # As BKE_fcurve_correct_bezpart: handles that overlap in time are shortened in
+    # proportion, so the curve stays a function of time.
+    h1, h2 = (p0[0] - p1[0], p0[1] - p1[1]), (p3[0] - p2[0], p3[1] - p2[1])
+    length, l1, l2 = p3[0] - p0[0], abs(h1[0]), abs(h2[0])
+    if l1 + l2 > length > 0:
+        fac = length / (l1 + l2)
+        p1 = (p0[0] - fac * h1[0], p0[1] - fac * h1[1])
+        p2 = (p3[0] - fac * h2[0], p3[1] - fac * h2[1])
+    return [p0, p1, p2, p3]
+
+
+def _freeze(strip, key, keep: dict) -> None:
+    """Remember a user key's handles before a split frees them (see _thaw)."""
+    name = repr(float(key.co[0] - strip.frame_start))
+    if name not in keep:
+        keep[name] = [
+            list(key.handle_left), list(key.handle_right),
+            key.handle_left_type, key.handle_right_type,
+        ]  # fmt: skip
+
+
+def _key_at(fc, frame: float):
+    """The key at `frame` (fetched anew: inserting a key invalidates earlier references)."""
+    return next(k for k in fc.keyframe_points if k.co[0] == frame)
+
+
+def _split(fc, frame: int, strip, ours: set[float], keep: dict) -> None:
+    """Put a key at `frame` that leaves the curve's shape as it was (Bezier, linear, constant).
+
+    Inserting a key into a Bezier segment would recompute the handles around it and bend
+    the user's fade on either side of the morph; splitting the segment (de Casteljau)
+    keeps it: the new key and its neighbours take the halves' handles, made free.
+    """
+    times = sorted(k.co[0] for k in fc.keyframe_points)
+    f0 = max((t for t in times if t < frame), default=None)
+    f1 = min((t for t in times if t > frame), default=None)
+    value = float(fc.evaluate(frame))
+    p = None
+    if f0 is not None and f1 is not None:
+        k0, k1 = _key_at(fc, f0), _key_at(fc, f1)
+        style, easing = k0.interpolation, k0.easing
+        if style == "BEZIER":
+            p = _bezier_points(k0, k1)
+            for k in (k0, k1):
+                if k.co[0] not in ours:
+                    _freeze(strip, k, keep)
+    else:
+        # Before the first key or after the last the curve is flat (constant
+        # extrapolation): the key holds its value.
+        style, easing = "CONSTANT", "AUTO"
+    fc.keyframe_points.insert(frame, value, options={"FAST"})
+    key = _key_at(fc, frame)
+    key.interpolation, key.easing = style, easing
+    if p is None:
+        return
+    lo, hi = 0.0, 1.0
+    for _ in range(50):  # x(t) rises with t on a corrected segment
+        t = 0.5 * (lo + hi)
+        q = _lerp(_lerp(_lerp(p[0], p[1], t), _lerp(p[1], p[2], t), t),
+                  _lerp(_lerp(p[1], p[2], t), _lerp(p[2], p[3], t), t), t)  # fmt: skip
+        lo, hi = (t, hi) if q[0] < frame else (lo, t)
+    t = 0.5 * (lo + hi)
+    q0, q1, q2 = _lerp(p[0], p[1], t), _lerp(p[1], p[2], t), _lerp(p[2], p[3], t)
+    r0, r1 = _lerp(q0, q1, t), _lerp(q1, q2, t)
+    k0, k1 = _key_at(fc, f0), _key_at(fc, f1)
+    for k in (k0, k1, key):
+        k.handle_left_type = k.handle_right_type = "FREE"
+    k0.handle_right = q0
+    k1.handle_left = q2
+    key.handle_left, key.handle_right = r0, r1
+    key.co = (frame, _lerp(r0, r1, t)[1])
+
+
+def _thaw(strip, fc) -> None:
+    """Give the user's keys back the handles a split froze (the morph keys are out)."""
+    keep = json.loads(strip.emm.frozen or "{}")
+    by_frame = {float(k.co[0] - strip.frame_start): k for k in fc.keyframe_points}
+    for name, (left, right, left_type, right_type) in keep.items():
+        key = by_frame.get(float(name))
+        if key is None:  # the user moved or deleted it since
+            continue
+        # Handles were stored relative to the strip, which moving it moves with its keys.
+        shift = key.co[0] - (float(name) + strip.frame_start)
+        key.handle_left_type, key.handle_right_type = left_type, right_type
+        key.handle_left = (left[0] + shift, left[1])
+        key.handle_right = (right[0] + shift, right[1])
+    strip.emm.frozen = ""
+
+
 def _sync(scene, strip, old: set[float]) -> None:
-    """Take out the morph keys at `old`, then key the strip hidden over its records."""
+    """Take out the morph keys at `old`, then key the strip hidden over its records.
+
+    The user's own curve keeps its shape on either side: the keys that hold the strip's
+    value before and after the morph split its segments instead of bending them.
+    """
     records = list(strip.emm_hidden)
     static = records[0].static if records else strip.blend_alpha
     fc = alpha_fcurve(scene, strip)
@@ -84,6 +187,8 @@ def _sync(scene, strip, old: set[float]) -> None:
         for kp in reversed(list(fc.keyframe_points)):
             if kp.co[0] in old:
                 fc.keyframe_points.remove(kp)
+        _thaw(strip, fc)
+        fc.update()
         if len(fc.keyframe_points) == 0:
             compat.remove_fcurves(scene, {fc.data_path})
             fc = None
@@ -92,24 +197,33 @@ def _sync(scene, strip, old: set[float]) -> None:
         shift = round(strip.frame_start - r.origin)
         r.start, r.end, r.origin = r.start + shift, r.end + shift, r.origin + shift
 
-    def users(frame: int) -> float:
-        return fc.evaluate(frame) if fc is not None else static
-
-    keys: dict[int, float] = {}
+    holds: dict[int, str] = {}  # our key frames -> what they do
     for a, b in _intervals(strip):
-        keys.setdefault(a - 1, users(a - 1))
-        keys[a] = 0.0
-        keys.setdefault(b, users(b))
-    for frame, value in sorted(keys.items()):
-        if fc is None:
+        holds.setdefault(a - 1, "before")
+        holds[a] = "hidden"
+        holds.setdefault(b, "after")
+    if fc is None:
+        for frame in sorted(holds):
             # keyframe_insert makes the curve (in the scene action's slot on 5.0).
-            strip.blend_alpha = value
+            strip.blend_alpha = 0.0 if holds[frame] == "hidden" else static
             strip.keyframe_insert("blend_alpha", frame=frame)
             fc = alpha_fcurve(scene, strip)
             key = next(k for k in fc.keyframe_points if k.co[0] == frame)
-        else:
-            key = fc.keyframe_points.insert(frame, value, options={"FAST"})
-        key.interpolation = "CONSTANT"
+            key.interpolation = "CONSTANT"
+    else:
+        keep: dict = {}
+        ours = {float(f) for f in holds}
+        # Every split first, on the user's curve as it is; then the holds.
+        for frame in sorted(holds):
+            _split(fc, frame, strip, ours, keep)
+        for frame in sorted(holds):
+            key = _key_at(fc, frame)
+            if holds[frame] != "after":
+                # Held up to the morph, hidden under it; after it the user's curve goes on.
+                key.interpolation = "CONSTANT"
+            if holds[frame] == "hidden":
+                key.co = (frame, 0.0)
+        strip.emm.frozen = json.dumps(keep)
     if fc is not None:
         fc.update()
     strip.blend_alpha = static

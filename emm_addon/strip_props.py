@@ -50,6 +50,9 @@ class EMM_PG_strip_result(bpy.types.PropertyGroup):
     size: IntVectorProperty(size=2, default=(0, 0), options={"HIDDEN"})
     # Ties the morph strip to the records on its inputs, whatever either is renamed to.
     uid: StringProperty(default="", options={"HIDDEN"})
+    # On an input strip: the handles of its own opacity keys that the morph keys' splits
+    # made free (JSON, frame relative to the strip -> handles), given back when they go.
+    frozen: StringProperty(default="", options={"HIDDEN"})
 
 
 add_options(EMM_PG_strip_defaults, options.STRIP)
