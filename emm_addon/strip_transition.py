@@ -87,21 +87,62 @@ def find_strips(scene, first: str = "", second: str = "") -> tuple:
     return pair[0], pair[1]
 
 
-def _free_channel(scene, span: overlap.Span, above: int, ignore=None) -> int:
+def _draws(strip) -> bool:
+    """Whether a strip shows in or changes the picture (not muted, not sound)."""
+    return not strip.mute and strip.type != "SOUND"
+
+
+def _free_channel(scene, span: overlap.Span, above: int, ignore=None) -> tuple[int, list]:
     """The lowest channel above `above` with no strip over the span's frames, not muted
-    or locked (a muted channel would render nothing of the morph)."""
-    busy = {
-        s.channel
+    or locked (a muted channel would render nothing of the morph), and the strips that
+    draw over the span on the channels it steps over (see _check_stepped_over)."""
+    over = [
+        s
         for s in compat.sequencer_strips(scene)
         if s != ignore and s.frame_final_start < span.end and s.frame_final_end > span.start
-    }
+    ]
     channels = getattr(scene.sequence_editor, "channels", None)
+    muted, shut = set(), set()
     if channels is not None:
-        busy |= {i for i in range(1, len(channels)) if channels[i].mute or channels[i].lock}
+        muted = {i for i in range(1, len(channels)) if channels[i].mute}
+        shut = muted | {i for i in range(1, len(channels)) if channels[i].lock}
+    stepped = []
     for ch in range(above + 1, MAX_CHANNEL + 1):
-        if ch not in busy:
-            return ch
+        here = [s for s in over if s.channel == ch]
+        if not here and ch not in shut:
+            return ch, stepped
+        if ch not in muted:
+            # Another morph there is one of ours (the same pair baked twice): stepped over.
+            stepped += [s for s in here if _draws(s) and not s.emm.is_result]
     raise InputError(f"there is no free channel above channel {above} for the morph strip")
+
+
+def _check_stepped_over(scene, stepped: list, span: overlap.Span, where) -> None:
+    """Refuse a strip the morph strip would go above that lies over the two strips.
+
+    The morph must sit right above its inputs: above an adjustment layer it escapes the
+    grade, and above an overlay (a letterbox bar, a logo) it covers what covered the
+    titles. A strip that shows nowhere near the titles (`where`: the box both titles'
+    shapes lie in, which the morph does not leave) is stepped over, as before.
+    """
+    frames = sorted({span.start, (span.start + span.end - 1) // 2, span.end - 1})
+    for strip in stepped:
+        what = f"{strip.name!r} on channel {strip.channel}"
+        fix = (
+            f"the morph strip must go right under it, above the two strips, and there is no "
+            f"free channel there: move {strip.name!r} up a channel (or the two strips down)"
+        )
+        if strip.type == "ADJUSTMENT":
+            raise InputError(
+                f"the adjustment strip {what} applies to the two strips during the morph "
+                f"(frames {span.start} to {span.end - 1}); {fix}"
+            )
+        for frame in frames:
+            alpha = strips.render_alone(scene, strip, frame)[..., 3]
+            if alpha.shape == where.shape and (alpha[where] > 0.02).any():
+                raise InputError(
+                    f"{what} covers the two strips during the morph (frame {frame}); {fix}"
+                )
 
 
 def hidden_by(scene, result) -> list:
@@ -186,9 +227,16 @@ def plan(
         _check_not_fed(scene, strip, role, span)
         opacity.check_free(scene, strip, span)
     _check_hand_over(scene, (first, second), span, result)
-    channel = _free_channel(scene, span, max(first.channel, second.channel), ignore=result)
+    channel, stepped = _free_channel(scene, span, max(first.channel, second.channel), ignore=result)
+    # An adjustment layer is refused before the titles are read (no render needed).
+    _check_stepped_over(scene, [s for s in stepped if s.type == "ADJUSTMENT"], span, None)
     a = strips.silhouette(scene, first, span.first_frame, "first")
     b = strips.silhouette(scene, second, span.second_frame, "second")
+    if stepped:
+        box = crop.frame_box(a.mask, b.mask)
+        where = np.zeros(a.mask.shape, bool)
+        where[box.y0 : box.y0 + box.h, box.x0 : box.x0 + box.w] = True
+        _check_stepped_over(scene, stepped, span, where)
     for role, strip, sil in (("first", first, a), ("second", second, b)):
         count = int(sil.mask.sum())
         if count < values["clusters"]:
