@@ -3,8 +3,11 @@ uses any more (a result removed, deleted, or baked again into name_2) go from th
 
 Removing a result keeps its frames, so that Undo can bring it back whole; over a session
 the folders of removed results pile up beside the file. Only folders whose first frame
-this saved file stamped (``owner``) and that no morph result of any scene reads are
-deleted; another file's frames and anything else in the folder stay. Files cannot be
+this saved file stamped (``owner``), that no morph result of any scene reads and that
+no other .blend file beside it names are deleted; another file's frames and anything else
+in the folder stay. A copy saved with Save As reads the frames of the file it was saved
+from (its paths are relative), so every .blend in the folders the frames' paths start
+from is searched for the folder's name, and one that cannot be read keeps them all. Files cannot be
 undone, so the interface asks first, and a result brought back by Undo afterwards shows
 Blender's missing-image magenta until it is re-baked.
 """
@@ -51,13 +54,66 @@ def _roots(used: set[str]) -> set[str]:
     return {_real(r) for r in roots if r}
 
 
+# The first bytes of a .blend file: as saved, and compressed (zstd, "Compress" on).
+BLEND_MAGIC = b"BLENDER"
+ZSTD_MAGIC = b"\x28\xb5\x2f\xfd"
+
+
+def _blend_bytes(path: Path) -> bytes | None:
+    """The bytes of a .blend file, uncompressed; None when they cannot be read."""
+    try:
+        with open(path, "rb") as f:
+            head = f.read(7)
+            f.seek(0)
+            if head.startswith(BLEND_MAGIC):
+                return f.read()
+            if head.startswith(ZSTD_MAGIC):
+                import zstandard  # comes with Blender's Python
+
+                with zstandard.ZstdDecompressor().stream_reader(f, read_across_frames=True) as z:
+                    return z.read()
+    except (OSError, ImportError, ValueError):
+        return None
+    except Exception as exc:  # a damaged zstd stream raises its own ZstdError
+        if type(exc).__name__ != "ZstdError":
+            raise
+    return None
+
+
+def _named_elsewhere(folders: set[Path], here: str) -> set[Path]:
+    """The folders that another .blend file where their paths may start from names.
+
+    A file saved as a copy (Save As) beside this one reads the same //emm/ folders.
+    Its paths hold the folder's name between slashes, or at the end of the string.
+    """
+    dirs = {Path(here).parent} | {f.parent.parent for f in folders}
+    others = [
+        p
+        for d in dirs
+        if d.is_dir()
+        for p in d.glob("*.blend")
+        if p.is_file() and _real(p) != _real(here)
+    ]
+    named = set()
+    for other in others:
+        data = _blend_bytes(other)
+        if data is None:
+            return set(folders)  # unreadable: it may use any of them
+        for folder in folders - named:
+            name = folder.name.encode()
+            if b"/" + name + b"/" in data or b"/" + name + b"\x00" in data:
+                named.add(folder)
+    return named
+
+
 def unused_folders() -> list[Path]:
-    """The frame folders this saved file baked that no result of it reads, sorted."""
+    """The frame folders this saved file baked that no result of it, nor another .blend
+    file beside it, uses, sorted."""
     here = bpy.data.filepath
     if not here:
         return []  # an unsaved file's frames are temporary (temp_frames deletes them)
     used = _used_folders()
-    found = set()
+    found: set[Path] = set()
     for root in _roots(used):
         if not os.path.isdir(root):
             continue
@@ -68,7 +124,7 @@ def unused_folders() -> list[Path]:
             stamped = owner.read(first)
             if stamped and _real(stamped) == _real(here):
                 found.add(Path(entry.path))
-    return sorted(found)
+    return sorted(found - _named_elsewhere(found, here)) if found else []
 
 
 def _size(folder: Path) -> int:
@@ -94,7 +150,10 @@ class EMM_OT_clean_frames(bpy.types.Operator):
             self,
             event,
             title=f"Delete {len(folders)} unused morph frame folders ({mib:.1f} MiB)?",
-            message="Removed results brought back by Undo will need a re-bake",
+            message=(
+                "Removed results brought back by Undo will need a re-bake "
+                "(frames another .blend beside this one names are kept)"
+            ),
             confirm_text="Delete",
         )
 

@@ -32,9 +32,26 @@ before = sorted(p.name for p in emm.iterdir())
 assert bpy.ops.emm.clean_frames() == {"FINISHED"}
 after = sorted(p.name for p in emm.iterdir())
 again = bpy.ops.emm.clean_frames("INVOKE_DEFAULT")
-result = bpy.data.objects["A_to_B"]
-emit({"before": before, "after": after, "again": sorted(again),
-      "shown": (Path(bpy.path.abspath(result.emm.folder)) / frame_name(0)).is_file(),
+result = bpy.data.objects["A_to_B"]  # the live result, reading A_to_B_2
+shown = (Path(bpy.path.abspath(result.emm.folder)) / frame_name(0)).is_file()
+# Copies saved beside this file (Save As, one compressed) read the same folders: their
+# results' frames stay after this file removes them, until the copies are gone.
+bpy.ops.wm.save_as_mainfile(filepath=str(tmp / "copy.blend"), copy=True, compress=True)
+bpy.ops.wm.save_as_mainfile(filepath=str(tmp / "plain.blend"), copy=True)
+bpy.ops.emm.remove(result="A_to_B")
+bpy.ops.emm.sequencer_remove(result="S1_to_S2")
+bpy.ops.wm.save_mainfile()
+copies = {"compressed": (tmp / "copy.blend").read_bytes()[:4] == bytes.fromhex("28b52ffd")}
+copies["kept"] = sorted(bpy.ops.emm.clean_frames())
+copies["with_copies"] = sorted(p.name for p in emm.iterdir())
+(tmp / "plain.blend").unlink()
+bpy.ops.emm.clean_frames()
+copies["one_copy"] = sorted(p.name for p in emm.iterdir())
+(tmp / "copy.blend").unlink()
+bpy.ops.emm.clean_frames()
+copies["no_copy"] = sorted(p.name for p in emm.iterdir())
+emit({"before": before, "after": after, "again": sorted(again), "copies": copies,
+      "shown": shown,
       "menu": [f.__module__.rsplit(".", 1)[-1] for f in
                bpy.types.TOPBAR_MT_file_cleanup._dyn_ui_initialize()]})
 """
@@ -48,3 +65,14 @@ def test_clean_up_deletes_only_this_files_unused_frames(blender):
     assert r["again"] == ["CANCELLED"]  # nothing left to delete: nothing asked
     assert r["shown"]
     assert "cleanup" in r["menu"]  # File > Clean Up > Unused Morph Frames
+
+
+def test_clean_up_keeps_frames_a_copy_beside_the_file_uses(blender):
+    c = blender(SCENARIO, name="cleanup")["copies"]
+    assert c["compressed"]
+    # Before the fix the removed results' folders went, though the copies still read them.
+    assert c["with_copies"] == ["A_to_B_2", "S1_to_S2", "notes", "theirs"]
+    assert c["kept"] == ["CANCELLED"]  # nothing unused
+    # Both copies name both folders: with one left, both stay; with none, both go.
+    assert c["one_copy"] == ["A_to_B_2", "S1_to_S2", "notes", "theirs"]
+    assert c["no_copy"] == ["notes", "theirs"]
