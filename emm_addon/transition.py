@@ -234,6 +234,28 @@ def at_frame(context, frame: int):
         scene.frame_set(old[0], subframe=old[1])
 
 
+@contextlib.contextmanager
+def collections_enabled(*objs: bpy.types.Object):
+    """The collections holding `objs` that are Disabled in Viewports, enabled for the block.
+
+    Such a collection (the monitor icon) leaves its objects out of the viewport's
+    depsgraph, though renders show them: they would be read unevaluated, without their
+    modifiers and where their animation last left them.
+    """
+    disabled = [
+        c
+        for c in bpy.data.collections
+        if c.hide_viewport and any(o.name in c.all_objects for o in objs)
+    ]
+    try:
+        for c in disabled:
+            c.hide_viewport = False
+        yield
+    finally:
+        for c in disabled:
+            c.hide_viewport = True
+
+
 def _triangles_at(context, obj: bpy.types.Object) -> np.ndarray:
     """The object's world triangles at the scene's frame, hidden or not."""
     # Hidden objects are not evaluated: show it for the read, as the user sees it unhidden.
@@ -378,6 +400,12 @@ def plan(
     """
     check_timing(settings)
     check_overlaps(src, tgt, settings, plane)
+    with collections_enabled(src, tgt):
+        return _read(context, src, tgt, settings, name, plane, reuse)
+
+
+def _read(context, src, tgt, settings: Settings, name, plane, reuse: str) -> Plan:
+    """plan() once both titles can be evaluated."""
     first, last = settings.start, settings.start + settings.length - 1
     with at_frame(context, first):
         tris_s = _shape_triangles(src, "source", context)
