@@ -162,6 +162,8 @@ def _solo(settings: SceneSettings, strip) -> None:
     r.use_border = False
     r.use_stamp = False  # burnt-in metadata would become part of the shape
     r.dither_intensity = 0.0
+    # Stereo 3D would write solo_L.png and solo_R.png instead of the one image read back.
+    r.use_multiview = False
     # Colours come out as the sequencer holds them (sRGB), not through a look.
     scene.display_settings.display_device = "sRGB"
     vs = scene.view_settings
@@ -171,6 +173,12 @@ def _solo(settings: SceneSettings, strip) -> None:
     vs.use_curve_mapping = False
     if hasattr(vs, "use_white_balance"):
         vs.use_white_balance = False
+    # Keyed Mute (a strip's or a channel's) would be applied again by the frame change
+    # and bring a background into the shape, or hide the strip itself.
+    for fc in compat.action_fcurves(scene):
+        path = fc.data_path
+        if path.startswith("sequence_editor.") and path.endswith(".mute") and not fc.mute:
+            settings.set(fc, "mute", True)
     for other in compat.sequencer_strips(scene):
         if other != strip and not other.mute:
             settings.set(other, "mute", True)
