@@ -51,7 +51,28 @@ def morph_frames(strip) -> set[float]:
 
 
 def check_free(scene, strip, span: Span) -> None:
-    """Refuse a strip whose opacity the user keyed where the morph hides it."""
+    """Refuse a strip whose opacity the user keyed where the morph hides it, or that a
+    driver or the NLA animates (either would override the keys that hide it)."""
+    path = strip.path_from_id("blend_alpha")
+    anim = scene.animation_data
+    if anim is not None and any(d.data_path == path for d in anim.drivers):
+        raise InputError(
+            f"the opacity of {strip.name!r} has a driver, which would override the keys "
+            f"that hide it during the morph (it would show under the morph); delete the "
+            f"driver (right-click Opacity > Delete Driver) first"
+        )
+    if anim is not None and anim.use_tweak_mode:
+        raise InputError(
+            f"the scene's animation is in NLA tweak mode (editing a strip's action), where "
+            f"the keys that hide {strip.name!r} cannot go; leave it (NLA Editor > Tab) first"
+        )
+    in_strips = [name for name, fc in compat.nla_strip_fcurves(scene) if fc.data_path == path]
+    if in_strips:
+        raise InputError(
+            f"the opacity of {strip.name!r} is keyed in the NLA strip {in_strips[0]!r}, "
+            f"which the morph's keys would override at every frame; move those keys back "
+            f"into the scene's action (or delete them) first"
+        )
     fc = alpha_fcurve(scene, strip)
     if fc is None:
         return
