@@ -137,7 +137,18 @@ def scene_problems(scene: bpy.types.Scene) -> list[str]:
 def remap_problem(scene: bpy.types.Scene) -> str | None:
     """Why the scene's morph planes render wrong frames under its time remapping, or None."""
     r = scene.render
-    if r.frame_map_old == r.frame_map_new or r.engine != "CYCLES":
+    if r.frame_map_old == r.frame_map_new:
+        return None
+    morphs = [
+        s.name for s in compat.all_strips(scene) if getattr(s, "emm", None) and s.emm.is_result
+    ]
+    if morphs:
+        return (
+            f"Time Remapping ({r.frame_map_old} -> {r.frame_map_new}) is on: the keys that "
+            f"hide the inputs of the morph strip {morphs[0]!r} act at the remapped time, off "
+            f"the strips' own frames, so both show; set Old and New to the same value"
+        )
+    if r.engine != "CYCLES":
         return None
     planes = [o.name for o in scene.objects if o.emm.is_result and o.emm.folder]
     if not planes:

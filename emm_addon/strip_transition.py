@@ -197,6 +197,16 @@ def plan(
     `reuse`: the re-baked strip's temporary folder, written over (transition.frames_folder).
     """
     scene = compat.sequencer_scene(context)
+    r = scene.render
+    if r.frame_map_old != r.frame_map_new:
+        # Strips play at their own frames, but the scene's keys (the opacity keys that
+        # hide the inputs) are evaluated at the remapped time: they would act elsewhere.
+        raise InputError(
+            f"Time Remapping is on (Output Properties > Frame Range > Time Stretching, "
+            f"Old {r.frame_map_old}, New {r.frame_map_new}): the keys that hide the two "
+            f"strips would act at other frames than the strips'; set Old and New to the "
+            f"same value"
+        )
     top = compat.sequencer_strips(scene)
     for role, strip in (("first", first), ("second", second)):
         if strip.emm.is_result:
