@@ -17,6 +17,14 @@ FRAME_FILE = re.compile(r"emm_\d{4,}\.png")
 TEMP_HOLDER = re.compile(r"emm-unsaved-[0-9a-f]{8}")
 
 
+def clean_name(name: str) -> str:
+    """A name fit for a file or folder: letters and digits of any script, - and _ kept,
+    everything else (slashes, dots, spaces, symbols) made _."""
+    # bpy.path.clean_name also replaces the Latin-1 letters (Café -> Caf_, Straße ->
+    # Stra_e) while it keeps Japanese: a title's name should survive in any language.
+    return "".join(c if c.isalnum() or c in "-_" else "_" for c in name)
+
+
 # Folders of results removed (Remove, X, a Redo of either) in this session: their frames
 # stay on disk because Undo can bring the result back, so a new bake must not write
 # there. An undone bake is not among them: a new bake after it clears the Redo history.

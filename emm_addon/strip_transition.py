@@ -170,7 +170,7 @@ def unique_name(scene, base: str, output_dir: str = options.DEFAULT_OUTPUT) -> s
     folder in `output_dir` no morph strip of the file uses and no other .blend's frames
     fill (a file beside this one)."""
     # Blender cuts strip names at 61 bytes; cut first so the folder keeps the same name.
-    base = bpy.path.clean_name(base).encode()[:MAX_NAME].decode(errors="ignore")
+    base = folders.clean_name(base).encode()[:MAX_NAME].decode(errors="ignore")
     taken = compat.all_strips(scene)
     # A renamed morph strip keeps its folder: a new morph must not write into it; nor
     # into that of a morph in another scene of the file.

@@ -315,7 +315,7 @@ def transition_name(src, tgt, settings: Settings, exclude=None) -> str:
     folder holding another .blend's frames (a file beside this one).
     """
     base = settings.name.strip() or f"{src.name}_to_{tgt.name}"
-    base = bpy.path.clean_name(base)
+    base = folders.clean_name(base)
     names, paths = _taken(exclude)
     name, i = base, 1
     while name in names or folder_taken(settings.output_dir, name, paths):

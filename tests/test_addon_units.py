@@ -151,3 +151,17 @@ def test_a_stamped_frame_names_its_blend_and_keeps_its_pixels(tmp_path):
     assert owner.read(tmp_path / "text.png") == "" and owner.read(tmp_path / "none.png") == ""
     with pytest.raises(ValueError, match="not a PNG"):
         owner.stamp(tmp_path / "text.png", blend)
+
+
+@pytest.mark.parametrize(
+    "name, clean",
+    [
+        ("Café_to_Straße", "Café_to_Straße"),  # bpy.path.clean_name: Caf__to_Stra_e
+        ("Tïtle 1", "Tïtle_1"),
+        ("日本_to_Ελλάδα", "日本_to_Ελλάδα"),
+        ("../up/and.away", "___up_and_away"),
+        ("a:b*c?", "a_b_c_"),
+    ],
+)
+def test_names_keep_letters_of_any_script_and_lose_path_characters(name, clean):
+    assert folders.clean_name(name) == clean

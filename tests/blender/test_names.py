@@ -1,0 +1,29 @@
+"""Results and their frame folders keep the titles' names in any script."""
+
+from __future__ import annotations
+
+SCENARIO = """
+from pathlib import Path
+load_addon()
+from seq_helpers import compat, edit, text_strip
+tmp = saved_file("names")
+settings(resolution=64, clusters=30, length=6)
+text("Café", "Hi"); text("Straße", "OK", location=(0.1, 0, 0))
+bpy.ops.emm.bake(source="Café", target="Straße", start=1)
+result = next(o for o in bpy.data.objects if o.emm.is_result)
+out = {"result": result.name, "frames": sorted(p.name for p in (tmp / "emm").iterdir())}
+scene = edit("names_seq")
+text_strip("Tïtle", "EMM", 1, 1, 30, (1, 1, 1))
+text_strip("Ünder", "OK", 2, 21, 30, (1, 1, 0))
+bpy.ops.emm.sequencer_morph(first="Tïtle", second="Ünder", length=10)
+strip = next(s for s in compat.sequencer_strips(scene) if s.emm.is_result)
+out["strip"], out["folder"] = strip.name, Path(bpy.path.abspath(strip.directory)).name
+emit(out)
+"""
+
+
+def test_accented_names_survive(blender):
+    r = blender(SCENARIO, name="names")
+    # Before the fix: Caf__to_Stra_e, T_tle_to__nder.
+    assert r["result"] == "Café_to_Straße" and "Café_to_Straße" in r["frames"]
+    assert r["strip"] == "Tïtle_to_Ünder" and r["folder"] == "Tïtle_to_Ünder"
