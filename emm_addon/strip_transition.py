@@ -67,8 +67,19 @@ def _strip(scene, name: str, role: str):
 
 def find_strips(scene, first: str = "", second: str = "") -> tuple:
     """The two input strips, named or selected, ordered by start (the later one is the target)."""
-    if scene.sequence_editor is None:
-        raise InputError("the scene has no sequencer strips; add two strips first")
+    if scene.sequence_editor is None or not compat.all_strips(scene):
+        others = [
+            sc.name
+            for sc in bpy.data.scenes
+            if sc != scene and sc.sequence_editor is not None and compat.all_strips(sc)
+        ]
+        where = (
+            f"; the scene {others[0]!r} has strips: switch to it (on the command line, "
+            f"blender -b file.blend -S {others[0]!r} -c emm ...)"
+            if others
+            else "; add two strips first"
+        )
+        raise InputError(f"the scene {scene.name!r} has no sequencer strips{where}")
     if first or second:
         if not (first and second):
             raise InputError("give both a first and a second strip")

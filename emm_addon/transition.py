@@ -151,9 +151,16 @@ def _check_in_scene(context, obj: bpy.types.Object, role: str) -> None:
     # Walk the collections (a view layer's object list lags behind new links).
     homes = set(obj.users_collection)
     if not homes & {scene.collection, *scene.collection.children_recursive}:
+        others = [sc.name for sc in bpy.data.scenes if sc != scene and obj.name in sc.objects]
+        where = (
+            f" but in {others[0]!r}: switch to that scene (on the command line, "
+            f"blender -b file.blend -S {others[0]!r} -c emm ...) or link it into"
+            if others
+            else "; link it into"
+        )
         raise InputError(
-            f"the {role} {obj.name!r} is not in the scene {scene.name!r}; link it into "
-            f"one of this scene's collections first"
+            f"the {role} {obj.name!r} is not in the scene {scene.name!r}{where} one of "
+            f"this scene's collections first"
         )
     layer = _view_layer(context)
     if not homes & set(_included(layer.layer_collection)):

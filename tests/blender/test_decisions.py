@@ -38,7 +38,10 @@ def test_hidden_titles_bake_and_keep_their_own_state(decisions, case):
     [
         ("excluded", "only in collections excluded from the view layer"),
         ("other_scene", "is not in the scene 'Scene'"),
-        ("no_collection", "is not in the scene 'Scene'"),
+        # Says where it is, and how the command line picks that scene.
+        ("other_scene", "but in 'Other': switch to that scene"),
+        ("other_scene", "-S 'Other' -c emm"),
+        ("no_collection", "is not in the scene 'Scene'; link it into"),
     ],
 )
 def test_titles_the_scene_does_not_show_are_refused(decisions, case, words):
