@@ -15,7 +15,8 @@ from .raster import dominant_normal
 def as_rendered(obj: bpy.types.Object) -> Iterator[None]:
     """`obj` set up as a render evaluates it, then as it was: modifiers as they are in
     renders (one off in the viewport for speed still shapes the title), subdivision at
-    render levels, a curve or text at its render resolution."""
+    render levels (under Simplify, the render's limit), a curve or text at its render
+    resolution."""
     changed = []
 
     def put(owner, attr: str, value) -> None:
@@ -24,6 +25,10 @@ def as_rendered(obj: bpy.types.Object) -> Iterator[None]:
             setattr(owner, attr, value)
 
     try:
+        r = bpy.context.scene.render
+        if r.use_simplify:
+            # Simplify caps the viewport's subdivision apart from the render's.
+            put(r, "simplify_subdivision", r.simplify_subdivision_render)
         for mod in obj.modifiers:
             put(mod, "show_viewport", mod.show_render)
             if hasattr(mod, "render_levels") and hasattr(mod, "levels"):
