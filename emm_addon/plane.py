@@ -158,7 +158,9 @@ def title_home(scene: bpy.types.Scene, title: bpy.types.Object) -> bpy.types.Col
     morph is excluded, held out, light-linked and hidden with it), else the scene's own."""
     inside = set(scene.collection.children_recursive)
     for coll in title.users_collection:
-        if coll in inside and coll.library is None and not coll.name.startswith(COLLECTION_PREFIX):
+        # A linked collection, or a library override of one, takes no new children.
+        local = coll.library is None and coll.override_library is None
+        if coll in inside and local and not coll.name.startswith(COLLECTION_PREFIX):
             return coll
     return scene.collection
 
@@ -188,7 +190,9 @@ def show_in_title_scenes(result: bpy.types.Object, src, tgt) -> None:
     }
     for group in instanced:
         everything = group.all_objects
-        if group.library is not None or everything.get(src.name) != src:
+        if group.library is not None or group.override_library is not None:
+            continue
+        if everything.get(src.name) != src:
             continue
         if everything.get(tgt.name) != tgt:
             continue

@@ -70,6 +70,14 @@ def test_linked_titles_are_refused(failures):
     assert failures["override_keys_saved"] == [0.0, 10.0]  # first keys: source 0, target 10
 
 
+def test_titles_in_an_overridden_collection_bake_into_the_scene(failures):
+    r = failures["override_collection"]
+    # Before the fix: "Could not (un)link the collection ... 'Titles' is overridden", a
+    # traceback after the frames were written.
+    assert r["message"] is None
+    assert r["home"] == ["EMM OverA_to_OverB"] and r["at_root"]
+
+
 def test_a_title_animated_by_a_linked_action_is_refused_before_any_change(failures):
     # Its keys would have to go into the library's action: on 5.0 the bake failed with a
     # traceback after making the plane, and left it behind.

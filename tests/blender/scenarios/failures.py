@@ -167,6 +167,31 @@ out["override_keys_saved"] = sorted(
     if o.library is None and o.override_library is not None
 )
 
+# Titles in a collection overridden as a whole (Make > Library Override of the linked
+# collection): the override takes no new children, so the result goes to the scene.
+new_file()
+titles = bpy.data.collections.new("Titles")
+bpy.context.scene.collection.children.link(titles)
+for obj in (text("OverA", "AB"), text("OverB", "CD", location=(0.1, 0, 0))):
+    bpy.context.scene.collection.objects.unlink(obj)
+    titles.objects.link(obj)
+bpy.ops.wm.save_as_mainfile(filepath=str(tmp / "titles_lib.blend"))
+new_file()
+bpy.ops.wm.save_as_mainfile(filepath=str(tmp / "overriding.blend"))
+with bpy.data.libraries.load(str(tmp / "titles_lib.blend"), link=True) as (src, dst):
+    dst.collections = ["Titles"]
+scene = bpy.context.scene
+scene.collection.children.link(dst.collections[0])
+dst.collections[0].override_hierarchy_create(scene, bpy.context.view_layer, do_fully_editable=True)
+scene.collection.children.unlink(dst.collections[0])
+settings()
+attempt("override_collection", lambda: bpy.ops.emm.bake(source="OverA", target="OverB"))
+result = next((o for o in bpy.data.objects if o.emm.is_result), None)
+out["override_collection"]["home"] = [c.name for c in result.users_collection] if result else []
+out["override_collection"]["at_root"] = bool(result) and any(
+    c.name in scene.collection.children for c in result.users_collection
+)
+
 # A local title animated by an action linked from another file: the morph's visibility
 # keys cannot go into that action, so the bake is refused before it changes anything.
 new_file()
