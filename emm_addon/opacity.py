@@ -15,6 +15,9 @@ from . import compat
 from .overlap import Span
 from .transition import InputError
 
+# Interpolations whose segments split exactly into two of the same kind (see _split).
+EXACT = ("BEZIER", "LINEAR", "CONSTANT")
+
 
 def alpha_fcurve(scene, strip):
     """The F-curve animating the strip's opacity, or None."""
@@ -76,8 +79,32 @@ def check_free(scene, strip, span: Span) -> None:
     fc = alpha_fcurve(scene, strip)
     if fc is None:
         return
+    if len(fc.modifiers):
+        kind = fc.modifiers[0].type.title()
+        raise InputError(
+            f"the opacity of {strip.name!r} has an F-curve modifier ({kind}), which would "
+            f"also change the keys that hide it during the morph; remove it "
+            f"(Graph Editor > Sidebar > Modifiers) first"
+        )
+    if fc.extrapolation != "CONSTANT":
+        raise InputError(
+            f"the opacity of {strip.name!r} extrapolates linearly, which would carry the "
+            f"keys that hide it on past the morph; set it to Constant (Graph Editor > "
+            f"Channel > Extrapolation Mode) first"
+        )
     lo, hi = span.start - 1, span.end
     ours = morph_frames(strip)
+    user = sorted((k.co[0], k.interpolation) for k in fc.keyframe_points if k.co[0] not in ours)
+    for frame in (lo, hi):
+        before = [(t, style) for t, style in user if t < frame]
+        if before and any(t > frame for t, _ in user) and before[-1][1] not in EXACT:
+            # An eased segment split in two eases twice: the fade would change shape.
+            raise InputError(
+                f"the opacity of {strip.name!r} fades across the morph with "
+                f"{before[-1][1].title()} easing (from frame {int(before[-1][0])}), which "
+                f"the keys that hide it cannot split without bending the fade; give that key "
+                f"Bezier or Linear interpolation, or end the fade before frame {lo}"
+            )
     theirs = [k.co[0] for k in fc.keyframe_points if lo <= k.co[0] <= hi and k.co[0] not in ours]
     if theirs:
         raise InputError(
