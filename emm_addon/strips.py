@@ -173,9 +173,11 @@ def _solo(settings: SceneSettings, strip) -> None:
     vs.use_curve_mapping = False
     if hasattr(vs, "use_white_balance"):
         vs.use_white_balance = False
-    # Keyed Mute (a strip's or a channel's) would be applied again by the frame change
+    # Keyed or driven Mute (a strip's or a channel's) would be applied again by the frame change
     # and bring a background into the shape, or hide the strip itself.
-    for fc in compat.action_fcurves(scene):
+    anim = scene.animation_data
+    drivers = list(anim.drivers) if anim is not None else []
+    for fc in compat.action_fcurves(scene) + drivers:
         path = fc.data_path
         if path.startswith("sequence_editor.") and path.endswith(".mute") and not fc.mute:
             settings.set(fc, "mute", True)

@@ -35,6 +35,18 @@ out["first_opaque_share"] = float((first[..., 3] > 0.5).mean())
 out["bg_mute_keys"] = [
     fc.mute for fc in compat.action_fcurves(scene) if fc.data_path.endswith(".mute")
 ]
+# The same background with a driver on its Mute (a switch on a rig, say).
+scene = edit("driven_mute")
+strips = compat.sequencer_strips(scene)
+bg = compat.new_effect_strip(strips, "BG", "COLOR", 1, 1, 60)
+bg.driver_add("mute").driver.expression = "0"
+text_strip("A", "EMM", 2, 1, 30, (1, 1, 1))
+text_strip("B", "OK", 3, 21, 30, (1, 1, 0))
+bpy.ops.emm.sequencer_morph(first="A", second="B", length=10)
+res = next(s for s in strips if s.emm.is_result)
+first = load_png(Path(bpy.path.abspath(res.directory)) / res.elements[0].filename)
+out["driven_opaque_share"] = float((first[..., 3] > 0.5).mean())
+out["driver_muted"] = [d.mute for d in scene.animation_data.drivers]
 emit(out)
 """
 
@@ -47,3 +59,4 @@ def test_stereo_and_keyed_mutes_do_not_spoil_the_read(blender):
     # Before the fix the first frame was the whole 128 x 72 box: the background was in.
     assert 0.05 < r["first_opaque_share"] < 0.6
     assert r["bg_mute_keys"] == [False]  # the user's key works again after the read
+    assert 0.05 < r["driven_opaque_share"] < 0.6 and r["driver_muted"] == [False]
