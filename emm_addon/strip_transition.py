@@ -134,9 +134,9 @@ def _check_stepped_over(scene, stepped: list, span: overlap.Span, where) -> None
     The morph must sit right above its inputs: above an adjustment layer it escapes the
     grade, and above an overlay (a letterbox bar, a logo) it covers what covered the
     titles. A strip that shows nowhere near the titles (`where`: the box both titles'
-    shapes lie in, which the morph does not leave) is stepped over, as before.
+    shapes lie in, which the morph does not leave) at every frame of the morph is
+    stepped over, as before.
     """
-    frames = sorted({span.start, (span.start + span.end - 1) // 2, span.end - 1})
     for strip in stepped:
         what = f"{strip.name!r} on channel {strip.channel}"
         fix = (
@@ -148,7 +148,9 @@ def _check_stepped_over(scene, stepped: list, span: overlap.Span, where) -> None
                 f"the adjustment strip {what} applies to the two strips during the morph "
                 f"(frames {span.start} to {span.end - 1}); {fix}"
             )
-        for frame in frames:
+        # Every frame both share: a flash over the titles may last a frame or two.
+        lo, hi = max(span.start, strip.frame_final_start), min(span.end, strip.frame_final_end)
+        for frame in range(lo, hi):
             alpha = strips.render_alone(scene, strip, frame)[..., 3]
             if alpha.shape == where.shape and (alpha[where] > 0.02).any():
                 raise InputError(

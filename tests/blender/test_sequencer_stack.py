@@ -33,6 +33,12 @@ out["bar"] = attempt()
 # The same bar cropped to a corner far from the titles is stepped over.
 bar.crop.min_y, bar.crop.max_x = 64, 100
 out["corner"] = attempt()
+# A three-frame flash over everything in the middle of the morph (frames 25-27).
+bar.crop.min_y = bar.crop.max_x = 0
+bar.frame_final_duration = 3  # first, so that it never overlaps the grade at 40
+bar.frame_start = 25
+out["flash_at"] = [bar.channel, bar.frame_final_start, bar.frame_final_end]
+out["flash"] = attempt()
 emit(out)
 """
 
@@ -49,3 +55,5 @@ def test_a_strip_over_the_inputs_is_not_stepped_over(blender):
     # Before the fix the morph drew over the bar that covers the titles.
     assert "'Bar' on channel 3 covers the two strips" in r["bar"], r["bar"]
     assert r["corner"] == 4
+    assert r["flash_at"] == [3, 25, 28]
+    assert "'Bar' on channel 3 covers the two strips during the morph (frame 25)" in r["flash"]
