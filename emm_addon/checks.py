@@ -31,18 +31,21 @@ def object_problem(obj: bpy.types.Object) -> str | None:
         return None
     # The baked length: Length on the panel may have been edited since without a re-bake.
     names = [frame_name(i) for i in range(pg.keyed_length)]
-    return missing_frames(Path(bpy.path.abspath(_shown_folder(obj))), names)
+    folder, library = _shown_folder(obj)
+    # A result linked from another .blend reads its frames relative to that file.
+    return missing_frames(Path(bpy.path.abspath(folder, library=library)), names)
 
 
-def _shown_folder(obj: bpy.types.Object) -> str:
-    """Where the plane's renders read its frames: its image's folder. Save As into another
-    folder (or Append into another file) remaps the image's relative path, not the folder
-    the result recorded when it was baked."""
+def _shown_folder(obj: bpy.types.Object) -> tuple[str, object]:
+    """Where the plane's renders read its frames: its image's folder, and the library its
+    relative path starts from (None: this file). Save As into another folder (or Append
+    into another file) remaps the image's relative path, not the folder the result
+    recorded when it was baked."""
     node = plane.texture_node(obj)
     image = node.image if node is not None else None
     if image is not None and image.filepath and image.source == "SEQUENCE":
-        return os.path.dirname(image.filepath)
-    return obj.emm.folder
+        return os.path.dirname(image.filepath), image.library
+    return obj.emm.folder, obj.library
 
 
 def strip_problem(strip) -> str | None:
