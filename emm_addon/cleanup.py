@@ -3,24 +3,28 @@ uses any more (a result removed, deleted, or baked again into name_2) go from th
 
 Removing a result keeps its frames, so that Undo can bring it back whole; over a session
 the folders of removed results pile up beside the file. Only folders whose first frame
-this saved file stamped (``owner``), that no morph result of any scene reads and that
-no other .blend file beside it names are deleted; another file's frames and anything else
-in the folder stay. A copy saved with Save As reads the frames of the file it was saved
-from (its paths are relative), so every .blend in the folders the frames' paths start
-from is searched for the folder's name, and one that cannot be read keeps them all. Files cannot be
-undone, so the interface asks first, and a result brought back by Undo afterwards shows
+this saved file stamped (``owner``) and that no morph result of any scene reads are
+deleted, unless another .blend still reads them: a copy saved with Save As reads the
+frames of the file it was saved from. Every save (of a copy too) records the saved file
+in the first frame of each folder its results read (``owner.add_user``), wherever it
+lies; copies made before that are found by searching every .blend in the folders the
+frames' paths start from for the folder's name, and one that cannot be read keeps them
+all. Another file's frames and anything else in the folder stay. Files cannot be undone,
+so the interface asks first, and a result brought back by Undo afterwards shows
 Blender's missing-image magenta until it is re-baked.
 """
 
 from __future__ import annotations
 
+import contextlib
 import os
 import shutil
 from pathlib import Path
 
 import bpy
+from bpy.app.handlers import persistent
 
-from . import compat, owner
+from . import compat, handlers, owner
 from .options import DEFAULT_OUTPUT
 from .pngio import frame_name
 
@@ -99,11 +103,40 @@ def _named_elsewhere(folders: set[Path], here: str) -> set[Path]:
         data = _blend_bytes(other)
         if data is None:
             return set(folders)  # unreadable: it may use any of them
-        for folder in folders - named:
-            name = folder.name.encode()
-            if b"/" + name + b"/" in data or b"/" + name + b"\x00" in data:
-                named.add(folder)
+        named |= {f for f in folders - named if _names(data, f)}
     return named
+
+
+def _names(data: bytes, folder: Path) -> bool:
+    """Whether a .blend's bytes hold a path to `folder` (its name between slashes, or
+    ending a string)."""
+    name = folder.name.encode()
+    return b"/" + name + b"/" in data or b"/" + name + b"\x00" in data
+
+
+def _read_by_users(folder: Path, here: str) -> bool:
+    """Whether a .blend recorded as reading `folder` (owner.users) still does."""
+    for user in owner.users(folder / frame_name(0)):
+        path = Path(user)
+        if _real(path) == _real(here) or not path.is_file():
+            continue
+        data = _blend_bytes(path)
+        if data is None or _names(data, folder):
+            return True
+    return False
+
+
+@persistent
+def note_users(filepath: str = "", *_args) -> None:
+    """On every save (a copy saved with Save As too): record the saved .blend as a user of
+    the frame folders this file's results read, wherever the copy lies."""
+    if not filepath:
+        return
+    for folder in _used_folders():
+        first = Path(folder) / frame_name(0)
+        if first.is_file() and owner.read(first):
+            with contextlib.suppress(OSError):  # a read-only folder: nothing to record
+                owner.add_user(first, filepath)
 
 
 def unused_folders() -> list[Path]:
@@ -124,6 +157,7 @@ def unused_folders() -> list[Path]:
             stamped = owner.read(first)
             if stamped and _real(stamped) == _real(here):
                 found.add(Path(entry.path))
+    found = {f for f in found if not _read_by_users(f, here)}
     return sorted(found - _named_elsewhere(found, here)) if found else []
 
 
@@ -189,13 +223,18 @@ def _menu(self, context) -> None:
     self.layout.operator(EMM_OT_clean_frames.bl_idname)
 
 
+HANDLERS = (("save_post", note_users),)
+
+
 def register() -> None:
-    """Register the operator and its entry in File > Clean Up."""
+    """Register the operator, its entry in File > Clean Up and the save handler."""
     bpy.utils.register_class(EMM_OT_clean_frames)
     bpy.types.TOPBAR_MT_file_cleanup.append(_menu)
+    handlers.add(HANDLERS)
 
 
 def unregister() -> None:
     """Undo register()."""
+    handlers.remove(HANDLERS)
     bpy.types.TOPBAR_MT_file_cleanup.remove(_menu)
     bpy.utils.unregister_class(EMM_OT_clean_frames)

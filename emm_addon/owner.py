@@ -1,8 +1,10 @@
-"""Which .blend baked a folder of frames: a text chunk in its first PNG (no bpy).
+"""Which .blend baked a folder of frames, and which others saved results that read it:
+text chunks in its first PNG (no bpy).
 
 Two files beside each other (two shots, or a version saved with Save As) resolve the
-same ``//emm/<name>/`` folder; the stamp tells a bake whose frames it would replace.
-It lives inside the PNG, so the folder holds nothing but the frames.
+same ``//emm/<name>/`` folder; the stamp tells a bake whose frames it would replace, and
+the users tell Clean Up whose frames it would take away. They live inside the PNG, so
+the folder holds nothing but the frames.
 """
 
 from __future__ import annotations
@@ -34,21 +36,54 @@ def stamp(png: Path, blend: str) -> None:
     os.replace(tmp, png)
 
 
-def read(png: Path) -> str:
-    """The .blend path stamp() recorded in `png`, or '' (none, or not a readable PNG)."""
+def _texts(png: Path) -> list[tuple[bytes, str]]:
+    """(keyword, text) of the iTXt chunks before the image data ([]: not a readable PNG)."""
+    out = []
     try:
         with open(png, "rb") as f:
             if f.read(len(SIGNATURE)) != SIGNATURE:
-                return ""
+                return []
             while True:
                 head = f.read(8)
                 if len(head) < 8:
-                    return ""
+                    return out
                 length, kind = struct.unpack(">I", head[:4])[0], head[4:]
                 if kind in (b"IDAT", b"IEND"):
-                    return ""  # text chunks that come first are the ones stamp() writes
+                    return out  # text chunks that come first are the ones stamp() writes
                 body = f.read(length + 4)
-                if kind == b"iTXt" and body.startswith(KEYWORD + b"\0"):
-                    return body[len(KEYWORD) + 5 : length].decode("utf-8", errors="replace")
+                if kind == b"iTXt" and b"\0" in body[:80]:
+                    key = body[: body.index(b"\0")]
+                    text = body[len(key) + 5 : length].decode("utf-8", errors="replace")
+                    out.append((key, text))
     except OSError:
-        return ""
+        return []
+
+
+def read(png: Path) -> str:
+    """The .blend path stamp() recorded in `png`, or '' (none, or not a readable PNG)."""
+    return next((text for key, text in _texts(png) if key == KEYWORD), "")
+
+
+# Another .blend that saved a result reading the folder (a copy made with Save As, which
+# reads the frames of the file it was saved from): Clean Up must leave the frames to it.
+USER = b"emm:user"
+
+
+def users(png: Path) -> list[str]:
+    """The .blend paths add_user() recorded in `png`."""
+    return [text for key, text in _texts(png) if key == USER]
+
+
+def add_user(png: Path, blend: str) -> bool:
+    """Record that the .blend `blend` reads the frames of `png`'s folder; True if new."""
+    path = os.path.abspath(blend)
+    if path == os.path.abspath(read(png) or "/") or path in users(png):
+        return False
+    data = png.read_bytes()
+    if not data.startswith(SIGNATURE) or data[12:16] != b"IHDR":
+        return False
+    text = USER + b"\0\0\0\0\0" + path.encode("utf-8")
+    tmp = png.with_name(png.name + ".stamp")
+    tmp.write_bytes(data[:AFTER_IHDR] + _chunk(b"iTXt", text) + data[AFTER_IHDR:])
+    os.replace(tmp, png)
+    return True

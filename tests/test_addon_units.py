@@ -153,6 +153,27 @@ def test_a_stamped_frame_names_its_blend_and_keeps_its_pixels(tmp_path):
         owner.stamp(tmp_path / "text.png", blend)
 
 
+def test_a_frame_records_the_other_files_that_read_it(tmp_path):
+    from PIL import Image
+
+    png = tmp_path / "emm_0001.png"
+    pixels = np.random.default_rng(1).integers(0, 255, (5, 7, 4), dtype=np.uint8)
+    Image.fromarray(pixels).save(png)
+    owner.stamp(png, str(tmp_path / "shot.blend"))
+    assert not owner.add_user(png, str(tmp_path / "shot.blend"))  # its owner is no user
+    assert owner.add_user(png, str(tmp_path / "versions" / "v2.blend"))
+    assert not owner.add_user(png, str(tmp_path / "versions" / "v2.blend"))  # once only
+    assert owner.add_user(png, str(tmp_path / "v3.blend"))
+    assert sorted(owner.users(png)) == [
+        str(tmp_path / "v3.blend"),
+        str(tmp_path / "versions" / "v2.blend"),
+    ]
+    assert owner.read(png) == str(tmp_path / "shot.blend")
+    with Image.open(png) as img:
+        img.load()
+        assert (np.asarray(img) == pixels).all()
+
+
 @pytest.mark.parametrize(
     "name, clean",
     [

@@ -3,6 +3,8 @@ result uses (kept for Undo after Remove), and nothing else."""
 
 from __future__ import annotations
 
+import pytest
+
 SCENARIO = """
 import shutil
 from pathlib import Path
@@ -50,15 +52,38 @@ copies["one_copy"] = sorted(p.name for p in emm.iterdir())
 (tmp / "copy.blend").unlink()
 bpy.ops.emm.clean_frames()
 copies["no_copy"] = sorted(p.name for p in emm.iterdir())
-emit({"before": before, "after": after, "again": sorted(again), "copies": copies,
+# Copies in a subfolder and in the folder above (their paths go //../ and //work/...):
+# the save recorded them in the frames, so Clean Up finds them wherever they lie.
+bpy.ops.emm.bake(source="A", target="B", start=1)
+third = Path(bpy.path.abspath(next(o for o in bpy.data.objects if o.emm.is_result).emm.folder))
+(tmp / "versions").mkdir()
+bpy.ops.wm.save_as_mainfile(filepath=str(tmp / "versions" / "v2.blend"), copy=True)
+bpy.ops.wm.save_as_mainfile(filepath=str(tmp.parent / f"{tmp.name}_up.blend"), copy=True)
+bpy.ops.emm.remove(result="A_to_B")
+bpy.ops.wm.save_mainfile()
+far = {"users": sorted(Path(u).name for u in owner.users(third / frame_name(0)))}
+far["kept"] = sorted(bpy.ops.emm.clean_frames())
+far["with_copies"] = third.is_dir()
+(tmp / "versions" / "v2.blend").unlink()
+bpy.ops.emm.clean_frames()
+far["one_copy"] = third.is_dir()
+(tmp.parent / f"{tmp.name}_up.blend").unlink()
+bpy.ops.emm.clean_frames()
+far["no_copy"] = third.is_dir()
+emit({"before": before, "after": after, "again": sorted(again), "copies": copies, "far": far,
       "shown": shown,
       "menu": [f.__module__.rsplit(".", 1)[-1] for f in
                bpy.types.TOPBAR_MT_file_cleanup._dyn_ui_initialize()]})
 """
 
 
-def test_clean_up_deletes_only_this_files_unused_frames(blender):
-    r = blender(SCENARIO, name="cleanup")
+@pytest.fixture(scope="module")
+def cleaned(blender_module):
+    return blender_module(SCENARIO, name="cleanup")
+
+
+def test_clean_up_deletes_only_this_files_unused_frames(cleaned):
+    r = cleaned
     assert r["before"] == ["A_to_B", "A_to_B_2", "S1_to_S2", "notes", "theirs"]
     # The removed result's frames go; the live results', another file's and yours stay.
     assert r["after"] == ["A_to_B_2", "S1_to_S2", "notes", "theirs"]
@@ -67,8 +92,8 @@ def test_clean_up_deletes_only_this_files_unused_frames(blender):
     assert "cleanup" in r["menu"]  # File > Clean Up > Unused Morph Frames
 
 
-def test_clean_up_keeps_frames_a_copy_beside_the_file_uses(blender):
-    c = blender(SCENARIO, name="cleanup")["copies"]
+def test_clean_up_keeps_frames_a_copy_beside_the_file_uses(cleaned):
+    c = cleaned["copies"]
     assert c["compressed"]
     # Before the fix the removed results' folders went, though the copies still read them.
     assert c["with_copies"] == ["A_to_B_2", "S1_to_S2", "notes", "theirs"]
@@ -76,3 +101,13 @@ def test_clean_up_keeps_frames_a_copy_beside_the_file_uses(blender):
     # Both copies name both folders: with one left, both stay; with none, both go.
     assert c["one_copy"] == ["A_to_B_2", "S1_to_S2", "notes", "theirs"]
     assert c["no_copy"] == ["notes", "theirs"]
+
+
+def test_clean_up_keeps_frames_a_copy_elsewhere_uses(cleaned):
+    f = cleaned["far"]
+    # Both copies were recorded in the frames when they were saved.
+    assert len(f["users"]) == 2 and f["users"][0].endswith("_up.blend"), f
+    assert f["users"][1] == "v2.blend"
+    # Before the fix a copy in a subfolder or the folder above lost its frames.
+    assert f["kept"] == ["CANCELLED"] and f["with_copies"]
+    assert f["one_copy"] and not f["no_copy"]
