@@ -15,7 +15,11 @@ tmp = Path(os.environ["EMM_TMP"])
 out = {}
 
 def hashes(folder):
-    return {p.name: hashlib.sha1(p.read_bytes()).hexdigest() for p in sorted(folder.iterdir())}
+    # The frames' pixels: a save records the files that read a folder in its first
+    # frame's metadata (for Clean Up), which changes its bytes but not the frame.
+    return {
+        p.name: hashlib.sha1(load_png(p).tobytes()).hexdigest() for p in sorted(folder.iterdir())
+    }
 
 def result():
     return next(o for o in bpy.data.objects if o.emm.is_result)
