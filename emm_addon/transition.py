@@ -335,7 +335,10 @@ def folder_taken(output_dir: str, name: str, paths: set[str]) -> bool:
     """Whether the frames folder of a result named `name` is in `paths` (another
     result's) or holds another file's frames."""
     folder, folder_path, _ = frames_folder(output_dir, name)
-    return str(folder) in paths or bool(other_blend(folder, folder_path))
+    # Compared without case: on the disks Windows and macOS use by default Logo_to_Title
+    # and logo_to_title are one folder, and the second bake would replace the first's.
+    taken = {p.casefold() for p in paths}
+    return str(folder).casefold() in taken or bool(other_blend(folder, folder_path))
 
 
 def other_blend(folder: Path, folder_path: str) -> str:

@@ -12,6 +12,11 @@ text("Café", "Hi"); text("Straße", "OK", location=(0.1, 0, 0))
 bpy.ops.emm.bake(source="Café", target="Straße", start=1)
 result = next(o for o in bpy.data.objects if o.emm.is_result)
 out = {"result": result.name, "frames": sorted(p.name for p in (tmp / "emm").iterdir())}
+# Names that differ only in case get folders that differ in more than case: on the disks
+# of Windows and macOS they would be one folder.
+text("CAFÉ", "Hi", location=(0, 2, 0)); text("STRASSE", "OK", location=(0.1, 2, 0))
+bpy.ops.emm.bake(source="CAFÉ", target="STRASSE", start=1, transition_name="café_TO_straße")
+out["cased"] = sorted(p.name for p in (tmp / "emm").iterdir())
 scene = edit("names_seq")
 text_strip("Tïtle", "EMM", 1, 1, 30, (1, 1, 1))
 text_strip("Ünder", "OK", 2, 21, 30, (1, 1, 0))
@@ -26,4 +31,5 @@ def test_accented_names_survive(blender):
     r = blender(SCENARIO, name="names")
     # Before the fix: Caf__to_Stra_e, T_tle_to__nder.
     assert r["result"] == "Café_to_Straße" and "Café_to_Straße" in r["frames"]
+    assert r["cased"] == ["Café_to_Straße", "café_TO_straße_2"]
     assert r["strip"] == "Tïtle_to_Ünder" and r["folder"] == "Tïtle_to_Ünder"
