@@ -31,9 +31,14 @@ def _is_shape(_self, obj: bpy.types.Object) -> bool:
     return obj.type in SHAPE_TYPES
 
 
+# Library overrides save only the properties marked so (see register()).
+OVERRIDABLE = {"LIBRARY_OVERRIDABLE"}
+
+
 def blender_property(opt: options.Option, role: str):
     """The bpy property of one row of the options table."""
     kw = {"name": opt.label, "description": opt.help_for(role), "default": opt.default}
+    kw["override"] = OVERRIDABLE  # a result's settings survive in a library override
     for key in ("min", "max", "soft_max"):
         if getattr(opt, key) is not None:
             kw[key] = getattr(opt, key)
@@ -80,38 +85,39 @@ class EMM_PG_object_defaults(bpy.types.PropertyGroup):
 class EMM_PG_object_result(bpy.types.PropertyGroup):
     """A result plane: its settings (for a re-bake) and what it was baked from."""
 
-    is_result: BoolProperty(default=False, options={"HIDDEN"})
-    source: PointerProperty(type=bpy.types.Object, options={"HIDDEN"})
-    target: PointerProperty(type=bpy.types.Object, options={"HIDDEN"})
+    is_result: BoolProperty(default=False, options={"HIDDEN"}, override=OVERRIDABLE)
+    source: PointerProperty(type=bpy.types.Object, options={"HIDDEN"}, override=OVERRIDABLE)
+    target: PointerProperty(type=bpy.types.Object, options={"HIDDEN"}, override=OVERRIDABLE)
     folder: StringProperty(
         name="Frames",
         default="",
         subtype="DIR_PATH",
         options=path_options(),
         description="Where the baked frames are",
+        override=OVERRIDABLE,
     )
     # The frames the visibility keys were put at (start and length may be edited since).
-    keyed_start: IntProperty(default=1, options={"HIDDEN"})
-    keyed_length: IntProperty(default=24, options={"HIDDEN"})
+    keyed_start: IntProperty(default=1, options={"HIDDEN"}, override=OVERRIDABLE)
+    keyed_length: IntProperty(default=24, options={"HIDDEN"}, override=OVERRIDABLE)
     # Tells results apart whatever they are renamed to; a copy (Shift+D) shares it.
-    uid: StringProperty(default="", options={"HIDDEN"})
+    uid: StringProperty(default="", options={"HIDDEN"}, override=OVERRIDABLE)
     # The material the bake made (a re-bake refuses one the user put in its place).
-    material: PointerProperty(type=bpy.types.Material, options={"HIDDEN"})
+    material: PointerProperty(type=bpy.types.Material, options={"HIDDEN"}, override=OVERRIDABLE)
 
 
 class EMM_PG_title(bpy.types.PropertyGroup):
     """On a title (a source or target): its visibility before the first morph keyed it."""
 
-    kept: BoolProperty(default=False, options={"HIDDEN"})
+    kept: BoolProperty(default=False, options={"HIDDEN"}, override=OVERRIDABLE)
     # The transitions the keys were derived from: when the results that use the title
     # say otherwise (one was deleted with X), the keys are derived again.
-    keyed_by: StringProperty(default="", options={"HIDDEN"})
-    hide_viewport: BoolProperty(default=False, options={"HIDDEN"})
-    hide_render: BoolProperty(default=False, options={"HIDDEN"})
+    keyed_by: StringProperty(default="", options={"HIDDEN"}, override=OVERRIDABLE)
+    hide_viewport: BoolProperty(default=False, options={"HIDDEN"}, override=OVERRIDABLE)
+    hide_render: BoolProperty(default=False, options={"HIDDEN"}, override=OVERRIDABLE)
     # The name of the action it had then (kept on Remove, empty or not; a name, so that
     # keeping it adds no user to the action) and whether it had animation data at all.
-    action: StringProperty(default="", options={"HIDDEN"})
-    animated: BoolProperty(default=False, options={"HIDDEN"})
+    action: StringProperty(default="", options={"HIDDEN"}, override=OVERRIDABLE)
+    animated: BoolProperty(default=False, options={"HIDDEN"}, override=OVERRIDABLE)
 
 
 add_options(EMM_PG_object_defaults, options.OBJECT)
@@ -124,8 +130,10 @@ def register() -> None:
     for cls in CLASSES:
         bpy.utils.register_class(cls)
     bpy.types.Scene.emm_settings = PointerProperty(type=EMM_PG_object_defaults)
-    bpy.types.Object.emm = PointerProperty(type=EMM_PG_object_result)
-    bpy.types.Object.emm_title = PointerProperty(type=EMM_PG_title)
+    # Overridable, so that a library override of a title or a result keeps what the
+    # add-on recorded on it (and its pointers to the overridden titles) when saved.
+    bpy.types.Object.emm = PointerProperty(type=EMM_PG_object_result, override=OVERRIDABLE)
+    bpy.types.Object.emm_title = PointerProperty(type=EMM_PG_title, override=OVERRIDABLE)
 
 
 def unregister() -> None:

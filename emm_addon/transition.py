@@ -549,11 +549,14 @@ def result_of(context, name: str = "") -> bpy.types.Object:
     if obj is None:
         what = f"{name!r} is not" if name else "the active object is not"
         raise InputError(f"{what} a morph result; select the transition's plane or Empty")
-    if obj.library is not None:
-        # Its keys, its titles' keys and its frames belong to the file it is linked from.
+    override = obj.override_library
+    library = obj.library or (override.reference.library if override is not None else None)
+    if library is not None:
+        # Its keys, its titles' keys and its frames belong to the file it comes from.
+        how = "linked from" if obj.library is not None else "a library override of one in"
         raise InputError(
-            f"the morph result {obj.name!r} is linked from {obj.library.filepath!r}; re-bake "
-            f"or remove it in that file (or make it local: Object > Relations > Make Local)"
+            f"the morph result {obj.name!r} is {how} {library.filepath!r}; re-bake or "
+            f"remove it in that file (or make it local: Object > Relations > Make Local)"
         )
     return obj
 
