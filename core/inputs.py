@@ -49,15 +49,18 @@ def inside(image: np.ndarray, name: str = "mask") -> np.ndarray:
     return _threshold(_array(image, name), name)
 
 
-def as_mask(image: np.ndarray, name: str) -> np.ndarray:
-    """Return a boolean silhouette from a bool, 0/1, 0..1 float or 0..255 uint8 array."""
+def as_mask(image: np.ndarray, name: str, max_side: int | None = MAX_SIDE) -> np.ndarray:
+    """Return a boolean silhouette from a bool, 0/1, 0..1 float or 0..255 uint8 array.
+
+    max_side: the longest side accepted (None: any).
+    """
     a = _array(image, name)
     if a.shape[0] < 2 or a.shape[1] < 2:
         raise ValueError(f"{name} is {a.shape[0]}x{a.shape[1]} pixels; it needs at least 2x2")
-    if max(a.shape) > MAX_SIDE:
+    if max_side is not None and max(a.shape) > max_side:
         raise ValueError(
             f"{name} is {a.shape[1]}x{a.shape[0]} pixels; the largest side allowed "
-            f"is {MAX_SIDE}: downscale the silhouettes first"
+            f"is {max_side}: downscale the silhouettes first"
         )
     mask = _threshold(a, name)
     if not mask.any():

@@ -16,6 +16,7 @@ from .flows import emd_flows, enclosed_nor
 from .fragments import FRAGMENT_LIMIT
 from .grid import points, work_grid
 from .inputs import (
+    MAX_SIDE,
     as_alphas,
     as_mask,
     check_clusters,
@@ -137,7 +138,10 @@ def morph(
     access; `alphas`, `times`, `flows` (cluster means in canvas pixels) and `timings`.
     """
     report, clock = Progress(progress), Stopwatch()
-    s, d = as_mask(source, "source"), as_mask(target, "target")
+    # A letter's own morph (canvas_length given: core.letters) may run in a frame turned
+    # or grown past the title's canvas; its work is bounded by the working grid instead.
+    side = None if canvas_length is not None else MAX_SIDE
+    s, d = as_mask(source, "source", side), as_mask(target, "target", side)
     alphas = as_alphas(frames)
     check_pair(s, d)
     opt = check_settings(

@@ -132,3 +132,21 @@ def test_parts_refuses_what_morph_refuses():
         core.parts(np.zeros((8, 8, 3)))
     with pytest.raises(ValueError, match="NaN"):
         core.parts(np.full((8, 8), np.nan))
+
+
+def test_canvas_sides_are_capped_but_a_letters_own_frame_is_not():
+    from core import pipeline
+    from core.inputs import MAX_SIDE
+
+    wide = MAX_SIDE + 808
+    s = np.zeros((40, wide), bool)
+    d = np.zeros((40, wide), bool)
+    s[10:30, 100:130] = True
+    d[12:32, 160:186] = True
+    with pytest.raises(ValueError, match=f"the largest side allowed is {MAX_SIDE}"):
+        core.morph(s, d, 4, clusters=30)
+    # A letter grown or turned in its own frame (core.letters passes the title's canvas
+    # length) may reach past the cap: its work is bounded by the working grid. At the
+    # panel's largest resolution (8192) a bake failed after a minute before.
+    r = pipeline.morph(s, d, 4, clusters=30, canvas_length=float(MAX_SIDE))
+    assert r.frame(2).shape == (40, wide) and (r.frame(2) >= 0.5).any()
