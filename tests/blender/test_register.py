@@ -45,6 +45,7 @@ def test_register_unregister(blender):
         "redo_post:_after_redo",  # stale keys; a result Redo removes again keeps its folder
         "redo_post:_on_undo",
         "render_init:warn_before_render",
+        "save_post:note_users",  # which files read a frame folder (for Clean Up)
         "undo_post:_after_undo",  # stale keys (a bake undone frees its folder)
         "undo_post:_on_undo",
     ]
