@@ -209,10 +209,14 @@ def render_alone(scene, strip, frame: int) -> np.ndarray:
             _solo(settings, strip)
             scene.render.filepath = str(path)
             scene.frame_set(frame)
-            # 5.0's Sequencer may edit another scene than the window shows; a render of
-            # it then took the window scene's frame, whatever frame_set() chose.
-            with bpy.context.temp_override(scene=scene):
+            if bpy.context.scene == scene:
                 bpy.ops.render.render(write_still=True, scene=scene.name)
+            else:
+                # 5.0's Sequencer may edit another scene than the window shows; a render
+                # of it took the window scene's frame, whatever frame_set() chose. (Only
+                # then: the override made 4.2's modal bake crash now and then.)
+                with bpy.context.temp_override(scene=scene):
+                    bpy.ops.render.render(write_still=True, scene=scene.name)
         img = bpy.data.images.load(str(path), check_existing=False)
         try:
             img.colorspace_settings.name = "Non-Color"
