@@ -449,18 +449,23 @@ def _read(context, src, tgt, settings: Settings, name, plane, reuse: str) -> Pla
     depth = apart * n if abs(apart) > 1e-3 * canvas.pixel else np.zeros(3)
     mask_s = raster.rasterize(flat_s, canvas)
     mask_t = raster.rasterize(flat_t, canvas)
+    # Resolution: Render hides the panel's own resolution; the render's is what to raise.
+    raise_it = (
+        "raise the render resolution (Output Properties > Format) or set Resolution to Fixed"
+        if settings.resolution_mode == "RENDER"
+        else "raise the resolution"
+    )
     for role, obj, mask in (("source", src, mask_s), ("target", tgt, mask_t)):
         count = int(mask.sum())
         if count == 0:
             raise InputError(
                 f"the {role} {obj.name!r} covers no pixel at {canvas.width}x"
-                f"{canvas.height}: raise the resolution"
+                f"{canvas.height}: {raise_it}"
             )
         if count < settings.clusters:
             raise InputError(
                 f"the {role} {obj.name!r} covers only {count} pixels, fewer than "
-                f"the {settings.clusters} clusters: raise the resolution or "
-                f"lower the clusters"
+                f"the {settings.clusters} clusters: {raise_it}, or lower the clusters"
             )
     alphas = easing.alphas(settings.length, settings.easing)
     # Colours, opacities and letters are read where each title meets the morph, too.

@@ -72,6 +72,16 @@ attempt("length_huge", lambda: bpy.ops.emm.bake(source="Title1", target="Title2"
 attempt("start_huge", lambda: bpy.ops.emm.bake(source="Title1", target="Title2", start=1048570))
 attempt("too_many_clusters", lambda: bpy.ops.emm.bake(source="Title1", target="Title2"),
         lambda: setattr(pg, "clusters", 4000), lambda: setattr(pg, "clusters", 60))
+def small_render():
+    pg.resolution_mode, pg.clusters = "RENDER", 4000
+    r = bpy.context.scene.render
+    r.resolution_x, r.resolution_y, r.resolution_percentage = 64, 64, 100
+
+def fixed_again():
+    pg.resolution_mode, pg.clusters = "FIXED", 60
+
+attempt("clusters_render", lambda: bpy.ops.emm.bake(source="Title1", target="Title2"),
+        small_render, fixed_again)
 attempt("missing_folder", lambda: bpy.ops.emm.bake(source="Title1", target="Title2"),
         lambda: setattr(pg, "output_dir", str(tmp / "no" / "such" / "folder") + "/"),
         lambda: setattr(pg, "output_dir", "//emm/"))
@@ -115,7 +125,9 @@ CASES = {
     "length_1": "length must be between 2 and 1000",
     "length_huge": "length must be between 2 and 1000",
     "start_huge": "must lie within frames",
-    "too_many_clusters": "fewer than the 4000 clusters",
+    "too_many_clusters": "fewer than the 4000 clusters: raise the resolution, or lower",
+    # Under Resolution: Render the panel's own resolution is hidden: say which to raise.
+    "clusters_render": "clusters: raise the render resolution (Output Properties > Format)",
     "missing_folder": "does not exist",
     "read_only_folder": "cannot write frames into",
     "edit_mode": "the source 'Editing' is in edit mode; leave it (tab) to bake",
