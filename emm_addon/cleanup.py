@@ -71,17 +71,17 @@ def _blend_bytes(path: Path) -> bytes | None:
             f.seek(0)
             if head.startswith(BLEND_MAGIC):
                 return f.read()
-            if head.startswith(ZSTD_MAGIC):
-                import zstandard  # comes with Blender's Python
+            if not head.startswith(ZSTD_MAGIC):
+                return None
+            import zstandard  # comes with Blender's Python
 
+            try:
                 with zstandard.ZstdDecompressor().stream_reader(f, read_across_frames=True) as z:
                     return z.read()
-    except (OSError, ImportError, ValueError):
+            except zstandard.ZstdError:  # damaged
+                return None
+    except (OSError, ImportError):
         return None
-    except Exception as exc:  # a damaged zstd stream raises its own ZstdError
-        if type(exc).__name__ != "ZstdError":
-            raise
-    return None
 
 
 def _named_elsewhere(folders: set[Path], here: str) -> set[Path]:
@@ -141,7 +141,7 @@ def note_users(filepath: str = "", *_args) -> None:
 
 def unused_folders() -> list[Path]:
     """The frame folders this saved file baked that no result of it, nor another .blend
-    file beside it, uses, sorted."""
+    that reads them (a Save As copy), uses, sorted."""
     here = bpy.data.filepath
     if not here:
         return []  # an unsaved file's frames are temporary (temp_frames deletes them)
@@ -186,7 +186,7 @@ class EMM_OT_clean_frames(bpy.types.Operator):
             title=f"Delete {len(folders)} unused morph frame folders ({mib:.1f} MiB)?",
             message=(
                 "Removed results brought back by Undo will need a re-bake "
-                "(frames another .blend beside this one names are kept)"
+                "(frames another .blend still reads are kept)"
             ),
             confirm_text="Delete",
         )

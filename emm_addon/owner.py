@@ -24,16 +24,21 @@ def _chunk(kind: bytes, data: bytes) -> bytes:
     return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", zlib.crc32(kind + data))
 
 
-def stamp(png: Path, blend: str) -> None:
-    """Record the absolute path of the .blend `blend` in the PNG file `png` (an iTXt chunk)."""
+def _insert_text(png: Path, keyword: bytes, text: str) -> None:
+    """Put an iTXt chunk `keyword`: `text` first after the PNG's header, in one replace."""
     data = png.read_bytes()
     if not data.startswith(SIGNATURE) or data[12:16] != b"IHDR":
         raise ValueError(f"{png} is not a PNG file")
     # iTXt: keyword, NUL, uncompressed, method 0, no language, no translation, UTF-8 text.
-    text = KEYWORD + b"\0\0\0\0\0" + os.path.abspath(blend).encode("utf-8")
+    body = keyword + b"\0\0\0\0\0" + text.encode("utf-8")
     tmp = png.with_name(png.name + ".stamp")
-    tmp.write_bytes(data[:AFTER_IHDR] + _chunk(b"iTXt", text) + data[AFTER_IHDR:])
+    tmp.write_bytes(data[:AFTER_IHDR] + _chunk(b"iTXt", body) + data[AFTER_IHDR:])
     os.replace(tmp, png)
+
+
+def stamp(png: Path, blend: str) -> None:
+    """Record the absolute path of the .blend `blend` in the PNG file `png` (an iTXt chunk)."""
+    _insert_text(png, KEYWORD, os.path.abspath(blend))
 
 
 def _texts(png: Path) -> list[tuple[bytes, str]]:
@@ -77,13 +82,8 @@ def users(png: Path) -> list[str]:
 def add_user(png: Path, blend: str) -> bool:
     """Record that the .blend `blend` reads the frames of `png`'s folder; True if new."""
     path = os.path.abspath(blend)
-    if path == os.path.abspath(read(png) or "/") or path in users(png):
-        return False
-    data = png.read_bytes()
-    if not data.startswith(SIGNATURE) or data[12:16] != b"IHDR":
-        return False
-    text = USER + b"\0\0\0\0\0" + path.encode("utf-8")
-    tmp = png.with_name(png.name + ".stamp")
-    tmp.write_bytes(data[:AFTER_IHDR] + _chunk(b"iTXt", text) + data[AFTER_IHDR:])
-    os.replace(tmp, png)
+    owner = read(png)
+    if not owner or path == os.path.abspath(owner) or path in users(png):
+        return False  # not a stamped frame, its own file, or recorded already
+    _insert_text(png, USER, path)
     return True
