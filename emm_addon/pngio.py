@@ -5,6 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import bpy
+import mathutils
 import numpy as np
 
 FRAME_PREFIX = "emm_"
@@ -20,6 +21,16 @@ def linear_to_srgb(c: np.ndarray) -> np.ndarray:
     """sRGB transfer function, so colours survive the PNG's 8-bit sRGB encoding."""
     c = np.clip(c, 0.0, 1.0)
     return np.where(c <= 0.0031308, 12.92 * c, 1.055 * np.power(c, 1 / 2.4) - 0.055)
+
+
+def rec709_from_scene_linear(colors: np.ndarray) -> np.ndarray:
+    """Colours in the file's scene-linear space (its working space) as linear Rec.709."""
+    # The frames are sRGB PNGs, which Blender turns into the working space when it loads
+    # them; a title's colour is read in that space, which is not Rec.709 under ACEScg or
+    # Rec.2020 (5.0's working space, or an OCIO config's scene_linear role). The change
+    # is linear, so three basis colours give its matrix. Colours outside Rec.709 clip.
+    basis = np.array([mathutils.Color(e).from_scene_linear_to_rec709_linear() for e in np.eye(3)])
+    return np.asarray(colors, np.float64) @ basis
 
 
 # linear_to_srgb at 16384 steps: a picture's colours (a frame of 4K takes 0.6 s through

@@ -16,7 +16,7 @@ from pathlib import Path
 import bpy
 import numpy as np
 
-from . import compat, curves, easing, folders, geometry, owner, parts, raster, visibility
+from . import compat, curves, easing, folders, geometry, owner, parts, pngio, raster, visibility
 from .curves import FRAME_MARK
 from .options import MAX_LENGTH, MAX_RESOLUTION, MIN_RESOLUTION
 from .plane import COLLECTION_PREFIX, texture_node
@@ -489,6 +489,9 @@ def _read(context, src, tgt, settings: Settings, name, plane, reuse: str) -> Pla
     c0 = np.array(settings.source_color[:3], np.float64)
     c1 = np.array(settings.target_color[:3], np.float64)
     colors = (1 - alphas)[:, None] * c0 + alphas[:, None] * c1
+    if settings.kind != "GEOMETRY":
+        # Written into sRGB PNGs (the Geometry output's frames take them as materials').
+        colors = pngio.rec709_from_scene_linear(colors)
     # Titles of part opacity (their material's Alpha) are met at it, as their colours are.
     fade = None if min(o0, o1) >= 1.0 else (1 - alphas) * o0 + alphas * o1
     if name is None:
