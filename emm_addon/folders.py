@@ -25,6 +25,11 @@ def clean_name(name: str) -> str:
     return "".join(c if c.isalnum() or c in "-_" else "_" for c in name)
 
 
+def cut(name: str, limit: int) -> str:
+    """`name` cut to at most `limit` bytes of UTF-8, between characters."""
+    return name.encode()[:limit].decode(errors="ignore")
+
+
 # Folders of results removed (Remove, X, a Redo of either) in this session: their frames
 # stay on disk because Undo can bring the result back, so a new bake must not write
 # there. An undone bake is not among them: a new bake after it clears the Redo history.

@@ -183,7 +183,7 @@ def unique_name(scene, base: str, output_dir: str = options.DEFAULT_OUTPUT) -> s
     folder in `output_dir` no morph strip of the file uses and no other .blend's frames
     fill (a file beside this one)."""
     # Blender cuts strip names at 61 bytes; cut first so the folder keeps the same name.
-    base = folders.clean_name(base).encode()[:MAX_NAME].decode(errors="ignore")
+    base = folders.cut(folders.clean_name(base), MAX_NAME)
     taken = compat.all_strips(scene)
     # A renamed morph strip keeps its folder: a new morph must not write into it; nor
     # into that of a morph in another scene of the file.
@@ -198,7 +198,7 @@ def unique_name(scene, base: str, output_dir: str = options.DEFAULT_OUTPUT) -> s
     while taken.get(name) is not None or folder_taken(output_dir, name, folders_in_use):
         i += 1
         suffix = f"_{i}"
-        name = base.encode()[: MAX_NAME - len(suffix)].decode(errors="ignore") + suffix
+        name = folders.cut(base, MAX_NAME - len(suffix)) + suffix
     return name
 
 

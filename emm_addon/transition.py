@@ -314,6 +314,13 @@ def _taken(exclude=None) -> tuple[set[str], set[str]]:
     return names, paths
 
 
+# Bytes of a transition's name. It names the result, its collection ("EMM " + name) and
+# the Geometry output's frame objects (name + " 001"), which Blender 4.2 cuts at 63
+# bytes, and the frames' folder, which file systems cut at 255 bytes (5.0's names are as
+# long): Blender's cut would part the names from what the result records.
+MAX_NAME = 55
+
+
 def transition_name(src, tgt, settings: Settings, exclude=None) -> str:
     """The name of a new transition: the setting, or Source_to_Target, unique in the file.
 
@@ -322,12 +329,13 @@ def transition_name(src, tgt, settings: Settings, exclude=None) -> str:
     folder holding another .blend's frames (a file beside this one).
     """
     base = settings.name.strip() or f"{src.name}_to_{tgt.name}"
-    base = folders.clean_name(base)
+    base = folders.cut(folders.clean_name(base), MAX_NAME)
     names, paths = _taken(exclude)
     name, i = base, 1
     while name in names or folder_taken(settings.output_dir, name, paths):
         i += 1
-        name = f"{base}_{i}"
+        suffix = f"_{i}"
+        name = folders.cut(base, MAX_NAME - len(suffix)) + suffix
     return name
 
 

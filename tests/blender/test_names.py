@@ -33,3 +33,40 @@ def test_accented_names_survive(blender):
     assert r["result"] == "Café_to_Straße" and "Café_to_Straße" in r["frames"]
     assert r["cased"] == ["Café_to_Straße", "café_TO_straße_2"]
     assert r["strip"] == "Tïtle_to_Ünder" and r["folder"] == "Tïtle_to_Ünder"
+
+
+LONG = """
+load_addon()
+tmp = saved_file("long")
+settings(resolution=64, clusters=20, length=4)
+out = {}
+# 5.0 takes names of 255 bytes (the titles keep theirs); 4.2 cuts them at 63.
+text("S" * 150, "Hi"); text("タイトル" * 15, "OK", location=(0.1, 0, 0))
+src, tgt = sorted(o.name for o in bpy.data.objects)
+for kind in ("PLANE", "GEOMETRY"):
+    settings(kind=kind)
+    bpy.ops.emm.bake(source=src, target=tgt, start=1)
+    result = next(o for o in bpy.data.objects if o.emm.is_result and o.emm.kind == kind)
+    out[kind] = {
+        "name": result.name,
+        "recorded": result.emm.name,
+        "collections": [c.name for c in bpy.data.collections],
+        "children": sorted(c.name for c in result.children),
+    }
+out["folders"] = sorted(p.name for p in (tmp / "emm").iterdir())
+emit(out)
+"""
+
+
+def test_long_names_are_cut_before_blender_or_the_disk_cuts_them(blender):
+    r = blender(LONG, name="long_names")
+    # 5.0 failed after the morph ("File name too long"); 4.2 cut the collection's name
+    # and the frame objects' below what the result records.
+    plane, geometry = r["PLANE"], r["GEOMETRY"]
+    for made in (plane, geometry):
+        assert made["name"] == made["recorded"] and len(made["name"].encode()) <= 55
+        assert "EMM " + made["name"] in made["collections"]
+    assert plane["name"].startswith("SSSS") and plane["name"] in r["folders"]
+    assert geometry["children"] and all(
+        c.startswith(geometry["name"] + " ") for c in geometry["children"]
+    )
