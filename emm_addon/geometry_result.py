@@ -21,7 +21,7 @@ from dataclasses import replace
 
 import bpy
 
-from . import curves, depth, geometry, plane, surface, visibility
+from . import curves, depth, geometry, object_render, plane, surface, visibility
 from .curves import FRAME_MARK
 from .plane import COLLECTION_PREFIX
 
@@ -131,6 +131,7 @@ def apply(context, plan_) -> bpy.types.Object:
     visibility.key_plane(holder, settings.start, settings.length)
     depth.key_depth(holder, settings.start, job.alphas, plan_.depth)
     plane.show_in_title_scenes(holder, plan_.source, plan_.target)
+    object_render.carry(holder.children, plan_.source)
     visibility.sync_all((plan_.source, plan_.target))
     scene.frame_set(scene.frame_current)
     return holder

@@ -11,7 +11,7 @@ import uuid
 
 import bpy
 
-from . import compat, curves, depth, raster, surface, temp_frames, visibility
+from . import compat, curves, depth, object_render, raster, surface, temp_frames, visibility
 from .pngio import frame_name
 from .settings import Settings
 
@@ -168,7 +168,8 @@ def title_home(scene: bpy.types.Scene, title: bpy.types.Object) -> bpy.types.Col
 def show_in_title_scenes(result: bpy.types.Object, src, tgt) -> None:
     """Link the result's collections into every scene that holds both titles, and into
     every instanced collection that does: their keys hide them in all those places, so
-    the morph must show in each (a linked copy of the scene for another format, say)."""
+    the morph must show in each (a linked copy of the scene for another format, say).
+    And into the light linking collections that hold a title."""
     homes = [c for c in result.users_collection if c.name.startswith(COLLECTION_PREFIX)]
     for scene in bpy.data.scenes:
         everything = scene.collection.all_objects
@@ -200,6 +201,40 @@ def show_in_title_scenes(result: bpy.types.Object, src, tgt) -> None:
         for coll in homes:
             if coll not in inside:
                 group.children.link(coll)
+    _join_light_links(homes, src, tgt)
+
+
+def _link_state(coll: bpy.types.Collection, obj: bpy.types.Object) -> str | None:
+    """How a light linking collection holding `obj` itself links it (else None)."""
+    for i, member in enumerate(coll.objects):
+        if member == obj:
+            return coll.collection_objects[i].light_linking.link_state
+    return None
+
+
+def _join_light_links(homes: list, src, tgt) -> None:
+    """Put the result's collections into every light or shadow linking collection that
+    holds a title itself, linked as the title is (the source's state, else the target's).
+
+    Object > Light Linking puts the objects into a collection of its own, outside the
+    scene: a light linked to the titles alone would leave the morph unlit, one kept off
+    them would light it."""
+    linking = set()
+    for obj in bpy.data.objects:
+        links = getattr(obj, "light_linking", None)
+        for coll in (links.receiver_collection, links.blocker_collection) if links else ():
+            if coll is not None and coll.library is None and coll.override_library is None:
+                linking.add(coll)
+    for coll in linking:
+        state = _link_state(coll, src) or _link_state(coll, tgt)
+        if state is None:
+            continue
+        for home in homes:
+            if home in coll.children_recursive:
+                continue
+            coll.children.link(home)
+            index = list(coll.children).index(home)
+            coll.collection_children[index].light_linking.link_state = state
 
 
 def apply(context, plan_) -> bpy.types.Object:
@@ -239,6 +274,7 @@ def apply(context, plan_) -> bpy.types.Object:
     visibility.key_plane(plane, settings.start, settings.length)
     depth.key_depth(plane, settings.start, plan_.job.alphas, plan_.depth)
     show_in_title_scenes(plane, src, tgt)
+    object_render.carry([plane], src)
     visibility.sync_all((src, tgt))
     # Show the state of the current frame now that the keys are in.
     scene.frame_set(scene.frame_current)

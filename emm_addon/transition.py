@@ -16,7 +16,19 @@ from pathlib import Path
 import bpy
 import numpy as np
 
-from . import compat, curves, easing, folders, geometry, owner, parts, pngio, raster, visibility
+from . import (
+    compat,
+    curves,
+    easing,
+    folders,
+    geometry,
+    object_render,
+    owner,
+    parts,
+    pngio,
+    raster,
+    visibility,
+)
 from .curves import FRAME_MARK
 from .options import MAX_LENGTH, MAX_RESOLUTION, MIN_RESOLUTION
 from .plane import COLLECTION_PREFIX, texture_node
@@ -512,6 +524,11 @@ def _read(context, src, tgt, settings: Settings, name, plane, reuse: str) -> Pla
         if plane is None and not warning:
             folder, folder_path = undo_safe_folder(settings.output_dir, name, folder, folder_path)
         folders.check_final(folder)
+    differ = object_render.differences(src, tgt)
+    if differ:
+        # One object shows the whole morph; it cannot be both titles at once.
+        taken = f"the titles' {', '.join(differ)} differ: the morph takes the source's"
+        warning = f"{warning}; {taken}" if warning else taken
     scene = context.scene
     if last < scene.frame_start or first > scene.frame_end:
         # Not refused (a shot's range may be set later), but the render would miss it.
