@@ -73,6 +73,11 @@ def look_of(obj: bpy.types.Object) -> Look:
     if obj.type not in {"FONT", "CURVE"}:
         return Look(scale=scale, materials=materials)
     cu = obj.data
+    if drawn_by_bevel(obj):
+        # The silhouette is the bevel swept along the path (a neon stroke), not a filled
+        # outline the bevel rounds: the frames' outlines are the strokes themselves, and
+        # shrinking them by the bevel would leave nothing. They keep the tube's depth.
+        return Look(extrude=max(cu.extrude, cu.bevel_depth), scale=scale, materials=materials)
     return Look(
         extrude=cu.extrude,
         bevel_depth=cu.bevel_depth,
@@ -85,6 +90,18 @@ def look_of(obj: bpy.types.Object) -> Look:
         materials=materials,
         **_profile_of(cu),
     )
+
+
+def drawn_by_bevel(obj: bpy.types.Object) -> bool:
+    """True for a curve whose bevel draws it: an open path, or one left unfilled (3-D
+    curves and Fill Mode None fill no outline), swept by a bevel."""
+    cu = obj.data
+    if obj.type != "CURVE" or not cu.splines:
+        return False
+    if cu.bevel_depth <= 0 and not (cu.bevel_mode == "OBJECT" and cu.bevel_object):
+        return False
+    unfilled = cu.dimensions == "3D" or cu.fill_mode == "NONE"
+    return unfilled or any(not spline.use_cyclic_u for spline in cu.splines)
 
 
 def _profile_of(cu: bpy.types.Curve) -> dict:

@@ -441,3 +441,60 @@ def test_titles_without_material_or_nodes_and_meshes_bake_as_geometry(blender):
         assert extrude == 0.0  # text without extrude, or a flat mesh: flat frames
         assert c0 == pytest.approx(first, abs=0.01) and c1 == pytest.approx(last, abs=0.01)
     assert out["flat_untouched"][0]  # the user's own material keeps its (no) nodes
+
+
+STROKES = """
+import os
+from pathlib import Path
+load_addon()
+tmp = Path(os.environ["EMM_TMP"])
+out = {}
+for case in ("open_3d", "closed_3d", "open_2d"):
+    new_file()
+    (tmp / case).mkdir()
+    bpy.ops.wm.save_as_mainfile(filepath=str(tmp / case / "titles.blend"))
+    settings(kind="GEOMETRY", resolution=128, clusters=30, length=3)
+    # A neon stroke: a path that its bevel draws (open, or a 3-D curve, which has no fill).
+    cu = bpy.data.curves.new("Stroke", "CURVE")
+    cu.dimensions = "2D" if case == "open_2d" else "3D"
+    spline = cu.splines.new("BEZIER")
+    spline.bezier_points.add(3)
+    for bp, co in zip(spline.bezier_points, ((0.5, 0, 0), (0, 0.5, 0), (-0.5, 0, 0), (0, -0.5, 0))):
+        bp.co = co
+        bp.handle_left_type = bp.handle_right_type = "AUTO"
+    spline.use_cyclic_u = case == "closed_3d"
+    cu.bevel_depth = 0.06
+    stroke = bpy.data.objects.new("Stroke", cu)
+    stroke.location = (0.3, 0.2, 0)
+    bpy.context.scene.collection.objects.link(stroke)
+    cu.materials.append(emission_material("White", (1, 1, 1)))
+    text("OK", "OK", location=(0.1, 0, 0), color=(1, 1, 1))
+    bpy.ops.emm.bake(source="Stroke", target="OK", start=5, length=3)
+    # The holder is an Empty (no size): a camera over both titles instead.
+    cam = bpy.data.objects.new("Cam", bpy.data.cameras.new("Cam"))
+    cam.data.type, cam.data.ortho_scale = "ORTHO", 2.2
+    cam.location = (0.5, 0.3, 5)
+    bpy.context.scene.collection.objects.link(cam)
+    scene = bpy.context.scene
+    scene.camera = cam
+    scene.render.resolution_x = scene.render.resolution_y = 128
+    scene.render.film_transparent = True
+    title, first = (
+        render(tmp / case / f"{f}.png", f, "BLENDER_WORKBENCH")[..., 3] > 0.5 for f in (4, 5)
+    )
+    union = max(1, (title | first).sum())
+    out[case] = [int(title.sum()), int(first.sum()), float((title & first).sum() / union)]
+emit(out)
+"""
+
+
+@pytest.fixture(scope="module")
+def strokes(blender_module):
+    return blender_module(STROKES, name="strokes")
+
+
+@pytest.mark.parametrize("case", ["open_3d", "closed_3d", "open_2d"])
+def test_a_title_its_bevel_draws_is_met_by_its_first_frame(strokes, case):
+    # Its outlines were shrunk by the bevel's depth to nothing: the first frame was empty.
+    title, _, iou = strokes[case]
+    assert title > 200 and iou > 0.85, strokes[case]
