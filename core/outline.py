@@ -54,19 +54,26 @@ def outlines(
     frame: np.ndarray,
     tolerance: float = TOLERANCE,
     level: float = LEVEL,
-    inset: float = 0.0,
+    inset: float | tuple[float, float] = 0.0,
     fillet: float = 0.0,
 ) -> list[np.ndarray]:
     """Closed polygons (outer outlines and holes) of `frame >= level`, each (N, 2) as (x, y).
 
     inset > 0: the outlines of the labelling shrunk by that many pixels (an erosion by a
     disk; parts thinner than twice the inset vanish), for geometry whose bevel grows the
-    outline back by as much. fillet > 0 (with inset): inner corners of the shrunk outline
-    are rounded to a radius of at least inset + fillet (whole pixels), so that growing it
-    back by inset leaves them a fillet of `fillet` instead of folding the outline there.
+    outline back by as much. A pair (down, across) shrinks by an ellipse of those
+    semi-axes, for a bevel scaled unevenly (a title stretched wider than it is tall).
+    fillet > 0 (with inset): inner corners of the shrunk outline are rounded to a radius
+    of at least inset + fillet (whole pixels), so that growing it back by inset leaves
+    them a fillet of `fillet` instead of folding the outline there (across, for a pair).
     The shrunk outline's outer corners are sharp (see sharpen).
     """
     frame = _as_frame(frame)
+    if not np.isscalar(inset):
+        down, across = (float(v) for v in inset)
+        if down > 0 and across > 0 and not np.isclose(down, across, rtol=1e-3):
+            return _elliptic(frame, tolerance, level, down, across, fillet)
+        inset = max(down, across) if min(down, across) > 0 else 0.0
     corner = np.zeros(2)
     if inset > 0:
         labels = frame >= level
@@ -88,6 +95,22 @@ def outlines(
     else:
         rings = [simplify(ring, tolerance, ins, outs) for ring, ins, outs in traced]
     return [sharpen(ring) + corner for ring in rings] if inset > 0 else rings
+
+
+def _elliptic(
+    frame: np.ndarray, tolerance: float, level: float, down: float, across: float, fillet: float
+) -> list[np.ndarray]:
+    """outlines() shrunk by an ellipse: the frame's rows stretched until it is a disk."""
+    stretch = across / down
+    rows = max(1, int(round(frame.shape[0] * stretch)))
+    stretch = rows / frame.shape[0]
+    # Row r' of the stretched frame (centre r' + 0.5) samples y = (r' + 0.5) / stretch.
+    ys = (np.arange(rows) + 0.5) / stretch - 0.5
+    yy, xx = np.meshgrid(ys, np.arange(frame.shape[1], dtype=np.float64), indexing="ij")
+    tall = ndimage.map_coordinates(frame, [yy, xx], order=1, mode="constant")
+    # A stray of the tolerance in the stretched frame is at most as much in this one.
+    rings = outlines(tall, tolerance * min(1.0, stretch), level, across, fillet)
+    return [ring / np.array([1.0, stretch]) for ring in rings]
 
 
 def inside_distance(labels: np.ndarray) -> np.ndarray:

@@ -57,13 +57,17 @@ class Look:
     scale: tuple[float, float, float] = (1.0, 1.0, 1.0)  # the title's object scale
     materials: tuple[bpy.types.Material | None, ...] = ()
 
-    def inset_pixels(self, canvas: raster.Canvas) -> float:
-        """How far (canvas pixels) to shrink an outline that the bevel will grow again."""
-        return self.bevel_depth * (self.scale[0] + self.scale[1]) / 2 / canvas.pixel
+    def inset_pixels(self, canvas: raster.Canvas) -> tuple[float, float]:
+        """How far (canvas pixels, down and across) to shrink an outline that the bevel
+        will grow again: the title's scale stretches the bevel as it does the title."""
+        return (
+            self.bevel_depth * self.scale[1] / canvas.pixel,
+            self.bevel_depth * self.scale[0] / canvas.pixel,
+        )
 
     def fillet_pixels(self, canvas: raster.Canvas) -> float:
-        """Radius (canvas pixels) the bevelled outline keeps in inner corners."""
-        return FILLET * self.inset_pixels(canvas)
+        """Radius (canvas pixels across) the bevelled outline keeps in inner corners."""
+        return FILLET * self.inset_pixels(canvas)[1]
 
 
 def look_of(obj: bpy.types.Object) -> Look:

@@ -42,7 +42,7 @@ class MorphJob:
     # Geometry output: trace each frame's outlines shrunk by this many pixels (a bevel
     # grows them back) instead of writing frames; the task fills `outlines` (frame i's
     # rings in canvas pixels) for the main thread to build from.
-    outline_inset: float | None = None
+    outline_inset: tuple[float, float] | None = None  # (down, across), outline.outlines
     outline_fillet: float = 0.0  # radius kept in inner corners (outline.outlines' fillet)
     outlines: list | None = None
     # The saved .blend that bakes, stamped into the first frame ('': unsaved, not stamped).

@@ -136,6 +136,25 @@ def test_an_inset_outline_is_the_labelling_eroded_by_a_disk():
     assert outline.outlines(bar, inset=2) == []
 
 
+def test_an_inset_pair_erodes_by_an_ellipse():
+    frame = np.zeros((40, 60))
+    frame[10:30, 5:55] = 1.0  # the rectangle [5, 55] x [10, 30]
+    (ring,) = outline.outlines(frame, inset=(2.0, 6.0))  # 2 down, 6 across
+    assert ring[:, 0].min() == pytest.approx(11, abs=0.05)
+    assert ring[:, 0].max() == pytest.approx(49, abs=0.05)
+    assert ring[:, 1].min() == pytest.approx(12, abs=0.05)
+    assert ring[:, 1].max() == pytest.approx(28, abs=0.05)
+    # A glyph against the erosion by the ellipse itself.
+    glyph = samples.glyphs("S", 256, "serif-bold")
+    y, x = np.ogrid[-6:7, -10:11]
+    eroded = ndimage.binary_erosion(glyph, (x / 8.5) ** 2 + (y / 4.5) ** 2 <= 1)
+    filled = outline.fill(outline.outlines(glyph.astype(float), inset=(4.0, 8.0)), glyph.shape)
+    assert _iou(filled, eroded) >= 0.97
+    # Equal insets are the disk's.
+    square = outline.outlines(frame, inset=(3.0, 3.0))
+    assert [r.tolist() for r in square] == [r.tolist() for r in outline.outlines(frame, inset=3)]
+
+
 def test_an_inset_outline_keeps_its_outer_corners_sharp():
     # A bevel offsets each vertex along its normal: a corner that tracing cut across
     # its last cell would grow into a chamfer, where the title keeps a sharp corner.

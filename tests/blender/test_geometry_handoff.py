@@ -16,8 +16,9 @@ import pytest
 
 START, LENGTH = 5, 10
 # (title kind, bevel depth): texts, and texts converted to curves (Blender bevels both
-# alike, outwards from the outline with sharp corners, in 4.2 and 5.0).
-CASES = (("FONT", 0.02), ("FONT", 0.05), ("CURVE", 0.05))
+# alike, outwards from the outline with sharp corners, in 4.2 and 5.0), and texts scaled
+# 1.6 x wide and 0.8 x tall, whose bevel is stretched as they are.
+CASES = (("FONT", 0.02), ("FONT", 0.05), ("CURVE", 0.05), ("STRETCHED", 0.05))
 VIEWS = ("front", "above")
 
 SCENE = f"""
@@ -33,13 +34,16 @@ for kind, bevel in {CASES!r}:
     src, tgt = bevelled_titles()
     for obj in (src, tgt):
         obj.data.bevel_depth = bevel
+        if kind == "STRETCHED":
+            obj.scale = (1.6, 0.8, 1.0)
         if kind == "CURVE":
             bpy.ops.object.select_all(action="DESELECT")
             obj.select_set(True)
             bpy.context.view_layer.objects.active = obj
             bpy.ops.object.convert(target="CURVE")
     src, tgt = bpy.data.objects["Src"], bpy.data.objects["Tgt"]
-    assert (src.type, tgt.type) == (kind, kind)
+    bpy.context.view_layer.update()
+    assert src.type == tgt.type == ("CURVE" if kind == "CURVE" else "FONT")
     pg = settings(start={START}, length={LENGTH}, resolution=512, kind="GEOMETRY")
     c = transition.plan(bpy.context, src, tgt, Settings.from_pg(pg), name="x").canvas
     base = curves.frame_matrix(c)
@@ -79,6 +83,8 @@ def handoffs(blender_module):
 def test_the_frame_next_to_a_bevelled_title_has_its_silhouette(handoffs, kind, bevel, view, end):
     title, geometry, iou = handoffs[f"{kind} {bevel} {view} {end}"]
     assert title > 1000  # the title is in the picture
-    # Before: 5-14 % smaller (IoU 0.86-0.95); now within 1 % (IoU 0.99).
+    # Before: 5-14 % smaller (IoU 0.86-0.95); now within 1 % (IoU 0.99). Stretched, the
+    # bevel was shrunk by its mean width each way, 3 % too little across and 6 % too much
+    # down.
     assert abs(geometry / title - 1) <= 0.02, (title, geometry)
     assert iou >= 0.97, iou
