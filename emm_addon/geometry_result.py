@@ -131,7 +131,8 @@ def apply(context, plan_) -> bpy.types.Object:
     visibility.key_plane(holder, settings.start, settings.length)
     depth.key_depth(holder, settings.start, job.alphas, plan_.depth)
     plane.show_in_title_scenes(holder, plan_.source, plan_.target)
-    object_render.carry(holder.children, plan_.source)
+    # The frames' material is a copy of the source's: it has its pass index already.
+    object_render.carry(frame_objects(holder), plan_.renders)
     visibility.sync_all((plan_.source, plan_.target))
     scene.frame_set(scene.frame_current)
     return holder

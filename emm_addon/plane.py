@@ -204,37 +204,28 @@ def show_in_title_scenes(result: bpy.types.Object, src, tgt) -> None:
     _join_light_links(homes, src, tgt)
 
 
-def _link_state(coll: bpy.types.Collection, obj: bpy.types.Object) -> str | None:
-    """How a light linking collection holding `obj` itself links it (else None)."""
-    for i, member in enumerate(coll.objects):
-        if member == obj:
-            return coll.collection_objects[i].light_linking.link_state
-    return None
-
-
 def _join_light_links(homes: list, src, tgt) -> None:
     """Put the result's collections into every light or shadow linking collection that
-    holds a title itself, linked as the title is (the source's state, else the target's).
+    holds a title itself, linked as the title is (the source's state, else the target's),
+    and take them out of those that no longer hold one (a re-bake).
 
     Object > Light Linking puts the objects into a collection of its own, outside the
     scene: a light linked to the titles alone would leave the morph unlit, one kept off
     them would light it."""
-    linking = set()
-    for obj in bpy.data.objects:
-        links = getattr(obj, "light_linking", None)
-        for coll in (links.receiver_collection, links.blocker_collection) if links else ():
-            if coll is not None and coll.library is None and coll.override_library is None:
-                linking.add(coll)
-    for coll in linking:
-        state = _link_state(coll, src) or _link_state(coll, tgt)
-        if state is None:
-            continue
+    for coll in object_render.linking_collections():
+        state = object_render.link_state(coll, src) or object_render.link_state(coll, tgt)
         for home in homes:
-            if home in coll.children_recursive:
+            direct = list(coll.children)
+            if state is None:
+                if home in direct:
+                    coll.children.unlink(home)
                 continue
-            coll.children.link(home)
-            index = list(coll.children).index(home)
-            coll.collection_children[index].light_linking.link_state = state
+            if home not in direct:
+                if home in coll.children_recursive:
+                    continue  # in it through a collection of the user's
+                coll.children.link(home)
+                direct = list(coll.children)
+            coll.collection_children[direct.index(home)].light_linking.link_state = state
 
 
 def apply(context, plan_) -> bpy.types.Object:
@@ -274,7 +265,8 @@ def apply(context, plan_) -> bpy.types.Object:
     visibility.key_plane(plane, settings.start, settings.length)
     depth.key_depth(plane, settings.start, plan_.job.alphas, plan_.depth)
     show_in_title_scenes(plane, src, tgt)
-    object_render.carry([plane], src)
+    ours = plane.active_material if plane.active_material == plane.emm.material else None
+    object_render.carry([plane], plan_.renders, ours)
     visibility.sync_all((src, tgt))
     # Show the state of the current frame now that the keys are in.
     scene.frame_set(scene.frame_current)

@@ -10,7 +10,7 @@ from __future__ import annotations
 import contextlib
 import math
 import os
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import bpy
@@ -64,6 +64,8 @@ class Plan:
     surface: tuple | None = None
     # How EEVEE renders the source (compat.render_method), which the plane's material takes.
     render_method: str = "DITHERED"
+    # The source's render settings where it meets the morph (object_render.read).
+    renders: dict = field(default_factory=dict)
 
     def check_alive(self) -> None:
         """Raise InputError if an object of the plan was deleted since (e.g. during a bake)."""
@@ -497,10 +499,12 @@ def _read(context, src, tgt, settings: Settings, name, plane, reuse: str) -> Pla
         method = compat.render_method(geometry.shown_material(src))
         parts_s = parts.part_labels(src, _depsgraph(context), canvas, mask_s)
         look = curves.look_of(src) if settings.kind == "GEOMETRY" else None
+        renders_s = object_render.read(src)
     with at_frame(context, last):
         color_t, o1 = geometry.object_color(tgt), geometry.object_alpha(tgt)
         surface_t = geometry.surface_values(tgt)
         parts_t = parts.part_labels(tgt, _depsgraph(context), canvas, mask_t)
+        renders_t = object_render.read(tgt)
     if settings.use_object_colors:
         settings = replace(settings, source_color=color_s, target_color=color_t)
     lit_like_titles = settings.use_object_colors and (
@@ -524,7 +528,7 @@ def _read(context, src, tgt, settings: Settings, name, plane, reuse: str) -> Pla
         if plane is None and not warning:
             folder, folder_path = undo_safe_folder(settings.output_dir, name, folder, folder_path)
         folders.check_final(folder)
-    differ = object_render.differences(src, tgt)
+    differ = object_render.differences(renders_s, renders_t)
     if differ:
         # One object shows the whole morph; it cannot be both titles at once.
         taken = f"the titles' {', '.join(differ)} differ: the morph takes the source's"
@@ -566,6 +570,7 @@ def _read(context, src, tgt, settings: Settings, name, plane, reuse: str) -> Pla
         depth=depth,
         surface=(surface_s, surface_t) if lit_like_titles else None,
         render_method=method,
+        renders=renders_s,
     )
 
 

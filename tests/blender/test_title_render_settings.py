@@ -1,4 +1,5 @@
-"""The morph renders as its titles do: their holdout, ray visibility and pass index."""
+"""The morph renders as its titles do: their holdout, ray visibility, pass indices and
+light linking."""
 
 from __future__ import annotations
 
@@ -31,12 +32,40 @@ camera_over(bpy.data.objects["S_to_T"], 96, 72)
 alpha = {f: render(tmp / f"h{f}.png", f, "CYCLES")[..., 3].sum() for f in (4, 5, 8)}
 out["holdout_alpha"] = {f: float(a) for f, a in alpha.items()}
 
-# Titles that cast no shadow, picked by an Object Index matte, through Output: Geometry.
+# A holdout keyed off before the morph, baked with the playhead on frame 1 (holdout on):
+# the morph is met where the titles meet it, not at the playhead.
+s, t = titles("keyed", is_holdout=True)
+for title in (s, t):
+    title.keyframe_insert("is_holdout", frame=1)
+    title.is_holdout = False
+    title.keyframe_insert("is_holdout", frame=3)
+bpy.context.scene.frame_set(1)
+bpy.ops.emm.bake(source="S", target="T", start=5, length=4)
+camera_over(bpy.data.objects["S_to_T"], 96, 72)
+out["keyed_alpha"] = float(render(tmp / "k5.png", 5, "CYCLES")[..., 3].sum())
+
+# Titles that cast no shadow, picked by an Object Index matte, through Output: Geometry;
+# a card of the user's parented to the result keeps its own settings through a re-bake.
 titles("geometry", visible_shadow=False, pass_index=7)
 settings(kind="GEOMETRY")
 bpy.ops.emm.bake(source="S", target="T", start=5, length=4)
 holder = bpy.data.objects["S_to_T"]
-out["frames"] = [[o.visible_shadow, o.pass_index] for o in holder.children]
+card = text("Card", "card", location=(0, -2, 0))
+card.parent, card.pass_index = holder, 9
+bpy.ops.emm.rebake(result="S_to_T")
+out["frames"] = [[o.visible_shadow, o.pass_index] for o in holder.children if o != card]
+out["card"] = [card.visible_shadow, card.pass_index]
+
+# A glowing title that lights only some objects (its own light linking), and a Material
+# Index matte: the plane takes both.
+s, t = titles("glow")
+links = bpy.data.collections.new("Light Linking for S")
+for title in (s, t):
+    title.light_linking.receiver_collection = links
+    title.active_material.pass_index = 3
+bpy.ops.emm.bake(source="S", target="T", start=5, length=4)
+plane = bpy.data.objects["S_to_T"]
+out["glow"] = [plane.light_linking.receiver_collection == links, plane.active_material.pass_index]
 
 # Titles that differ: the morph is one object, so it takes the source's, and says so.
 s, t = titles("differ", pass_index=7)
@@ -59,8 +88,18 @@ def test_holdout_titles_stay_a_hole_while_they_morph(rendered):
     assert rendered["holdout_alpha"] == {"4": 0.0, "5": 0.0, "8": 0.0}
 
 
+def test_a_keyed_holdout_is_read_where_the_titles_meet_the_morph(rendered):
+    # Read at the playhead (holdout on), the whole morph rendered as a hole.
+    assert rendered["keyed_alpha"] > 100
+
+
 def test_frame_objects_carry_shadow_visibility_and_pass_index(rendered):
     assert rendered["frames"] and all(f == [False, 7] for f in rendered["frames"])
+    assert rendered["card"] == [True, 9]  # the user's own child: a re-bake gave it 7
+
+
+def test_a_glowing_title_s_light_linking_and_material_index_carry(rendered):
+    assert rendered["glow"] == [True, 3]
 
 
 def test_titles_that_differ_give_the_source_s_settings_with_a_warning(rendered):
@@ -106,6 +145,16 @@ for case, state in (("only", "INCLUDE"), ("off", "EXCLUDE")):
         px = render(tmp / case / f"{f}.png", f, "CYCLES")
         colours[f] = [float(c) for c in px[px[..., 3] > 0.999][:, :3].mean(axis=0)]
     out[case] = colours
+    # The user changes the titles' link (only -> off, off -> only) and re-bakes.
+    for member in links.collection_objects:
+        member.light_linking.link_state = "EXCLUDE" if state == "INCLUDE" else "INCLUDE"
+    bpy.ops.emm.rebake(result="S_to_T")
+    out[case + "_rebaked"] = [c.light_linking.link_state for c in links.collection_children]
+    # Then takes the titles out of the light's collection, and re-bakes.
+    for o in (s, t):
+        links.objects.unlink(o)
+    bpy.ops.emm.rebake(result="S_to_T")
+    out[case + "_unlinked"] = [c.name for c in links.children]
     bpy.ops.emm.remove(result="S_to_T")
     out[case + "_left"] = [c.name for c in links.children]
 emit(out)
@@ -124,4 +173,7 @@ def test_a_light_linked_to_the_titles_lights_their_morph(linked, case):
     by_frame = linked[case]
     assert by_frame["5"] == pytest.approx(by_frame["4"], abs=0.02)
     assert by_frame["8"] == pytest.approx(by_frame["9"], abs=0.02)
+    # A re-bake follows the titles' link, and leaves a collection that no longer has them.
+    assert linked[case + "_rebaked"] == ["EXCLUDE" if case == "only" else "INCLUDE"]
+    assert linked[case + "_unlinked"] == []
     assert linked[case + "_left"] == []  # Remove takes the result out again
