@@ -143,6 +143,7 @@ def _set_sequence(plane: bpy.types.Object, plan_) -> None:
         tex.image = _new_image(plan_)
     image = tex.image
     image.source = "SEQUENCE"
+    image.colorspace_settings.name = plan_.job.encoding
     image.filepath = f"{plan_.folder_path}/{frame_name(0)}"
     image.reload()
     user = tex.image_user

@@ -23,14 +23,50 @@ def linear_to_srgb(c: np.ndarray) -> np.ndarray:
     return np.where(c <= 0.0031308, 12.92 * c, 1.055 * np.power(c, 1 / 2.4) - 0.055)
 
 
-def rec709_from_scene_linear(colors: np.ndarray) -> np.ndarray:
-    """Colours in the file's scene-linear space (its working space) as linear Rec.709."""
-    # The frames are sRGB PNGs, which Blender turns into the working space when it loads
-    # them; a title's colour is read in that space, which is not Rec.709 under ACEScg or
-    # Rec.2020 (5.0's working space, or an OCIO config's scene_linear role). The change
-    # is linear, so three basis colours give its matrix. Colours outside Rec.709 clip.
-    basis = np.array([mathutils.Color(e).from_scene_linear_to_rec709_linear() for e in np.eye(3)])
-    return np.asarray(colors, np.float64) @ basis
+# How the 3-D frames' colours are encoded: the PNG's colour space (its image's, so that
+# Blender decodes it into the working space), the primaries the colours are turned into
+# (a mathutils.Color method from scene linear) and the transfer curve.
+SRGB = "sRGB"
+WIDE = "Rec.2020"  # 2.4 exponent, BT.2020 primaries (5.0's configuration)
+_PRIMARIES = {
+    SRGB: "from_scene_linear_to_rec709_linear",
+    WIDE: "from_scene_linear_to_rec2020_linear",
+}
+
+
+def _matrix(encoding: str) -> np.ndarray:
+    """Scene linear -> the encoding's linear primaries, as a matrix for row vectors."""
+    # The change is linear, so three basis colours give its matrix.
+    convert = _PRIMARIES[encoding]
+    return np.array([getattr(mathutils.Color(e), convert)() for e in np.eye(3)])
+
+
+def frame_encoding() -> str:
+    """The colour space 3-D frames are written in: sRGB, or Rec.2020 where the file works
+    in a wider space than Rec.709 (5.0's ACEScg or Rec.2020) and Blender has one."""
+    # Titles' colours are read in the working space; in sRGB a saturated ACEScg colour
+    # (or a mid blue: ACEScg (0.1, 0.3, 0.6) has red -0.07 in Rec.709) would clip and the
+    # plane would pop in another colour at both ends.
+    if np.allclose(_matrix(SRGB), np.eye(3), atol=1e-4):
+        return SRGB
+    if not hasattr(mathutils.Color, _PRIMARIES[WIDE]):
+        return SRGB  # 4.2 with a wide scene_linear: clipped to Rec.709
+    items = bpy.types.ColorManagedInputColorspaceSettings.bl_rna.properties["name"].enum_items
+    return WIDE if WIDE in items else SRGB
+
+
+def encode_colors(colors: np.ndarray, encoding: str) -> np.ndarray:
+    """Scene-linear colours as linear values in the encoding's primaries (clipped later)."""
+    if encoding == SRGB and np.allclose(_matrix(SRGB), np.eye(3), atol=1e-6):
+        return np.asarray(colors, np.float64)
+    return np.asarray(colors, np.float64) @ _matrix(encoding)
+
+
+def _transfer(c: np.ndarray, encoding: str) -> np.ndarray:
+    """The encoding's transfer curve of linear values."""
+    if encoding == WIDE:
+        return np.power(np.clip(c, 0.0, 1.0), 1 / 2.4)
+    return linear_to_srgb(c)
 
 
 # linear_to_srgb at 16384 steps: a picture's colours (a frame of 4K takes 0.6 s through
@@ -48,10 +84,11 @@ def linear_to_srgb_table(c: np.ndarray) -> np.ndarray:
 class FrameWriter:
     """Writes coverage frames as straight-alpha RGBA PNGs, one call per frame."""
 
-    def __init__(self, width: int, height: int) -> None:
+    def __init__(self, width: int, height: int, encoding: str = SRGB) -> None:
         self.image = bpy.data.images.new("EMM frame writer", width, height, alpha=True)
         self.image.file_format = "PNG"
         self.buffer = np.empty((height, width, 4), np.float32)
+        self.encoding = encoding
 
     def write(self, path: Path, coverage: np.ndarray, color_linear: np.ndarray) -> None:
         """Save one frame: colour everywhere (no dark fringe when filtered), alpha = coverage.
@@ -62,7 +99,7 @@ class FrameWriter:
         if color.ndim == 3:
             self.buffer[..., :3] = linear_to_srgb_table(color[::-1])
         else:
-            self.buffer[..., :3] = linear_to_srgb(color.astype(np.float64)[:3])
+            self.buffer[..., :3] = _transfer(color.astype(np.float64)[:3], self.encoding)
         # Blender's pixel rows start at the bottom; masks start at the top.
         self.buffer[..., 3] = coverage[::-1]
         self.image.pixels.foreach_set(self.buffer.ravel())

@@ -33,7 +33,7 @@ class MorphJob:
     source: np.ndarray  # bool (H, W)
     target: np.ndarray  # bool (H, W)
     alphas: np.ndarray  # (T,) in [0, 1]
-    colors: np.ndarray  # (T, 3) linear RGB of each frame
+    colors: np.ndarray  # (T, 3) linear RGB of each frame, in the encoding's primaries
     folder: Path | None  # final folder of the frames, replaced atomically (None: no frames)
     morph_options: dict = field(default_factory=dict)
     # int32 (H, W) part labels (one per letter) of each mask, or None: core finds pieces.
@@ -53,6 +53,8 @@ class MorphJob:
     # have several (strips.Silhouette.picture): frame i's colour is their blend by its
     # alpha, instead of colors[i].
     pictures: tuple[np.ndarray, np.ndarray] | None = None
+    # The colour space the frames are written in (pngio.frame_encoding): the plane's image's.
+    encoding: str = "sRGB"
 
     def color(self, i: int) -> np.ndarray:
         """Frame i's colour: (3,) linear RGB, or (H, W, 3) where the job has pictures."""
@@ -171,7 +173,7 @@ class MorphTask:
         total = len(result)
         if self._writer is None:
             h, w = result.shape
-            self._writer = FrameWriter(w, h)
+            self._writer = FrameWriter(w, h, self.job.encoding)
         t_end = time.monotonic() + budget
         while self._next < total:
             coverage = result.frame(self._next)

@@ -513,9 +513,11 @@ def _read(context, src, tgt, settings: Settings, name, plane, reuse: str) -> Pla
     c0 = np.array(settings.source_color[:3], np.float64)
     c1 = np.array(settings.target_color[:3], np.float64)
     colors = (1 - alphas)[:, None] * c0 + alphas[:, None] * c1
+    # Written into PNGs in the encoding's primaries (the Geometry output's frames take
+    # them as their materials', in the working space).
+    encoding = pngio.frame_encoding() if settings.kind != "GEOMETRY" else pngio.SRGB
     if settings.kind != "GEOMETRY":
-        # Written into sRGB PNGs (the Geometry output's frames take them as materials').
-        colors = pngio.rec709_from_scene_linear(colors)
+        colors = pngio.encode_colors(colors, encoding)
     # Titles of part opacity (their material's Alpha) are met at it, as their colours are.
     fade = None if min(o0, o1) >= 1.0 else (1 - alphas) * o0 + alphas * o1
     if name is None:
@@ -547,6 +549,7 @@ def _read(context, src, tgt, settings: Settings, name, plane, reuse: str) -> Pla
         target=mask_t,
         alphas=alphas,
         colors=colors,
+        encoding=encoding,
         folder=folder,
         morph_options=settings.morph_options(),
         source_parts=parts_s,
