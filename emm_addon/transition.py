@@ -116,13 +116,32 @@ def find_inputs(
     return src, tgt
 
 
+# What Blender's interface calls the object types whose identifiers read otherwise.
+TYPE_LABELS = {
+    "GPENCIL": "Grease Pencil object",
+    "GREASEPENCIL": "Grease Pencil object",
+    "META": "metaball",
+    "SURFACE": "NURBS surface",
+    "CURVES": "hair curves object",
+    "POINTCLOUD": "point cloud",
+    "LIGHT_PROBE": "light probe",
+}
+
+
+def type_label(obj: bpy.types.Object) -> str:
+    """The object's type in words ('a collection instance' for an Empty that instances one)."""
+    if obj.type == "EMPTY" and obj.instance_type == "COLLECTION" and obj.instance_collection:
+        return "collection instance"
+    return TYPE_LABELS.get(obj.type, obj.type.lower().replace("_", " "))
+
+
 def check_inputs(context, src: bpy.types.Object, tgt: bpy.types.Object) -> None:
     """Raise InputError unless both objects can be morphed and keyed in this scene."""
     if src == tgt:
         raise InputError("the source and the target must be two different objects")
     for role, obj in (("source", src), ("target", tgt)):
         if obj.type not in SHAPE_TYPES:
-            kind = obj.type.lower().replace("_", " ")
+            kind = type_label(obj)
             raise InputError(
                 f"the {role} {obj.name!r} is {article(kind)} {kind}; use a text, "
                 f"a filled curve or a mesh with faces"

@@ -37,6 +37,8 @@ def test_target_deleted_during_a_modal_bake_leaves_nothing(failures):
 
 def test_type_refusal_reads_well(failures):
     refused(failures["empty_source"], "The source 'Instance' is an empty;")
+    refused(failures["instance_source"], "The source 'Instance' is a collection instance;")
+    refused(failures["meta_source"], "The source 'Ball' is a metaball;")
 
 
 def test_the_users_file_or_folder_where_the_frames_go_is_refused(failures):

@@ -94,7 +94,14 @@ bpy.data.objects.remove(own)
 empty = bpy.data.objects.new("Instance", None)
 bpy.context.scene.collection.objects.link(empty)
 attempt("empty_source", lambda: bpy.ops.emm.bake(source="Instance", target="B"))
+# Named as Blender's interface names them, not by their identifiers ("a meta").
+empty.instance_type, empty.instance_collection = "COLLECTION", bpy.data.collections.new("Logo")
+attempt("instance_source", lambda: bpy.ops.emm.bake(source="Instance", target="B"))
 bpy.data.objects.remove(empty)
+ball = bpy.data.objects.new("Ball", bpy.data.metaballs.new("Ball"))
+bpy.context.scene.collection.objects.link(ball)
+attempt("meta_source", lambda: bpy.ops.emm.bake(source="Ball", target="B"))
+bpy.data.objects.remove(ball)
 
 # 12: a file (or a folder of the user's) where the frames folder goes is never touched.
 (tmp / "emm").mkdir(exist_ok=True)
