@@ -21,7 +21,7 @@ from bpy.app.handlers import persistent
 
 from . import compat, handlers, plane
 from .folders import is_temp, missing_frames
-from .pngio import frame_name
+from .pngio import frame_name, png_size
 
 
 def object_problem(obj: bpy.types.Object) -> str | None:
@@ -46,6 +46,30 @@ def _shown_folder(obj: bpy.types.Object) -> tuple[str, object]:
     if image is not None and image.filepath and image.source == "SEQUENCE":
         return os.path.dirname(image.filepath), image.library
     return obj.emm.folder, obj.library
+
+
+# A render this much larger than the one a Resolution: Render morph was baked for shows
+# its frames visibly magnified (soft edges).
+SOFT_RATIO = 1.2
+
+
+def resolution_problem(obj: bpy.types.Object, scene: bpy.types.Scene) -> str | None:
+    """A Resolution: Render morph's frames now smaller than the render needs, or None."""
+    pg = obj.emm
+    if not pg.is_result or not pg.folder or getattr(pg, "resolution_mode", "") != "RENDER":
+        return None
+    folder, library = _shown_folder(obj)
+    size = png_size(Path(bpy.path.abspath(folder, library=library)) / frame_name(0))
+    if size is None:
+        return None
+    r = scene.render
+    side = round(max(r.resolution_x, r.resolution_y) * r.resolution_percentage / 100)
+    if side <= SOFT_RATIO * max(size):
+        return None
+    return (
+        f"its frames were baked for a render {max(size)} pixels wide, and the render is "
+        f"{side} now (Output Properties > Format), so their edges will be soft"
+    )
 
 
 def strip_problem(strip) -> str | None:
@@ -111,6 +135,11 @@ def scene_problems(scene: bpy.types.Scene) -> list[str]:
         elif obj.emm.is_result and (temp := in_temp(obj.emm.folder)):
             out.append(
                 f"the morph {obj.name!r}: {temp}; re-bake it to keep them beside the .blend "
+                f"(Morph panel > Re-bake, or -c emm rebake --result {obj.name})"
+            )
+        if not problem and (soft := resolution_problem(obj, scene)):
+            out.append(
+                f"the morph {obj.name!r}: {soft}; re-bake it for this render "
                 f"(Morph panel > Re-bake, or -c emm rebake --result {obj.name})"
             )
     for strip in compat.all_strips(scene):

@@ -17,6 +17,18 @@ def frame_name(index: int) -> str:
     return f"{FRAME_PREFIX}{index + 1:0{FRAME_DIGITS}d}.png"
 
 
+def png_size(path: Path) -> tuple[int, int] | None:
+    """(width, height) from a PNG file's header, or None if it is not a readable PNG."""
+    try:
+        with open(path, "rb") as f:
+            head = f.read(24)
+    except OSError:
+        return None
+    if len(head) < 24 or head[:8] != b"\x89PNG\r\n\x1a\n" or head[12:16] != b"IHDR":
+        return None
+    return int.from_bytes(head[16:20], "big"), int.from_bytes(head[20:24], "big")
+
+
 def linear_to_srgb(c: np.ndarray) -> np.ndarray:
     """sRGB transfer function, so colours survive the PNG's 8-bit sRGB encoding."""
     c = np.clip(c, 0.0, 1.0)

@@ -80,3 +80,33 @@ def test_a_file_saved_into_another_folder_finds_its_frames(blender):
     r = blender(SCENARIO, name="checks")
     problems, log = r["saved_elsewhere"]
     assert problems == [] and "Earth Mover" not in log
+
+
+SOFT = """
+import os
+from pathlib import Path
+load_addon()
+from emm_src.emm_addon import checks
+tmp = Path(os.environ["EMM_TMP"])
+new_file()
+text("Title1", "EMM"); text("Title2", "OK")
+bpy.ops.wm.save_as_mainfile(filepath=str(tmp / "preview.blend"))
+render = bpy.context.scene.render
+render.resolution_x, render.resolution_y, render.resolution_percentage = 400, 200, 50
+settings(resolution_mode="RENDER", length=4)
+bpy.ops.emm.bake(source="Title1", target="Title2")
+out = {"preview": checks.scene_problems(bpy.context.scene)}
+render.resolution_percentage = 100  # the final render, after a preview bake
+out["final"] = checks.scene_problems(bpy.context.scene)
+emit(out)
+"""
+
+
+def test_a_render_larger_than_the_bake_is_told_to_re_bake(blender):
+    # Baked under Resolution: Render at 50 %, the final render at 100 % showed frames of
+    # half its size, soft, and nothing said so.
+    r = blender(SOFT, name="soft")
+    assert r["preview"] == []
+    (soft,) = r["final"]
+    assert "baked for a render 200 pixels wide, and the render is 400 now" in soft
+    assert "re-bake it for this render" in soft
