@@ -70,18 +70,23 @@ class Look:
         return FILLET * self.inset_pixels(canvas)[1]
 
 
-def look_of(obj: bpy.types.Object) -> Look:
-    """The curve settings, scale and materials of a title (text or curve; meshes: flat)."""
+def look_of(obj: bpy.types.Object, other: bpy.types.Object | None = None) -> Look:
+    """The curve settings, scale and materials of a title (text or curve; meshes: flat),
+    for a morph into `other`."""
     scale = tuple(abs(s) for s in obj.matrix_world.to_scale())
     materials = tuple(slot.material for slot in obj.material_slots)
     if obj.type not in {"FONT", "CURVE"}:
         return Look(scale=scale, materials=materials)
     cu = obj.data
-    if drawn_by_bevel(obj):
+    strokes = [t for t in (obj, other) if t is not None and drawn_by_bevel(t)]
+    if strokes:
         # The silhouette is the bevel swept along the path (a neon stroke), not a filled
         # outline the bevel rounds: the frames' outlines are the strokes themselves, and
-        # shrinking them by the bevel would leave nothing. They keep the tube's depth.
-        return Look(extrude=max(cu.extrude, cu.bevel_depth), scale=scale, materials=materials)
+        # shrinking them by the bevel would leave nothing. So for a morph into a stroke
+        # too: shrunk by the source's bevel, the frames near it vanished. They keep the
+        # tube's depth.
+        depth = max(t.data.bevel_depth for t in strokes)
+        return Look(extrude=max(cu.extrude, depth), scale=scale, materials=materials)
     return Look(
         extrude=cu.extrude,
         bevel_depth=cu.bevel_depth,

@@ -202,23 +202,27 @@ def show_in_title_scenes(result: bpy.types.Object, src, tgt) -> None:
         for coll in homes:
             if coll not in inside:
                 group.children.link(coll)
-    _join_light_links(homes, src, tgt)
+    _join_light_links(result, homes, src)
 
 
-def _join_light_links(homes: list, src, tgt) -> None:
+def _join_light_links(result: bpy.types.Object, homes: list, src) -> None:
     """Put the result's collections into every light or shadow linking collection that
-    holds a title itself, linked as the title is (the source's state, else the target's),
-    and take them out of those that no longer hold one (a re-bake).
+    holds the source itself, linked as the source is, and take them out of those the bakes
+    put them in that no longer hold it (a re-bake).
 
     Object > Light Linking puts the objects into a collection of its own, outside the
     scene: a light linked to the titles alone would leave the morph unlit, one kept off
-    them would light it."""
+    them would light it. The source's links alone count, as for every render setting
+    (object_render): the target's may differ (the bake warns), and an object in two
+    linking collections is lit as neither title is."""
+    ours = set(filter(None, result.emm.light_links.split("\n")))
+    made = set()
     for coll in object_render.linking_collections():
-        state = object_render.link_state(coll, src) or object_render.link_state(coll, tgt)
+        state = object_render.link_state(coll, src)
         for home in homes:
             direct = list(coll.children)
             if state is None:
-                if home in direct:
+                if home in direct and coll.name in ours:
                     coll.children.unlink(home)
                 continue
             if home not in direct:
@@ -226,7 +230,11 @@ def _join_light_links(homes: list, src, tgt) -> None:
                     continue  # in it through a collection of the user's
                 coll.children.link(home)
                 direct = list(coll.children)
+                made.add(coll.name)
+            elif coll.name in ours:
+                made.add(coll.name)
             coll.collection_children[direct.index(home)].light_linking.link_state = state
+    result.emm.light_links = "\n".join(sorted(made))
 
 
 def apply(context, plan_) -> bpy.types.Object:

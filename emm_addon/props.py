@@ -103,6 +103,9 @@ class EMM_PG_object_result(bpy.types.PropertyGroup):
     uid: StringProperty(default="", options={"HIDDEN"}, override=OVERRIDABLE)
     # The material the bake made (a re-bake refuses one the user put in its place).
     material: PointerProperty(type=bpy.types.Material, options={"HIDDEN"}, override=OVERRIDABLE)
+    # The light linking collections the bakes put the result's collection in, one name a
+    # line: a re-bake takes it out of these alone, never out of one the user put it in.
+    light_links: StringProperty(default="", options={"HIDDEN"}, override=OVERRIDABLE)
 
 
 class EMM_PG_title(bpy.types.PropertyGroup):

@@ -449,7 +449,7 @@ from pathlib import Path
 load_addon()
 tmp = Path(os.environ["EMM_TMP"])
 out = {}
-for case in ("open_3d", "closed_3d", "open_2d"):
+for case in ("open_3d", "closed_3d", "open_2d", "into_stroke"):
     new_file()
     (tmp / case).mkdir()
     bpy.ops.wm.save_as_mainfile(filepath=str(tmp / case / "titles.blend"))
@@ -463,13 +463,18 @@ for case in ("open_3d", "closed_3d", "open_2d"):
         bp.co = co
         bp.handle_left_type = bp.handle_right_type = "AUTO"
     spline.use_cyclic_u = case == "closed_3d"
-    cu.bevel_depth = 0.06
+    cu.bevel_depth = 0.03 if case == "into_stroke" else 0.06
     stroke = bpy.data.objects.new("Stroke", cu)
     stroke.location = (0.3, 0.2, 0)
     bpy.context.scene.collection.objects.link(stroke)
     cu.materials.append(emission_material("White", (1, 1, 1)))
-    text("OK", "OK", location=(0.1, 0, 0), color=(1, 1, 1))
-    bpy.ops.emm.bake(source="Stroke", target="OK", start=5, length=3)
+    ok = text("OK", "OK", location=(0.1, 0, 0), color=(1, 1, 1))
+    if case == "into_stroke":
+        # From a filled, bevelled text into the stroke: the frames are met at the end.
+        ok.data.bevel_depth = 0.03
+        bpy.ops.emm.bake(source="OK", target="Stroke", start=5, length=3)
+    else:
+        bpy.ops.emm.bake(source="Stroke", target="OK", start=5, length=3)
     # The holder is an Empty (no size): a camera over both titles instead.
     cam = bpy.data.objects.new("Cam", bpy.data.cameras.new("Cam"))
     cam.data.type, cam.data.ortho_scale = "ORTHO", 2.2
@@ -479,8 +484,9 @@ for case in ("open_3d", "closed_3d", "open_2d"):
     scene.camera = cam
     scene.render.resolution_x = scene.render.resolution_y = 128
     scene.render.film_transparent = True
+    frames = (8, 7) if case == "into_stroke" else (4, 5)  # the title's, the morph's
     title, first = (
-        render(tmp / case / f"{f}.png", f, "BLENDER_WORKBENCH")[..., 3] > 0.5 for f in (4, 5)
+        render(tmp / case / f"{f}.png", f, "BLENDER_WORKBENCH")[..., 3] > 0.5 for f in frames
     )
     union = max(1, (title | first).sum())
     out[case] = [int(title.sum()), int(first.sum()), float((title & first).sum() / union)]
@@ -493,8 +499,9 @@ def strokes(blender_module):
     return blender_module(STROKES, name="strokes")
 
 
-@pytest.mark.parametrize("case", ["open_3d", "closed_3d", "open_2d"])
+@pytest.mark.parametrize("case", ["open_3d", "closed_3d", "open_2d", "into_stroke"])
 def test_a_title_its_bevel_draws_is_met_by_its_first_frame(strokes, case):
-    # Its outlines were shrunk by the bevel's depth to nothing: the first frame was empty.
+    # Its outlines were shrunk by the bevel's depth to nothing: the first frame was empty;
+    # into_stroke's last frame was shrunk by the text's bevel, to nothing or nearly.
     title, _, iou = strokes[case]
     assert title > 200 and iou > 0.85, strokes[case]

@@ -157,6 +157,30 @@ for case, state in (("only", "INCLUDE"), ("off", "EXCLUDE")):
     out[case + "_unlinked"] = [c.name for c in links.children]
     bpy.ops.emm.remove(result="S_to_T")
     out[case + "_left"] = [c.name for c in links.children]
+
+# The user links the morph by hand into a light's collection that holds neither title, and
+# each title is in a light's collection of its own, in another state.
+new_file()
+(tmp / "mixed").mkdir()
+bpy.ops.wm.save_as_mainfile(filepath=str(tmp / "mixed" / "titles.blend"))
+settings(resolution=96, clusters=30, length=4)
+s, t = text("S", "Hi"), text("T", "OK", location=(0.1, 0, 0))
+lights = {}
+for name, holds, state in (("Fill", s, "EXCLUDE"), ("Rim", t, "INCLUDE"), ("Wall", None, None)):
+    light = bpy.data.objects.new(name, bpy.data.lights.new(name, "SUN"))
+    bpy.context.scene.collection.objects.link(light)
+    lights[name] = bpy.data.collections.new("Light Linking for " + name)
+    light.light_linking.receiver_collection = lights[name]
+    if holds is not None:
+        lights[name].objects.link(holds)
+        lights[name].collection_objects[0].light_linking.link_state = state
+bpy.ops.emm.bake(source="S", target="T", start=5, length=4)
+lights["Wall"].children.link(bpy.data.collections["EMM S_to_T"])
+bpy.ops.emm.rebake(result="S_to_T")
+out["mixed"] = {}
+for name, coll in lights.items():
+    states = [entry.light_linking.link_state for entry in coll.collection_children]
+    out["mixed"][name] = [[child.name, state] for child, state in zip(coll.children, states)]
 emit(out)
 """
 
@@ -164,6 +188,17 @@ emit(out)
 @pytest.fixture(scope="module")
 def linked(blender_module):
     return blender_module(LIGHT_LINKING, name="light_linking")
+
+
+def test_the_morph_is_linked_as_its_source_and_keeps_the_user_s_own_links(linked):
+    # The result went into Rim too (the target's state): an object in two linking
+    # collections is lit as neither title is. A re-bake took it out of Wall, where the
+    # user had put it.
+    assert linked["mixed"] == {
+        "Fill": [["EMM S_to_T", "EXCLUDE"]],
+        "Rim": [],
+        "Wall": [["EMM S_to_T", "INCLUDE"]],
+    }
 
 
 @pytest.mark.parametrize("case", ["only", "off"])
