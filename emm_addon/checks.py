@@ -72,6 +72,19 @@ def resolution_problem(obj: bpy.types.Object, scene: bpy.types.Scene) -> str | N
     )
 
 
+def strip_size_problem(strip, scene: bpy.types.Scene) -> str | None:
+    """A sequencer morph baked for another render size than the scene's, or None."""
+    pg = getattr(strip, "emm", None)
+    if pg is None or not pg.is_result:
+        return None
+    baked, now = tuple(pg.size), (scene.render.resolution_x, scene.render.resolution_y)
+    if baked == now:
+        return None
+    return (
+        f"it was baked for a {baked[0]}x{baked[1]} render, and the render is {now[0]}x{now[1]} now"
+    )
+
+
 def strip_problem(strip) -> str | None:
     """What is missing of a sequencer morph strip's frames, or None."""
     pg = getattr(strip, "emm", None)
@@ -138,10 +151,18 @@ def scene_problems(scene: bpy.types.Scene) -> list[str]:
                 f"(Morph panel > Re-bake, or -c emm rebake --result {obj.name})"
             )
         if not problem and (soft := resolution_problem(obj, scene)):
-            out.append(
-                f"the morph {obj.name!r}: {soft}; re-bake it for this render "
-                f"(Morph panel > Re-bake, or -c emm rebake --result {obj.name})"
-            )
+            owner = obj.library
+            if owner is None and obj.override_library is not None:
+                owner = obj.override_library.reference.library
+            if owner is not None:
+                # A linked result is re-baked in its own file, for this render's size.
+                redo = f"re-bake it in {owner.filepath} at this render's size"
+            else:
+                redo = (
+                    f"re-bake it for this render (Morph panel > Re-bake, or "
+                    f"-c emm rebake --result {obj.name})"
+                )
+            out.append(f"the morph {obj.name!r}: {soft}; {redo}")
     for strip in compat.all_strips(scene):
         problem = strip_problem(strip)
         _found[("strip", strip.name)] = problem
@@ -156,6 +177,12 @@ def scene_problems(scene: bpy.types.Scene) -> list[str]:
             out.append(
                 f"the morph strip {strip.name!r}: {temp}; re-bake it to keep them beside "
                 f"the .blend (-c emm sequencer --rebake {strip.name})"
+            )
+        size = strip_size_problem(strip, scene) if not problem else None
+        if size:
+            out.append(
+                f"the morph strip {strip.name!r}: {size}; re-bake it for this render "
+                f"(-c emm sequencer --rebake {strip.name})"
             )
         moved = strip_moved(strip)
         if moved:

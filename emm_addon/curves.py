@@ -85,8 +85,15 @@ def look_of(obj: bpy.types.Object, other: bpy.types.Object | None = None) -> Loo
         # shrinking them by the bevel would leave nothing. So for a morph into a stroke
         # too: shrunk by the source's bevel, the frames near it vanished. They keep the
         # tube's depth.
-        depth = max(t.data.bevel_depth for t in strokes)
-        return Look(extrude=max(cu.extrude, depth), scale=scale, materials=materials)
+        # Each title's half-thickness along its normal, in the source's local units
+        # (the frames carry its scale).
+        halves = [
+            (t.data.extrude + t.data.bevel_depth) * abs(t.matrix_world.to_scale().z)
+            for t in (obj, other)
+            if t is not None and t.type in {"FONT", "CURVE"}
+        ]
+        depth = max(halves) / max(abs(obj.matrix_world.to_scale().z), 1e-9)
+        return Look(extrude=depth, scale=scale, materials=materials)
     return Look(
         extrude=cu.extrude,
         bevel_depth=cu.bevel_depth,

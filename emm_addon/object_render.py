@@ -60,15 +60,24 @@ def read(title: bpy.types.Object) -> dict:
     return values
 
 
-def linking_collections() -> set[bpy.types.Collection]:
-    """The local collections some object's light or shadow linking names."""
+def linking_collections(local: bool = True) -> set[bpy.types.Collection]:
+    """The collections some object's light or shadow linking names: the file's own, or
+    (local=False) those from a library (linked or overridden), which take no new children."""
     found = set()
     for obj in bpy.data.objects:
         links = getattr(obj, "light_linking", None)
         for coll in (getattr(links, name) for name in LINKS) if links else ():
-            if coll is not None and coll.library is None and coll.override_library is None:
+            if (
+                coll is not None
+                and (coll.library is None and coll.override_library is None) == local
+            ):
                 found.add(coll)
     return found
+
+
+def library_links(title: bpy.types.Object) -> list[str]:
+    """Names of the library linking collections that hold the title itself."""
+    return sorted(c.name for c in linking_collections(local=False) if link_state(c, title))
 
 
 def link_state(coll: bpy.types.Collection, obj: bpy.types.Object) -> str | None:

@@ -215,14 +215,14 @@ def _join_light_links(result: bpy.types.Object, homes: list, src) -> None:
     them would light it. The source's links alone count, as for every render setting
     (object_render): the target's may differ (the bake warns), and an object in two
     linking collections is lit as neither title is."""
-    ours = set(filter(None, result.emm.light_links.split("\n")))
-    made = set()
+    ours = {link.collection for link in result.emm.light_links if link.collection}
+    made = []
     for coll in object_render.linking_collections():
         state = object_render.link_state(coll, src)
         for home in homes:
             direct = list(coll.children)
             if state is None:
-                if home in direct and coll.name in ours:
+                if home in direct and coll in ours:
                     coll.children.unlink(home)
                 continue
             if home not in direct:
@@ -230,11 +230,13 @@ def _join_light_links(result: bpy.types.Object, homes: list, src) -> None:
                     continue  # in it through a collection of the user's
                 coll.children.link(home)
                 direct = list(coll.children)
-                made.add(coll.name)
-            elif coll.name in ours:
-                made.add(coll.name)
+                made.append(coll)
+            elif coll in ours:
+                made.append(coll)
             coll.collection_children[direct.index(home)].light_linking.link_state = state
-    result.emm.light_links = "\n".join(sorted(made))
+    result.emm.light_links.clear()
+    for coll in dict.fromkeys(made):
+        result.emm.light_links.add().collection = coll
 
 
 def apply(context, plan_) -> bpy.types.Object:
@@ -297,8 +299,12 @@ def remove(plane: bpy.types.Object) -> None:
     """Delete a result (plane, its own material, image, collection) and re-key its titles."""
     pg = plane.emm
     titles = (pg.source, pg.target)
-    mat = plane.active_material
-    tex = texture_node(plane)
+    # The morph's own material: one the user put in its place is theirs, and stays.
+    mat = pg.material
+    if mat is None and getattr(plane.active_material, "name", "").startswith(COLLECTION_PREFIX):
+        mat = plane.active_material  # a result baked before the material was recorded
+    tree = mat.node_tree if mat is not None else None
+    tex = next((n for n in tree.nodes if n.type == "TEX_IMAGE"), None) if tree else None
     image = tex.image if tex is not None else None
     mesh = plane.data
     action = plane.animation_data.action if plane.animation_data is not None else None

@@ -549,6 +549,15 @@ def _read(context, src, tgt, settings: Settings, name, plane, reuse: str) -> Pla
         if plane is None and not warning:
             folder, folder_path = undo_safe_folder(settings.output_dir, name, folder, folder_path)
         folders.check_final(folder)
+    locked = object_render.library_links(src)
+    if locked:
+        names = ", ".join(repr(n) for n in locked)
+        cannot = (
+            f"the source is light-linked by {names} from a library, which the morph cannot "
+            f"join, so the morph is lit without that linking; link it there in the "
+            f"library's file, or make the collection local"
+        )
+        warning = f"{warning}; {cannot}" if warning else cannot
     differ = object_render.differences(renders_s, renders_t)
     if differ:
         # One object shows the whole morph; it cannot be both titles at once.

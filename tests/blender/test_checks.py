@@ -98,6 +98,16 @@ bpy.ops.emm.bake(source="Title1", target="Title2")
 out = {"preview": checks.scene_problems(bpy.context.scene)}
 render.resolution_percentage = 100  # the final render, after a preview bake
 out["final"] = checks.scene_problems(bpy.context.scene)
+# A sequencer morph baked for one render size, rendered at another.
+from seq_helpers import edit, text_strip
+scene = edit("soft_seq")
+text_strip("First", "EMM", 1, 1, 30, (1, 1, 1))
+text_strip("Second", "OK", 2, 21, 30, (1, 1, 0))
+scene.render.resolution_x, scene.render.resolution_y = 128, 72
+bpy.ops.emm.sequencer_morph(first="First", second="Second", length=6)
+out["strip_same"] = checks.scene_problems(scene)
+scene.render.resolution_x, scene.render.resolution_y = 256, 144
+out["strip_bigger"] = checks.scene_problems(scene)
 emit(out)
 """
 
@@ -110,3 +120,7 @@ def test_a_render_larger_than_the_bake_is_told_to_re_bake(blender):
     (soft,) = r["final"]
     assert "baked for a render 200 pixels wide, and the render is 400 now" in soft
     assert "re-bake it for this render" in soft
+    # The sequencer's panel said so; the render did not.
+    assert r["strip_same"] == []
+    (strip,) = r["strip_bigger"]
+    assert "baked for a 128x72 render, and the render is 256x144 now" in strip

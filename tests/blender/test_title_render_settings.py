@@ -150,7 +150,8 @@ for case, state in (("only", "INCLUDE"), ("off", "EXCLUDE")):
         member.light_linking.link_state = "EXCLUDE" if state == "INCLUDE" else "INCLUDE"
     bpy.ops.emm.rebake(result="S_to_T")
     out[case + "_rebaked"] = [c.light_linking.link_state for c in links.collection_children]
-    # Then takes the titles out of the light's collection, and re-bakes.
+    # Then renames the light's collection, takes the titles out of it, and re-bakes.
+    links.name = "Renamed " + case
     for o in (s, t):
         links.objects.unlink(o)
     bpy.ops.emm.rebake(result="S_to_T")
