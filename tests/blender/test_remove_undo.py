@@ -94,3 +94,25 @@ def test_a_morph_strip_removed_then_made_again_comes_back_whole_with_undo(undone
     assert name == "S1_to_S2" and folder_again != folder
     assert frames[:2] == [12, 12] and frames_again[:2] == [6, 6]
     assert undone["seq_back"] == [folder, frames, None]
+
+
+USERS_MATERIAL = """
+load_addon()
+saved_file("mine")
+settings(resolution=64, clusters=20, length=3)
+text("S", "Hi"), text("T", "OK", location=(0.1, 0, 0))
+bpy.ops.emm.bake(source="S", target="T", start=5)
+plane = bpy.data.objects["S_to_T"]
+ours = plane.active_material.name
+mine = bpy.data.materials.new("Mine")
+mine.use_fake_user = False
+plane.material_slots[0].material = mine  # the user shades the morph themselves
+bpy.ops.emm.remove(result="S_to_T")
+emit({"ours": ours, "left": sorted(m.name for m in bpy.data.materials)})
+"""
+
+
+def test_remove_keeps_the_users_own_material_and_deletes_the_morphs(blender):
+    # Remove deleted the user's material (then unused) and left the morph's own behind.
+    r = blender(USERS_MATERIAL, name="users_material")
+    assert "Mine" in r["left"] and r["ours"] not in r["left"]
