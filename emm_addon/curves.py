@@ -88,7 +88,7 @@ def look_of(obj: bpy.types.Object, other: bpy.types.Object | None = None) -> Loo
         # Each title's half-thickness along its normal, in the source's local units
         # (the frames carry its scale).
         halves = [
-            (t.data.extrude + t.data.bevel_depth) * abs(t.matrix_world.to_scale().z)
+            (t.data.extrude + _bevel_half(t.data)) * abs(t.matrix_world.to_scale().z)
             for t in (obj, other)
             if t is not None and t.type in {"FONT", "CURVE"}
         ]
@@ -106,6 +106,13 @@ def look_of(obj: bpy.types.Object, other: bpy.types.Object | None = None) -> Loo
         materials=materials,
         **_profile_of(cu),
     )
+
+
+def _bevel_half(cu: bpy.types.Curve) -> float:
+    """How far a curve's bevel reaches from its path: its depth, or its bevel object's."""
+    if cu.bevel_mode == "OBJECT" and cu.bevel_object is not None:
+        return 0.5 * max(cu.bevel_object.dimensions)
+    return cu.bevel_depth
 
 
 def drawn_by_bevel(obj: bpy.types.Object) -> bool:

@@ -163,7 +163,10 @@ def remove(holder: bpy.types.Object) -> None:
         child.matrix_world = world
     action = holder.animation_data.action if holder.animation_data is not None else None
     colls = list(holder.users_collection)
+    uid = holder.emm.uid
     bpy.data.objects.remove(holder)
+    if not any(o.emm.is_result and o.emm.uid == uid for o in bpy.data.objects):
+        plane.forget_light_links(uid)  # no copy (Shift+D) of it is left
     visibility.sync_all(titles)
     plane.drop_leftovers(action, colls)
 

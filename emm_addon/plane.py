@@ -205,24 +205,42 @@ def show_in_title_scenes(result: bpy.types.Object, src, tgt) -> None:
     _join_light_links(result, homes, src)
 
 
+# On a light linking collection: the ids (Object.emm.uid) of the results the bakes linked
+# into it, one a line. A mark on the collection survives its rename and, unlike a pointer
+# on the result, keeps no collection alive after its light is deleted.
+LINKED_MARK = "emm_linked_results"
+
+
+def _marked(coll: bpy.types.Collection) -> list[str]:
+    return [uid for uid in str(coll.get(LINKED_MARK, "")).split("\n") if uid]
+
+
+def _mark(coll: bpy.types.Collection, uid: str, on: bool) -> None:
+    uids = [u for u in _marked(coll) if u != uid] + ([uid] if on else [])
+    if uids:
+        coll[LINKED_MARK] = "\n".join(uids)
+    elif LINKED_MARK in coll:
+        del coll[LINKED_MARK]
+
+
 def _join_light_links(result: bpy.types.Object, homes: list, src) -> None:
     """Put the result's collections into every light or shadow linking collection that
     holds the source itself, linked as the source is, and take them out of those the bakes
-    put them in that no longer hold it (a re-bake).
+    put them in that no longer hold it (a re-bake); never out of one the user put them in.
 
     Object > Light Linking puts the objects into a collection of its own, outside the
     scene: a light linked to the titles alone would leave the morph unlit, one kept off
     them would light it. The source's links alone count, as for every render setting
     (object_render): the target's may differ (the bake warns), and an object in two
     linking collections is lit as neither title is."""
-    ours = {link.collection for link in result.emm.light_links if link.collection}
-    made = []
+    uid = result.emm.uid
     for coll in object_render.linking_collections():
         state = object_render.link_state(coll, src)
+        ours = uid in _marked(coll)
         for home in homes:
             direct = list(coll.children)
             if state is None:
-                if home in direct and coll in ours:
+                if home in direct and ours:
                     coll.children.unlink(home)
                 continue
             if home not in direct:
@@ -230,13 +248,16 @@ def _join_light_links(result: bpy.types.Object, homes: list, src) -> None:
                     continue  # in it through a collection of the user's
                 coll.children.link(home)
                 direct = list(coll.children)
-                made.append(coll)
-            elif coll in ours:
-                made.append(coll)
+                ours = True
             coll.collection_children[direct.index(home)].light_linking.link_state = state
-    result.emm.light_links.clear()
-    for coll in dict.fromkeys(made):
-        result.emm.light_links.add().collection = coll
+        _mark(coll, uid, ours and state is not None)
+
+
+def forget_light_links(uid: str) -> None:
+    """Take a removed result's id off the light linking collections it was linked into."""
+    for coll in object_render.linking_collections():
+        if uid in _marked(coll):
+            _mark(coll, uid, False)
 
 
 def apply(context, plan_) -> bpy.types.Object:
@@ -310,7 +331,10 @@ def remove(plane: bpy.types.Object) -> None:
     action = plane.animation_data.action if plane.animation_data is not None else None
     colls = list(plane.users_collection)
     folder = pg.folder
+    uid = pg.uid
     bpy.data.objects.remove(plane)
+    if not any(o.emm.is_result and o.emm.uid == uid for o in bpy.data.objects):
+        forget_light_links(uid)  # no copy (Shift+D) of it is left
     visibility.sync_all(titles)
     temp_frames.release(folder)
     # A copy (Shift+D) may share the material, image or action: only unused ones go.

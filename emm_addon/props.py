@@ -12,7 +12,6 @@ from __future__ import annotations
 import bpy
 from bpy.props import (
     BoolProperty,
-    CollectionProperty,
     EnumProperty,
     FloatProperty,
     FloatVectorProperty,
@@ -83,12 +82,6 @@ class EMM_PG_object_defaults(bpy.types.PropertyGroup):
     )
 
 
-class EMM_PG_link(bpy.types.PropertyGroup):
-    """A light linking collection a bake put a result's collection in."""
-
-    collection: PointerProperty(type=bpy.types.Collection, override=OVERRIDABLE)
-
-
 class EMM_PG_object_result(bpy.types.PropertyGroup):
     """A result plane: its settings (for a re-bake) and what it was baked from."""
 
@@ -110,12 +103,6 @@ class EMM_PG_object_result(bpy.types.PropertyGroup):
     uid: StringProperty(default="", options={"HIDDEN"}, override=OVERRIDABLE)
     # The material the bake made (a re-bake refuses one the user put in its place).
     material: PointerProperty(type=bpy.types.Material, options={"HIDDEN"}, override=OVERRIDABLE)
-    # The light linking collections the bakes put the result's collection in (pointers:
-    # they survive a rename): a re-bake takes it out of these alone, never out of one the
-    # user put it in.
-    light_links: CollectionProperty(
-        type=EMM_PG_link, options={"HIDDEN"}, override={"LIBRARY_OVERRIDABLE", "USE_INSERTION"}
-    )
 
 
 class EMM_PG_title(bpy.types.PropertyGroup):
@@ -135,7 +122,7 @@ class EMM_PG_title(bpy.types.PropertyGroup):
 
 add_options(EMM_PG_object_defaults, options.OBJECT)
 add_options(EMM_PG_object_result, options.OBJECT)
-CLASSES = (EMM_PG_link, EMM_PG_object_defaults, EMM_PG_object_result, EMM_PG_title)
+CLASSES = (EMM_PG_object_defaults, EMM_PG_object_result, EMM_PG_title)
 
 
 def register() -> None:

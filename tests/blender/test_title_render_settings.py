@@ -157,7 +157,10 @@ for case, state in (("only", "INCLUDE"), ("off", "EXCLUDE")):
     bpy.ops.emm.rebake(result="S_to_T")
     out[case + "_unlinked"] = [c.name for c in links.children]
     bpy.ops.emm.remove(result="S_to_T")
+    # What the bakes record on the light's collection holds no user of it (its light
+    # alone does) and goes with the result.
     out[case + "_left"] = [c.name for c in links.children]
+    out[case + "_after"] = [links.users, sorted(links.keys())]
 
 # The user links the morph by hand into a light's collection that holds neither title, and
 # each title is in a light's collection of its own, in another state.
@@ -213,3 +216,4 @@ def test_a_light_linked_to_the_titles_lights_their_morph(linked, case):
     assert linked[case + "_rebaked"] == ["EXCLUDE" if case == "only" else "INCLUDE"]
     assert linked[case + "_unlinked"] == []
     assert linked[case + "_left"] == []  # Remove takes the result out again
+    assert linked[case + "_after"] == [1, []]
