@@ -22,6 +22,7 @@ from bpy.app.handlers import persistent
 from . import compat, handlers, plane
 from .folders import is_temp, missing_frames
 from .pngio import frame_name, png_size
+from .transition import library_of
 
 
 def object_problem(obj: bpy.types.Object) -> str | None:
@@ -151,9 +152,7 @@ def scene_problems(scene: bpy.types.Scene) -> list[str]:
                 f"(Morph panel > Re-bake, or -c emm rebake --result {obj.name})"
             )
         if not problem and (soft := resolution_problem(obj, scene)):
-            owner = obj.library
-            if owner is None and obj.override_library is not None:
-                owner = obj.override_library.reference.library
+            owner = library_of(obj)
             if owner is not None:
                 # A linked result is re-baked in its own file, for this render's size.
                 redo = f"re-bake it in {owner.filepath} at this render's size"

@@ -78,15 +78,13 @@ def look_of(obj: bpy.types.Object, other: bpy.types.Object | None = None) -> Loo
     if obj.type not in {"FONT", "CURVE"}:
         return Look(scale=scale, materials=materials)
     cu = obj.data
-    strokes = [t for t in (obj, other) if t is not None and drawn_by_bevel(t)]
-    if strokes:
+    if any(t is not None and drawn_by_bevel(t) for t in (obj, other)):
         # The silhouette is the bevel swept along the path (a neon stroke), not a filled
         # outline the bevel rounds: the frames' outlines are the strokes themselves, and
         # shrinking them by the bevel would leave nothing. So for a morph into a stroke
-        # too: shrunk by the source's bevel, the frames near it vanished. They keep the
-        # tube's depth.
-        # Each title's half-thickness along its normal, in the source's local units
-        # (the frames carry its scale).
+        # too: shrunk by the source's bevel, the frames near it vanished. The frames are
+        # as thick as the thicker title: each title's half-thickness along its normal, in
+        # the source's local units (the frames carry its scale).
         halves = [
             (t.data.extrude + _bevel_half(t.data)) * abs(t.matrix_world.to_scale().z)
             for t in (obj, other)

@@ -62,7 +62,7 @@ def read(title: bpy.types.Object) -> dict:
 
 def linking_collections(local: bool = True) -> set[bpy.types.Collection]:
     """The collections some object's light or shadow linking names: the file's own, or
-    (local=False) those from a library (linked or overridden), which take no new children."""
+    (local=False) those from a library (linked or overridden), which the morph does not join."""
     found = set()
     for obj in bpy.data.objects:
         links = getattr(obj, "light_linking", None)

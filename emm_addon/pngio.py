@@ -69,8 +69,6 @@ def frame_encoding() -> str:
 
 def encode_colors(colors: np.ndarray, encoding: str) -> np.ndarray:
     """Scene-linear colours as linear values in the encoding's primaries (clipped later)."""
-    if encoding == SRGB and np.allclose(_matrix(SRGB), np.eye(3), atol=1e-6):
-        return np.asarray(colors, np.float64)
     return np.asarray(colors, np.float64) @ _matrix(encoding)
 
 

@@ -549,6 +549,7 @@ def _read(context, src, tgt, settings: Settings, name, plane, reuse: str) -> Pla
         if plane is None and not warning:
             folder, folder_path = undo_safe_folder(settings.output_dir, name, folder, folder_path)
         folders.check_final(folder)
+    notes = [warning]
     locked = object_render.library_links(src)
     if locked:
         names = ", ".join(repr(n) for n in locked)
@@ -557,12 +558,12 @@ def _read(context, src, tgt, settings: Settings, name, plane, reuse: str) -> Pla
             f"join, so the morph is lit without that linking; link it there in the "
             f"library's file, or make the collection local"
         )
-        warning = f"{warning}; {cannot}" if warning else cannot
+        notes.append(cannot)
     differ = object_render.differences(renders_s, renders_t)
     if differ:
         # One object shows the whole morph; it cannot be both titles at once.
         taken = f"the titles' {', '.join(differ)} differ: the morph takes the source's"
-        warning = f"{warning}; {taken}" if warning else taken
+        notes.append(taken)
     scene = context.scene
     if last < scene.frame_start or first > scene.frame_end:
         # Not refused (a shot's range may be set later), but the render would miss it.
@@ -571,7 +572,8 @@ def _read(context, src, tgt, settings: Settings, name, plane, reuse: str) -> Pla
             f"range ({scene.frame_start} to {scene.frame_end}), so a render of the "
             f"scene will not show it; set Start within the range and re-bake"
         )
-        warning = f"{warning}; {outside}" if warning else outside
+        notes.append(outside)
+    warning = "; ".join(note for note in notes if note)
     job = MorphJob(
         source=mask_s,
         target=mask_t,
@@ -612,14 +614,19 @@ def result_for(obj: bpy.types.Object | None) -> bpy.types.Object | None:
     return obj if obj is not None and obj.emm.is_result else None
 
 
+def library_of(obj: bpy.types.ID) -> bpy.types.Library | None:
+    """The library an ID comes from (linked, or a library override of one in it), else None."""
+    override = obj.override_library
+    return obj.library or (override.reference.library if override is not None else None)
+
+
 def result_of(context, name: str = "") -> bpy.types.Object:
     """The named result, else the active object's (a frame object stands for its result)."""
     obj = result_for(bpy.data.objects.get(name) if name else context.active_object)
     if obj is None:
         what = f"{name!r} is not" if name else "the active object is not"
         raise InputError(f"{what} a morph result; select the transition's plane or Empty")
-    override = obj.override_library
-    library = obj.library or (override.reference.library if override is not None else None)
+    library = library_of(obj)
     if library is not None:
         # Its keys, its titles' keys and its frames belong to the file it comes from.
         how = "linked from" if obj.library is not None else "a library override of one in"
