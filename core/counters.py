@@ -10,7 +10,7 @@ the counter is at that time, and its core (deeper than COUNTER_CORE of the small
 inradius) is carved out of the blend. A frame whose ring around a core is still open is
 given the cheapest dam across the mouth: the background pixels of a minimum cut between
 the core and the outside, each costing what the blend lacks of the frame's threshold
-there.
+there, widened to a stroke as thick as the ring's.
 """
 
 from __future__ import annotations
@@ -20,6 +20,7 @@ import numpy as np
 from scipy import ndimage
 
 from .sdf import signed_distance
+from .threads import Thread, widened
 from .topology import FOUR, holes
 
 # How deep inside the interpolated counter the carved core starts, as a fraction of the
@@ -32,6 +33,8 @@ REACH = 2.5
 # The cost of damming a pixel where the blend is already at the threshold, as a fraction
 # of the threshold: among equally cheap dams the shortest is taken.
 DAM_FLOOR = 0.05
+# A dam's half-width over the half-width of the ring's strokes (see core.threads).
+DAM_NECK = 1.0
 
 
 def _counters(mask: np.ndarray, least: float) -> list[np.ndarray]:
@@ -93,10 +96,33 @@ def seal_counters(
 ) -> np.ndarray:
     """The labelling with a dam across the mouth of every counter core left open."""
     out = labels.copy()
-    for j in np.flatnonzero(~np.asarray(fixed) & cores.any(axis=(1, 2))):
-        for k in np.unique(cores[j][cores[j] > 0]):
-            out[j] = _dam(out[j], blend[j], float(thresholds[j]), cores[j] == k)
+    free = np.flatnonzero(~np.asarray(fixed) & cores.any(axis=(1, 2)))
+    # One counter after another, each over all the frames: a counter's dams are widened
+    # before the next one's are looked for, so two never claim the same gap.
+    for k in np.unique(cores[free][cores[free] > 0]):
+        dams: dict[int, list[Thread]] = {}
+        for j in free:
+            core = cores[j] == k
+            if not core.any():
+                continue
+            sealed = _dam(out[j], blend[j], float(thresholds[j]), core)
+            if (sealed & ~out[j]).any():
+                half = DAM_NECK * _ring_half_width(sealed, core)
+                dams[int(j)] = [Thread(sealed & ~out[j], half, core)]
+            out[j] = sealed
+        # As thick as the ring's strokes, so that it reads as a stroke (core.threads).
+        for j, wide in widened(dams).items():
+            out[j] |= wide
     return out
+
+
+def _ring_half_width(mask: np.ndarray, core: np.ndarray) -> float:
+    """About half the width of the strokes around a counter core: their area over their
+    outline's length, within twice the core's radius of it."""
+    reach = 2.0 * np.sqrt(core.sum() / np.pi) + 2.0
+    ring = mask & (ndimage.distance_transform_edt(~core) <= reach)
+    edge = ring & ~ndimage.binary_erosion(ring, FOUR)
+    return float(ring.sum()) / max(1, int(edge.sum()))
 
 
 def _dam(mask: np.ndarray, field: np.ndarray, tau: float, core: np.ndarray) -> np.ndarray:

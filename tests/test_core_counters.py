@@ -3,7 +3,7 @@
 import numpy as np
 
 import core
-from core import counters
+from core import counters, threads
 from core.sdf import signed_distance
 from core.topology import holes
 from tools import metrics as q
@@ -35,6 +35,32 @@ def test_a_broken_ring_is_dammed_across_its_mouth():
     added = out & ~broken
     assert 0 < added.sum() <= 4 * 3
     assert not (added & counter).any()
+
+
+def test_a_dam_held_for_many_frames_thickens_like_a_stroke_and_back():
+    broken, counter = _ring(mouth=4)
+    frames = 2 * threads.RAMP + 5
+    blend = np.repeat(broken.astype(np.float32)[None], frames, axis=0)
+    blend[:, ~broken & ~counter] = 0.2
+    sd = signed_distance(counter)
+    times = np.linspace(0.1, 0.9, frames)
+    core_ = counters.counter_cores([(sd, sd, np.zeros(2))], times, counter.shape)
+    out = counters.seal_counters(
+        np.repeat(broken[None], frames, axis=0), blend, np.full(frames, 0.5),
+        np.zeros(frames, bool), core_,
+    )  # fmt: skip
+    added = (out & ~broken[None]).sum(axis=(1, 2))
+    assert all(holes(f)[counter].all() for f in out)
+    assert not (out & counter[None]).any()
+    # A thread where the dam is first and last needed, a plug about as thick as the
+    # ring's wall (10 px) in the middle ...
+    assert added[0] <= 4 * 3 and added[-1] <= 4 * 3
+    assert added[frames // 2] >= 4 * 6
+    # ... reached step by step, no step more than half of the way.
+    ramp = added[: threads.RAMP]
+    assert (np.diff(ramp) >= 0).all()
+    assert np.diff(ramp).max() <= 0.5 * (added[frames // 2] - added[0])
+    assert (added[::-1] == added).all()
 
 
 def test_the_core_is_carved_and_the_ends_have_none():
