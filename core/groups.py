@@ -404,6 +404,100 @@ def grown(group: Group, times: np.ndarray, part: np.ndarray, appear: bool) -> Gr
     return GroupMorph(group, times, Similarity(centre, centre), frame_of=frame, blend_of=frame)
 
 
+def joint_move(body: GroupMorph | None, joint: np.ndarray, at_target: bool) -> np.ndarray:
+    """How far (dy, dx) the body moves its point `joint` (a source point, or a target
+    point if at_target) over the whole morph: the mean move of the flows that leave from
+    (or arrive at) the clusters nearest it, else the body's similarity."""
+    if body is None:
+        return np.zeros(2)
+    flows = body.flows
+    if flows is None or not flows.matrix.any():
+        return (
+            (body.sim.apply(joint[None])[0] - joint)
+            if not at_target
+            else (joint - body.sim.inverse().apply(joint[None])[0])
+        )
+    means = flows.target_means if at_target else flows.source_means
+    near = np.argsort(np.hypot(*(means - joint).T))[:JOINT_CLUSTERS]
+    f = flows.matrix[:, near] if at_target else flows.matrix[near]
+    moves = flows.target_means[None] - flows.source_means[:, None]  # (Ns, Nt, 2)
+    moves = moves[:, near] if at_target else moves[near]
+    total = float(f.sum())
+    return (moves * f[..., None]).sum(axis=(0, 1)) / total if total > 0 else np.zeros(2)
+
+
+def slid(group: Group, times: np.ndarray, lone, body: GroupMorph | None = None) -> GroupMorph:
+    """A limb with no counterpart (`core.limbs.Lone`): it slides into its joint as into a
+    sleeve, its tip last (or out of it), at its own width.
+
+    Shrunk or blended away, a thin limb thins to a thread mid-way and is gone long before
+    the end (a bird's legs, a tree's twigs); slid, it keeps its width and its tip, and its
+    area is about linear in the group's transport value.
+    """
+    limb = lone.limb
+    margin = 2
+    box = _box(limb.own, margin)
+    crop = _cut(limb.own, box)
+    org = (int(box[0]), int(box[1]))
+    smooth = ndimage.gaussian_filter(crop.astype(np.float32), CARRY_SMOOTHING)
+    joint = np.asarray(limb.joint, np.float64)
+    axis = np.subtract(limb.tip, limb.joint) / max(limb.length, 1e-9)
+    ys, xs = np.nonzero(crop)
+    at_px = np.c_[ys + org[0], xs + org[1]]
+    proj = (at_px - joint) @ axis
+    # A pixel into the body beyond the limb's base, so that no seam opens between them.
+    low = float(proj.min()) - 1.0
+    ride = joint_move(body, joint, lone.appear)
+    nothing = np.zeros((1, 1), np.float32), (0, 0)
+
+    def showing(slide: float) -> int:
+        """The limb's pixels out of the body when slid in by `slide`."""
+        out = proj - slide >= low
+        if lone.body is not None:
+            q = np.rint(at_px - slide * axis).astype(np.int64)
+            h, w = lone.body.shape
+            on = (q[:, 0] >= 0) & (q[:, 0] < h) & (q[:, 1] >= 0) & (q[:, 1] < w)
+            out[on] &= ~lone.body[q[on, 0], q[on, 1]]
+        return int(np.count_nonzero(out))
+
+    def depth(share: float) -> float:
+        """How far in the limb is slid for `share` of its pixels to show (its area linear
+        in t, even where its tip is the thicker end or it slides in at a slant)."""
+        lo, hi = 0.0, float(proj.max()) - low
+        for _ in range(SLIDE_STEPS):
+            mid = 0.5 * (lo + hi)
+            lo, hi = (mid, hi) if showing(mid) > share * len(proj) else (lo, mid)
+        return 0.5 * (lo + hi)
+
+    def frame(i: int) -> tuple[np.ndarray, tuple[int, int]]:
+        share = float(times[i]) if lone.appear else 1.0 - float(times[i])
+        if share >= 1.0:
+            return crop.astype(np.float32), org
+        if share <= 0.0:
+            return nothing
+        # Where the body has taken the joint by now.
+        at = joint + (float(times[i]) - (1.0 if lone.appear else 0.0)) * ride
+        move = at - joint - depth(share) * axis
+        step = Similarity(tuple(joint), tuple(joint + move), 1.0)
+        out_box = _moved_box(crop, step, margin, org)
+        shape = (out_box[2] - out_box[0], out_box[3] - out_box[1])
+        level = warp(smooth, step, shape, out_box[:2], org) - 0.5
+        yy, xx = np.mgrid[out_box[0] : out_box[2], out_box[1] : out_box[3]]
+        past = (yy - at[0]) * axis[0] + (xx - at[1]) * axis[1] - low
+        level = np.minimum(level, 0.5 * np.clip(past, -1.0, 1.0))
+        return _sharpened(level, max(CARRY_SMOOTHING, 1.0 / np.sqrt(2 * np.pi))), out_box[:2]
+
+    return GroupMorph(
+        group, times, Similarity(tuple(joint), tuple(joint)), frame_of=frame, blend_of=frame
+    )
+
+
+# The body's clusters nearest a lone limb's joint whose flows say where the joint goes.
+JOINT_CLUSTERS = 4
+# Bisection steps that find how far a lone limb is slid in (to 2^-12 of its length).
+SLIDE_STEPS = 12
+
+
 def _to_canvas(flows: Flows, origin, sim: Similarity, to_target: bool) -> Flows:
     """A residual morph's flows with source means at the source and target means at the
     target, in canvas pixels (the residual ran in a box of the target's or source's frame)."""

@@ -12,6 +12,7 @@ turns keeps its shape. The groups' frames are laid over each other on the canvas
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
+from dataclasses import replace
 
 import numpy as np
 
@@ -24,6 +25,7 @@ from .groups import (
     in_place,
     joined_flows,
     morph_group,
+    slid,
     summed,
 )
 from .inputs import as_alphas, as_mask, check_pair, check_real, check_settings
@@ -178,16 +180,20 @@ def _same_topology(a: np.ndarray, b: np.ndarray) -> bool:
 
 
 def _with_limbs(gs: np.ndarray, gd: np.ndarray) -> list:
-    """A group's shapes as [(source, target, None)], or its body and its paired limbs
-    [(body s, body d, None), (limb s, limb d, swing), ...] (`core.limbs`)."""
+    """A group's shapes as [(source, target, None)], or its body, its paired limbs and its
+    lone limbs [(body s, body d, None), (limb s, limb d, swing), (limb, empty, Lone), ...]
+    (`core.limbs`)."""
     both = gs | gd
     rows, cols = np.flatnonzero(both.any(axis=1)), np.flatnonzero(both.any(axis=0))
     y0, x0 = max(rows[0] - 2, 0), max(cols[0] - 2, 0)
     box = (slice(y0, rows[-1] + 3), slice(x0, cols[-1] + 3))
-    found = limbs.pair(gs[box], gd[box])
+    ls, ld = limbs.find(gs[box]), limbs.find(gd[box])
+    found = limbs.pair(gs[box], gd[box], (ls, ld))
+    alone_s = limbs.lone(ls, [a for a, _, _ in found], gd[box])
+    alone_d = limbs.lone(ld, [b for _, b, _ in found], gs[box])
     # A letter that is one shape moved is carried whole: cut in two, its limb's swing
-    # and its body's move would part at the joint.
-    if not found or fit_group(gs, gd)[1] >= CARRY_IOU:
+    # and its body's move would part at the joint. (A lone limb rides on its body.)
+    if not (found or alone_s or alone_d) or (found and fit_group(gs, gd)[1] >= CARRY_IOU):
         return [(gs, gd, None)]
     body_s, body_d = gs.copy(), gd.copy()
     out = []
@@ -197,7 +203,33 @@ def _with_limbs(gs: np.ndarray, gd: np.ndarray) -> list:
         body_s[box] &= ~a.own
         body_d[box] &= ~b.own
         out.append((ms, md, sim.shifted((y0, x0))))
+    slid = []
+    kept_s, kept_d = body_s.copy(), body_d.copy()
+    for limb, appear in [(a, False) for a in alone_s] + [(b, True) for b in alone_d]:
+        own = np.zeros_like(gs)
+        own[box] = limb.own
+        (body_d if appear else body_s)[own] = False
+        moved = limbs.Limb(
+            own, own, _shifted(limb.joint, y0, x0), _shifted(limb.tip, y0, x0), limb.width
+        )
+        empty = np.zeros_like(gs)
+        slid.append((empty, own, limbs.Lone(moved, True)) if appear else
+                    (own, empty, limbs.Lone(moved, False)))  # fmt: skip
+    # A lone limb slides only where the body stays itself, so that where its joint goes
+    # is known: on a letter morphed into another, it came loose (ocean -> SKY).
+    if slid and (not body_s.any() or not body_d.any() or
+                 fit_group(body_s, body_d)[1] < limbs.LONE_BODY_IOU):  # fmt: skip
+        body_s, body_d, slid = kept_s, kept_d, []
+    if not (out or slid):
+        return [(gs, gd, None)]
+    out += [
+        (ms, md, replace(lone, body=body_d if lone.appear else body_s)) for ms, md, lone in slid
+    ]
     return [(body_s, body_d, None), *out]
+
+
+def _shifted(point: tuple[float, float], dy: int, dx: int) -> tuple[float, float]:
+    return (point[0] + dy, point[1] + dx)
 
 
 class _Report:
@@ -240,6 +272,7 @@ def _compose(
             weights.append(float(ms.sum() + md.sum()))
     report = _Report(progress, weights)
     morphs = []
+    body = None
     for rank, (g, gs, gd, parent, given) in enumerate(units):
         times = _local_times(alphas, parent, count, stagger)
         share = min(gs.sum(), gd.sum()) / min(total_s, total_d)
@@ -250,7 +283,13 @@ def _compose(
         if not g.source or not g.target:
             morphs.append(grown(g, times, gd if g.target else gs, appear=bool(g.target)))
             continue
+        if isinstance(given, limbs.Lone):
+            # It rides on the body it comes out of (the unit before its limbs).
+            morphs.append(slid(g, times, given, body))
+            continue
         morphs.append(morph_group(g, gs, gd, times, share, opts, report.for_group(rank), given))
+        if given is None:
+            body = morphs[-1]
     if progress is not None and progress(1.0) is False:
         raise CancelledError("the morph was cancelled")
 

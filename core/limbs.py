@@ -36,6 +36,16 @@ MAX_REACH = 0.4
 # The limb keeps this many of its widths of the body around its joint, so that it stays
 # attached while it swings.
 ROOT = 1.0
+# A limb not paired slides away only where the other shape has ink over less than this
+# share of it (elsewhere the morph keeps it as a stroke of the other shape).
+LONE_OVERLAP = 0.3
+# A lone limb slides only where its body, fitted by a similarity, overlaps the other
+# body this much (IoU): the body stays itself, so its joint's path is known.
+LONE_BODY_IOU = 0.6
+# Levels along a lone limb at which it is looked at for branches.
+BRANCH_LEVELS = 8
+# A lone limb that slides is nowhere thicker than this many times its mean width.
+SLEEVE = 1.6
 
 
 @dataclass(frozen=True)
@@ -130,9 +140,57 @@ def _overlap(a: Limb, b: Limb, sim: Similarity) -> float:
     return np.count_nonzero(m & t) / union if union else 0.0
 
 
-def pair(source: np.ndarray, target: np.ndarray) -> list[tuple[Limb, Limb, Similarity]]:
+@dataclass(frozen=True)
+class Lone:
+    """A limb the other shape has nothing of: it slides into its joint (or out of it)."""
+
+    limb: Limb
+    appear: bool
+    body: np.ndarray | None = None  # the body it slides into, at its own end
+
+
+def lone(limbs: list[Limb], paired: list[Limb], other: np.ndarray) -> list[Limb]:
+    """The limbs not paired that the other shape has little ink over (LONE_OVERLAP) and
+    that do not branch."""
+    ids = {id(limb) for limb in paired}
+    return [
+        limb
+        for limb in limbs
+        if id(limb) not in ids
+        and np.count_nonzero(limb.own & other) < LONE_OVERLAP * np.count_nonzero(limb.own)
+        and not _branches(limb)
+        and _stroke(limb)
+    ]
+
+
+def _stroke(limb: Limb) -> bool:
+    """Whether the limb is about as thick all along as on average (a leg, a twig), not
+    thicker somewhere (a head on its neck), so that it can slide into its joint."""
+    thickest = 2.0 * float(ndimage.distance_transform_edt(np.pad(limb.own, 1)).max())
+    return thickest <= SLEEVE * limb.width
+
+
+def _branches(limb: Limb) -> bool:
+    """Whether the limb beyond some point along it is in more than one piece (an antler's
+    tines): slid into its joint, it would come out in pieces."""
+    ys, xs = np.nonzero(limb.own)
+    axis = np.subtract(limb.tip, limb.joint) / max(limb.length, 1e-9)
+    proj = (ys - limb.joint[0]) * axis[0] + (xs - limb.joint[1]) * axis[1]
+    along = np.full(limb.own.shape, -np.inf)
+    along[ys, xs] = proj
+    least = max(4.0, limb.width)
+    for level in np.linspace(proj.min(), proj.max(), BRANCH_LEVELS + 2)[1:-1]:
+        labels, n = ndimage.label(along >= level, np.ones((3, 3), bool))
+        if n > 1 and (np.bincount(labels.ravel())[1:] >= least).sum() > 1:
+            return True
+    return False
+
+
+def pair(
+    source: np.ndarray, target: np.ndarray, found: tuple[list[Limb], list[Limb]] | None = None
+) -> list[tuple[Limb, Limb, Similarity]]:
     """The limbs of source and target that pair, with the similarity of each pair."""
-    ls, ld = find(source), find(target)
+    ls, ld = found if found is not None else (find(source), find(target))
     if not ls or not ld:
         return []
     size = np.sqrt(0.5 * (float(np.count_nonzero(source)) + float(np.count_nonzero(target))))

@@ -108,3 +108,46 @@ def test_limbs_in_a_title_swing_and_the_rest_is_unchanged():
     box = mid & (X > 2.7)
     assert (box & moved).sum() / (box | moved).sum() > 0.9
     assert m.groups == [((1,), (1,)), ((2,), (2,))]
+
+
+# The torso alone: ARM_UP without its arm.
+TORSO = [(0, 0), (1, 0), (1, 3), (0, 3)]
+
+
+def test_a_lone_arm_slides_into_its_shoulder_at_its_own_width():
+    # Morphed into the torso alone, the arm does not thin to a thread: half-way it is
+    # half as long, as thick as it was, and joined to the torso.
+    s, d = polygon(ARM_UP), polygon(TORSO)
+    m = core.morph(s, d, [0.0, 0.25, 0.5, 0.75, 1.0])
+    frames = m.frames >= 0.5
+    arm = (s & ~d).sum()
+    width = 0.3 / 5 * N
+    for a, f in zip(m.alphas[1:-1], frames[1:-1], strict=True):
+        out = f & ~d
+        assert out.sum() == pytest.approx((1 - a) * arm, rel=0.15)
+        # As thick as the arm: its area over its height, above the shoulder.
+        above = f & AWAY
+        rows = np.flatnonzero(above.any(axis=1))
+        assert above.sum() / len(rows) == pytest.approx(width, rel=0.25)
+        assert core.topology.pieces(f)[1] == 1
+    # The arm grows out of the shoulder the other way round.
+    back = core.morph(d, s, [0.5]).frames[0] >= 0.5
+    assert (back & ~d).sum() == pytest.approx(0.5 * arm, rel=0.15)
+
+
+def test_only_lone_limbs_that_neither_branch_nor_lie_on_the_other_shape_slide():
+    arm = limbs.find(polygon(ARM_UP))
+    # The torso has no ink where the arm is: lone. A shape with ink over it: not lone.
+    assert limbs.lone(arm, [], polygon(TORSO)) == arm
+    assert limbs.lone(arm, [], polygon(ARM_UP) | polygon(TORSO)) == []
+    assert limbs.lone(arm, arm, polygon(TORSO)) == []  # paired
+    # A forked limb (a Y) would slide out in pieces.
+    fork = (
+        polygon(TORSO)
+        | bar((0.5, 2.9), 90, 1.4, 0.25)
+        | bar((0.5, 4.2), 60, 0.6, 0.25)
+        | bar((0.5, 4.2), 120, 0.6, 0.25)
+    )
+    forked = limbs.find(fork)
+    assert len(forked) == 1
+    assert limbs.lone(forked, [], polygon(TORSO)) == []
