@@ -175,12 +175,14 @@ def pieces(size: int = 256) -> None:
     _variants("pieces.png", PIECE_CASES, variants, size)
 
 
-# Figures whose limbs swing: morphed whole, then with the limbs swung about their joints.
-LIMB_CASES = (("dancer-kick", "kick"), ("wave-down", "wave"))
+# Figures whose limbs swing or slide: morphed whole, then with the limbs swung about
+# their joints (or slid into them, a limb only one end has).
+LIMB_CASES = (("dancer-kick", "kick"), ("wave-down", "wave"), ("bird-fly", "bird"))
 
 
 def limbs(size: int = 256) -> None:
-    """Figures morphed whole (upper row of each) and with their limbs swung (core.limbs)."""
+    """Figures morphed whole (upper row of each) and with their limbs swung or slid
+    (core.limbs)."""
     variants = [("whole", {"pairing": "whole"}), ("limbs", {"pairing": "auto"})]
     _variants("limbs.png", LIMB_CASES, variants, size)
 

@@ -589,5 +589,8 @@ def pairs() -> dict[str, Pair]:
             "figure kicking a leg up and raising an arm",
             lambda s: (dr.dancer(s), dr.dancer(s, "kick")),
         ),
+        # Limbs only one end has, which slide into or out of their joints: a flying bird
+        # landing (its wings in, its legs out; the review set has it taking off).
+        Pair("bird-land", "bird flying -> standing", lambda s: (dr.bird(s, "fly"), dr.bird(s))),
     ]
     return {p.name: p for p in items}
