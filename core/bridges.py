@@ -19,7 +19,7 @@ from scipy import ndimage
 from .counters import seal_counters
 from .despeckle import fill_blinking_holes, open_flashing_rings
 from .fragments import drop_fragments
-from .topology import EIGHT, piece_sizes, pieces, speck_size
+from .topology import EIGHT, half_width, piece_sizes, pieces, speck_size
 
 # Pieces of at least this fraction of min_feature's speck size count when torn pieces are
 # joined (0.4 x the default 0.5 % is the 0.2 % the shatter metric counts), or of the mean
@@ -194,14 +194,8 @@ def _bridge(src: np.ndarray, dst: np.ndarray, region: np.ndarray, field: np.ndar
         near = [(y + dy, x + dx) for dy, dx in steps if dist[y + dy + 1, x + dx + 1] == k]
         y, x = max(near, key=lambda q: high[q[0] + 1, q[1] + 1])
     # As thick as the thinner of the two strokes it joins, times NECK.
-    half = max(1.0, NECK * min(_half_width(src), _half_width(dst)))
+    half = max(1.0, NECK * min(half_width(src), half_width(dst)))
     wide = ndimage.distance_transform_edt(~path) <= half
     out = np.zeros_like(region)
     out[box] = wide
     return out
-
-
-def _half_width(mask: np.ndarray) -> float:
-    """About half a stroke's width: area over the outline's length (w L / 2 L)."""
-    edge = mask & ~ndimage.binary_erosion(mask, EIGHT)
-    return float(mask.sum()) / max(1, int(edge.sum()))

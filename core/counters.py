@@ -21,7 +21,7 @@ from scipy import ndimage
 
 from .sdf import signed_distance
 from .threads import Thread, widened
-from .topology import FOUR, holes
+from .topology import FOUR, half_width, holes
 
 # How deep inside the interpolated counter the carved core starts, as a fraction of the
 # smaller end counter's inradius: the outer part is left to the cut, so the counter's
@@ -120,9 +120,7 @@ def _ring_half_width(mask: np.ndarray, core: np.ndarray) -> float:
     """About half the width of the strokes around a counter core: their area over their
     outline's length, within twice the core's radius of it."""
     reach = 2.0 * np.sqrt(core.sum() / np.pi) + 2.0
-    ring = mask & (ndimage.distance_transform_edt(~core) <= reach)
-    edge = ring & ~ndimage.binary_erosion(ring, FOUR)
-    return float(ring.sum()) / max(1, int(edge.sum()))
+    return half_width(mask & (ndimage.distance_transform_edt(~core) <= reach), FOUR)
 
 
 def _dam(mask: np.ndarray, field: np.ndarray, tau: float, core: np.ndarray) -> np.ndarray:

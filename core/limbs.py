@@ -64,6 +64,11 @@ class Limb:
         return float(np.hypot(*np.subtract(self.tip, self.joint)))
 
     @property
+    def axis(self) -> np.ndarray:
+        """The unit vector (dy, dx) from the joint towards the tip."""
+        return np.subtract(self.tip, self.joint) / max(self.length, 1e-9)
+
+    @property
     def heading(self) -> float:
         """The angle of joint -> tip, in the convention of `Similarity.angle`."""
         dy, dx = np.subtract(self.tip, self.joint)
@@ -150,8 +155,8 @@ class Lone:
 
 
 def lone(limbs: list[Limb], paired: list[Limb], other: np.ndarray) -> list[Limb]:
-    """The limbs not paired that the other shape has little ink over (LONE_OVERLAP) and
-    that do not branch."""
+    """The limbs not paired that the other shape has little ink over (LONE_OVERLAP), that
+    do not branch and are nowhere much thicker than on average (SLEEVE)."""
     ids = {id(limb) for limb in paired}
     return [
         limb
@@ -174,8 +179,7 @@ def _branches(limb: Limb) -> bool:
     """Whether the limb beyond some point along it is in more than one piece (an antler's
     tines): slid into its joint, it would come out in pieces."""
     ys, xs = np.nonzero(limb.own)
-    axis = np.subtract(limb.tip, limb.joint) / max(limb.length, 1e-9)
-    proj = (ys - limb.joint[0]) * axis[0] + (xs - limb.joint[1]) * axis[1]
+    proj = (np.c_[ys, xs] - np.asarray(limb.joint)) @ limb.axis
     along = np.full(limb.own.shape, -np.inf)
     along[ys, xs] = proj
     least = max(4.0, limb.width)

@@ -64,6 +64,13 @@ def hole_sizes(mask: np.ndarray) -> np.ndarray:
     return sizes[hole]
 
 
+def half_width(mask: np.ndarray, structure: np.ndarray = EIGHT) -> float:
+    """About half a stroke's width: area over the outline's length (w L / 2 L), the
+    outline being the pixels an erosion by `structure` removes."""
+    edge = mask & ~ndimage.binary_erosion(mask, structure)
+    return float(mask.sum()) / max(1, int(edge.sum()))
+
+
 def popup_radius(length: float, factor: int = 1) -> int:
     """The pop-up reach in pixels of a grid `factor` times coarser than a canvas `length` long."""
     return max(1, int(np.ceil(POPUP_REACH * length / factor)))
