@@ -21,6 +21,10 @@ FIT_SIDE = 96
 # otherwise spin by whatever angle happens to overlap a little more.
 TURN_GAIN = 0.05
 TURN_FLOOR = 0.75
+# Beyond MAX_TURN (an icon turned upside down, a mirrored arrow) a turn is kept only
+# where the turned source is nearly the target: a shape that is another one turned turns
+# into it, whole, where a residual morph would melt it; unrelated shapes never spin.
+WIDE_TURN_IOU = 0.9
 
 
 @dataclass(frozen=True)
@@ -166,12 +170,38 @@ def _box_guess(source: np.ndarray, target: np.ndarray) -> Similarity:
     return Similarity(cs, cd, float(np.sqrt(area_d / area_s)), 0.0)
 
 
+def _turned(
+    source: np.ndarray,
+    target: np.ndarray,
+    base: Similarity,
+    zoom: float,
+    best: Similarity,
+    best_iou: float,
+    passes: tuple[tuple[float, float], ...],
+    limit: float,
+    beyond: float = 0.0,
+) -> tuple[Similarity, float]:
+    """The best turn of `base` with beyond < |angle| <= limit degrees, searched in passes
+    of (step, span about the best so far), and its IoU; `best`, `best_iou` if none beats."""
+    for step, span in passes:
+        centre = np.degrees(best.angle)
+        for deg in np.arange(centre - span, centre + span + 1e-9, step):
+            if not beyond < abs(deg) <= limit or deg == centre:
+                continue
+            cand = Similarity(base.c_from, base.c_to, base.scale, np.radians(deg))
+            score = _iou_at(source, target, cand, zoom)
+            if score > best_iou:
+                best, best_iou = cand, score
+    return best, best_iou
+
+
 def fit(source: np.ndarray, target: np.ndarray) -> tuple[Similarity, float]:
     """The similarity that best lays `source` on `target`, and the IoU it reaches.
 
     Two guesses are tried: centres and scale of the shapes with their holes filled (exact
-    for one shape moved, grown and turned; the angle is searched and kept only where it
-    clearly beats no turn), and the shapes' boxes (for unrelated shapes, where a hole or
+    for one shape moved, grown and turned; the angle is searched within MAX_TURN and kept
+    only where it clearly beats no turn, and beyond it only where the turned source is
+    nearly the target, WIDE_TURN_IOU), and the shapes' boxes (for unrelated shapes, where a hole or
     an open side would move the centre of mass). The better overlap wins.
     """
     fs, fd = filled(source), filled(target)
@@ -180,17 +210,18 @@ def fit(source: np.ndarray, target: np.ndarray) -> tuple[Similarity, float]:
     zoom = _crop_pair(source, target)
     best, best_iou = base, _iou_at(source, target, base, zoom)
     flat = best_iou
-    for step, span in ((3.0, MAX_TURN), (0.75, 3.0)):
-        centre = np.degrees(best.angle)
-        for deg in np.arange(centre - span, centre + span + 1e-9, step):
-            if abs(deg) > MAX_TURN or deg == centre:
-                continue
-            cand = Similarity(base.c_from, base.c_to, scale, np.radians(deg))
-            score = _iou_at(source, target, cand, zoom)
-            if score > best_iou:
-                best, best_iou = cand, score
+    best, best_iou = _turned(
+        source, target, base, zoom, best, best_iou, ((3.0, MAX_TURN), (0.75, 3.0)), MAX_TURN
+    )
     if best.angle != 0.0 and (best_iou < TURN_FLOOR or best_iou - flat < TURN_GAIN):
         best, best_iou = base, flat
+    if best_iou < WIDE_TURN_IOU:
+        wide, wide_iou = _turned(
+            source, target, base, zoom, base, -1.0,
+            ((6.0, 180.0), (1.5, 6.0), (0.375, 1.5)), 180.0, MAX_TURN,
+        )  # fmt: skip
+        if wide_iou >= WIDE_TURN_IOU and wide_iou - best_iou >= TURN_GAIN:
+            best, best_iou = wide, wide_iou
     boxed = _box_guess(source, target)
     if _iou_at(source, target, boxed, zoom) > best_iou:
         best = boxed

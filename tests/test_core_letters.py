@@ -294,3 +294,51 @@ def test_a_morph_can_be_cancelled_while_its_letters_pair():
     with pytest.raises(core.CancelledError):
         core.morph(a > 0, b > 0, 5, source_parts=a, target_parts=b, progress=stop)
     assert seen == [0.0]
+
+
+def _arrow(h: int = 96, w: int = 224, x0: int = 20) -> np.ndarray:
+    y, x = np.mgrid[:h, :w]
+    shaft = (np.abs(y - h // 2) <= 6) & (x >= x0) & (x <= x0 + 45)
+    head = (x >= x0 + 45) & (x <= x0 + 70) & (np.abs(y - h // 2) <= x0 + 70 - x)
+    return shaft | head
+
+
+@pytest.mark.parametrize("angle", [90, 150, 180])
+def test_a_shape_turned_past_45_degrees_turns_whole(angle):
+    # An icon turned upside down (a mirrored arrow) turns as itself, moved on the way,
+    # where a residual morph melted it into a blob with two heads.
+    s = _arrow()
+    d = np.zeros_like(s)
+    d[:, 110:206] = ndimage.rotate(s[:, :96].astype(float), angle, reshape=False, order=1) > 0.5
+    m = core.morph(s, d, 5)
+    for i in range(1, 4):
+        frame = m.frame(i) >= 0.5
+        assert ndimage.label(frame)[1] == 1
+        assert abs(frame.sum() / s.sum() - 1) < 0.05  # the title-grade area bound
+    # Half-way it is the arrow turned half as far (either way round).
+    ideal = [
+        ndimage.rotate(s[:, :96].astype(float), sign * angle / 2, reshape=False, order=1) > 0.5
+        for sign in (1, -1)
+    ]
+    assert max(_centred_iou(m.frame(2) >= 0.5, im) for im in ideal) >= 0.9
+
+
+def _centred_iou(a: np.ndarray, b: np.ndarray) -> float:
+    """IoU of two shapes laid on each other by their centroids."""
+
+    def centred(m: np.ndarray) -> np.ndarray:
+        rows, cols = np.nonzero(m)
+        cy, cx = int(round(rows.mean())), int(round(cols.mean()))
+        return np.pad(m, 64)[cy : cy + 128, cx : cx + 128]
+
+    return q.iou(centred(a), centred(b))
+
+
+def test_unrelated_shapes_do_not_spin():
+    # A turn past MAX_TURN only where the turned source nearly is the target.
+    from core.similarity import MAX_TURN, fit
+
+    bar = np.zeros((64, 64), bool)
+    bar[28:36, 8:56] = True
+    plus = bar | bar.T
+    assert abs(np.degrees(fit(bar, plus)[0].angle)) <= MAX_TURN
