@@ -114,11 +114,18 @@ class Composite:
     """The title's frames made one at a time: every group's frame laid over the canvas."""
 
     def __init__(
-        self, morphs: list[GroupMorph], s: np.ndarray, d: np.ndarray, alphas, speck: float
+        self,
+        morphs: list[GroupMorph],
+        s: np.ndarray,
+        d: np.ndarray,
+        alphas,
+        speck: float,
+        dither: bool = True,
     ):
         self.morphs, self.s, self.d, self.alphas = morphs, s, d, alphas
         self.shape = s.shape
         self.speck = speck
+        self.dither = dither
 
     def __len__(self) -> int:
         return len(self.alphas)
@@ -133,7 +140,12 @@ class Composite:
         for gm in self.morphs:
             image, origin = (gm.blend_of if blend else gm.frame_of)(i)
             _paste(out, image, origin)
-        return out if blend else _clean(out, self.speck)
+        if blend:
+            return out
+        out = _clean(out, self.speck)
+        # Carried and warped groups come with soft edges (an outline blend, a bilinear
+        # warp) whatever the morph's dither says: without dither, a frame is 0 or 1.
+        return out if self.dither else (out >= 0.5).astype(np.float32)
 
     def frame(self, i: int) -> np.ndarray:
         return self._render(i, False)

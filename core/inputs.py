@@ -90,6 +90,9 @@ def as_alphas(frames: int | Sequence[float] | np.ndarray) -> np.ndarray:
         if frames < 2:
             raise ValueError(f"frames must be at least 2 (the two end frames), got {frames}")
         return np.linspace(0.0, 1.0, int(frames))
+    if hasattr(frames, "__next__"):
+        # A generator or an iterator (alphas made on the fly): read it once, as a list.
+        frames = list(frames)
     if np.ndim(frames) == 0:
         # A count computed as fps * seconds is a float: say so, not "shape ()".
         hint = ": pass int(frames)" if isinstance(frames, float | np.floating) else ""
@@ -211,6 +214,13 @@ def check_settings(
             f"transport must be one of {', '.join(map(repr, transports))}, got {transport!r}"
         )
     return checked
+
+
+def check_flag(value: object, name: str) -> bool:
+    """A True/False setting checked: a string or None there is a mistake, not a truthy value."""
+    if not isinstance(value, bool | np.bool_):
+        raise TypeError(f"{name} must be True or False, got {type(value).__name__} {value!r}")
+    return bool(value)
 
 
 def check_clusters(clusters: int, source: np.ndarray, target: np.ndarray) -> None:

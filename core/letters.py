@@ -28,9 +28,9 @@ from .groups import (
     slid,
     summed,
 )
-from .inputs import as_alphas, as_mask, check_pair, check_real, check_settings
-from .pairing import pair
-from .parts import check_parts
+from .inputs import as_alphas, as_mask, check_flag, check_pair, check_real, check_settings
+from .pairing import PAIRINGS, check_groups, pair
+from .parts import check_parts, compact, renumbered
 from .pieces import split
 from .progress import CancelledError, Progress
 from .result import MorphResult
@@ -89,7 +89,8 @@ def morph(
         and limbs both sides of a group have swing about their joints (`core.limbs`).
     stagger : in [0, 1); groups start one after another in reading order, each taking
         1 - stagger of the transition (0: all together). The ends stay exact.
-    Every other parameter is `core.pipeline.morph`'s, applied to each group.
+    Every other parameter is `core.pipeline.morph`'s, applied to each group (with at
+    most as many clusters as the smaller shape of the group has pixels).
 
     Returns
     -------
@@ -115,6 +116,8 @@ def morph(
         clusters, fuzziness, nor_weight, smoothness, blur, min_feature, neighbours, seed,
         pacing, pipeline.PACINGS, transport, pipeline.TRANSPORTS,
     )  # fmt: skip
+    check_flag(coherent, "coherent")
+    check_flag(dither, "dither")
     # Below 1: each group needs some of the transition's time.
     stagger = check_real(stagger, "stagger", 0.0, 1.0, high_open=True)
     if progress is not None and not callable(progress):
@@ -135,11 +138,28 @@ def morph(
         neighbours=neighbours,
         pacing=pacing,
     )
+    if isinstance(pairing, str) or pairing is None:
+        if pairing not in PAIRINGS:
+            raise ValueError(
+                f"pairing must be one of {', '.join(map(repr, PAIRINGS))} or a list of "
+                f"(source ids, target ids) groups, got {pairing!r}"
+            )
+    else:
+        pairing = list(pairing)  # a numpy array of groups too (no truth-value test below)
     if pairing == "whole" and source_parts is None and target_parts is None:
         labels_s, labels_d = s.astype(np.int32), d.astype(np.int32)
     else:
         labels_s = check_parts(source_parts, s, "source_parts")
         labels_d = check_parts(target_parts, d, "target_parts")
+    # Part ids are numbered 1..n inside: labels are looked up by id (cost grows with the
+    # largest one: RGB colours as ids took minutes), and an explicit pairing is checked
+    # and the groups reported in the caller's ids.
+    (labels_s, ids_s), (labels_d, ids_d) = compact(labels_s), compact(labels_d)
+    if not isinstance(pairing, str):
+        pairing = [
+            (renumbered(g.source, ids_s), renumbered(g.target, ids_d))
+            for g in check_groups(pairing, ids_s.tolist(), ids_d.tolist())
+        ]
     # Pairing a long text takes seconds before the first group: Esc is heard meanwhile.
     report = Progress(progress)
     groups = pair(labels_s, labels_d, pairing, lambda: report(0.0))
@@ -163,15 +183,27 @@ def morph(
         carried = iou >= CARRY_IOU and _same_topology(crop_s, crop_d)
         if in_place(sim, crop_s, iou, crop_d) and not carried:
             # One group that does not move: the plain morph, bit for bit.
-            result = pipeline.morph(s, d, alphas, progress=progress, **options)
-            result.groups = [(g.source, g.target) for g in groups]
+            # As every group's morph does: a shape smaller than the clusters has one per
+            # pixel (the pipeline alone refuses, saying so).
+            fewest = max(1, int(min(s.sum(), d.sum())))
+            opts = dict(options, clusters=min(options["clusters"], fewest))
+            result = pipeline.morph(s, d, alphas, progress=progress, **opts)
+            result.groups = _reported(groups, ids_s, ids_d)
             return result
     result = _compose(
         s, d, labels_s, labels_d, units, parents, alphas, stagger, options, progress, swing,
         limbed,
     )  # fmt: skip
-    result.groups = [(g.source, g.target) for g in groups]
+    result.groups = _reported(groups, ids_s, ids_d)
     return result
+
+
+def _reported(groups: list, ids_s: np.ndarray, ids_d: np.ndarray) -> list:
+    """The groups in the caller's part ids (they were numbered 1..n inside)."""
+    return [
+        (tuple(int(ids_s[k - 1]) for k in g.source), tuple(int(ids_d[k - 1]) for k in g.target))
+        for g in groups
+    ]
 
 
 def _same_topology(a: np.ndarray, b: np.ndarray) -> bool:
@@ -276,7 +308,9 @@ def _compose(
     for rank, (g, gs, gd, parent, given) in enumerate(units):
         times = _local_times(alphas, parent, count, stagger)
         share = min(gs.sum(), gd.sum()) / min(total_s, total_d)
-        opts = dict(options)
+        # Each group's frames are warped to the canvas: soft edges warp to the right
+        # place, and the title's frames are made hard afterwards if asked (Composite).
+        opts = dict(options, dither=True)
         opts["min_feature"] = min(
             0.25, options["min_feature"] * (total_s + total_d) / weights[rank]
         )
@@ -294,7 +328,9 @@ def _compose(
         raise CancelledError("the morph was cancelled")
 
     result = MorphResult(
-        frames=Composite(morphs, s, d, alphas, speck_size(s, d, options["min_feature"])),
+        frames=Composite(
+            morphs, s, d, alphas, speck_size(s, d, options["min_feature"]), options["dither"]
+        ),
         binary=None,
         blend=None,
         alphas=alphas,

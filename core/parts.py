@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 import numpy as np
 from scipy import ndimage
 
@@ -110,4 +112,17 @@ def check_parts(labels: np.ndarray | None, mask: np.ndarray, name: str) -> np.nd
             f"{name} leaves {int(np.count_nonzero(a[mask] == 0))} pixels inside the mask "
             "without a part: give every inside pixel a part number > 0"
         )
-    return a.astype(np.int32)
+    return a.astype(np.int64)
+
+
+def compact(labels: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Labels renumbered 1..n in the order of their ids (int32), and the ids (n,)."""
+    ids, inverse = np.unique(labels, return_inverse=True)
+    if ids[0] != 0:  # no background pixel
+        return (inverse.reshape(labels.shape) + 1).astype(np.int32), ids
+    return inverse.reshape(labels.shape).astype(np.int32), ids[1:]
+
+
+def renumbered(part_ids: Sequence[int], ids: np.ndarray) -> tuple[int, ...]:
+    """Caller's part ids as the 1..n numbers `compact` gave them."""
+    return tuple(int(np.searchsorted(ids, k)) + 1 for k in part_ids)

@@ -20,6 +20,7 @@ from .inputs import (
     as_alphas,
     as_mask,
     check_clusters,
+    check_flag,
     check_pair,
     check_settings,
     check_work_grid,
@@ -148,6 +149,8 @@ def morph(
         clusters, fuzziness, nor_weight, smoothness, blur, min_feature, neighbours, seed,
         pacing, PACINGS, transport, TRANSPORTS,
     )  # fmt: skip
+    check_flag(coherent, "coherent")
+    check_flag(dither, "dither")
     check_clusters(opt["clusters"], s, d)
     grid = work_grid(s, d, opt["clusters"], opt["blur"])
     check_work_grid(grid.shape, grid.factor, len(alphas))

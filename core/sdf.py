@@ -14,7 +14,12 @@ from .result import MorphResult
 
 def signed_distance(mask: np.ndarray) -> np.ndarray:
     """Return the signed distance to the boundary in pixels, positive inside."""
-    inside = ndimage.distance_transform_edt(mask)
+    if mask.all():
+        # No outline inside the canvas: its edge is the outline (unpadded, scipy measured
+        # from one corner, and the shape was eaten from there).
+        inside = ndimage.distance_transform_edt(np.pad(mask, 1))[1:-1, 1:-1]
+    else:
+        inside = ndimage.distance_transform_edt(mask)
     outside = ndimage.distance_transform_edt(~mask)
     # Half a pixel either side puts the zero level on the pixel boundary.
     return np.where(mask, inside - 0.5, 0.5 - outside).astype(np.float32)

@@ -2,6 +2,7 @@
 
 import numpy as np
 import pytest
+from scipy import ndimage
 
 import core
 
@@ -45,7 +46,9 @@ RING = GOOD & ~_disk(r=5.0)
         (GOOD, GOOD, {"stagger": 1.0}, ValueError, "stagger must be >= 0 and < 1"),
         (GOOD, GOOD, {"progress": 3}, TypeError, "progress must be a function"),
         (GOOD, GOOD, {"clusters": 0}, ValueError, "clusters must be >= 1"),
-        (GOOD, RING, {"clusters": 10_000}, ValueError, "at most"),
+        (GOOD, GOOD, {"dither": None}, TypeError, "dither must be True or False"),
+        (GOOD, GOOD, {"coherent": "no"}, TypeError, "coherent must be True or False"),
+        (GOOD, GOOD, {"pairing": None}, ValueError, "pairing must be one of 'auto', 'whole'"),
         (GOOD, GOOD, {"fuzziness": 1.0}, ValueError, "fuzziness must be > 1"),
         (
             GOOD,
@@ -63,6 +66,44 @@ def test_bad_input_says_what_is_wrong(source, target, kwargs, error, words):
     with pytest.raises(error) as info:
         core.morph(source, target, **kwargs)
     assert words in str(info.value)
+
+
+def test_more_clusters_than_pixels_means_one_per_pixel():
+    # As in every group of a title: a dot has fewer pixels than the default 200 clusters.
+    fewest = int(min(GOOD.sum(), RING.sum()))
+    many = core.morph(GOOD, RING, 5, clusters=10_000).frames
+    assert np.array_equal(many, core.morph(GOOD, RING, 5, clusters=fewest).frames)
+    assert not np.array_equal(many, core.morph(GOOD, RING, 5, clusters=fewest // 2).frames)
+
+
+def test_frames_may_be_a_generator_of_alphas():
+    made = core.morph(GOOD, RING, (a / 4 for a in range(5)))
+    assert np.array_equal(made.alphas, np.linspace(0, 1, 5))
+
+
+def test_part_ids_of_any_size_are_kept_and_cost_nothing():
+    # RGB colours or database keys as ids: 10**12 wrapped in int32 and lost a letter.
+    big = np.array([10**12, 2**40, 5, 7], np.int64)
+    src, dst = np.zeros((40, 160), bool), np.zeros((40, 160), bool)
+    ls, ld = np.zeros(src.shape, np.int64), np.zeros(src.shape, np.int64)
+    for k, ident in enumerate(big):
+        src[10:30, 10 + 40 * k : 25 + 40 * k] = True
+        ls[10:30, 10 + 40 * k : 25 + 40 * k] = ident
+        dst[12:32, 12 + 40 * k : 30 + 40 * k] = True
+        ld[12:32, 12 + 40 * k : 30 + 40 * k] = ident
+    m = core.morph(src, dst, 5, source_parts=ls, target_parts=ld)
+    assert sorted(g for g, _ in m.groups) == sorted((int(i),) for i in big)
+    mid = m.frame(2) >= 0.5
+    assert abs(mid.sum() / (0.5 * src.sum() + 0.5 * dst.sum()) - 1) < 0.05
+    # Every letter is there mid-way: four pieces.
+    assert ndimage.label(mid)[1] == 4
+    # An explicit pairing is given, and reported, in the caller's ids.
+    groups = [((int(i),), (int(i),)) for i in big]
+    assert (
+        core.morph(src, dst, 3, source_parts=ls, target_parts=ld, pairing=groups).groups == m.groups
+    )
+    as_array = np.array([[i, i] for i in big])
+    assert core.morph(src, dst, 3, source_parts=ls, target_parts=ld, pairing=as_array).groups
 
 
 def _square(n: int) -> np.ndarray:

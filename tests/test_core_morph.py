@@ -322,3 +322,23 @@ def test_unknown_pacing_is_a_clear_error(ring):
     s, d, _ = ring
     with pytest.raises(ValueError, match="pacing must be one of 'even', 'linear'"):
         _morph(s, d, pacing="fast")
+
+
+def test_no_dither_gives_hard_frames_when_the_shape_moves_and_grows():
+    # A moving, growing shape is morphed in its own frame and warped back (soft edges
+    # from the warp), or carried (an outline blend): without dither, 0 or 1 all the same.
+    s = disk(64, 0.15, (0.5, 0.3))
+    square = np.zeros((64, 64), bool)
+    square[20:44, 30:54] = True
+    for d in (disk(64, 0.25, (0.5, 0.65)), square):
+        hard = core.morph(s, d, 5, dither=False).frames
+        assert set(np.unique(hard)) <= {0.0, 1.0}
+        soft = core.morph(s, d, 5).frames
+        assert np.array_equal(hard == 1.0, soft >= 0.5)
+
+
+def test_sdf_morph_of_a_full_canvas_shrinks_from_every_edge():
+    # With no outline inside the canvas, its edge is the outline (not one corner).
+    full = np.ones((48, 48), bool)
+    mid = core.sdf_morph(full, disk(48, 0.3), 3).binary[1]
+    assert mid[24, 24] and np.array_equal(mid, mid[::-1, ::-1])
