@@ -224,6 +224,17 @@ def parser() -> argparse.ArgumentParser:
     return ap
 
 
+# A silhouette covering more than this share of its image, and all four edges, is more
+# likely the image's background than its shape.
+GROUND_SHARE = 0.5
+
+
+def _looks_like_ground(mask: np.ndarray) -> bool:
+    """Whether a silhouette is more likely the background: most of the image, every edge."""
+    edges = (mask[0], mask[-1], mask[:, 0], mask[:, -1])
+    return bool(mask.mean() > GROUND_SHARE and all(e.any() for e in edges))
+
+
 def run(args: argparse.Namespace) -> str:
     """Do what the parsed arguments say; return the summary line. Raises CliError."""
     from . import morph, sdf_morph
@@ -251,6 +262,16 @@ def run(args: argparse.Namespace) -> str:
                 f"{name} image {path} has {what} inside the silhouette (inside is where "
                 f"alpha is 50 % or more if the image has transparency, else {rule} than "
                 f"50 % grey): draw the shape and its background apart"
+            )
+        if _looks_like_ground(mask):
+            # A black drawing on white reads as a white silhouette with a black hole:
+            # the morph runs, and morphs the paper. Say so, but do as told.
+            other = "without" if args.invert else "with"
+            print(
+                f"warning: the {name} silhouette covers {mask.mean():.0%} of {path} and "
+                f"touches all four edges: if the shape is the other tone, run {other} "
+                "--invert",
+                file=sys.stderr,
             )
     out = Path(args.out)
     check_outputs(out, args.sheet, {"source": args.source, "target": args.target})

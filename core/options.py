@@ -45,7 +45,6 @@ class Option:
     group: str = "morph"  # Blender panel column: settings of one group are drawn together
     shown_if: tuple[str, object] | None = None  # (other setting, value) it is drawn for
     role_help: dict = field(default_factory=dict)  # help that differs per transition
-    any_case: bool = False  # the flag takes the enum's identifiers in lower case too
 
     def help_for(self, role: str | None) -> str:
         """The help text of this setting in transition `role` (None: its general help)."""
@@ -197,8 +196,9 @@ def add_flags(
         else:
             kw["type"] = types[o.kind]
         if o.items:
-            if o.any_case:
-                kw["type"] = _identifier([i[0] for i in o.items])
+            # Identifiers in any case (--kind geometry, --pacing EVEN): the choices are
+            # listed in one, and a shell user types the other.
+            kw["type"] = _identifier([i[0] for i in o.items])
             kw["choices"] = [i[0] for i in o.items]
         parser.add_argument(o.flag, **kw)
 

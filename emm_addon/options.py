@@ -67,7 +67,7 @@ ROWS = (
     Option("target_color", "color", (1.0, 1.0, 1.0), "To", "Colour at the end",
            roles=frozenset({OBJECT}), group="look", shown_if=("use_object_colors", False)),
     Option("kind", "enum", "PLANE", "Output", "What the transition is made of",
-           roles=frozenset({OBJECT}), flag="--kind", group="output", any_case=True,
+           roles=frozenset({OBJECT}), flag="--kind", group="output",
            items=(("PLANE", "Plane", "An image-sequence plane showing the frames"),
                   ("GEOMETRY", "Geometry", "Extruded, bevelled curves like the titles "
                    "(one per frame; no frames on disk)"))),

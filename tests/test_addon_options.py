@@ -110,8 +110,12 @@ def test_flags_parse_back_into_the_settings_they_name(role):
     given = options.given_flags(args, ROWS, role)
     assert given == {"clusters": 37, "nor_weight": 2.5, "dither": False, "pacing": "linear"}
     assert options.given_flags(parser.parse_args([]), ROWS, role) == {}
+    # Choices in any case, as a shell user types them; anything else is refused.
+    assert options.given_flags(parser.parse_args(["--pacing", "EVEN"]), ROWS, role) == {
+        "pacing": "even"
+    }
     with pytest.raises(SystemExit):
-        parser.parse_args(["--pacing", "EVEN"])
+        parser.parse_args(["--pacing", "fast"])
 
 
 def test_object_only_settings_have_no_sequencer_flag():

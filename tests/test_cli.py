@@ -414,3 +414,21 @@ def test_without_pillow_it_says_to_install_pillow_alone(tmp_path, pngs):
     r = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True)
     assert_error(r, "needs Pillow", "pip install pillow")
     assert "matplotlib" not in r.stderr
+
+
+def test_enum_flags_take_any_case(tmp_path, pngs):
+    r = cli(*pngs, "-o", tmp_path / "o", "--frames", "3", "--pacing", "EVEN",
+            "--correspondence", "Whole", "--clusters", "20")  # fmt: skip
+    assert r.returncode == 0, r.stderr
+
+
+def test_a_silhouette_that_looks_like_the_background_is_warned_about(tmp_path, shapes):
+    # A black drawing on white reads as a white silhouette around a black hole: the run
+    # goes on (it may be meant) but says which flag reads it the other way.
+    src = write(tmp_path / "s.png", shapes[0], dark_on_light=True)
+    dst = write(tmp_path / "d.png", shapes[1], dark_on_light=True)
+    r = cli(src, dst, "-o", tmp_path / "o", "--frames", "3", "--clusters", "20")
+    assert r.returncode == 0, r.stderr
+    assert "warning: the source silhouette covers" in r.stderr and "with --invert" in r.stderr
+    fixed = cli(src, dst, "-o", tmp_path / "p", "--frames", "3", "--clusters", "20", "--invert")
+    assert fixed.returncode == 0 and "warning" not in fixed.stderr
