@@ -14,9 +14,12 @@ The objects are plain curves, keyed visible (viewport and render) on their own f
 only, so a file renders without the add-on.
 
 Placement is the image plane's (``frame_matrix``, which places both): the canvas
-centre, axes u, v and normal; the source title's scale is kept on the objects so its
+centre, axes u, v and normal; the source title's axes are kept on the objects so its
 extrude and bevel mean here what they mean on the title (its offset, like its bevel's
-growth, is already part of the silhouette the morph starts from).
+growth, is already part of the silhouette the morph starts from). A title under a
+sheared matrix (parented to an Empty scaled unevenly and turned) grows its bevel by an
+ellipse turned off its own axes: the frames' axes are that ellipse's (``title_axes``),
+and the outlines are shrunk by it (``inset``).
 """
 
 from __future__ import annotations
@@ -28,8 +31,7 @@ import bpy
 import numpy as np
 from mathutils import Matrix
 
-from ..core import outline
-from . import raster, surface, visibility
+from . import inset, raster, surface, visibility
 from .visibility import VIS_PATHS
 
 # Shrinking by exactly the bevel's depth rounds every inner corner to the bevel's radius,
@@ -54,29 +56,87 @@ class Look:
     # use_clip, use_sample_straight_edges, use_sample_even_lengths.
     profile: tuple[tuple[float, float, str, str], ...] = ()
     profile_flags: tuple[bool, bool, bool] = (True, False, False)
-    scale: tuple[float, float, float] = (1.0, 1.0, 1.0)  # the title's object scale
+    # The title's axes on the canvas (title_axes): the frames' local x and y lie along u
+    # and v turned by `turn` (radians, about the normal), as long as scale[0] and
+    # scale[1]; scale[2] is the depth along the normal. Unturned, the title's object scale.
+    scale: tuple[float, float, float] = (1.0, 1.0, 1.0)
+    turn: float = 0.0
     materials: tuple[bpy.types.Material | None, ...] = ()
 
-    def inset_pixels(self, canvas: raster.Canvas) -> tuple[float, float]:
-        """How far (canvas pixels, down and across) to shrink an outline that the bevel
-        will grow again: the title's scale stretches the bevel as it does the title."""
-        return (
-            self.bevel_depth * self.scale[1] / canvas.pixel,
-            self.bevel_depth * self.scale[0] / canvas.pixel,
-        )
+    def axes(self) -> np.ndarray:
+        """(2, 2): the frames' local x and y (columns) in world units along u and v."""
+        c, s = np.cos(self.turn), np.sin(self.turn)
+        return np.array([[c, -s], [s, c]]) @ np.diag(self.scale[:2])
+
+    def inset_pixels(self, canvas: raster.Canvas) -> np.ndarray:
+        """The ellipse (2, 2, canvas pixels, x right, y down; ``inset.outlines``) to shrink
+        an outline by that the bevel will grow again: the title's axes stretch the bevel
+        as they do the title."""
+        flip = np.diag([1.0, -1.0])  # pixel rows run along -v
+        return self.bevel_depth / canvas.pixel * (flip @ self.axes() @ flip)
 
     def fillet_pixels(self, canvas: raster.Canvas) -> float:
-        """Radius (canvas pixels across) the bevelled outline keeps in inner corners."""
-        return FILLET * self.inset_pixels(canvas)[1]
+        """Radius (canvas pixels across; see inset.outlines) the bevelled outline keeps in
+        inner corners."""
+        k = self.inset_pixels(canvas)
+        return FILLET * (float(k[0, 0]) if inset.is_diagonal(k) else inset.largest_axis(k))
 
 
-def look_of(obj: bpy.types.Object, other: bpy.types.Object | None = None) -> Look:
-    """The curve settings, scale and materials of a title (text or curve; meshes: flat),
-    for a morph into `other`."""
-    scale = tuple(abs(s) for s in obj.matrix_world.to_scale())
+def title_axes(
+    obj: bpy.types.Object, canvas: raster.Canvas
+) -> tuple[tuple[float, float, float], float]:
+    """(Look.scale, Look.turn) of a title on `canvas` (in the plane of its X and Y axes).
+
+    Its X and Y axes on the canvas (B) need not be square to each other (a sheared
+    matrix: a text parented to an Empty scaled unevenly and turned), and its Z axis need
+    not be square to the plane. A curve's bevel grows its outline by B (disk), an
+    ellipse. An object's own matrix cannot shear (Blender splits it into location,
+    rotation and scale), so the frames' axes are that ellipse's: square to each other,
+    turned to its principal axes and as long as its semi-axes, which grow a bevel by the
+    same ellipse. Unsheared, they are the title's own axes. The depth is Z along the
+    normal: the extrusion's thickness there.
+    """
+    m = np.array(obj.matrix_world.to_3x3(), np.float64)
+    u, v, n = canvas.u, canvas.v, canvas.normal
+    b = np.array([[u @ m[:, 0], u @ m[:, 1]], [v @ m[:, 0], v @ m[:, 1]]])
+    bb = b @ b.T
+    depth = abs(float(n @ m[:, 2]))
+    if abs(bb[0, 1]) <= inset.DIAGONAL * max(float(np.abs(bb).max()), 1e-30):
+        return (float(np.sqrt(bb[0, 0])), float(np.sqrt(bb[1, 1])), depth), 0.0
+    turn = 0.5 * np.arctan2(2 * bb[0, 1], bb[0, 0] - bb[1, 1])
+    # The smaller of the turns to a principal axis, so a slight shear turns them slightly.
+    if turn > np.pi / 4:
+        turn -= np.pi / 2
+    elif turn < -np.pi / 4:
+        turn += np.pi / 2
+    c, s = np.cos(turn), np.sin(turn)
+    x, y = np.array([c, s]), np.array([-s, c])
+    return (float(np.sqrt(x @ bb @ x)), float(np.sqrt(y @ bb @ y)), depth), float(turn)
+
+
+def _normal_depth(obj: bpy.types.Object) -> float:
+    """How far the object's Z axis reaches along the normal of its XY plane."""
+    m = np.array(obj.matrix_world.to_3x3(), np.float64)
+    z = np.cross(m[:, 0], m[:, 1])
+    length = float(np.linalg.norm(z))
+    return abs(float(z @ m[:, 2])) / length if length > 0 else abs(float(m[2, 2]))
+
+
+def look_of(
+    obj: bpy.types.Object,
+    other: bpy.types.Object | None = None,
+    canvas: raster.Canvas | None = None,
+) -> Look:
+    """The curve settings, axes and materials of a title (text or curve; meshes: flat),
+    for a morph into `other` on `canvas` (default: the plane of the title's X and Y)."""
     materials = tuple(slot.material for slot in obj.material_slots)
     if obj.type not in {"FONT", "CURVE"}:
+        # Flat frames: their axes change nothing of what they show.
+        scale = tuple(abs(s) for s in obj.matrix_world.to_scale())
         return Look(scale=scale, materials=materials)
+    if canvas is None:
+        canvas = _own_canvas(obj)
+    scale, turn = title_axes(obj, canvas)
     cu = obj.data
     if any(t is not None and drawn_by_bevel(t) for t in (obj, other)):
         # The silhouette is the bevel swept along the path (a neon stroke), not a filled
@@ -84,14 +144,14 @@ def look_of(obj: bpy.types.Object, other: bpy.types.Object | None = None) -> Loo
         # shrinking them by the bevel would leave nothing. So for a morph into a stroke
         # too: shrunk by the source's bevel, the frames near it vanished. The frames are
         # as thick as the thicker title: each title's half-thickness along its normal, in
-        # the source's local units (the frames carry its scale).
+        # the source's local units (the frames carry its depth along the normal).
         halves = [
-            (t.data.extrude + _bevel_half(t.data)) * abs(t.matrix_world.to_scale().z)
+            (t.data.extrude + _bevel_half(t.data)) * _normal_depth(t)
             for t in (obj, other)
             if t is not None and t.type in {"FONT", "CURVE"}
         ]
-        depth = max(halves) / max(abs(obj.matrix_world.to_scale().z), 1e-9)
-        return Look(extrude=depth, scale=scale, materials=materials)
+        depth = max(halves) / max(scale[2], 1e-9)
+        return Look(extrude=depth, scale=scale, turn=turn, materials=materials)
     return Look(
         extrude=cu.extrude,
         bevel_depth=cu.bevel_depth,
@@ -101,9 +161,22 @@ def look_of(obj: bpy.types.Object, other: bpy.types.Object | None = None) -> Loo
         # 3-D curves' modes have no 2-D meaning: give them both caps, as text has.
         fill_mode=cu.fill_mode if cu.fill_mode in {"BOTH", "FRONT", "BACK", "NONE"} else "BOTH",
         scale=scale,
+        turn=turn,
         materials=materials,
         **_profile_of(cu),
     )
+
+
+def _own_canvas(obj: bpy.types.Object) -> raster.Canvas:
+    """A canvas in the plane of the object's X and Y axes, as a bake of it as source has."""
+    m = np.array(obj.matrix_world.to_3x3(), np.float64)
+    z = np.cross(m[:, 0], m[:, 1])
+    if z @ m[:, 2] < 0:
+        z = -z  # mirrored: the side its Z axis points to (geometry.object_normal)
+    z = z / np.linalg.norm(z) if np.linalg.norm(z) > 0 else np.array([0.0, 0.0, 1.0])
+    u, v = raster.plane_basis(z, m[:, 0])
+    zero = np.zeros(3)
+    return raster.Canvas(zero, u, v, np.cross(u, v), 0.0, 0.0, 1.0, 2, 2)
 
 
 def _bevel_half(cu: bpy.types.Curve) -> float:
@@ -155,23 +228,27 @@ def _set_profile(profile: bpy.types.CurveProfile, look: Look) -> None:
     profile.update()
 
 
-def frame_matrix(canvas: raster.Canvas, scale: Sequence[float] = (1.0, 1.0, 1.0)) -> Matrix:
-    """World matrix of the frame objects: the image plane's, with the title's scale."""
+def frame_matrix(canvas: raster.Canvas, look: Look | None = None) -> Matrix:
+    """World matrix of the frame objects: the image plane's, with the title's axes (Look)."""
+    axes = np.eye(3)
+    if look is not None:
+        axes[:2, :2] = look.axes()
+        axes[2, 2] = look.scale[2]
+    basis = np.stack([canvas.u, canvas.v, canvas.normal], axis=1) @ axes
     m = Matrix.Identity(4)
-    for i, (axis, s) in enumerate(zip((canvas.u, canvas.v, canvas.normal), scale, strict=True)):
-        for r in range(3):
-            m[r][i] = float(axis[r]) * s
+    for r in range(3):
+        for i in range(3):
+            m[r][i] = float(basis[r, i])
     m.translation = [float(x) for x in canvas.centre]
     return m
 
 
-def to_local(
-    ring: np.ndarray, canvas: raster.Canvas, scale: Sequence[float] = (1.0, 1.0, 1.0)
-) -> np.ndarray:
+def to_local(ring: np.ndarray, canvas: raster.Canvas, look: Look | None = None) -> np.ndarray:
     """Object-local (x, y) of a ring in canvas pixels (x right, y down; the plane's mapping)."""
-    x = (ring[:, 0] - canvas.width / 2) * canvas.pixel / scale[0]
-    y = (canvas.height / 2 - ring[:, 1]) * canvas.pixel / scale[1]
-    return np.stack([x, y], axis=1)
+    x = (ring[:, 0] - canvas.width / 2) * canvas.pixel
+    y = (canvas.height / 2 - ring[:, 1]) * canvas.pixel
+    axes = np.eye(2) if look is None else look.axes()
+    return np.linalg.solve(axes, np.stack([x, y])).T
 
 
 def curve_data(
@@ -191,7 +268,7 @@ def curve_data(
     # already part of its silhouette, so of the morph's.
     cu.offset = 0.0
     for ring in rings:
-        local = to_local(np.asarray(ring, np.float64), canvas, look.scale)
+        local = to_local(np.asarray(ring, np.float64), canvas, look)
         spline = cu.splines.new("POLY")
         spline.points.add(len(local) - 1)
         co = np.zeros((len(local), 4))
@@ -264,8 +341,8 @@ def frame_outlines(
     `frames` may be a stack or a generator (``result.frame(i) for i in range(len(result))``),
     so that a streaming morph never holds all its frames at once.
     """
-    inset, fillet = look.inset_pixels(canvas), look.fillet_pixels(canvas)
-    return [outline.outlines(frame, inset=inset, fillet=fillet) for frame in frames]
+    ellipse, fillet = look.inset_pixels(canvas), look.fillet_pixels(canvas)
+    return [inset.outlines(frame, ellipse, fillet) for frame in frames]
 
 
 def frame_keys(frame: int) -> list[tuple[int, bool]]:
@@ -289,7 +366,7 @@ def build(
     (T, 3), if given, become the objects' colours (Workbench's Object colour, the Object
     Info node). A `parent` (e.g. an empty holding the result's settings) keeps them in place.
     """
-    matrix = frame_matrix(canvas, look.scale)
+    matrix = frame_matrix(canvas, look)
     digits = max(4, len(str(len(polygons))))
     current = bpy.context.scene.frame_current
     objects = []

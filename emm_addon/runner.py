@@ -17,8 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from .. import core
-from ..core import outline
-from . import folders, owner
+from . import folders, inset, owner
 from .pngio import FrameWriter, frame_name
 
 
@@ -42,7 +41,7 @@ class MorphJob:
     # Geometry output: trace each frame's outlines shrunk by this many pixels (a bevel
     # grows them back) instead of writing frames; the task fills `outlines` (frame i's
     # rings in canvas pixels) for the main thread to build from.
-    outline_inset: tuple[float, float] | None = None  # (down, across), outline.outlines
+    outline_inset: np.ndarray | None = None  # (2, 2) the bevel's ellipse, inset.outlines
     outline_fillet: float = 0.0  # radius kept in inner corners (outline.outlines' fillet)
     outlines: list | None = None
     # The saved .blend that bakes, stamped into the first frame ('': unsaved, not stamped).
@@ -137,8 +136,8 @@ class MorphTask:
         for i in range(total):
             if not self._on_progress(self.COMPUTE_SHARE + (1 - self.COMPUTE_SHARE) * i / total):
                 raise core.CancelledError("cancelled")
-            rings = outline.outlines(
-                result.frame(i), inset=self.job.outline_inset, fillet=self.job.outline_fillet
+            rings = inset.outlines(
+                result.frame(i), self.job.outline_inset, fillet=self.job.outline_fillet
             )
             outlines.append(rings)
         return outlines

@@ -517,7 +517,7 @@ def _read(context, src, tgt, settings: Settings, name, plane, reuse: str) -> Pla
         surface_s = geometry.surface_values(src)
         method = compat.render_method(geometry.shown_material(src))
         parts_s = parts.part_labels(src, _depsgraph(context), canvas, mask_s)
-        look = curves.look_of(src, tgt) if settings.kind == "GEOMETRY" else None
+        look = curves.look_of(src, tgt, canvas) if settings.kind == "GEOMETRY" else None
         renders_s = object_render.read(src)
     with at_frame(context, last):
         color_t, o1 = geometry.object_color(tgt), geometry.object_alpha(tgt)

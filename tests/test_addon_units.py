@@ -186,3 +186,26 @@ def test_a_frame_records_the_other_files_that_read_it(tmp_path):
 )
 def test_names_keep_letters_of_any_script_and_lose_path_characters(name, clean):
     assert folders.clean_name(name) == clean
+
+
+def test_outlines_shrink_by_a_turned_ellipse_as_an_erosion_does():
+    from emm_src.core import outline
+    from emm_src.emm_addon import inset
+
+    # A sheared title's bevel grows its outline by an ellipse turned off the canvas's axes.
+    yy, xx = np.mgrid[0:80, 0:100] + 0.5
+    box = (abs(xx - 50) < 30) & (abs(yy - 40) < 25)
+    ellipse = np.array([[6.0, 3.0], [3.0, 3.0]])
+    got = outline.fill(inset.outlines(box.astype(float), ellipse), box.shape)
+    # Pixel centres whose ellipse around them lies inside the box.
+    t = np.linspace(0, 2 * np.pi, 256)
+    kept = np.ones_like(box)
+    for dx, dy in (ellipse @ np.stack([np.cos(t), np.sin(t)])).T:
+        kept &= (abs(xx + dx - 50) < 30) & (abs(yy + dy - 40) < 25)
+    assert kept.sum() > 1000 and (got != kept).sum() <= 0.01 * kept.sum()
+    # Unturned, it is core's own elliptic inset.
+    plain = inset.outlines(box.astype(float), np.diag([6.0, 3.0]))
+    assert all(
+        np.array_equal(a, b)
+        for a, b in zip(plain, outline.outlines(box.astype(float), inset=(3.0, 6.0)), strict=True)
+    )
