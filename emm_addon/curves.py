@@ -25,7 +25,7 @@ and the outlines are shrunk by it (``inset``).
 from __future__ import annotations
 
 from collections.abc import Iterable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import bpy
 import numpy as np
@@ -62,6 +62,23 @@ class Look:
     scale: tuple[float, float, float] = (1.0, 1.0, 1.0)
     turn: float = 0.0
     materials: tuple[bpy.types.Material | None, ...] = ()
+    # The target's extrude and bevel depth in these units (towards()): the frames go
+    # from the source's to them by their alphas. None: the source's all the way.
+    end_extrude: float | None = None
+    end_bevel_depth: float | None = None
+
+    def at(self, alpha: float) -> Look:
+        """The look of the frame at `alpha` (0: the source's, 1: the end's)."""
+        if self.end_extrude is None or self.end_bevel_depth is None:
+            return self
+        a = float(alpha)
+        return replace(
+            self,
+            extrude=(1 - a) * self.extrude + a * self.end_extrude,
+            bevel_depth=(1 - a) * self.bevel_depth + a * self.end_bevel_depth,
+            end_extrude=None,
+            end_bevel_depth=None,
+        )
 
     def axes(self) -> np.ndarray:
         """(2, 2): the frames' local x and y (columns) in world units along u and v."""
@@ -177,6 +194,32 @@ def _own_canvas(obj: bpy.types.Object) -> raster.Canvas:
     u, v = raster.plane_basis(z, m[:, 0])
     zero = np.zeros(3)
     return raster.Canvas(zero, u, v, np.cross(u, v), 0.0, 0.0, 1.0, 2, 2)
+
+
+def towards(look: Look, end: Look, source: bpy.types.Object, target: bpy.types.Object) -> Look:
+    """`look` (the source's) going to the target's extrude and bevel depth (`end`, the
+    target's look on the same canvas), where both titles are filled texts or curves.
+
+    The frames kept the source's depth all the way: into a title three times as large
+    (or extruded three times as deep) the last frame was a third as thick as the title
+    that replaces it, a jump wherever the walls show. The target's depths are taken into
+    the source's units: the extrude along the normal, the bevel across the plane (its
+    axes' mean). A mesh has no depth to read (it may be extruded), and a stroke's frames
+    are as thick as the thicker title already: those keep the source's.
+    """
+    curves_ = {"FONT", "CURVE"}
+    if source.type not in curves_ or target.type not in curves_:
+        return look
+    if drawn_by_bevel(source) or drawn_by_bevel(target):
+        return look
+    depth = end.scale[2] / look.scale[2] if look.scale[2] > 0 else 1.0
+    area = look.scale[0] * look.scale[1]
+    across = np.sqrt(end.scale[0] * end.scale[1] / area) if area > 0 else 1.0
+    return replace(
+        look,
+        end_extrude=float(end.extrude * depth),
+        end_bevel_depth=float(end.bevel_depth * across),
+    )
 
 
 def _bevel_half(cu: bpy.types.Curve) -> float:
@@ -334,15 +377,22 @@ def blend_material(
 
 
 def frame_outlines(
-    frames: Iterable[np.ndarray], canvas: raster.Canvas, look: Look
+    frames: Iterable[np.ndarray],
+    canvas: raster.Canvas,
+    look: Look,
+    alphas: Sequence[float] | None = None,
 ) -> list[list[np.ndarray]]:
-    """Each soft frame's outlines in canvas pixels, shrunk by the bevel `look` will add.
+    """Each soft frame's outlines in canvas pixels, shrunk by the bevel `look` will add
+    (look.at(alphas[i]) for frame i, if alphas are given).
 
     `frames` may be a stack or a generator (``result.frame(i) for i in range(len(result))``),
     so that a streaming morph never holds all its frames at once.
     """
-    ellipse, fillet = look.inset_pixels(canvas), look.fillet_pixels(canvas)
-    return [inset.outlines(frame, ellipse, fillet) for frame in frames]
+    out = []
+    for i, frame in enumerate(frames):
+        own = look if alphas is None else look.at(alphas[i])
+        out.append(inset.outlines(frame, own.inset_pixels(canvas), own.fillet_pixels(canvas)))
+    return out
 
 
 def frame_keys(frame: int) -> list[tuple[int, bool]]:
@@ -359,12 +409,14 @@ def build(
     name: str,
     colors: np.ndarray | None = None,
     parent: bpy.types.Object | None = None,
+    alphas: Sequence[float] | None = None,
 ) -> list[bpy.types.Object]:
     """One curve object per frame (frame i shown on start + i only), linked to `collection`.
 
     polygons[i] are frame i's outlines in canvas pixels (from frame_outlines); colors
     (T, 3), if given, become the objects' colours (Workbench's Object colour, the Object
     Info node). A `parent` (e.g. an empty holding the result's settings) keeps them in place.
+    alphas (T,), if given, give each frame look.at(alpha)'s extrude and bevel.
     """
     matrix = frame_matrix(canvas, look)
     digits = max(4, len(str(len(polygons))))
@@ -372,7 +424,8 @@ def build(
     objects = []
     for i, rings in enumerate(polygons):
         label = f"{name} {i + 1:0{digits}d}"
-        obj = bpy.data.objects.new(label, curve_data(label, rings, canvas, look))
+        own = look if alphas is None else look.at(alphas[i])
+        obj = bpy.data.objects.new(label, curve_data(label, rings, canvas, own))
         if parent is not None:
             obj.parent = parent
             obj.matrix_parent_inverse = parent.matrix_world.inverted()

@@ -125,6 +125,7 @@ def apply(context, plan_) -> bpy.types.Object:
         plan_.name,
         job.colors,
         parent=holder,
+        alphas=job.alphas,
     )
     job.outlines = None  # built: the operator need not keep them
     holder.emm.keyed_start, holder.emm.keyed_length = settings.start, settings.length

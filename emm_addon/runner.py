@@ -41,8 +41,10 @@ class MorphJob:
     # Geometry output: trace each frame's outlines shrunk by this many pixels (a bevel
     # grows them back) instead of writing frames; the task fills `outlines` (frame i's
     # rings in canvas pixels) for the main thread to build from.
-    outline_inset: np.ndarray | None = None  # (2, 2) the bevel's ellipse, inset.outlines
-    outline_fillet: float = 0.0  # radius kept in inner corners (outline.outlines' fillet)
+    # The bevel's ellipse (inset.outlines), (2, 2) or one per frame (T, 2, 2), and the
+    # radius kept in inner corners, one or one per frame (T,).
+    outline_inset: np.ndarray | None = None
+    outline_fillet: float | np.ndarray = 0.0
     outlines: list | None = None
     # The saved .blend that bakes, stamped into the first frame ('': unsaved, not stamped).
     blend: str = ""
@@ -136,8 +138,14 @@ class MorphTask:
         for i in range(total):
             if not self._on_progress(self.COMPUTE_SHARE + (1 - self.COMPUTE_SHARE) * i / total):
                 raise core.CancelledError("cancelled")
+            ellipse, fillet = (
+                np.asarray(self.job.outline_inset),
+                np.asarray(self.job.outline_fillet),
+            )
             rings = inset.outlines(
-                result.frame(i), self.job.outline_inset, fillet=self.job.outline_fillet
+                result.frame(i),
+                ellipse[i] if ellipse.ndim == 3 else ellipse,
+                fillet=float(fillet[i] if fillet.ndim == 1 else fillet),
             )
             outlines.append(rings)
         return outlines

@@ -524,6 +524,8 @@ def _read(context, src, tgt, settings: Settings, name, plane, reuse: str) -> Pla
         surface_t = geometry.surface_values(tgt)
         parts_t = parts.part_labels(tgt, _depsgraph(context), canvas, mask_t)
         renders_t = object_render.read(tgt)
+        if look is not None:
+            look = curves.towards(look, curves.look_of(tgt, src, canvas), src, tgt)
     if settings.use_object_colors:
         settings = replace(settings, source_color=color_s, target_color=color_t)
     lit_like_titles = settings.use_object_colors and (
@@ -574,6 +576,10 @@ def _read(context, src, tgt, settings: Settings, name, plane, reuse: str) -> Pla
         )
         notes.append(outside)
     warning = "; ".join(note for note in notes if note)
+    insets, fillets = None, 0.0
+    if look is not None:  # each frame's own bevel (the titles' may differ)
+        insets = np.stack([look.at(a).inset_pixels(canvas) for a in alphas])
+        fillets = np.array([look.at(a).fillet_pixels(canvas) for a in alphas])
     job = MorphJob(
         source=mask_s,
         target=mask_t,
@@ -584,8 +590,8 @@ def _read(context, src, tgt, settings: Settings, name, plane, reuse: str) -> Pla
         morph_options=settings.morph_options(),
         source_parts=parts_s,
         target_parts=parts_t,
-        outline_inset=None if look is None else look.inset_pixels(canvas),
-        outline_fillet=0.0 if look is None else look.fillet_pixels(canvas),
+        outline_inset=insets,
+        outline_fillet=fillets,
         blend=bpy.data.filepath,
         opacity=fade,
     )
