@@ -4,9 +4,10 @@ Modules, by what they do:
 
 - ``options``: every setting of both transitions, described once (no bpy); the morph's
   own rows are ``core/options.py``'s, which also make ``python -m core``'s flags.
-- ``easing``, ``raster``, ``overlap``, ``crop``, ``folders``, ``owner``: bpy-free helpers
-  (frame alphas, triangles to masks, sequencer timing, the frame box, frame folders, which
-  .blend baked a folder); they import without Blender, so ``make test-core`` tests them.
+- ``easing``, ``raster``, ``overlap``, ``crop``, ``folders``, ``owner``, ``inset``:
+  bpy-free helpers (frame alphas, triangles to masks, sequencer timing, the frame box,
+  frame folders, which .blend baked a folder, outlines shrunk by a turned bevel); they
+  import without Blender, so ``make test-core`` tests them.
 - ``compat``: Blender 4.2 / 5.0 differences (actions, materials, EEVEE id, strips).
 - ``bake``: the skeleton every bake runs through (modal progress and Esc, reports, the
   command line, plan -> frames -> check -> swap -> apply); ``runner``: core.morph in a
