@@ -220,7 +220,8 @@ def fit(source: np.ndarray, target: np.ndarray) -> tuple[Similarity, float]:
             source, target, base, zoom, base, -1.0,
             ((6.0, 180.0), (1.5, 6.0), (0.375, 1.5)), 180.0, MAX_TURN,
         )  # fmt: skip
-        if wide_iou >= WIDE_TURN_IOU and wide_iou - best_iou >= TURN_GAIN:
+        # Judged at full size: a thin bar's overlap is lost to the fit's working size.
+        if wide_iou - best_iou >= TURN_GAIN and iou_at(source, target, wide) >= WIDE_TURN_IOU:
             best, best_iou = wide, wide_iou
     boxed = _box_guess(source, target)
     if _iou_at(source, target, boxed, zoom) > best_iou:

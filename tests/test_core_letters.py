@@ -342,3 +342,14 @@ def test_unrelated_shapes_do_not_spin():
     bar[28:36, 8:56] = True
     plus = bar | bar.T
     assert abs(np.degrees(fit(bar, plus)[0].angle)) <= MAX_TURN
+
+
+def test_a_thin_bar_turned_a_quarter_turns_whole():
+    # The fit's working size thins a 5-px bar below its overlap with itself turned:
+    # the wide turn is judged at full size, so the bar turns instead of balling up.
+    s = np.zeros((128, 128), bool)
+    s[61:66, 10:118] = True
+    m = core.morph(s, s.T.copy(), 9)
+    areas = np.array([(m.frame(i) >= 0.5).sum() for i in range(9)]) / s.sum()
+    assert np.abs(areas - 1).max() < 0.03
+    assert all(ndimage.label(m.frame(i) >= 0.5)[1] == 1 for i in range(9))
