@@ -257,11 +257,14 @@ def silhouette(scene, strip, frame: int, role: str) -> Silhouette:
             f"transparency, so it has no shape to morph; {hint}"
         )
     picture = _picture(rgba, mask)
-    if strip.type in ("TEXT", "COLOR") and picture is None:
-        color = srgb_to_linear(np.asarray(strip.color[:3]))
+    weight = rgba[..., 3] * mask
+    mean = (rgba[..., :3] * weight[..., None]).sum(axis=(0, 1)) / weight.sum()
+    own = np.asarray(strip.color[:3]) if strip.type in ("TEXT", "COLOR") else None
+    # The strip's own colour is exact where the render shows it (the PNG's 8 bits are
+    # not); a Multiply, Saturation or modifier changes what shows, and the render says so.
+    if picture is None and own is not None and np.abs(mean - own).max() <= ONE_COLOUR:
+        color = srgb_to_linear(own)
     else:
-        weight = rgba[..., 3] * mask
-        mean = (rgba[..., :3] * weight[..., None]).sum(axis=(0, 1)) / weight.sum()
         color = srgb_to_linear(mean)
     return Silhouette(mask=mask, color=color, picture=picture)
 
