@@ -56,13 +56,20 @@ def check_input(strip, role: str) -> None:
         raise InputError(f"the {role} text strip {strip.name!r} is empty; type some text into it")
     if kind == "SCENE" and strip.scene is None:
         raise InputError(f"the {role} scene strip {strip.name!r} shows no scene; pick one")
-    if kind == "IMAGE":
-        _check_image_alpha(strip, role)
 
 
-def _check_image_alpha(strip, role: str) -> None:
-    """An image strip's first file must have an alpha channel (32 or 64 bits per pixel)."""
-    path = bpy.path.abspath(strip.directory + strip.elements[0].filename)
+def _image_path(strip, frame: int) -> str:
+    """The file an image strip shows at `frame` (an image sequence's own frame there)."""
+    # Not elements[0]: a sequence may open on a slate, or be trimmed past frames of
+    # another kind than the one the morph reads.
+    element = strip.strip_elem_from_frame(frame) or strip.elements[0]
+    return bpy.path.abspath(strip.directory + element.filename)
+
+
+def _check_image_alpha(strip, role: str, frame: int) -> None:
+    """The file an image strip shows at `frame` must have an alpha channel (32 or 64 bits
+    per pixel)."""
+    path = _image_path(strip, frame)
     if not os.path.isfile(path):
         raise InputError(f"the {role} image strip {strip.name!r} shows a missing file {path!r}")
     img = bpy.data.images.load(path, check_existing=False)
@@ -233,6 +240,8 @@ def render_alone(scene, strip, frame: int) -> np.ndarray:
 
 def silhouette(scene, strip, frame: int, role: str) -> Silhouette:
     """The strip's shape (alpha > 0.5) at `frame` and its colour; InputError if it has none."""
+    if strip.type == "IMAGE":
+        _check_image_alpha(strip, role, frame)
     rgba = render_alone(scene, strip, frame)
     mask = rgba[..., 3] > 0.5
     h, w = mask.shape
@@ -246,7 +255,7 @@ def silhouette(scene, strip, frame: int, role: str) -> Silhouette:
             f"the {role} strip {strip.name!r} shows nothing opaque at frame {frame} at "
             f"{w}x{h}; {hint}"
         )
-    if strip.type in NEEDS_ALPHA and _is_box(mask) and not _clear_somewhere(strip):
+    if strip.type in NEEDS_ALPHA and _is_box(mask) and not _clear_somewhere(strip, frame):
         hint = (
             "render that scene with Film > Transparent"
             if strip.type == "SCENE"
@@ -287,7 +296,7 @@ def _picture(rgba: np.ndarray, mask: np.ndarray) -> np.ndarray | None:
     return srgb_to_linear(rgba[iy, ix, :3]).astype(np.float32)
 
 
-def _clear_somewhere(strip) -> bool:
+def _clear_somewhere(strip, frame: int) -> bool:
     """Whether the strip's own picture has transparency, so that a rectangle it renders is
     a shape (a lower-third bar in a transparent PNG, a card rendered on a transparent
     film), not footage without alpha."""
@@ -295,8 +304,7 @@ def _clear_somewhere(strip) -> bool:
         return bool(strip.scene is not None and strip.scene.render.film_transparent)
     if strip.type != "IMAGE":
         return False
-    path = bpy.path.abspath(strip.directory + strip.elements[0].filename)
-    img = bpy.data.images.load(path, check_existing=False)
+    img = bpy.data.images.load(_image_path(strip, frame), check_existing=False)
     try:
         px = np.empty(img.size[0] * img.size[1] * 4, np.float32)
         img.pixels.foreach_get(px)
