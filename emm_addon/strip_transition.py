@@ -65,6 +65,17 @@ def _strip(scene, name: str, role: str):
     return strip
 
 
+def _shown_level(scene):
+    """The strips the Sequencer shows: those of the meta strip open for editing (Tab), if any."""
+    # Inside a meta the strips the user selected are its own; counting the top level's
+    # found only the open meta itself ("1 is selected"), not the two strips meant.
+    stack = scene.sequence_editor.meta_stack
+    if len(stack):
+        meta = stack[-1]
+        return meta.strips if hasattr(meta, "strips") else meta.sequences
+    return compat.sequencer_strips(scene)
+
+
 def find_strips(scene, first: str = "", second: str = "") -> tuple:
     """The two input strips, named or selected, ordered by start (the later one is the target)."""
     if scene.sequence_editor is None or not compat.all_strips(scene):
@@ -88,7 +99,7 @@ def find_strips(scene, first: str = "", second: str = "") -> tuple:
             raise InputError("the first and the second strip must be two different strips")
     else:
         # Sound strips come along when movies are selected; they never take part.
-        pair = [s for s in compat.sequencer_strips(scene) if s.select and s.type != "SOUND"]
+        pair = [s for s in _shown_level(scene) if s.select and s.type != "SOUND"]
         if len(pair) != 2:
             raise InputError(
                 f"select exactly two overlapping or touching strips (sound strips aside); "
