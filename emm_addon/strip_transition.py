@@ -261,7 +261,14 @@ def plan(
         _check_not_fed(scene, strip, role, span)
         opacity.check_free(scene, strip, span)
     _check_hand_over(scene, (first, second), span, result)
-    channel, stepped = _free_channel(scene, span, max(first.channel, second.channel), ignore=result)
+    metas = _metas_holding(result) if result is not None else []
+    _check_in_metas(result, metas, span)
+    # A morph strip the user grouped (Ctrl+G) stays in its meta strip, on its channel
+    # there; the meta strip holding it is no strip to step over (it shows the morph).
+    ignore = metas[-1] if metas else result
+    channel, stepped = _free_channel(scene, span, max(first.channel, second.channel), ignore=ignore)
+    if metas:
+        channel = result.channel
     # An adjustment layer is refused before the titles are read (no render needed).
     _check_stepped_over(scene, [s for s in stepped if s.type == "ADJUSTMENT"], span, None)
     a = strips.silhouette(scene, first, span.first_frame, "first")
@@ -327,6 +334,29 @@ def plan(
         warning=warning,
         result_name=result.name if result is not None else "",
     )
+
+
+def _metas_holding(strip) -> list:
+    """The meta strips `strip` lies in, innermost first (none at the top level)."""
+    out = []
+    meta = strip.parent_meta()
+    while meta is not None:
+        out.append(meta)
+        meta = meta.parent_meta()
+    return out
+
+
+def _check_in_metas(result, metas: list, span: overlap.Span) -> None:
+    """Refuse to re-bake a grouped morph strip onto frames its meta strip does not show."""
+    for meta in metas:
+        lo, hi = meta.frame_final_start, meta.frame_final_end
+        if lo > span.start or hi < span.end:
+            raise InputError(
+                f"the morph strip {result.name!r} is inside the meta strip {meta.name!r} "
+                f"(frames {lo} to {hi - 1}), which would cut off the re-baked morph (frames "
+                f"{span.start} to {span.end - 1}); extend {meta.name!r} over those frames or "
+                f"ungroup it (Alt+G) first"
+            )
 
 
 def _check_hand_over(scene, inputs, span: overlap.Span, result=None) -> None:
