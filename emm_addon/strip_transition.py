@@ -213,6 +213,29 @@ def unique_name(scene, base: str, output_dir: str = options.DEFAULT_OUTPUT) -> s
     return name
 
 
+def _rebake_name(result, output_dir: str) -> str:
+    """The folder name a re-bake of `result` writes to: that of its frames' folder (a
+    renamed morph strip keeps its folder), with a suffix where another morph strip's
+    frames are (a copy's original) or another file's."""
+    # Not the strip's name: renamed, it may be that of another morph's folder (whose
+    # frames the re-bake replaced), or hold a slash or a backslash.
+    pg = result.emm
+    base = Path(pg.folder.rstrip("/\\")).name if pg.folder else ""
+    base = folders.cut(folders.clean_name(base or result.name), MAX_NAME)
+    others = {
+        str(Path(bpy.path.abspath(s.emm.folder)))
+        for sc in bpy.data.scenes
+        for s in compat.all_strips(sc)
+        if s.emm.is_result and s.emm.folder and s != result
+    }
+    name, i = base, 1
+    while folder_taken(output_dir, name, others):
+        i += 1
+        suffix = f"_{i}"
+        name = folders.cut(base, MAX_NAME - len(suffix)) + suffix
+    return name
+
+
 def plan(
     context, first, second, values: dict, name: str = "", result=None, reuse: str = ""
 ) -> Plan:
@@ -445,14 +468,12 @@ def plan_rebake(context, result, overrides: dict | None = None) -> Plan:
     first, second = sorted((first, second), key=lambda s: (s.frame_final_start, s.channel))
     settings = {**values(pg), **(overrides or {})}
     independent = bool(twins(scene, result))
-    # A copy shares the original's folder: only a result of its own writes over it.
-    reuse = "" if independent else pg.folder
-    name = result.name
     # So does a copy of the file saved beside it (Save As): its strip gets a folder of
     # its own, so that the other file keeps its frames.
     other_file = pg.folder and other_blend(Path(bpy.path.abspath(pg.folder)), pg.folder)
-    if other_file:
-        name, reuse = unique_name(scene, result.name, settings["output_dir"]), ""
+    # A copy shares the original's folder: only a result of its own writes over it.
+    reuse = "" if independent or other_file else pg.folder
+    name = _rebake_name(result, settings["output_dir"])
     plan_ = plan(context, first, second, settings, name=name, result=result, reuse=reuse)
     plan_.independent = independent
     plan_.previous_folder = pg.folder
