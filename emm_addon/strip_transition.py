@@ -274,6 +274,9 @@ def plan(
         )
     except overlap.SpanError as exc:
         raise InputError(str(exc)) from None
+    # Read at the frames the morph reads them: a sequence may open on a slate.
+    strips.check_image_alpha(first, "first", span.first_frame)
+    strips.check_image_alpha(second, "second", span.second_frame)
     if second.frame_final_end < first.frame_final_end:
         raise InputError(
             f"{second.name!r} ends before {first.name!r} does, so {first.name!r} would show "

@@ -66,9 +66,11 @@ def _image_path(strip, frame: int) -> str:
     return bpy.path.abspath(strip.directory + element.filename)
 
 
-def _check_image_alpha(strip, role: str, frame: int) -> None:
-    """The file an image strip shows at `frame` must have an alpha channel (32 or 64 bits
-    per pixel)."""
+def check_image_alpha(strip, role: str, frame: int) -> None:
+    """Raise InputError unless the file an image strip shows at `frame` has an alpha
+    channel (32 or 64 bits per pixel)."""
+    if strip.type != "IMAGE":
+        return
     path = _image_path(strip, frame)
     if not os.path.isfile(path):
         raise InputError(f"the {role} image strip {strip.name!r} shows a missing file {path!r}")
@@ -240,8 +242,6 @@ def render_alone(scene, strip, frame: int) -> np.ndarray:
 
 def silhouette(scene, strip, frame: int, role: str) -> Silhouette:
     """The strip's shape (alpha > 0.5) at `frame` and its colour; InputError if it has none."""
-    if strip.type == "IMAGE":
-        _check_image_alpha(strip, role, frame)
     rgba = render_alone(scene, strip, frame)
     mask = rgba[..., 3] > 0.5
     h, w = mask.shape
