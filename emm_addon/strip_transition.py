@@ -159,14 +159,67 @@ def _check_stepped_over(scene, stepped: list, span: overlap.Span, where) -> None
                 f"the adjustment strip {what} applies to the two strips during the morph "
                 f"(frames {span.start} to {span.end - 1}); {fix}"
             )
-        # Every frame both share: a flash over the titles may last a frame or two.
-        lo, hi = max(span.start, strip.frame_final_start), min(span.end, strip.frame_final_end)
-        for frame in range(lo, hi):
-            alpha = strips.render_alone(scene, strip, frame)[..., 3]
-            if alpha.shape == where.shape and (alpha[where] > 0.02).any():
-                raise InputError(
-                    f"{what} covers the two strips during the morph (frame {frame}); {fix}"
-                )
+        frame = _covering_frame(scene, strip, span, where)
+        if frame is not None:
+            raise InputError(
+                f"{what} covers the two strips during the morph (frame {frame}); {fix}"
+            )
+
+
+def _covering_frame(scene, strip, span: overlap.Span, where) -> int | None:
+    """The first frame of the morph at which `strip` shows inside `where`, or None."""
+    # Every frame both share: a flash over the titles may last a frame or two.
+    lo, hi = max(span.start, strip.frame_final_start), min(span.end, strip.frame_final_end)
+    for frame in range(lo, hi):
+        alpha = strips.render_alone(scene, strip, frame)[..., 3]
+        if alpha.shape == where.shape and (alpha[where] > 0.02).any():
+            return frame
+    return None
+
+
+def _between(scene, pair, span: overlap.Span) -> list:
+    """The strips that draw over the span on the channels between the two strips'."""
+    lo, hi = sorted(s.channel for s in pair)
+    channels = getattr(scene.sequence_editor, "channels", None)
+    return [
+        s
+        for s in compat.sequencer_strips(scene)
+        if lo < s.channel < hi
+        and _draws(s)
+        and not s.emm.is_result
+        and not (channels is not None and channels[s.channel].mute)
+        and s.frame_final_start < span.end
+        and s.frame_final_end > span.start
+    ]
+
+
+def _check_between(scene, between: list, pair, span: overlap.Span, where) -> None:
+    """Refuse a strip between the two strips' channels that covers the lower one.
+
+    The morph strip goes above both: at the lower strip's end of the morph it would show
+    that strip in front of what covered it (a background hid a title under it, a vignette
+    darkened it), and leave an adjustment layer's grade behind.
+    """
+    lower = min(pair, key=lambda s: s.channel)
+    for strip in between:
+        what = f"{strip.name!r} on channel {strip.channel}"
+        move = (
+            f"move {strip.name!r} off the channels between the two strips (or put the two "
+            f"strips on neighbouring channels)"
+        )
+        if strip.type == "ADJUSTMENT":
+            raise InputError(
+                f"the adjustment strip {what} lies between the two strips and applies to "
+                f"{lower.name!r} during the morph (frames {span.start} to {span.end - 1}); "
+                f"the morph strip goes above both, out of its reach: {move}"
+            )
+        frame = _covering_frame(scene, strip, span, where) if where is not None else None
+        if frame is not None:
+            raise InputError(
+                f"{what} lies between the two strips and covers {lower.name!r} during the "
+                f"morph (frame {frame}); the morph strip goes above both, where "
+                f"{lower.name!r} would show in front of it: {move}"
+            )
 
 
 def hidden_by(scene, result) -> list:
@@ -297,12 +350,17 @@ def plan(
         channel = result.channel
     # An adjustment layer is refused before the titles are read (no render needed).
     _check_stepped_over(scene, [s for s in stepped if s.type == "ADJUSTMENT"], span, None)
+    between = _between(scene, (first, second), span)
+    _check_between(
+        scene, [s for s in between if s.type == "ADJUSTMENT"], (first, second), span, None
+    )
     a = strips.silhouette(scene, first, span.first_frame, "first")
     b = strips.silhouette(scene, second, span.second_frame, "second")
-    if stepped:
+    if stepped or between:
         box = crop.frame_box(a.mask, b.mask)
         where = np.zeros(a.mask.shape, bool)
         where[box.y0 : box.y0 + box.h, box.x0 : box.x0 + box.w] = True
+        _check_between(scene, between, (first, second), span, where)
         _check_stepped_over(scene, stepped, span, where)
     for role, strip, sil in (("first", first, a), ("second", second, b)):
         count = int(sil.mask.sum())
