@@ -373,8 +373,8 @@ def plan(
     colors = (1 - alphas)[:, None] * a.color + alphas[:, None] * b.color
     # A strip shown at part opacity is met at it: the frames' alpha goes from the first's
     # opacity where the morph starts to the second's where it ends.
-    o0 = opacity.user_opacity(scene, first, span.start - 1)
-    o1 = opacity.user_opacity(scene, second, span.end)
+    o0 = opacity.user_opacity(scene, first, span.start - 1) * a.alpha
+    o1 = opacity.user_opacity(scene, second, span.end) * b.alpha
     fade = None if min(o0, o1) >= 1.0 else (1 - alphas) * o0 + alphas * o1
     if not name:
         name = unique_name(scene, f"{first.name}_to_{second.name}", values["output_dir"])

@@ -35,6 +35,14 @@ class Silhouette:
     # float32 (H, W, 3) linear RGB of a strip of several colours (a text strip's box and
     # text, a logo), each pixel outside the shape the nearest inside one's; None: one colour.
     picture: np.ndarray | None = None
+    # The alpha of its most opaque pixels where that is below SOLID (a see-through text):
+    # the morph's frames are met at it, as at the strip's opacity. 1.0 otherwise.
+    alpha: float = 1.0
+
+
+# Peak alphas: at least SOLID counts as opaque (8-bit rounding), below MIN_ALPHA as nothing.
+SOLID = 0.99
+MIN_ALPHA = 0.02
 
 
 def srgb_to_linear(c: np.ndarray) -> np.ndarray:
@@ -241,9 +249,14 @@ def render_alone(scene, strip, frame: int) -> np.ndarray:
 
 
 def silhouette(scene, strip, frame: int, role: str) -> Silhouette:
-    """The strip's shape (alpha > 0.5) at `frame` and its colour; InputError if it has none."""
+    """The strip's shape (alpha over half its peak) at `frame`, its colour and its alpha;
+    InputError if it has none."""
     rgba = render_alone(scene, strip, frame)
-    mask = rgba[..., 3] > 0.5
+    # A strip shown see-through all over (a text of colour alpha 0.4) is a shape at its
+    # own strength: the shape is what reaches half of it, and the morph is met at it.
+    peak = float(rgba[..., 3].max())
+    alpha = peak if MIN_ALPHA <= peak < SOLID else 1.0
+    mask = rgba[..., 3] > 0.5 * alpha
     h, w = mask.shape
     if not mask.any():
         hint = (
@@ -275,7 +288,7 @@ def silhouette(scene, strip, frame: int, role: str) -> Silhouette:
         color = srgb_to_linear(own)
     else:
         color = srgb_to_linear(mean)
-    return Silhouette(mask=mask, color=color, picture=picture)
+    return Silhouette(mask=mask, color=color, picture=picture, alpha=alpha)
 
 
 # A strip whose opaque pixels differ by no more than this (sRGB, 0-1) has one colour: a
