@@ -311,13 +311,20 @@ def _picture(rgba: np.ndarray, mask: np.ndarray) -> np.ndarray | None:
 
 def _clear_somewhere(strip, frame: int) -> bool:
     """Whether the strip's own picture has transparency, so that a rectangle it renders is
-    a shape (a lower-third bar in a transparent PNG, a card rendered on a transparent
-    film), not footage without alpha."""
+    a shape (a lower-third bar in a transparent PNG or a movie with alpha, a card rendered
+    on a transparent film), not footage without alpha."""
     if strip.type == "SCENE":
         return bool(strip.scene is not None and strip.scene.render.film_transparent)
-    if strip.type != "IMAGE":
+    if strip.type == "IMAGE":
+        path = _image_path(strip, frame)
+    elif strip.type == "MOVIE":
+        path = bpy.path.abspath(strip.filepath)  # loaded as an image: its first frame
+    else:
         return False
-    img = bpy.data.images.load(_image_path(strip, frame), check_existing=False)
+    try:
+        img = bpy.data.images.load(path, check_existing=False)
+    except RuntimeError:  # a format only the sequencer reads: taken for footage
+        return False
     try:
         px = np.empty(img.size[0] * img.size[1] * 4, np.float32)
         img.pixels.foreach_get(px)
