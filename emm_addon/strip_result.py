@@ -7,6 +7,7 @@ takes them out again. The user's strips are never trimmed or deleted.
 
 from __future__ import annotations
 
+import contextlib
 import uuid
 
 import bpy
@@ -47,6 +48,24 @@ def _set_frames(strip, plan_: Plan) -> None:
     t.filter = "BILINEAR"
     c = strip.crop
     c.min_x = c.max_x = c.min_y = c.max_y = 0
+    _match_colorspace(strip, plan_.scene)
+
+
+# The colour space of data: a sequencer working in it converts no image into it.
+DATA = "Non-Color"
+
+
+def _match_colorspace(strip, scene) -> None:
+    """Read the frames as the sequencer's own values where it works in Non-Color."""
+    # The frames hold what the strips rendered alone showed. A Non-Color sequencer takes
+    # an sRGB image's bytes unconverted and then encodes them for display once more
+    # (0.10 came out 0.35); a Non-Color image's bytes it shows as its strips' values.
+    cs = strip.colorspace_settings
+    if scene.sequencer_colorspace_settings.name == DATA:
+        cs.name = DATA
+    elif cs.name == DATA:  # baked under Non-Color, re-baked under another space
+        with contextlib.suppress(TypeError):  # a configuration without sRGB keeps it
+            cs.name = "sRGB"
 
 
 def apply(context, plan_: Plan):
