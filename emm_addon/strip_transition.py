@@ -65,6 +65,17 @@ def _strip(scene, name: str, role: str):
     return strip
 
 
+def _shown_level(scene):
+    """The strips the Sequencer shows: those of the meta strip open for editing (Tab), if any."""
+    # Inside a meta the strips the user selected are its own; counting the top level's
+    # found only the open meta itself ("1 is selected"), not the two strips meant.
+    stack = scene.sequence_editor.meta_stack
+    if len(stack):
+        meta = stack[-1]
+        return meta.strips if hasattr(meta, "strips") else meta.sequences
+    return compat.sequencer_strips(scene)
+
+
 def find_strips(scene, first: str = "", second: str = "") -> tuple:
     """The two input strips, named or selected, ordered by start (the later one is the target)."""
     if scene.sequence_editor is None or not compat.all_strips(scene):
@@ -88,7 +99,7 @@ def find_strips(scene, first: str = "", second: str = "") -> tuple:
             raise InputError("the first and the second strip must be two different strips")
     else:
         # Sound strips come along when movies are selected; they never take part.
-        pair = [s for s in compat.sequencer_strips(scene) if s.select and s.type != "SOUND"]
+        pair = [s for s in _shown_level(scene) if s.select and s.type != "SOUND"]
         if len(pair) != 2:
             raise InputError(
                 f"select exactly two overlapping or touching strips (sound strips aside); "
@@ -148,14 +159,67 @@ def _check_stepped_over(scene, stepped: list, span: overlap.Span, where) -> None
                 f"the adjustment strip {what} applies to the two strips during the morph "
                 f"(frames {span.start} to {span.end - 1}); {fix}"
             )
-        # Every frame both share: a flash over the titles may last a frame or two.
-        lo, hi = max(span.start, strip.frame_final_start), min(span.end, strip.frame_final_end)
-        for frame in range(lo, hi):
-            alpha = strips.render_alone(scene, strip, frame)[..., 3]
-            if alpha.shape == where.shape and (alpha[where] > 0.02).any():
-                raise InputError(
-                    f"{what} covers the two strips during the morph (frame {frame}); {fix}"
-                )
+        frame = _covering_frame(scene, strip, span, where)
+        if frame is not None:
+            raise InputError(
+                f"{what} covers the two strips during the morph (frame {frame}); {fix}"
+            )
+
+
+def _covering_frame(scene, strip, span: overlap.Span, where) -> int | None:
+    """The first frame of the morph at which `strip` shows inside `where`, or None."""
+    # Every frame both share: a flash over the titles may last a frame or two.
+    lo, hi = max(span.start, strip.frame_final_start), min(span.end, strip.frame_final_end)
+    for frame in range(lo, hi):
+        alpha = strips.render_alone(scene, strip, frame)[..., 3]
+        if alpha.shape == where.shape and (alpha[where] > 0.02).any():
+            return frame
+    return None
+
+
+def _between(scene, pair, span: overlap.Span) -> list:
+    """The strips that draw over the span on the channels between the two strips'."""
+    lo, hi = sorted(s.channel for s in pair)
+    channels = getattr(scene.sequence_editor, "channels", None)
+    return [
+        s
+        for s in compat.sequencer_strips(scene)
+        if lo < s.channel < hi
+        and _draws(s)
+        and not s.emm.is_result
+        and not (channels is not None and channels[s.channel].mute)
+        and s.frame_final_start < span.end
+        and s.frame_final_end > span.start
+    ]
+
+
+def _check_between(scene, between: list, pair, span: overlap.Span, where) -> None:
+    """Refuse a strip between the two strips' channels that covers the lower one.
+
+    The morph strip goes above both: at the lower strip's end of the morph it would show
+    that strip in front of what covered it (a background hid a title under it, a vignette
+    darkened it), and leave an adjustment layer's grade behind.
+    """
+    lower = min(pair, key=lambda s: s.channel)
+    for strip in between:
+        what = f"{strip.name!r} on channel {strip.channel}"
+        move = (
+            f"move {strip.name!r} off the channels between the two strips (or put the two "
+            f"strips on neighbouring channels)"
+        )
+        if strip.type == "ADJUSTMENT":
+            raise InputError(
+                f"the adjustment strip {what} lies between the two strips and applies to "
+                f"{lower.name!r} during the morph (frames {span.start} to {span.end - 1}); "
+                f"the morph strip goes above both, out of its reach: {move}"
+            )
+        frame = _covering_frame(scene, strip, span, where) if where is not None else None
+        if frame is not None:
+            raise InputError(
+                f"{what} lies between the two strips and covers {lower.name!r} during the "
+                f"morph (frame {frame}); the morph strip goes above both, where "
+                f"{lower.name!r} would show in front of it: {move}"
+            )
 
 
 def hidden_by(scene, result) -> list:
@@ -202,6 +266,29 @@ def unique_name(scene, base: str, output_dir: str = options.DEFAULT_OUTPUT) -> s
     return name
 
 
+def _rebake_name(result, output_dir: str) -> str:
+    """The folder name a re-bake of `result` writes to: that of its frames' folder (a
+    renamed morph strip keeps its folder), with a suffix where another morph strip's
+    frames are (a copy's original) or another file's."""
+    # Not the strip's name: renamed, it may be that of another morph's folder (whose
+    # frames the re-bake replaced), or hold a slash or a backslash.
+    pg = result.emm
+    base = Path(pg.folder.rstrip("/\\")).name if pg.folder else ""
+    base = folders.cut(folders.clean_name(base or result.name), MAX_NAME)
+    others = {
+        str(Path(bpy.path.abspath(s.emm.folder)))
+        for sc in bpy.data.scenes
+        for s in compat.all_strips(sc)
+        if s.emm.is_result and s.emm.folder and s != result
+    }
+    name, i = base, 1
+    while folder_taken(output_dir, name, others):
+        i += 1
+        suffix = f"_{i}"
+        name = folders.cut(base, MAX_NAME - len(suffix)) + suffix
+    return name
+
+
 def plan(
     context, first, second, values: dict, name: str = "", result=None, reuse: str = ""
 ) -> Plan:
@@ -240,6 +327,9 @@ def plan(
         )
     except overlap.SpanError as exc:
         raise InputError(str(exc)) from None
+    # Read at the frames the morph reads them: a sequence may open on a slate.
+    strips.check_image_alpha(first, "first", span.first_frame)
+    strips.check_image_alpha(second, "second", span.second_frame)
     if second.frame_final_end < first.frame_final_end:
         raise InputError(
             f"{second.name!r} ends before {first.name!r} does, so {first.name!r} would show "
@@ -250,15 +340,27 @@ def plan(
         _check_not_fed(scene, strip, role, span)
         opacity.check_free(scene, strip, span)
     _check_hand_over(scene, (first, second), span, result)
-    channel, stepped = _free_channel(scene, span, max(first.channel, second.channel), ignore=result)
+    metas = _metas_holding(result) if result is not None else []
+    _check_in_metas(result, metas, span)
+    # A morph strip the user grouped (Ctrl+G) stays in its meta strip, on its channel
+    # there; the meta strip holding it is no strip to step over (it shows the morph).
+    ignore = metas[-1] if metas else result
+    channel, stepped = _free_channel(scene, span, max(first.channel, second.channel), ignore=ignore)
+    if metas:
+        channel = result.channel
     # An adjustment layer is refused before the titles are read (no render needed).
     _check_stepped_over(scene, [s for s in stepped if s.type == "ADJUSTMENT"], span, None)
+    between = _between(scene, (first, second), span)
+    _check_between(
+        scene, [s for s in between if s.type == "ADJUSTMENT"], (first, second), span, None
+    )
     a = strips.silhouette(scene, first, span.first_frame, "first")
     b = strips.silhouette(scene, second, span.second_frame, "second")
-    if stepped:
+    if stepped or between:
         box = crop.frame_box(a.mask, b.mask)
         where = np.zeros(a.mask.shape, bool)
         where[box.y0 : box.y0 + box.h, box.x0 : box.x0 + box.w] = True
+        _check_between(scene, between, (first, second), span, where)
         _check_stepped_over(scene, stepped, span, where)
     for role, strip, sil in (("first", first, a), ("second", second, b)):
         count = int(sil.mask.sum())
@@ -271,8 +373,8 @@ def plan(
     colors = (1 - alphas)[:, None] * a.color + alphas[:, None] * b.color
     # A strip shown at part opacity is met at it: the frames' alpha goes from the first's
     # opacity where the morph starts to the second's where it ends.
-    o0 = opacity.user_opacity(scene, first, span.start - 1)
-    o1 = opacity.user_opacity(scene, second, span.end)
+    o0 = opacity.user_opacity(scene, first, span.start - 1) * a.alpha
+    o1 = opacity.user_opacity(scene, second, span.end) * b.alpha
     fade = None if min(o0, o1) >= 1.0 else (1 - alphas) * o0 + alphas * o1
     if not name:
         name = unique_name(scene, f"{first.name}_to_{second.name}", values["output_dir"])
@@ -316,6 +418,29 @@ def plan(
         warning=warning,
         result_name=result.name if result is not None else "",
     )
+
+
+def _metas_holding(strip) -> list:
+    """The meta strips `strip` lies in, innermost first (none at the top level)."""
+    out = []
+    meta = strip.parent_meta()
+    while meta is not None:
+        out.append(meta)
+        meta = meta.parent_meta()
+    return out
+
+
+def _check_in_metas(result, metas: list, span: overlap.Span) -> None:
+    """Refuse to re-bake a grouped morph strip onto frames its meta strip does not show."""
+    for meta in metas:
+        lo, hi = meta.frame_final_start, meta.frame_final_end
+        if lo > span.start or hi < span.end:
+            raise InputError(
+                f"the morph strip {result.name!r} is inside the meta strip {meta.name!r} "
+                f"(frames {lo} to {hi - 1}), which would cut off the re-baked morph (frames "
+                f"{span.start} to {span.end - 1}); extend {meta.name!r} over those frames or "
+                f"ungroup it (Alt+G) first"
+            )
 
 
 def _check_hand_over(scene, inputs, span: overlap.Span, result=None) -> None:
@@ -404,14 +529,12 @@ def plan_rebake(context, result, overrides: dict | None = None) -> Plan:
     first, second = sorted((first, second), key=lambda s: (s.frame_final_start, s.channel))
     settings = {**values(pg), **(overrides or {})}
     independent = bool(twins(scene, result))
-    # A copy shares the original's folder: only a result of its own writes over it.
-    reuse = "" if independent else pg.folder
-    name = result.name
     # So does a copy of the file saved beside it (Save As): its strip gets a folder of
     # its own, so that the other file keeps its frames.
     other_file = pg.folder and other_blend(Path(bpy.path.abspath(pg.folder)), pg.folder)
-    if other_file:
-        name, reuse = unique_name(scene, result.name, settings["output_dir"]), ""
+    # A copy shares the original's folder: only a result of its own writes over it.
+    reuse = "" if independent or other_file else pg.folder
+    name = _rebake_name(result, settings["output_dir"])
     plan_ = plan(context, first, second, settings, name=name, result=result, reuse=reuse)
     plan_.independent = independent
     plan_.previous_folder = pg.folder

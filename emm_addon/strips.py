@@ -35,6 +35,14 @@ class Silhouette:
     # float32 (H, W, 3) linear RGB of a strip of several colours (a text strip's box and
     # text, a logo), each pixel outside the shape the nearest inside one's; None: one colour.
     picture: np.ndarray | None = None
+    # The alpha of its most opaque pixels where that is below SOLID (a see-through text):
+    # the morph's frames are met at it, as at the strip's opacity. 1.0 otherwise.
+    alpha: float = 1.0
+
+
+# Peak alphas: at least SOLID counts as opaque (8-bit rounding), below MIN_ALPHA as nothing.
+SOLID = 0.99
+MIN_ALPHA = 0.02
 
 
 def srgb_to_linear(c: np.ndarray) -> np.ndarray:
@@ -56,13 +64,22 @@ def check_input(strip, role: str) -> None:
         raise InputError(f"the {role} text strip {strip.name!r} is empty; type some text into it")
     if kind == "SCENE" and strip.scene is None:
         raise InputError(f"the {role} scene strip {strip.name!r} shows no scene; pick one")
-    if kind == "IMAGE":
-        _check_image_alpha(strip, role)
 
 
-def _check_image_alpha(strip, role: str) -> None:
-    """An image strip's first file must have an alpha channel (32 or 64 bits per pixel)."""
-    path = bpy.path.abspath(strip.directory + strip.elements[0].filename)
+def _image_path(strip, frame: int) -> str:
+    """The file an image strip shows at `frame` (an image sequence's own frame there)."""
+    # Not elements[0]: a sequence may open on a slate, or be trimmed past frames of
+    # another kind than the one the morph reads.
+    element = strip.strip_elem_from_frame(frame) or strip.elements[0]
+    return bpy.path.abspath(strip.directory + element.filename)
+
+
+def check_image_alpha(strip, role: str, frame: int) -> None:
+    """Raise InputError unless the file an image strip shows at `frame` has an alpha
+    channel (32 or 64 bits per pixel)."""
+    if strip.type != "IMAGE":
+        return
+    path = _image_path(strip, frame)
     if not os.path.isfile(path):
         raise InputError(f"the {role} image strip {strip.name!r} shows a missing file {path!r}")
     img = bpy.data.images.load(path, check_existing=False)
@@ -232,9 +249,14 @@ def render_alone(scene, strip, frame: int) -> np.ndarray:
 
 
 def silhouette(scene, strip, frame: int, role: str) -> Silhouette:
-    """The strip's shape (alpha > 0.5) at `frame` and its colour; InputError if it has none."""
+    """The strip's shape (alpha over half its peak) at `frame`, its colour and its alpha;
+    InputError if it has none."""
     rgba = render_alone(scene, strip, frame)
-    mask = rgba[..., 3] > 0.5
+    # A strip shown see-through all over (a text of colour alpha 0.4) is a shape at its
+    # own strength: the shape is what reaches half of it, and the morph is met at it.
+    peak = float(rgba[..., 3].max())
+    alpha = peak if MIN_ALPHA <= peak < SOLID else 1.0
+    mask = rgba[..., 3] > 0.5 * alpha
     h, w = mask.shape
     if not mask.any():
         hint = (
@@ -246,7 +268,7 @@ def silhouette(scene, strip, frame: int, role: str) -> Silhouette:
             f"the {role} strip {strip.name!r} shows nothing opaque at frame {frame} at "
             f"{w}x{h}; {hint}"
         )
-    if strip.type in NEEDS_ALPHA and _is_box(mask) and not _clear_somewhere(strip):
+    if strip.type in NEEDS_ALPHA and _is_box(mask) and not _clear_somewhere(strip, frame):
         hint = (
             "render that scene with Film > Transparent"
             if strip.type == "SCENE"
@@ -257,13 +279,16 @@ def silhouette(scene, strip, frame: int, role: str) -> Silhouette:
             f"transparency, so it has no shape to morph; {hint}"
         )
     picture = _picture(rgba, mask)
-    if strip.type in ("TEXT", "COLOR") and picture is None:
-        color = srgb_to_linear(np.asarray(strip.color[:3]))
+    weight = rgba[..., 3] * mask
+    mean = (rgba[..., :3] * weight[..., None]).sum(axis=(0, 1)) / weight.sum()
+    own = np.asarray(strip.color[:3]) if strip.type in ("TEXT", "COLOR") else None
+    # The strip's own colour is exact where the render shows it (the PNG's 8 bits are
+    # not); a Multiply, Saturation or modifier changes what shows, and the render says so.
+    if picture is None and own is not None and np.abs(mean - own).max() <= ONE_COLOUR:
+        color = srgb_to_linear(own)
     else:
-        weight = rgba[..., 3] * mask
-        mean = (rgba[..., :3] * weight[..., None]).sum(axis=(0, 1)) / weight.sum()
         color = srgb_to_linear(mean)
-    return Silhouette(mask=mask, color=color, picture=picture)
+    return Silhouette(mask=mask, color=color, picture=picture, alpha=alpha)
 
 
 # A strip whose opaque pixels differ by no more than this (sRGB, 0-1) has one colour: a
@@ -284,16 +309,22 @@ def _picture(rgba: np.ndarray, mask: np.ndarray) -> np.ndarray | None:
     return srgb_to_linear(rgba[iy, ix, :3]).astype(np.float32)
 
 
-def _clear_somewhere(strip) -> bool:
+def _clear_somewhere(strip, frame: int) -> bool:
     """Whether the strip's own picture has transparency, so that a rectangle it renders is
-    a shape (a lower-third bar in a transparent PNG, a card rendered on a transparent
-    film), not footage without alpha."""
+    a shape (a lower-third bar in a transparent PNG or a movie with alpha, a card rendered
+    on a transparent film), not footage without alpha."""
     if strip.type == "SCENE":
         return bool(strip.scene is not None and strip.scene.render.film_transparent)
-    if strip.type != "IMAGE":
+    if strip.type == "IMAGE":
+        path = _image_path(strip, frame)
+    elif strip.type == "MOVIE":
+        path = bpy.path.abspath(strip.filepath)  # loaded as an image: its first frame
+    else:
         return False
-    path = bpy.path.abspath(strip.directory + strip.elements[0].filename)
-    img = bpy.data.images.load(path, check_existing=False)
+    try:
+        img = bpy.data.images.load(path, check_existing=False)
+    except RuntimeError:  # a format only the sequencer reads: taken for footage
+        return False
     try:
         px = np.empty(img.size[0] * img.size[1] * 4, np.float32)
         img.pixels.foreach_get(px)
