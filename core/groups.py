@@ -185,12 +185,13 @@ def _clean(frame: np.ndarray, speck: float) -> np.ndarray:
     return frame
 
 
-def fit_group(gs: np.ndarray, gd: np.ndarray, given: Similarity | None = None):
+def fit_group(gs: np.ndarray, gd: np.ndarray, given: Similarity | None = None, wide: bool = False):
     """The group's similarity (canvas pixels) and IoU, fitted on the box of both shapes.
 
     Returns (sim, iou, box, source crop, target crop, margin): the box holds both shapes
     plus room for the blend's blur, in proportion to the group's size. given: the
-    similarity to use (canvas pixels) instead of the fitted one.
+    similarity to use (canvas pixels) instead of the fitted one; wide: turns past
+    MAX_TURN are fitted too (`similarity.fit`).
     """
     margin = 2 + int(0.15 * max(s for m in (gs, gd) for s in np.ptp(np.nonzero(m), axis=1)))
     box = _union(_box(gs, margin), _box(gd, margin))
@@ -198,7 +199,7 @@ def fit_group(gs: np.ndarray, gd: np.ndarray, given: Similarity | None = None):
     origin = np.array(box[:2], np.float64)
     if given is not None:
         return given, iou_at(crop_s, crop_d, given.shifted(-origin)), box, crop_s, crop_d, margin
-    local, iou = fit(crop_s, crop_d)
+    local, iou = fit(crop_s, crop_d, wide)
     # A shape a little changed where it stands (a tooth of a comb longer) overlaps
     # itself best in place: centres and sizes shift with the change.
     union = np.count_nonzero(crop_s | crop_d)

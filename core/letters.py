@@ -34,6 +34,7 @@ from .parts import check_parts, compact, renumbered
 from .pieces import split
 from .progress import CancelledError, Progress
 from .result import MorphResult
+from .similarity import MAX_TURN, Similarity
 from .topology import hole_sizes, pieces, speck_size
 
 
@@ -173,8 +174,14 @@ def morph(
     # A lone silhouette's limbs are looked for once, here, and handed on.
     limbed = _with_limbs(s, d) if swing and len(units) == 1 else None
     if len(units) == 1 and stagger == 0 and not (limbed and len(limbed) > 1):
-        # Fitted on the shapes' box, as every group is (not on a 4K canvas).
-        sim, iou, _, crop_s, crop_d, _ = fit_group(s, d)
+        # Fitted on the shapes' box, as every group is (not on a 4K canvas). A lone shape
+        # may turn past MAX_TURN (an icon upside down), if it stays on the canvas.
+        sim, iou, _, crop_s, crop_d, _ = fit_group(s, d, wide=swing)
+        if abs(sim.angle) > np.radians(MAX_TURN):
+            if _stays_on_canvas(s, sim):
+                limbed = [(s, d, sim)]  # the turn handed on to the group's morph
+            else:
+                sim, iou, _, crop_s, crop_d, _ = fit_group(s, d)
         # The same shape at both ends is carried (it stays as it is): the plain morph
         # would soften it mid-way, a gait's repeated pose too.
         # A shape a little changed where it stands (a pose a frame later) is carried, its
@@ -196,6 +203,19 @@ def morph(
     )  # fmt: skip
     result.groups = _reported(groups, ids_s, ids_d)
     return result
+
+
+def _stays_on_canvas(shape: np.ndarray, sim: Similarity, steps: int = 12) -> bool:
+    """Whether `shape` moved by `sim` stays inside its canvas all the way (an arrow
+    turned end over end in a wide canvas would be cut off mid-way)."""
+    ys, xs = np.nonzero(shape)
+    points = np.stack([ys, xs], axis=1)[:: max(1, len(ys) // 4000)].astype(np.float64)
+    h, w = shape.shape
+    for t in np.linspace(0.0, 1.0, steps + 1)[1:-1]:
+        p = sim.at(float(t)).apply(points)
+        if p.min() < -0.5 or p[:, 0].max() > h - 0.5 or p[:, 1].max() > w - 0.5:
+            return False
+    return True
 
 
 def _reported(groups: list, ids_s: np.ndarray, ids_d: np.ndarray) -> list:

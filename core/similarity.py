@@ -21,10 +21,17 @@ FIT_SIDE = 96
 # otherwise spin by whatever angle happens to overlap a little more.
 TURN_GAIN = 0.05
 TURN_FLOOR = 0.75
-# Beyond MAX_TURN (an icon turned upside down, a mirrored arrow) a turn is kept only
-# where the turned source is nearly the target: a shape that is another one turned turns
-# into it, whole, where a residual morph would melt it; unrelated shapes never spin.
+# Beyond MAX_TURN (an icon turned upside down, a mirrored arrow), when asked (a lone
+# shape, not a letter of a word: a 6 would tumble through its neighbours into a 9), a
+# turn is kept only where the turned source is nearly the target: then it turns into
+# it, whole, where a residual morph would melt it.
 WIDE_TURN_IOU = 0.9
+# A symmetric shape overlaps itself at several turns (a triangle every 120 degrees):
+# of the turns this close to the best overlap, the smallest is taken.
+TURN_TIE = 0.01
+# Past this turn, a shape whose mirror image is the target (a play sign into rewind, an
+# arrow into one pointing back) is not spun: spinning, it reads as play, rewind, play.
+MIRROR_TURN = 135.0
 
 
 @dataclass(frozen=True)
@@ -195,14 +202,45 @@ def _turned(
     return best, best_iou
 
 
-def fit(source: np.ndarray, target: np.ndarray) -> tuple[Similarity, float]:
+def _mirrored(source: np.ndarray, target: np.ndarray) -> bool:
+    """Whether the target is the source mirrored left to right or top to bottom."""
+    fd = filled(target)
+    for flipped in (source[:, ::-1], source[::-1, :]):
+        fs = filled(flipped)
+        sim = Similarity(_centre(fs), _centre(fd), float(np.sqrt(fd.sum() / fs.sum())), 0.0)
+        if iou_at(flipped, target, sim) >= WIDE_TURN_IOU:
+            return True
+    return False
+
+
+def _smallest_wide_turn(
+    source: np.ndarray, target: np.ndarray, base: Similarity, zoom: float
+) -> tuple[Similarity, float]:
+    """The smallest turn past MAX_TURN (6-degree steps) within TURN_TIE of the best overlap,
+    refined about itself, and its IoU."""
+    steps = [d for d in np.arange(-180.0, 180.0, 6.0) if abs(d) > MAX_TURN]
+    scores = [
+        _iou_at(source, target, Similarity(base.c_from, base.c_to, base.scale, np.radians(d)), zoom)
+        for d in steps
+    ]
+    top = max(scores)
+    deg = min((d for d, sc in zip(steps, scores, strict=True) if sc >= top - TURN_TIE), key=abs)
+    start = Similarity(base.c_from, base.c_to, base.scale, np.radians(deg))
+    return _turned(
+        source, target, base, zoom, start, _iou_at(source, target, start, zoom),
+        ((1.5, 6.0), (0.375, 1.5)), 180.0, MAX_TURN,
+    )  # fmt: skip
+
+
+def fit(source: np.ndarray, target: np.ndarray, wide: bool = False) -> tuple[Similarity, float]:
     """The similarity that best lays `source` on `target`, and the IoU it reaches.
 
     Two guesses are tried: centres and scale of the shapes with their holes filled (exact
     for one shape moved, grown and turned; the angle is searched within MAX_TURN and kept
-    only where it clearly beats no turn, and beyond it only where the turned source is
-    nearly the target, WIDE_TURN_IOU), and the shapes' boxes (for unrelated shapes, where a hole or
-    an open side would move the centre of mass). The better overlap wins.
+    only where it clearly beats no turn, and beyond it, if `wide`, only where the turned
+    source is nearly the target, WIDE_TURN_IOU), and the shapes' boxes (for unrelated
+    shapes, where a hole or an open side would move the centre of mass). The better
+    overlap wins.
     """
     fs, fd = filled(source), filled(target)
     scale = float(np.sqrt(fd.sum() / fs.sum()))
@@ -215,14 +253,15 @@ def fit(source: np.ndarray, target: np.ndarray) -> tuple[Similarity, float]:
     )
     if best.angle != 0.0 and (best_iou < TURN_FLOOR or best_iou - flat < TURN_GAIN):
         best, best_iou = base, flat
-    if best_iou < WIDE_TURN_IOU:
-        wide, wide_iou = _turned(
-            source, target, base, zoom, base, -1.0,
-            ((6.0, 180.0), (1.5, 6.0), (0.375, 1.5)), 180.0, MAX_TURN,
-        )  # fmt: skip
+    if wide and best_iou < WIDE_TURN_IOU:
+        turned, turned_iou = _smallest_wide_turn(source, target, base, zoom)
         # Judged at full size: a thin bar's overlap is lost to the fit's working size.
-        if wide_iou - best_iou >= TURN_GAIN and iou_at(source, target, wide) >= WIDE_TURN_IOU:
-            best, best_iou = wide, wide_iou
+        if (
+            turned_iou - best_iou >= TURN_GAIN
+            and iou_at(source, target, turned) >= WIDE_TURN_IOU
+            and not (abs(np.degrees(turned.angle)) > MIRROR_TURN and _mirrored(source, target))
+        ):
+            best, best_iou = turned, turned_iou
     boxed = _box_guess(source, target)
     if _iou_at(source, target, boxed, zoom) > best_iou:
         best = boxed

@@ -6,6 +6,8 @@ from scipy import ndimage
 
 import core
 from core import pipeline
+from core.groups import fit_group
+from core.similarity import MAX_TURN, fit
 from tools import metrics as q
 from tools.samples import pairs, text_parts
 
@@ -296,10 +298,12 @@ def test_a_morph_can_be_cancelled_while_its_letters_pair():
     assert seen == [0.0]
 
 
-def _arrow(h: int = 96, w: int = 224, x0: int = 20) -> np.ndarray:
+def _arrow(h: int = 96, w: int = 224, x0: int = 20, barbs: int = 2) -> np.ndarray:
     y, x = np.mgrid[:h, :w]
     shaft = (np.abs(y - h // 2) <= 6) & (x >= x0) & (x <= x0 + 45)
     head = (x >= x0 + 45) & (x <= x0 + 70) & (np.abs(y - h // 2) <= x0 + 70 - x)
+    if barbs == 1:  # a harpoon: no mirror of it is it turned
+        head &= y <= h // 2 + 6
     return shaft | head
 
 
@@ -307,7 +311,7 @@ def _arrow(h: int = 96, w: int = 224, x0: int = 20) -> np.ndarray:
 def test_a_shape_turned_past_45_degrees_turns_whole(angle):
     # An icon turned upside down (a mirrored arrow) turns as itself, moved on the way,
     # where a residual morph melted it into a blob with two heads.
-    s = _arrow()
+    s = _arrow(barbs=1)
     d = np.zeros_like(s)
     d[:, 110:206] = ndimage.rotate(s[:, :96].astype(float), angle, reshape=False, order=1) > 0.5
     m = core.morph(s, d, 5)
@@ -334,14 +338,30 @@ def _centred_iou(a: np.ndarray, b: np.ndarray) -> float:
     return q.iou(centred(a), centred(b))
 
 
+def test_a_mirror_image_is_not_spun_and_a_letter_in_a_word_does_not_tumble():
+    # A play sign into rewind (its mirror) morphs in place, not spinning through up and
+    # down: mid-way it is as symmetric top to bottom as both ends are.
+    s = _arrow()
+    mid = core.morph(s, s[:, ::-1].copy(), 5).frame(2) >= 0.5
+    assert q.iou(mid, np.roll(mid[::-1], 1, axis=0)) >= 0.9  # mirrored about row 48
+    # A harpoon beside a dot, into itself turned upside down: a letter of a title (a 6
+    # into a 9 beside a 0) keeps within 45 degrees, so it never sweeps through the dot.
+    s = _arrow(barbs=1)
+    d = np.zeros_like(s)
+    d[:, :96] = ndimage.rotate(s[:, :96].astype(float), 180, reshape=False, order=1) > 0.5
+    dot = np.zeros_like(s)
+    dot[44:53, 96:105] = True
+    ls, ld = s.astype(np.int32) + 2 * dot, d.astype(np.int32) + 2 * dot
+    m = core.morph(s | dot, d | dot, 7, source_parts=ls, target_parts=ld)
+    assert all(ndimage.label(m.frame(i) >= 0.5)[1] == 2 for i in range(7))
+
+
 def test_unrelated_shapes_do_not_spin():
     # A turn past MAX_TURN only where the turned source nearly is the target.
-    from core.similarity import MAX_TURN, fit
-
     bar = np.zeros((64, 64), bool)
     bar[28:36, 8:56] = True
     plus = bar | bar.T
-    assert abs(np.degrees(fit(bar, plus)[0].angle)) <= MAX_TURN
+    assert abs(np.degrees(fit(bar, plus, wide=True)[0].angle)) <= MAX_TURN
 
 
 def test_a_thin_bar_turned_a_quarter_turns_whole():
@@ -353,3 +373,16 @@ def test_a_thin_bar_turned_a_quarter_turns_whole():
     areas = np.array([(m.frame(i) >= 0.5).sum() for i in range(9)]) / s.sum()
     assert np.abs(areas - 1).max() < 0.03
     assert all(ndimage.label(m.frame(i) >= 0.5)[1] == 1 for i in range(9))
+
+
+def test_a_turn_that_would_leave_the_canvas_is_not_taken():
+    # A long harpoon turned end over end in a letterbox canvas would be cut off mid-way.
+    s = np.zeros((64, 200), bool)
+    s[30:35, 40:160] = True
+    s[22:30, 150:160] = True  # one barb: only a turn (not a mirror) lays it on the target
+    d = s[::-1, ::-1].copy()
+    assert abs(np.degrees(fit_group(s, d, wide=True)[0].angle)) > 90  # it is a turn ...
+    m = core.morph(s, d, 7)
+    for i in range(7):  # ... that is not taken: nothing is cut off at the canvas's edge
+        f = m.frame(i) >= 0.5
+        assert not (f[0].any() or f[-1].any())
