@@ -27,7 +27,7 @@ out["bad_length"] = cli.execute(["bake", "--source", "Title1", "--target", "Titl
                                  "--length", "1", *fast])
 out["usage"] = cli.execute(["bake", "--source", "Title1"])
 out["bad_pacing"] = cli.execute(["bake", "--source", "Title1", "--target", "Title2",
-                                 "--pacing", "EVEN", *fast])
+                                 "--pacing", "fast", *fast])
 out["help"] = cli.execute(["--help"])
 # What was saved is what a render farm opens.
 bpy.ops.wm.open_mainfile(filepath=str(tmp / "cli.blend"))
@@ -52,7 +52,7 @@ def test_command_handler(blender):
     assert r["missing"] == 1 and "no object named 'Nope'" in out
     assert r["bad_length"] == 1 and "length must be between 2 and 1000" in out
     assert r["usage"] == 2 and r["help"] == 0
-    assert r["bad_pacing"] == 2 and "invalid choice: 'EVEN'" in blender.stderr
+    assert r["bad_pacing"] == 2 and "invalid choice: 'fast'" in blender.stderr
     assert r["saved_result"] == [3, 8, 128, 60, "linear"]
     assert r["rebake"] == 0 and r["rebake_missing"] == 1
     assert r["files"] == 8
