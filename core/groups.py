@@ -9,7 +9,7 @@ frames one at a time from the groups' frames.
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field, replace
 
 import numpy as np
@@ -384,11 +384,22 @@ def _carried(group, times, sim, crop_s, org, soft_s, soft_d, margin, progress) -
     return GroupMorph(group, times, sim, frame_of=frame, blend_of=frame, flows=one)
 
 
-def grown(group: Group, times: np.ndarray, part: np.ndarray, appear: bool) -> GroupMorph:
+def grown(
+    group: Group,
+    times: np.ndarray,
+    part: np.ndarray,
+    appear: bool,
+    ride: Sequence[float] = (0.0, 0.0),
+    bounds: tuple[int, int, int, int] | None = None,
+) -> GroupMorph:
     """A part with no counterpart: it grows from nothing at its centre (or shrinks away).
 
     Its area is linear in the group's transport value, as a morph's is: scale sqrt(t).
+    ride: how far (dy, dx) its neighbour moves over the morph; the part moves with it,
+    arriving at its place (or leaving from it), kept within `bounds` (y0, x0, y1, x1:
+    the canvas, say) so that riding never cuts it off at the canvas's edge.
     """
+    ride = np.asarray(ride, np.float64)
     margin = 2
     box = _box(part, margin)
     crop = _cut(part, box)
@@ -406,7 +417,17 @@ def grown(group: Group, times: np.ndarray, part: np.ndarray, appear: bool) -> Gr
             return soft, org
         if share <= 0.0:
             return nothing
-        step = Similarity(centre, centre, float(np.sqrt(share)))
+        t = float(times[i])
+        k = float(np.sqrt(share))
+        to = np.add(centre, (t - 1.0 if appear else t) * ride)
+        if bounds is not None:
+            # The part's extent about its centre, scaled, must lie on the canvas.
+            lo = np.array(centre) - (np.array([ys.min(), xs.min()]) + org)
+            hi = (np.array([ys.max(), xs.max()]) + 1 + org) - np.array(centre)
+            least = np.asarray(bounds[:2], np.float64) + k * lo
+            most = np.asarray(bounds[2:], np.float64) - k * hi
+            to = np.where(least <= most, np.clip(to, least, most), to)
+        step = Similarity(centre, tuple(to), k)
         out_box = _moved_box(crop, step, margin, org)
         shape = (out_box[2] - out_box[0], out_box[3] - out_box[1])
         level = warp(smooth, step, shape, out_box[:2], org) - 0.5

@@ -78,13 +78,15 @@ def morph(
     source_parts, target_parts : int arrays the shape of the masks, 0 outside and k > 0
         on the pixels of part k (a letter); every inside pixel belongs to a part. None
         finds the parts (`core.parts`: connected pieces, dots joined to their letter).
-    pairing : "auto" pairs parts of one shape (up to move and scale) in reading order,
-        carried as themselves unless that takes them through parts that morph (then
-        they morph with their neighbours), and the rest by a monotone alignment of the
-        reading orders (one to one, one to two, two to one, ...); when every part of
-        one side is carried, the other side's extra parts grow from nothing (or shrink
-        away) where they stand. "whole" morphs the shapes as one; or a list of
-        (source ids, target ids) groups using every part once. Flows never cross groups.
+    pairing : "auto" pairs parts of one shape (up to move and scale; of a letter's
+        copies, those that move as the other pairs do), carried as themselves unless
+        that takes them through parts that morph (then they morph with their
+        neighbours), and the rest by a monotone alignment of the reading orders (one to
+        one, one to two, two to one, ...); when every part of one side is carried, the
+        other side's extra parts grow from nothing (or shrink away) where they stand,
+        those at a word's end moving with the nearest group on their line. "whole"
+        morphs the shapes as one; or a list of (source ids, target ids) groups using
+        every part once. Flows never cross groups.
         Unless "whole", a letter with as many pieces as its counterpart (; -> :,
         % -> ÷) morphs piece by piece, each with the piece at its place (`core.pieces`),
         and limbs both sides of a group have swing about their joints (`core.limbs`).
@@ -203,6 +205,40 @@ def morph(
     )  # fmt: skip
     result.groups = _reported(groups, ids_s, ids_d)
     return result
+
+
+def _ride(part: np.ndarray, appear: bool, units: list, morphs: list) -> np.ndarray:
+    """How far (dy, dx) a part with no counterpart moves over the morph: as the word
+    around it moves at its place.
+
+    A letter that grows from nothing (or shrinks away) where it stands is passed through
+    by the letters that move (THE END -> END: END slides over THE's shrinking E; X -> MAX:
+    the X over the growing A). A part with groups on one side only on its line (letters
+    added or dropped at a word's end) moves as the nearest of them does; one with groups
+    either side (cat -> cart: the r between an a moving left and a t moving right) stands,
+    the room for it opening around it. Either way it arrives where it stands (or leaves
+    from there).
+    """
+    ys, xs = np.nonzero(part)
+    here_y, here_x = ys.mean(), xs.mean()
+    top, bottom = ys.min(), ys.max()
+    left, right = [], []  # (distance along the line, move) of the groups either side
+    others = []
+    for (g, gs, gd, _, _), gm in zip(units, morphs, strict=True):
+        if gm is None or not (g.source and g.target):
+            continue
+        gy, gx = np.nonzero(gd if appear else gs)
+        if len(gy) == 0:
+            continue
+        move = np.subtract(gm.sim.c_to, gm.sim.c_from)
+        if gy.max() < top or gy.min() > bottom:  # on another line
+            others.append((np.hypot(gy.mean() - here_y, gx.mean() - here_x), move))
+            continue
+        (left if gx.mean() <= here_x else right).append((abs(gx.mean() - here_x), move))
+    if left and right:
+        return np.zeros(2)
+    near = left or right or others
+    return min(near, key=lambda e: e[0])[1] if near else np.zeros(2)
 
 
 def _stays_on_canvas(shape: np.ndarray, sim: Similarity, steps: int = 12) -> bool:
@@ -335,7 +371,7 @@ def _compose(
             0.25, options["min_feature"] * (total_s + total_d) / weights[rank]
         )
         if not g.source or not g.target:
-            morphs.append(grown(g, times, gd if g.target else gs, appear=bool(g.target)))
+            morphs.append(None)  # grown once the groups it rides with are known
             continue
         if isinstance(given, limbs.Lone):
             # It rides on the body it comes out of (the unit before its limbs).
@@ -344,6 +380,14 @@ def _compose(
         morphs.append(morph_group(g, gs, gd, times, share, opts, report.for_group(rank), given))
         if given is None:
             body = morphs[-1]
+    # A part riding with its neighbour stays a pixel inside the canvas: never cut off.
+    inside = (1, 1, s.shape[0] - 1, s.shape[1] - 1)
+    for rank, (g, gs, gd, parent, _) in enumerate(units):
+        if morphs[rank] is None:
+            times = _local_times(alphas, parent, count, stagger)
+            part = gd if g.target else gs
+            ride = _ride(part, bool(g.target), units, morphs)
+            morphs[rank] = grown(g, times, part, bool(g.target), ride, inside)
     if progress is not None and progress(1.0) is False:
         raise CancelledError("the morph was cancelled")
 

@@ -15,6 +15,7 @@ from functools import cache
 
 import numpy as np
 from scipy import ndimage
+from scipy.optimize import linear_sum_assignment
 
 from .parts import reading_order
 from .similarity import Similarity, _iou_at, filled
@@ -22,6 +23,8 @@ from .similarity import Similarity, _iou_at, filled
 # Parts whose outlines overlap at least this much, once moved and scaled onto each
 # other, are the same shape.
 SAME_IOU = 0.9
+# A shape and its twin whose areas are within this ratio are one size (one font size).
+SAME_SIZE = 1.25
 # Group sizes the alignment may use: (source parts, target parts).
 STEPS = ((1, 1), (1, 2), (2, 1), (1, 3), (3, 1))
 # The alignment's cost of a group: (shape difference + POSITION x place difference) per
@@ -97,22 +100,34 @@ def _places(parts: list[_Part]) -> np.ndarray:
 def _same_pairs(
     src: list[_Part], dst: list[_Part], tick: Callable[[], None]
 ) -> list[tuple[int, int]]:
-    """(i, j) of source and target parts of one shape, paired in reading order."""
-    taken = set()
-    out = []
+    """(i, j) of source and target parts of one shape: as many as can pair, and of the
+    copies of a letter those that move as the others do.
+
+    A word that stays (THE END -> END, Welcome -> come) moves its letters together; a
+    letter with a copy elsewhere (THE's E) would pair first in reading order and slide
+    through the word while the word's own E shrank away. So the pairs are an assignment
+    that takes the most pairs and, among those, the least distance from the middle move
+    of all the candidates.
+    """
+    candidates = []
     for i, a in enumerate(src):
         tick()
         for j, b in enumerate(dst):
-            if j in taken:
-                continue
             ratio = (a.mask.shape[0] / a.mask.shape[1]) / (b.mask.shape[0] / b.mask.shape[1])
-            if not 0.8 < ratio < 1.25:
-                continue
-            if shape_distance(a, b) <= 1.0 - SAME_IOU:
-                taken.add(j)
-                out.append((i, j))
-                break
-    return out
+            if 0.8 < ratio < 1.25 and shape_distance(a, b) <= 1.0 - SAME_IOU:
+                candidates.append((i, j))
+    if not candidates:
+        return []
+    moves = np.array([np.subtract(dst[j].centre, src[i].centre) for i, j in candidates])
+    typical = np.median(moves, axis=0)
+    off = np.linalg.norm(moves - typical, axis=1)
+    # Pairing counts first: each candidate is worth more than any distance can cost.
+    worth = 1.0 + 2.0 * float(off.max())
+    cost = np.zeros((len(src), len(dst)))
+    for (i, j), o in zip(candidates, off, strict=True):
+        cost[i, j] = o - worth
+    rows, cols = linear_sum_assignment(cost)
+    return sorted((int(i), int(j)) for i, j in zip(rows, cols, strict=True) if cost[i, j] < 0)
 
 
 def _align(
@@ -181,11 +196,21 @@ def pair(
             f"pairing must be one of {', '.join(map(repr, PAIRINGS))} or a list of "
             f"(source ids, target ids) groups, got {pairing!r}"
         )
-    if pairing == "whole" or len(ids_s) == 1 or len(ids_d) == 1:
-        return [Group(tuple(sorted(ids_s)), tuple(sorted(ids_d)))]
+    whole = [Group(tuple(sorted(ids_s)), tuple(sorted(ids_d)))]
+    if pairing == "whole" or (len(ids_s) == 1 and len(ids_d) == 1):
+        return whole
     objects_s, objects_d = ndimage.find_objects(source_labels), ndimage.find_objects(target_labels)
     src = [_Part.of(source_labels, [k], objects_s) for k in ids_s]
     dst = [_Part.of(target_labels, [k], objects_d) for k in ids_d]
+    same = _same_pairs(src, dst, tick)
+    # One part on one side is one group (a disk splitting in two, a word into an icon),
+    # unless it is a letter of the other side at its size: the I of I -> WIDE is carried
+    # and W, D, E grow beside it, where one group melted the whole word from the I (a
+    # disk into two small ones is a split, not a disk kept and another grown).
+    if (len(ids_s) == 1 or len(ids_d) == 1) and not any(
+        1 / SAME_SIZE < dst[j].area / src[i].area < SAME_SIZE for i, j in same
+    ):
+        return whole
     place_s, place_d = _places(src), _places(dst)
 
     # Costs and merged parts are kept: the alignment runs again for every carried letter
@@ -201,7 +226,6 @@ def pair(
         shape = shape_distance(part_s(a), part_d(b))
         return size * (shape + POSITION * where) + MERGE * (2 * size - 2)
 
-    same = _same_pairs(src, dst, tick)
     while True:
         groups = _groups(same, len(src), len(dst), cost, tick)
         # A shared letter carried past letters that morph would slide through them, and

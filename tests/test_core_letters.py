@@ -386,3 +386,37 @@ def test_a_turn_that_would_leave_the_canvas_is_not_taken():
     for i in range(7):  # ... that is not taken: nothing is cut off at the canvas's edge
         f = m.frame(i) >= 0.5
         assert not (f[0].any() or f[-1].any())
+
+
+def _titles(a: str, b: str, size=(96, 288)):
+    la = text_parts(a, size, "sans-bold", fit=[b])
+    lb = text_parts(b, size, "sans-bold", fit=[a])
+    return la > 0, la, lb > 0, lb
+
+
+def test_the_copy_of_a_letter_that_moves_with_its_word_is_carried():
+    # THE END -> END: the word END stays a word; THE's E (the first in reading order)
+    # used to be carried over to END's place, sliding through N and D, while END's own
+    # E shrank away inside them.
+    s, ls, d, ld = _titles("THE END", "END")
+    m = core.morph(s, d, 9, source_parts=ls, target_parts=ld)
+    assert ((4,), (1,)) in m.groups and ((3,), ()) in m.groups
+    for i in range(1, 8):  # T, H, E shrinking beside E, N, D: six letters apart
+        assert ndimage.label(m.frame(i) >= 0.5)[1] == 6
+
+
+@pytest.mark.parametrize(
+    ("a", "b", "kept"), [("X", "MAX", ((1,), (3,))), ("HELLO", "H", ((1,), (1,)))]
+)
+def test_one_letter_on_one_side_is_carried_and_the_others_ride_beside_it(a, b, kept):
+    # Before, one part on either side made one group: the whole word melted from the X.
+    # Now the X is carried, and M and A grow moving with it, so it never passes over
+    # them, and they stay on the canvas (never cut off at its edge).
+    s, ls, d, ld = _titles(a, b)
+    m = core.morph(s, d, 9, source_parts=ls, target_parts=ld)
+    assert kept in m.groups
+    letters = max(len(a), len(b))
+    for i in range(1, 8):
+        f = m.frame(i) >= 0.5
+        assert ndimage.label(f)[1] == letters
+        assert not (f[:, 0].any() or f[:, -1].any() or f[0].any() or f[-1].any())

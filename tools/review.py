@@ -39,6 +39,10 @@ WORDS = {
     "Help-Hello": ("Help", "Hello", "palatino-italic", "left"),
     "cat-cart": ("cat", "cart", "bookman", "centre"),
     "STAR-RATS": ("STAR", "RATS", "narrow-bold", "centre"),
+    # A word kept while the one before it goes (a copy of its E in that word), and one
+    # letter into a word that has it (the outside review of the pairing).
+    "THE-END": ("THE END", "END", "liberation-sans", "centre"),
+    "X-MAX": ("X", "MAX", "noto-sans", "centre"),
 }
 
 
