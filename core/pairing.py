@@ -110,11 +110,20 @@ def _same_pairs(
     of all the candidates.
     """
     candidates = []
+    # A paragraph repeats its letters: each pair of distinct glyph images is compared once.
+    looks_s = [(p.mask.shape, p.mask.tobytes()) for p in src]
+    looks_d = [(p.mask.shape, p.mask.tobytes()) for p in dst]
+    same: dict[tuple, bool] = {}
     for i, a in enumerate(src):
         tick()
         for j, b in enumerate(dst):
             ratio = (a.mask.shape[0] / a.mask.shape[1]) / (b.mask.shape[0] / b.mask.shape[1])
-            if 0.8 < ratio < 1.25 and shape_distance(a, b) <= 1.0 - SAME_IOU:
+            if not 0.8 < ratio < 1.25:
+                continue
+            key = (looks_s[i], looks_d[j])
+            if key not in same:
+                same[key] = shape_distance(a, b) <= 1.0 - SAME_IOU
+            if same[key]:
                 candidates.append((i, j))
     if not candidates:
         return []
