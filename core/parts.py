@@ -115,8 +115,22 @@ def check_parts(labels: np.ndarray | None, mask: np.ndarray, name: str) -> np.nd
     return a.astype(np.int64)
 
 
+# Ids up to this are renumbered through a table (linear time); larger ones are sorted.
+TABLE_IDS = 1 << 20
+
+
 def compact(labels: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Labels renumbered 1..n in the order of their ids (int32), and the ids (n,)."""
+    top = int(labels.max()) if labels.size else 0
+    if top <= TABLE_IDS:
+        # Sorting a 4K canvas's labels takes most of a second; counting them, 10 ms.
+        ids = np.flatnonzero(np.bincount(labels.ravel(), minlength=top + 1))
+        ids = ids[ids > 0]
+        if np.array_equal(ids, np.arange(1, len(ids) + 1)):
+            return labels.astype(np.int32), ids
+        table = np.zeros(top + 1, np.int32)
+        table[ids] = np.arange(1, len(ids) + 1, dtype=np.int32)
+        return table[labels], ids
     ids, inverse = np.unique(labels, return_inverse=True)
     if ids[0] != 0:  # no background pixel
         return (inverse.reshape(labels.shape) + 1).astype(np.int32), ids
