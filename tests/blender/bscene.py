@@ -217,6 +217,27 @@ def render(path: Path, frame: int, engine: str) -> np.ndarray:
     return load_png(path)
 
 
+def handoffs(prefix: Path, start: int, length: int) -> dict:
+    """Where Output: Geometry takes over from the source and hands over to the target, in
+    Workbench from the camera as it is: {"start" | "end": [title pixels, frame pixels,
+    IoU]}, the title on the frame before the first geometry frame (start) or after the
+    last (end), against that geometry frame. Renders go to `prefix`_<frame>.png."""
+    out = {}
+    for end, (title_frame, frame) in {
+        "start": (start - 1, start),
+        "end": (start + length, start + length - 1),
+    }.items():
+        title, geometry = (
+            render(Path(f"{prefix}_{f}.png"), f, "BLENDER_WORKBENCH")[..., 3] >= 0.5
+            for f in (title_frame, frame)
+        )
+        out[end] = [
+            int(title.sum()), int(geometry.sum()),
+            float((title & geometry).sum() / (title | geometry).sum()),
+        ]  # fmt: skip
+    return out
+
+
 def load_png(path: Path) -> np.ndarray:
     """RGBA floats (H, W, 4) of a PNG file as stored (no colour management), row 0 on top."""
     img = bpy.data.images.load(str(path), check_existing=False)

@@ -39,11 +39,7 @@ for case in {CASES!r}:
     frames = geometry_result.frame_objects(holder)
     facts[case + " depths"] = [[o.data.extrude, o.data.bevel_depth] for o in frames]
     aim(sun, cam, base, c, 55, (256, 160))
-    last, after = {START + LENGTH - 1}, {START + LENGTH}
-    title = render(tmp / f"{{case}}_title.png", after, "BLENDER_WORKBENCH")[..., 3] >= 0.5
-    frame = render(tmp / f"{{case}}_frame.png", last, "BLENDER_WORKBENCH")[..., 3] >= 0.5
-    iou = float((title & frame).sum() / (title | frame).sum())
-    facts[case] = [int(title.sum()), int(frame.sum()), iou]
+    facts[case] = handoffs(tmp / case, {START}, {LENGTH})["end"]
 emit(facts)
 """
 

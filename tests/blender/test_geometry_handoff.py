@@ -51,22 +51,12 @@ for kind, bevel in {CASES!r}:
     assert sorted(bpy.ops.emm.bake(source="Src", target="Tgt")) == ["FINISHED"]
     # The titles' and the frames' renders on the frames where one takes over from the
     # other: the keys show the source before the start, the target after the last frame.
-    pairs = {{"start": ({START} - 1, {START}), "end": ({START + LENGTH} - 1, {START + LENGTH})}}
     # 55 degrees off the normal: 35 above the titles' plane.
     views = {{"front": (0, (c.width, c.height)), "above": (55, (512, 320))}}
     for view, (angle, res) in views.items():
         aim(sun, cam, base, c, angle, res)
-        for end, frames in pairs.items():
-            title_frame = frames[0] if end == "start" else frames[1]
-            covered = {{}}
-            for f in frames:
-                img = render(tmp / f"{{kind}}{{bevel}}_{{view}}_{{f}}.png", f, "BLENDER_WORKBENCH")
-                covered[f == title_frame] = img[..., 3] >= 0.5
-            title, geometry = covered[True], covered[False]
-            facts[f"{{kind}} {{bevel}} {{view}} {{end}}"] = [
-                int(title.sum()), int(geometry.sum()),
-                float((title & geometry).sum() / (title | geometry).sum()),
-            ]
+        for end, fact in handoffs(tmp / f"{{kind}}{{bevel}}_{{view}}", {START}, {LENGTH}).items():
+            facts[f"{{kind}} {{bevel}} {{view}} {{end}}"] = fact
 emit(facts)
 """
 

@@ -39,20 +39,10 @@ base = curves.frame_matrix(c)
 sun, cam = sun_and_camera()
 assert sorted(bpy.ops.emm.bake(source="Src", target="Tgt")) == ["FINISHED"]
 facts = {{}}
-pairs = {{"start": ({START} - 1, {START}), "end": ({START + LENGTH} - 1, {START + LENGTH})}}
 for view, (angle, res) in {{"front": (0, (c.width, c.height)), "above": (55, (256, 160))}}.items():
     aim(sun, cam, base, c, angle, res)
-    for end, frames in pairs.items():
-        title_frame = frames[0] if end == "start" else frames[1]
-        covered = {{}}
-        for f in frames:
-            img = render(tmp / f"{{view}}_{{f}}.png", f, "BLENDER_WORKBENCH")
-            covered[f == title_frame] = img[..., 3] >= 0.5
-        title, geometry = covered[True], covered[False]
-        facts[f"{{view}} {{end}}"] = [
-            int(title.sum()), int(geometry.sum()),
-            float((title & geometry).sum() / (title | geometry).sum()),
-        ]
+    for end, fact in handoffs(tmp / view, {START}, {LENGTH}).items():
+        facts[f"{{view}} {{end}}"] = fact
 emit(facts)
 """
 
