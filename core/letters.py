@@ -29,7 +29,7 @@ from .groups import (
     summed,
 )
 from .inputs import as_alphas, as_mask, check_flag, check_pair, check_real, check_settings
-from .pairing import PAIRINGS, check_groups, pair
+from .pairing import check_groups, check_pairing, pair
 from .parts import check_parts, compact, renumbered
 from .pieces import split
 from .progress import CancelledError, Progress
@@ -141,14 +141,7 @@ def morph(
         neighbours=neighbours,
         pacing=pacing,
     )
-    if isinstance(pairing, str) or pairing is None:
-        if pairing not in PAIRINGS:
-            raise ValueError(
-                f"pairing must be one of {', '.join(map(repr, PAIRINGS))} or a list of "
-                f"(source ids, target ids) groups, got {pairing!r}"
-            )
-    else:
-        pairing = list(pairing)  # a numpy array of groups too (no truth-value test below)
+    pairing = check_pairing(pairing)
     if pairing == "whole" and source_parts is None and target_parts is None:
         labels_s, labels_d = s.astype(np.int32), d.astype(np.int32)
     else:

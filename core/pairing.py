@@ -198,13 +198,9 @@ def pair(
     tick: called now and then; it may raise to stop (a cancelled morph).
     """
     ids_s, ids_d = reading_order(source_labels), reading_order(target_labels)
+    pairing = check_pairing(pairing)
     if not isinstance(pairing, str):
         return check_groups(pairing, ids_s, ids_d)
-    if pairing not in PAIRINGS:
-        raise ValueError(
-            f"pairing must be one of {', '.join(map(repr, PAIRINGS))} or a list of "
-            f"(source ids, target ids) groups, got {pairing!r}"
-        )
     whole = [Group(tuple(sorted(ids_s)), tuple(sorted(ids_d)))]
     if pairing == "whole" or (len(ids_s) == 1 and len(ids_d) == 1):
         return whole
@@ -302,6 +298,18 @@ def _crosses(pair: tuple[int, int], group: Group) -> bool:
         return False  # a part growing or shrinking where it stands does not move
     i, j = pair
     return _side(i, group.source) != _side(j, group.target)
+
+
+def check_pairing(pairing: object) -> str | list:
+    """`pairing` checked: "auto", "whole", or a list of groups (a numpy array of them too)."""
+    if isinstance(pairing, str) or pairing is None:
+        if pairing not in PAIRINGS:
+            raise ValueError(
+                f"pairing must be one of {', '.join(map(repr, PAIRINGS))} or a list of "
+                f"(source ids, target ids) groups, got {pairing!r}"
+            )
+        return pairing
+    return list(pairing)  # a numpy array too: no truth-value test on it later
 
 
 def check_groups(groups: Sequence, ids_s: list[int], ids_d: list[int]) -> list[Group]:
