@@ -254,15 +254,71 @@ def _groups(
     groups = [Group((i,), (j,), True) for i, j in same]
     rest_s = [i for i in range(n) if i not in {a for a, _ in same}]
     rest_d = [j for j in range(m) if j not in {b for _, b in same}]
-    if rest_s and rest_d:
+    if not (rest_s and rest_d):
+        # Every part of one side is a letter of the other, moved: the rest of the other
+        # side has nothing to morph from. Each such part grows from nothing where it
+        # stands (or shrinks away), so the kept letters beside it stay as they are
+        # ("Design" -> "Designer": the n is kept, the e and r grow).
+        return groups + _unpaired(rest_s, rest_d)
+    segments = _segments(same, rest_s, rest_d)
+    if segments is None:
         aligned = _align(rest_s, rest_d, cost, tick) or [(tuple(rest_s), tuple(rest_d))]
         return groups + [Group(a, b) for a, b in aligned]
-    # Every part of one side is a letter of the other, moved: the rest of the other side
-    # has nothing to morph from. Each such part grows from nothing where it stands (or
-    # shrinks away), so the kept letters beside it stay as they are ("Design" ->
-    # "Designer": the n is kept, the e and r grow).
-    groups += [Group((i,), ()) for i in rest_s] + [Group((), (j,)) for j in rest_d]
+    for seg_s, seg_d in segments:
+        if seg_s and seg_d:
+            aligned = _align(seg_s, seg_d, cost, tick) or [(tuple(seg_s), tuple(seg_d))]
+            groups += [Group(a, b) for a, b in aligned]
+        else:
+            groups += _unpaired(seg_s, seg_d)
     return groups
+
+
+def _unpaired(rest_s: list[int], rest_d: list[int]) -> list[Group]:
+    """Parts with nothing to morph from or into: each grows (or shrinks) on its own."""
+    return [Group((i,), ()) for i in rest_s] + [Group((), (j,)) for j in rest_d]
+
+
+def _segments(
+    same: list[tuple[int, int]], rest_s: list[int], rest_d: list[int]
+) -> list[tuple[list[int], list[int]]] | None:
+    """The rest cut into the runs between carried letters, or None where those runs do
+    not balance as the whole does.
+
+    12:59 -> 1:00: the 1 and the colon are carried, and the 2 between them has nothing
+    on the other side; aligned over the whole title it would morph into a 0 past the
+    colon, and the colon, carried through it, would be dropped to morph with the 2.
+    Cut at the carried letters, the 2 shrinks away where it stands and 59 -> 00. Where
+    the runs ask more to grow or shrink than the counts differ by (BLENDER -> MORPH:
+    the R carried from the end to the middle would leave BLENDE to squeeze into MO and
+    grow P and H), the whole rest is aligned as before.
+    """
+    anchors = _increasing(sorted(same))
+    cuts = [(-1, -1), *anchors, (max(rest_s) + 1, max(rest_d) + 1)]
+    runs = [
+        ([i for i in rest_s if a < i < b], [j for j in rest_d if c < j < d])
+        for (a, c), (b, d) in zip(cuts, cuts[1:], strict=False)
+    ]
+    runs = [(rs, rd) for rs, rd in runs if rs or rd]
+    if sum(abs(len(rs) - len(rd)) for rs, rd in runs) > abs(len(rest_s) - len(rest_d)):
+        return None
+    return runs
+
+
+def _increasing(pairs: list[tuple[int, int]]) -> list[tuple[int, int]]:
+    """The longest run of `pairs` (sorted by source) whose targets increase too."""
+    if not pairs:
+        return []
+    length, before = [1] * len(pairs), [-1] * len(pairs)
+    for k, (_, j) in enumerate(pairs):
+        for e in range(k):
+            if pairs[e][1] < j and length[e] + 1 > length[k]:
+                length[k], before[k] = length[e] + 1, e
+    k = int(np.argmax(length))
+    out = []
+    while k >= 0:
+        out.append(pairs[k])
+        k = before[k]
+    return out[::-1]
 
 
 def _reading_key(groups: list[Group], ids_s: list[int], ids_d: list[int]):

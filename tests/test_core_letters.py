@@ -107,15 +107,41 @@ def test_letters_with_no_counterpart_grow_beside_the_kept_ones():
     assert m.flows.matrix.sum() == pytest.approx(1.0)
 
 
-def test_a_shared_letter_landing_inside_a_morphing_group_is_not_carried():
-    # go -> stop: carrying the o would put it between the t and the p that the g's group
-    # morphs into, and the g's mass would pass through it.
+def test_the_letters_between_carried_ones_morph_only_with_each_other():
+    # go -> stop: the o is carried, the g morphs into the s and t before it and the p
+    # grows after it. Aligned over the whole word, the g morphed into "stp" and its mass
+    # passed through the o, which then had to morph too.
     size = (108, 192)
     ps = text_parts("go", size, "serif-bold", fit=["stop"])
     pd = text_parts("stop", size, "serif-bold", fit=["go"])
     groups = core.pairing.pair(ps, pd)
-    assert not any(g.same for g in groups)
-    assert [g.source for g in groups] == sorted(g.source for g in groups)
+    assert [(g.source, g.target, g.same) for g in groups] == [
+        ((1,), (1, 2), False),
+        ((2,), (3,), True),
+        ((), (4,), False),
+    ]
+
+
+def test_a_letter_between_carried_ones_shrinks_where_it_stands():
+    # 12:59 -> 1:00 (a clock): the 1 and the colon are carried and 59 -> 00; the 2 has
+    # nothing on the other side and shrinks away between them. Aligned over the whole
+    # title, the 2 morphed into a 0 past the colon, and the colon into the 2's group.
+    size = (108, 192)
+    ps = text_parts("12:59", size, "sans-bold", fit=["1:00"])
+    pd = text_parts("1:00", size, "sans-bold", fit=["12:59"])
+    m = core.morph(ps > 0, pd > 0, 9, source_parts=ps, target_parts=pd)
+    assert m.groups == [((1,), (1,)), ((2,), ()), ((3,), (2,)), ((4,), (3,)), ((5,), (4,))]
+    # Mid-way the colon is itself, moved half its way.
+    colon_s, colon_d = ps == 3, pd == 3 - 1
+    (ys, xs), (yd, xd) = np.nonzero(colon_s), np.nonzero(colon_d)
+    half = np.round([(yd.mean() - ys.mean()) / 2, (xd.mean() - xs.mean()) / 2]).astype(int)
+    ideal = ndimage.shift(colon_s, half, order=0)
+    near = ndimage.binary_dilation(ideal, iterations=2)
+    assert q.iou(m.binary[4] & near, ideal) > 0.9
+    # The 2 shrinks where it stands: at 3/8 it has 5/8 of its area, all near its place.
+    two = ps == 2
+    around = ndimage.binary_dilation(two, iterations=3) & ~near
+    assert (m.binary[3] & around).sum() == pytest.approx(0.625 * two.sum(), rel=0.15)
 
 
 def test_flows_never_leave_their_group():
