@@ -330,6 +330,25 @@ def _signed_distance(mask: np.ndarray) -> np.ndarray:
     ).astype(np.float32)
 
 
+def _level(field: np.ndarray, want: float) -> float:
+    """The level of a carried frame's smooth field that is its outline: one half, unless
+    the inside there strays from the area `want` by more than half a pixel and a tenth of it.
+
+    A period or a particle 1-2 px wide, smoothed and moved by a fraction of a pixel,
+    peaks below one half and would vanish mid-way; a letter's outline moves by far less.
+    """
+    have = int(np.count_nonzero(field >= 0.5))
+    if abs(have - want) <= max(0.5, AREA_SLACK * want):
+        return 0.5
+    flat = np.sort(field.ravel())[::-1]
+    k = int(np.clip(round(want), 1, flat.size))
+    level = float(flat[k - 1]) if k == flat.size else 0.5 * float(flat[k - 1] + flat[k])
+    return level if level > 0.0 else 0.5
+
+
+# How far (as a share of its area) a carried frame may stray before `_level` moves its outline.
+AREA_SLACK = 0.1
+
 # Signed distance taken for "outside" beyond a carried end's box.
 FAR = 1e4
 
@@ -352,6 +371,7 @@ def _carried(group, times, sim, crop_s, org, soft_s, soft_d, margin, progress) -
     # The same shape in the same place stays exactly as it is: smoothed, its thin parts
     # would soften on the way (a repeated pose of a gait).
     unchanged = sim.is_identity and np.array_equal(soft_s, soft_d)
+    area_s, area_d = float(soft_s.sum()), float(soft_d.sum())
 
     def frame(i: int) -> tuple[np.ndarray, tuple[int, int]]:
         t = float(times[i])
@@ -366,7 +386,9 @@ def _carried(group, times, sim, crop_s, org, soft_s, soft_d, margin, progress) -
         a = warp(smooth_s, step, shape, out_box[:2], org)
         b = warp(smooth_d, to_d, shape, out_box[:2], org)
         width = sigma * ((1 - t) * step.scale + t * to_d.scale)
-        faded = _sharpened((1 - t) * a + t * b - 0.5, width)
+        mix = (1 - t) * a + t * b
+        want = (1 - t) * area_s * step.scale**2 + t * area_d * to_d.scale**2
+        faded = _sharpened(mix - _level(mix, want), width)
         differ = np.abs(a - b)
         if differ.max() < 0.5:
             return faded, out_box[:2]

@@ -144,6 +144,23 @@ def test_a_letter_between_carried_ones_shrinks_where_it_stands():
     assert (m.binary[3] & around).sum() == pytest.approx(0.625 * two.sum(), rel=0.15)
 
 
+@pytest.mark.parametrize(("side", "grow"), [(1, 1), (2, 1), (1, 2), (2, 2)])
+def test_a_dot_of_a_pixel_or_two_that_moves_keeps_its_area(side, grow):
+    # A period or a particle 1-2 px wide, smoothed and carried by a fraction of a pixel,
+    # peaked below one half and vanished mid-way (a 1 px dot in every middle frame).
+    s = np.zeros((64, 64), bool)
+    d = np.zeros((64, 64), bool)
+    s[10 : 10 + side, 10 : 10 + side] = True
+    end = side * grow
+    d[40 : 40 + end, 47 : 47 + end] = True
+    m = core.morph(s, d, 8)
+    for a, frame in zip(m.alphas, m.binary, strict=True):
+        want = (1 - a) * side**2 + a * end**2
+        # (Within a pixel and a half: pixels of one value tie at the outline.)
+        assert abs(int(frame.sum()) - want) <= max(1.5, 0.2 * want), (a, frame.sum())
+        assert ndimage.label(frame)[1] == 1
+
+
 def test_flows_never_leave_their_group():
     pair = pairs()["earth-moon"]
     s, d = pair.masks(SIZE)
