@@ -35,6 +35,9 @@ MERGE = 0.25
 # letters never pair with one that far from their place, and a long text (a paragraph
 # of 160 letters) would otherwise cost minutes of shape comparisons before its morph.
 BAND = 12
+# Beyond this many shared letters, those that cross morphing letters are dropped in
+# batches (see `pair`).
+MANY_SHARED = 32
 PAIRINGS = ("auto", "whole")
 
 
@@ -239,7 +242,14 @@ def pair(
         crossed = [sum(_crosses(p, g) for g in groups if not g.same) for p in same]
         if not same or max(crossed) == 0:
             break
-        del same[int(np.argmax(crossed))]
+        # The one crossing most goes, and the alignment is made again without it: the
+        # rest may no longer cross. Hundreds of pieces of one shape (dots scattered into
+        # other dots) would take as many alignments: there, all that cross go at once
+        # (a dot paired with a dot is still carried: its group's fit is a pure move).
+        if len(same) > MANY_SHARED:
+            same = [p for p, c in zip(same, crossed, strict=True) if c == 0]
+        else:
+            del same[int(np.argmax(crossed))]
     groups = [
         Group(tuple(ids_s[i] for i in g.source), tuple(ids_d[j] for j in g.target), g.same)
         for g in groups

@@ -325,6 +325,29 @@ def test_a_long_text_aligns_within_a_band_of_the_diagonal():
         pairing.BAND = old_band
 
 
+def test_many_pieces_of_one_shape_drop_their_crossing_pairs_at_once(monkeypatch):
+    # 80 dots scattered into 80 others: the pairs that cross morphing groups were dropped
+    # one alignment at a time (64 alignments here, 160 for 200 dots: 30-40 s).
+    from core import pairing
+
+    rng = np.random.default_rng(1)
+    s = np.zeros((160, 160), bool)
+    d = np.zeros_like(s)
+    for _ in range(80):
+        y, x = rng.integers(4, 156, 2)
+        s[y - 1 : y + 2, x - 1 : x + 2] = True
+        y, x = rng.integers(4, 156, 2)
+        d[y - 1 : y + 2, x - 1 : x + 2] = True
+    calls = []
+    groups_of = pairing._groups
+    monkeypatch.setattr(pairing, "_groups", lambda *a: calls.append(1) or groups_of(*a))
+    groups = pairing.pair(core.parts(s), core.parts(d))
+    assert len(calls) <= 8
+    # Every piece is still in one group.
+    assert sorted(k for g in groups for k in g.source) == list(range(1, core.parts(s).max() + 1))
+    assert sorted(k for g in groups for k in g.target) == list(range(1, core.parts(d).max() + 1))
+
+
 def test_a_morph_can_be_cancelled_while_its_letters_pair():
     # Pairing a long text takes seconds before the first group morphs; a False from the
     # progress callback stops it there.
