@@ -19,7 +19,7 @@ from . import pipeline
 from .pairing import Group
 from .result import Flows
 from .similarity import Similarity, filled, fit, iou_at, warp
-from .topology import FOUR, holes
+from .topology import FOUR, hole_sizes, holes, pieces
 
 # A group whose source, once moved, overlaps its target this much is carried by the
 # move alone (and the two cross-fade inside it).
@@ -309,6 +309,8 @@ def morph_group(
 # Gaussian width (pixels) that turns a carried letter's pixels into a smooth field, so
 # that its outline does not grow a staircase when the letter grows.
 CARRY_SMOOTHING = 0.7
+# The scale change from which a carried letter is smoothed fully (less, less smoothed).
+FULLY_RESCALED = 1.25
 
 
 def _sharpened(level: np.ndarray, width: float) -> np.ndarray:
@@ -328,6 +330,11 @@ def _signed_distance(mask: np.ndarray) -> np.ndarray:
         0.5 - ndimage.distance_transform_edt(inside),
         ndimage.distance_transform_edt(~inside) - 0.5,
     ).astype(np.float32)
+
+
+def _topology(mask: np.ndarray) -> tuple[int, int]:
+    """Pieces and holes of a mask."""
+    return pieces(mask)[1], len(hole_sizes(mask))
 
 
 def _level(field: np.ndarray, want: float) -> float:
@@ -363,7 +370,10 @@ def _carried(group, times, sim, crop_s, org, soft_s, soft_d, margin, progress) -
     distances are blended instead, so the outline moves from one to the other.
     """
     back = sim.inverse()
-    sigma = CARRY_SMOOTHING
+    # Smoothing is for a letter that grows (its pixels' staircase would grow with it): one
+    # carried at its size (moved, turned) is resampled as it is, or a thin italic's
+    # 1-px joins break on the way and its counters close until the last frame.
+    sigma = CARRY_SMOOTHING * min(1.0, abs(float(np.log(sim.scale))) / np.log(FULLY_RESCALED))
     smooth_s = ndimage.gaussian_filter(soft_s, sigma)
     smooth_d = ndimage.gaussian_filter(soft_d, sigma)
     dist_s = _signed_distance(soft_s >= 0.5)
@@ -372,6 +382,8 @@ def _carried(group, times, sim, crop_s, org, soft_s, soft_d, margin, progress) -
     # would soften on the way (a repeated pose of a gait).
     unchanged = sim.is_identity and np.array_equal(soft_s, soft_d)
     area_s, area_d = float(soft_s.sum()), float(soft_d.sum())
+    # Pieces and holes both ends have, which every frame of a carried letter keeps.
+    kept = _topology(crop_s) if _topology(crop_s) == _topology(soft_d >= 0.5) else None
 
     def frame(i: int) -> tuple[np.ndarray, tuple[int, int]]:
         t = float(times[i])
@@ -385,19 +397,30 @@ def _carried(group, times, sim, crop_s, org, soft_s, soft_d, margin, progress) -
         shape = (out_box[2] - out_box[0], out_box[3] - out_box[1])
         a = warp(smooth_s, step, shape, out_box[:2], org)
         b = warp(smooth_d, to_d, shape, out_box[:2], org)
-        width = sigma * ((1 - t) * step.scale + t * to_d.scale)
+        # (At least a pixel's width: an edge resampled unsmoothed is no sharper.)
+        width = max(sigma * ((1 - t) * step.scale + t * to_d.scale), 1.0 / np.sqrt(2 * np.pi))
         mix = (1 - t) * a + t * b
         want = (1 - t) * area_s * step.scale**2 + t * area_d * to_d.scale**2
         faded = _sharpened(mix - _level(mix, want), width)
         differ = np.abs(a - b)
         if differ.max() < 0.5:
-            return faded, out_box[:2]
-        # Distances are in each end's own pixels: scaled by its move into canvas pixels.
-        da = warp(dist_s, step, shape, out_box[:2], org, cval=FAR) * step.scale
-        db = warp(dist_d, to_d, shape, out_box[:2], org, cval=FAR) * to_d.scale
-        blended = np.clip(0.5 - ((1 - t) * da + t * db), 0.0, 1.0)
-        w = np.clip(2.0 * differ - 0.5, 0.0, 1.0)
-        return (1 - w) * faded + w * blended, out_box[:2]
+            out = faded
+        else:
+            # Distances are in each end's own pixels: scaled by its move into canvas pixels.
+            da = warp(dist_s, step, shape, out_box[:2], org, cval=FAR) * step.scale
+            db = warp(dist_d, to_d, shape, out_box[:2], org, cval=FAR) * to_d.scale
+            blended = np.clip(0.5 - ((1 - t) * da + t * db), 0.0, 1.0)
+            w = np.clip(2.0 * differ - 0.5, 0.0, 1.0)
+            out = (1 - w) * faded + w * blended
+        if kept is not None and _topology(out >= 0.5) != kept:
+            # Two rasterings of a hairline a pixel apart, blended, can break it (a thin
+            # italic's joins, a counter closed or opened for a frame): the nearer end
+            # alone, moved, is the letter as it is.
+            near, area = (a, area_s * step.scale**2) if t < 0.5 else (b, area_d * to_d.scale**2)
+            lone = _sharpened(near - _level(near, area), width)
+            if _topology(lone >= 0.5) == kept:
+                out = lone
+        return out, out_box[:2]
 
     if progress is not None:
         progress(1.0)

@@ -8,6 +8,7 @@ import core
 from core import pipeline
 from core.groups import fit_group
 from core.similarity import MAX_TURN, fit
+from core.topology import hole_sizes
 from tools import metrics as q
 from tools.samples import pairs, text_parts
 
@@ -159,6 +160,28 @@ def test_a_dot_of_a_pixel_or_two_that_moves_keeps_its_area(side, grow):
         # (Within a pixel and a half: pixels of one value tie at the outline.)
         assert abs(int(frame.sum()) - want) <= max(1.5, 0.2 * want), (a, frame.sum())
         assert ndimage.label(frame)[1] == 1
+
+
+def test_a_letter_with_hairlines_carried_at_its_size_keeps_its_counter():
+    # A "p" whose bowl joins its stem by hairlines about a pixel wide, moved 23.3 px (a
+    # thin italic's letters carried along a word): smoothed and blended with the target's
+    # own rastering a pixel off, the hairlines broke and the counter was open for six
+    # of the seven middle frames.
+    yy, xx = np.mgrid[0:64, 0:160].astype(float)
+
+    def p(cx, cy=30.0):
+        stem = (np.abs(xx - (cx - 9)) <= 3.0) & (np.abs(yy - (cy + 6)) <= 16)
+        thickness = 0.55 + 3.0 * np.maximum(0, np.cos(np.arctan2(yy - cy, xx - cx)))
+        return stem | (np.abs(np.hypot(yy - cy, xx - cx) - 8.0) <= thickness)
+
+    s, d = p(30.0), p(53.3)
+    m = core.morph(s, d, 9)
+    for frame in m.binary:
+        assert len(hole_sizes(frame)) == 1
+        assert ndimage.label(frame, np.ones((3, 3)))[1] == 1
+    # And it is carried: every frame is the letter moved (up to its rastering).
+    for a, frame in zip(m.alphas, m.binary, strict=True):
+        assert q.iou(frame, p(30.0 + 23.3 * a)) > 0.8
 
 
 def test_flows_never_leave_their_group():
