@@ -153,14 +153,26 @@ def remove_popups(
     in the next frame, against the frame as it now is.
     """
     out = binary.copy()
+    ends = np.flatnonzero(fixed)
     for t in range(1, len(out)):
         if fixed[t] or not out[t - 1].any():
             continue
         labels, n = pieces(out[t])
         if n < 2:
             continue
+        before = near(out[t - 1], radius)
         touching = np.zeros(n + 1, bool)
-        touching[np.unique(labels[near(out[t - 1], radius)])] = True
+        touching[np.unique(labels[before])] = True
+        # A piece the end shape has there, born away from everything before it (the
+        # apostrophe of Rock'n'Roll out of the &), is that piece arriving: removed, it
+        # would pop in whole at the end instead.
+        later = ends[ends > t]
+        if len(later):
+            end_labels, m = pieces(out[later[0]])
+            new = np.ones(m + 1, bool)
+            new[np.unique(end_labels[before])] = False
+            new[0] = False
+            touching[np.unique(labels[new[end_labels]])] = True
         small = np.bincount(labels.ravel(), minlength=n + 1) <= max_size
         drop = ~touching & small
         drop[0] = False

@@ -35,11 +35,32 @@ def test_a_pop_up_is_the_same_piece_for_the_pipeline_and_the_metrics(dy, dx, pop
     # only 3.6 px away, where a Euclidean reach would disagree with the pipeline.
     blob = np.zeros_like(body)
     blob[199 + dy : 204 + dy, 199 + dx : 204 + dx] = True
-    frames = np.stack([body, body | blob, body | blob])
+    frames = np.stack([body, body | blob, body])
     fixed = np.array([True, False, True])
     removed = not remove_popups(frames, fixed, topology.popup_radius(n), 100)[1][blob].any()
     assert metrics.popups(frames[:2]) == int(pops)
     assert removed == pops
+
+
+def test_a_piece_of_the_end_shape_born_away_from_the_rest_grows_in():
+    # Rock & Roll -> Rock'n'Roll: an apostrophe out of the & is born away from every
+    # piece before it. Removed as a pop-up in every frame it was small, it popped in
+    # whole at the end; it is the end's own piece arriving, and stays.
+    n = 512
+    body = np.zeros((n, n), bool)
+    body[100:200, 100:200] = True
+    mark = np.zeros_like(body)
+    mark[100:130, 260:270] = True
+    seed = np.zeros_like(body)
+    seed[110:116, 262:268] = True
+    frames = np.stack([body, body, body | seed, body | (mark & ~seed) | seed, body | mark])
+    fixed = np.array([True, False, False, False, True])
+    out = remove_popups(frames, fixed, topology.popup_radius(n), 100)
+    assert np.array_equal(out, frames)
+    # A piece born away where the end has nothing is still removed.
+    stray = np.roll(seed, 150, axis=0)
+    frames = np.stack([body, body, body | stray, body, body | mark])
+    assert not remove_popups(frames, fixed, topology.popup_radius(n), 100)[2][stray].any()
 
 
 def test_holes_and_specks_have_one_definition():
