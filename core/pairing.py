@@ -25,12 +25,16 @@ from .similarity import Similarity, _iou_at, filled
 SAME_IOU = 0.9
 # A shape and its twin whose areas are within this ratio are one size (one font size).
 SAME_SIZE = 1.25
+# A copy of a letter moves as its NEIGHBOURS nearest letters with one twin do.
+NEIGHBOURS = 3
 # Group sizes the alignment may use: (source parts, target parts).
 STEPS = ((1, 1), (1, 2), (2, 1), (1, 3), (3, 1))
-# The alignment's cost of a group: (shape difference + POSITION x place difference) per
-# part it holds, + MERGE per part beyond one to one.
+# The alignment's cost of a group: (shape difference + POSITION x place difference +
+# HEIGHT x |log of the parts' heights' ratio|) per part it holds, + MERGE per part beyond one
+# to one.
 POSITION = 1.0
 MERGE = 0.25
+HEIGHT = 1.0
 # The alignment looks at most this many parts off the two orders' diagonal: a title's
 # letters never pair with one that far from their place, and a long text (a paragraph
 # of 160 letters) would otherwise cost minutes of shape comparisons before its morph.
@@ -94,10 +98,15 @@ def shape_distance(a: _Part, b: _Part) -> float:
 
 
 def _places(parts: list[_Part]) -> np.ndarray:
-    """Each part's centre relative to the whole title's box, (y, x) in [0, 1]."""
+    """Each part's centre relative to the title's centres, (y, x), their longer span 1.
+
+    One scale for both axes: on one line the centres of "hello" differ in height by a
+    few pixels (an e is lower than an l), which spread to the whole of [0, 1] set the
+    e a whole title's width from the E of "HELLO", all of whose centres are level.
+    """
     c = np.array([p.centre for p in parts])
-    lo, hi = c.min(axis=0), c.max(axis=0)
-    return (c - lo) / np.where(hi > lo, hi - lo, 1.0)
+    lo, span = c.min(axis=0), float(np.ptp(c, axis=0).max())
+    return (c - lo) / (span if span > 0 else 1.0)
 
 
 def _same_pairs(
@@ -110,7 +119,8 @@ def _same_pairs(
     letter with a copy elsewhere (THE's E) would pair first in reading order and slide
     through the word while the word's own E shrank away. So the pairs are an assignment
     that takes the most pairs and, among those, the least distance from the middle move
-    of all the candidates.
+    of all the candidates; then again, each copy with the least distance from the move
+    of the paired letters nearest it, so that words swapped move as words.
     """
     candidates = []
     # A paragraph repeats its letters: each pair of distinct glyph images is compared once.
@@ -131,15 +141,38 @@ def _same_pairs(
     if not candidates:
         return []
     moves = np.array([np.subtract(dst[j].centre, src[i].centre) for i, j in candidates])
-    typical = np.median(moves, axis=0)
-    off = np.linalg.norm(moves - typical, axis=1)
-    # Pairing counts first: each candidate is worth more than any distance can cost.
-    worth = 1.0 + 2.0 * float(off.max())
-    cost = np.zeros((len(src), len(dst)))
-    for (i, j), o in zip(candidates, off, strict=True):
-        cost[i, j] = o - worth
-    rows, cols = linear_sum_assignment(cost)
-    return sorted((int(i), int(j)) for i, j in zip(rows, cols, strict=True) if cost[i, j] < 0)
+
+    def assigned(typical: np.ndarray) -> list[tuple[int, int]]:
+        off = np.linalg.norm(moves - typical, axis=1)
+        # Pairing counts first: each candidate is worth more than any distance can cost.
+        worth = 1.0 + 2.0 * float(off.max())
+        cost = np.zeros((len(src), len(dst)))
+        for (i, j), o in zip(candidates, off, strict=True):
+            cost[i, j] = o - worth
+        rows, cols = linear_sum_assignment(cost)
+        return sorted((int(i), int(j)) for i, j in zip(rows, cols, strict=True) if cost[i, j] < 0)
+
+    middle = np.median(moves, axis=0)
+    pairs = assigned(middle)
+    # Then each copy moves as the letters around it do: words swapped (RED BLUE -> BLUE
+    # RED) move apart as words, where the middle move of the whole title sent each E to
+    # the other word's E. "Around it" is the nearest letters that have one twin only
+    # (R and D around RED's E), and only where two or more of them are paired: one alone
+    # may be a letter that is dropped below for crossing the rest.
+    count = np.bincount([i for i, _ in candidates], minlength=len(src))
+    sure = {i: np.subtract(dst[j].centre, src[i].centre) for i, j in pairs if count[i] == 1}
+    if len(sure) >= 2 and count.max() > 1:
+        centres = np.array([p.centre for p in src])
+        typical = np.empty_like(moves)
+        for k, (i, _) in enumerate(candidates):
+            others = sorted(
+                (o for o in sure if o != i),
+                key=lambda o: float(np.hypot(*(centres[o] - centres[i]))),
+            )
+            near = others[:NEIGHBOURS]
+            typical[k] = np.median([sure[o] for o in near], axis=0) if len(near) >= 2 else middle
+        pairs = assigned(typical)
+    return pairs
 
 
 def _align(
@@ -220,6 +253,8 @@ def pair(
     ):
         return whole
     place_s, place_d = _places(src), _places(dst)
+    height_s = np.log([p.mask.shape[0] for p in src])
+    height_d = np.log([p.mask.shape[0] for p in dst])
 
     # Costs and merged parts are kept: the alignment runs again for every carried letter
     # dropped below, over mostly the same groups.
@@ -232,7 +267,13 @@ def pair(
         # Weighted by the parts it holds, so that merging is never a way to pay less.
         size = 0.5 * (len(a) + len(b))
         shape = shape_distance(part_s(a), part_d(b))
-        return size * (shape + POSITION * where) + MERGE * (2 * size - 2)
+        # Heights tell letters apart that the shape distance (sizes made equal) cannot: on
+        # a line an x-height letter into an ascender is more of a change than into one
+        # of its own height (Summer -> Fall: S -> F and umm -> a, not Su -> F). Each part
+        # is compared with each of the other side's, so a capital merged with a small
+        # letter pays for the small one.
+        high = float(np.mean(np.abs(np.subtract.outer(height_s[list(a)], height_d[list(b)]))))
+        return size * (shape + POSITION * where + HEIGHT * high) + MERGE * (2 * size - 2)
 
     while True:
         groups = _groups(same, len(src), len(dst), cost, tick)

@@ -184,6 +184,38 @@ def test_a_letter_with_hairlines_carried_at_its_size_keeps_its_counter():
         assert q.iou(frame, p(30.0 + 23.3 * a)) > 0.8
 
 
+@pytest.mark.parametrize("font", ["sans-bold", "serif"])
+def test_a_change_of_case_pairs_letter_with_letter(font):
+    # hello -> HELLO: h -> H, e -> E, ... Lowercase centres differ in height by a few
+    # pixels, which (each axis scaled to [0, 1] on its own) set the e far from the E, and
+    # the alignment paired e -> ELL and llo -> O.
+    size = (108, 192)
+    ps = text_parts("hello", size, font, fit=["HELLO"])
+    pd = text_parts("HELLO", size, font, fit=["hello"])
+    groups = core.pairing.pair(ps, pd)
+    assert [(g.source, g.target) for g in groups] == [((k,), (k,)) for k in range(1, 6)]
+
+
+def test_words_swapped_move_as_words():
+    # RED BLUE -> BLUE RED: every letter is carried, and each E with its own word. Paired
+    # by the title's middle move, the two E's swapped words and crossed the others.
+    size = (108, 192)
+    ps = text_parts("RED BLUE", size, "sans-bold", fit=["BLUE RED"])
+    pd = text_parts("BLUE RED", size, "sans-bold", fit=["RED BLUE"])
+    groups = core.pairing.pair(ps, pd)
+    assert all(g.same for g in groups)
+    # R E D -> the last three letters, B L U E -> the first four, in order.
+    assert [(g.source, g.target) for g in groups] == [
+        ((1,), (5,)),
+        ((2,), (6,)),
+        ((3,), (7,)),
+        ((4,), (1,)),
+        ((5,), (2,)),
+        ((6,), (3,)),
+        ((7,), (4,)),
+    ]
+
+
 def test_flows_never_leave_their_group():
     pair = pairs()["earth-moon"]
     s, d = pair.masks(SIZE)
