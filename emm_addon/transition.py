@@ -158,10 +158,52 @@ def check_inputs(context, src: bpy.types.Object, tgt: bpy.types.Object) -> None:
             # result takes the active object from it.
             raise InputError(f"the {role} {obj.name!r} is in Edit Mode; leave it (Tab) to bake")
         _check_in_scene(context, obj, role)
+        if obj.type == "FONT":
+            _check_fonts(obj, role)
         try:
             visibility.check_title(obj, role)
         except visibility.VisibilityError as exc:
             raise InputError(str(exc)) from None
+
+
+def fonts_used(curve: bpy.types.TextCurve) -> list[bpy.types.VectorFont]:
+    """The fonts a text's characters are drawn in: bold, italic and bold italic ones in
+    their own font where it is set (Blender falls back to the regular one otherwise)."""
+    styled = {
+        (True, False): curve.font_bold,
+        (False, True): curve.font_italic,
+        (True, True): curve.font_bold_italic,
+    }
+    used = [curve.font]
+    for ch, fmt in zip(curve.body, curve.body_format, strict=False):
+        font = styled.get((fmt.use_bold, fmt.use_italic))
+        if font is not None and font not in used and not ch.isspace():
+            used.append(font)
+    return [f for f in used if f is not None]
+
+
+def missing_font_file(font: bpy.types.VectorFont) -> str | None:
+    """The absolute path of the font's file where it is not there (nor packed), else None."""
+    if font.packed_file is not None or font.filepath in ("", "<builtin>"):
+        return None
+    path = bpy.path.abspath(font.filepath, library=font.library)
+    return None if os.path.isfile(path) else path
+
+
+def _check_fonts(obj: bpy.types.Object, role: str) -> None:
+    """Refuse a text whose font file is missing (a .blend opened on another machine, a
+    render farm): Blender draws its letters as boxes (5.0) or in its own font (4.2), and
+    the morph would start or end in them."""
+    for font in fonts_used(obj.data):
+        path = missing_font_file(font)
+        if path is not None:
+            raise InputError(
+                f"the {role} text {obj.name!r} uses the font {font.name!r}, whose file "
+                f"{path!r} is missing, so Blender draws its letters in its fallback (boxes "
+                f"or its own font); put the font file there, open another in its Font panel "
+                f"(Object Data properties), or pack it where it is found (File > External "
+                f"Data > Pack Resources)"
+            )
 
 
 def _view_layer(context) -> bpy.types.ViewLayer:
