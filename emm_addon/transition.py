@@ -366,6 +366,21 @@ def _shape_triangles(obj: bpy.types.Object, role: str, context) -> np.ndarray:
     return tris
 
 
+def _flat_message(obj: bpy.types.Object, role: str, frame: int, meets: str) -> str:
+    """Why the title has no plane to be read in at `frame` (where the morph `meets` it)."""
+    m = np.array(obj.matrix_world.to_3x3(), np.float64)
+    if np.linalg.norm(np.cross(m[:, 0], m[:, 1])) == 0:
+        why = "its X or Y scale (or a parent's) is 0 there"
+        do = "start the morph where it shows, or key its scale above 0 at that frame"
+    else:
+        why = "its faces have no area there"
+        do = "give it faces with area"
+    return (
+        f"the {role} {obj.name!r} has no area at frame {frame}, where the morph {meets}: "
+        f"{why}; {do}"
+    )
+
+
 def long_side(context, settings: Settings) -> int:
     """Pixels along the canvas's long side: the setting, or the render resolution's long side."""
     if settings.resolution_mode == "RENDER":
@@ -509,13 +524,20 @@ def _read(context, src, tgt, settings: Settings, name, plane, reuse: str) -> Pla
         tris_t = _shape_triangles(tgt, "target", context)
         n_t = geometry.object_normal(tgt, tris_t)
         point_t = geometry.object_plane_point(tgt, tris_t)
-    if n_s is None or n_t is None:
-        raise InputError("the source or the target has no filled area")
+    for role, obj, normal, frame, meets in (
+        ("source", src, n_s, first, "starts"),
+        ("target", tgt, n_t, last, "ends"),
+    ):
+        if normal is None:
+            raise InputError(_flat_message(obj, role, frame, meets))
     if abs(float(np.dot(n_s, n_t))) < raster.PARALLEL_COS:
         angle = np.degrees(np.arccos(min(1.0, abs(float(np.dot(n_s, n_t))))))
+        # Each title is read where it meets the morph: turned by its animation there,
+        # titles parallel at the playhead need not be.
         raise InputError(
-            f"{src.name!r} and {tgt.name!r} lie in planes {angle:.1f} degrees apart; "
-            f"rotate them into parallel planes"
+            f"{src.name!r} at frame {first}, where the morph starts, and {tgt.name!r} at "
+            f"frame {last}, where it ends, lie in planes {angle:.1f} degrees apart; rotate "
+            f"them into parallel planes at those frames"
         )
     u, v = raster.plane_basis(n_s, axis_x)
     n = np.cross(u, v)

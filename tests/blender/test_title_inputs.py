@@ -2,7 +2,9 @@
 one sentence saying what is wrong there and what to do, and the file and folder unchanged.
 
 A text whose font file is missing (the .blend opened on another machine) is drawn by
-Blender as boxes (5.0) or in its own font (4.2), so the morph would start from those.
+Blender as boxes (5.0) or in its own font (4.2), so the morph would start from those; a
+title read at the morph's first or last frame is read as its animation has it there
+(turned, scaled to nothing), which the message has to say.
 """
 
 from __future__ import annotations
@@ -12,6 +14,7 @@ import os
 import pytest
 
 SCENARIO = """
+import math
 import shutil
 load_addon()
 tmp = saved_file("titles")
@@ -27,6 +30,19 @@ for fmt in bolded.data.body_format:
     fmt.use_bold = True
 plain = text("Plain", "Plain")  # has the bold font too, but no bold letter
 plain.data.font_bold = bolded.data.font_bold
+# Both tilt together from frame 1 to 20: parallel at every frame, not at 5 and 14.
+tilt_a, tilt_b = text("TiltA", "EMM"), text("TiltB", "OK", location=(0.1, 0.0, 0.0))
+for obj in (tilt_a, tilt_b):
+    obj.rotation_euler = (0.0, 0.0, 0.0)
+    obj.keyframe_insert("rotation_euler", frame=1)
+    obj.rotation_euler = (math.radians(60), 0.0, 0.0)
+    obj.keyframe_insert("rotation_euler", frame=20)
+# Pops in: scale 0 at frame 5, full size from frame 10.
+popped = text("Popped", "Pop")
+popped.scale = (0.0, 0.0, 0.0)
+popped.keyframe_insert("scale", frame=5)
+popped.scale = (1.0, 1.0, 1.0)
+popped.keyframe_insert("scale", frame=10)
 
 bpy.context.scene.frame_set(1)
 
@@ -49,6 +65,8 @@ for case, source, target in [
     ("missing_font", "Serif", "OK"),
     ("missing_font_target", "OK", "Serif"),
     ("missing_bold_font", "Bolded", "OK"),
+    ("tilted_while_morphing", "TiltA", "TiltB"),
+    ("scaled_to_nothing", "Popped", "OK"),
 ]:
     call = lambda: bpy.ops.emm.bake(source=source, target=target, start=5, length=10)
     out[case] = refusal(call, tmp)
@@ -72,6 +90,15 @@ CASES = {
     ],
     "missing_font_target": ["the target text 'Serif' uses the font 'DejaVu Serif Book'"],
     "missing_bold_font": ["the source text 'Bolded' uses the font 'DejaVu Sans Bold'", "Bold.ttf"],
+    "tilted_while_morphing": [
+        "'TiltA' at frame 5, where the morph starts, and 'TiltB' at frame 14, where it ends, "
+        "lie in planes",
+        "rotate them into parallel planes at those frames",
+    ],
+    "scaled_to_nothing": [
+        "the source 'Popped' has no area at frame 5, where the morph starts: its X or Y scale "
+        "(or a parent's) is 0 there; start the morph where it shows"
+    ],
 }
 
 
