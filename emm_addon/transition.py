@@ -357,11 +357,14 @@ def _shape_triangles(obj: bpy.types.Object, role: str, context) -> np.ndarray:
         raise InputError(f"the {role} text {obj.name!r} is empty; type some text into it")
     tris = _triangles_at(context, obj)
     if len(tris) == 0:
-        hint = {
-            "CURVE": "close the curve and set its Fill Mode to Both (2D) so it has area",
-            "MESH": "give the mesh faces",
-            "FONT": "check its font and size",
-        }[obj.type]
+        if obj.type == "CURVE":
+            hint = _curve_hint(obj.data)
+        elif obj.type == "MESH":
+            hint = "give the mesh faces"
+        elif obj.data.fill_mode == "NONE":
+            hint = "set its Fill Mode to Both (Object Data properties > Shape)"
+        else:
+            hint = "check its font and size"
         raise InputError(f"the {role} {obj.name!r} has no filled area: {hint}")
     return tris
 
@@ -379,6 +382,24 @@ def _flat_message(obj: bpy.types.Object, role: str, frame: int, meets: str) -> s
         f"the {role} {obj.name!r} has no area at frame {frame}, where the morph {meets}: "
         f"{why}; {do}"
     )
+
+
+def _curve_hint(curve: bpy.types.Curve) -> str:
+    """What makes a curve without faces fill: a 3-D curve fills only with a bevel, a 2-D
+    one only its closed splines, and only with a Fill Mode."""
+    if curve.dimensions == "3D":
+        return (
+            "a 3-D curve has faces only with a bevel: set its Shape to 2D with Fill Mode "
+            "Both (Object Data properties > Shape), or give it a Bevel Depth"
+        )
+    todo = []
+    if any(not sp.use_cyclic_u for sp in curve.splines):
+        todo.append("close its splines (Edit Mode > Curve > Toggle Cyclic, Alt+C)")
+    if curve.fill_mode == "NONE":
+        todo.append("set its Fill Mode to Both (Object Data properties > Shape)")
+    if not todo:
+        return "close the curve and set its Fill Mode to Both (2D) so it has area"
+    return " and ".join(todo) + " so it has area"
 
 
 def long_side(context, settings: Settings) -> int:

@@ -4,7 +4,8 @@ one sentence saying what is wrong there and what to do, and the file and folder 
 A text whose font file is missing (the .blend opened on another machine) is drawn by
 Blender as boxes (5.0) or in its own font (4.2), so the morph would start from those; a
 title read at the morph's first or last frame is read as its animation has it there
-(turned, scaled to nothing), which the message has to say.
+(turned, scaled to nothing), which the message has to say; a curve or a text without
+faces is told which of its settings leaves it without.
 """
 
 from __future__ import annotations
@@ -44,6 +45,22 @@ popped.keyframe_insert("scale", frame=5)
 popped.scale = (1.0, 1.0, 1.0)
 popped.keyframe_insert("scale", frame=10)
 
+def square(name, dimensions, fill, cyclic):
+    curve = bpy.data.curves.new(name, "CURVE")
+    curve.dimensions, curve.fill_mode = dimensions, fill
+    spline = curve.splines.new("POLY")
+    spline.points.add(3)
+    for p, (x, y) in zip(spline.points, [(-0.5, -0.5), (0.5, -0.5), (0.5, 0.5), (-0.5, 0.5)]):
+        p.co = (x, y, 0.0, 1.0)
+    spline.use_cyclic_u = cyclic
+    obj = bpy.data.objects.new(name, curve)
+    bpy.context.scene.collection.objects.link(obj)
+
+square("Closed3D", "3D", "FULL", True)
+square("Unfilled", "2D", "NONE", True)
+square("Open2D", "2D", "BOTH", False)
+hollow = text("Hollow", "Hollow")
+hollow.data.fill_mode = "NONE"
 bpy.context.scene.frame_set(1)
 
 def evaluated_vertices(name):
@@ -67,6 +84,10 @@ for case, source, target in [
     ("missing_bold_font", "Bolded", "OK"),
     ("tilted_while_morphing", "TiltA", "TiltB"),
     ("scaled_to_nothing", "Popped", "OK"),
+    ("closed_3d_curve", "Closed3D", "OK"),
+    ("unfilled_curve", "Unfilled", "OK"),
+    ("open_curve", "Open2D", "OK"),
+    ("unfilled_text", "Hollow", "OK"),
 ]:
     call = lambda: bpy.ops.emm.bake(source=source, target=target, start=5, length=10)
     out[case] = refusal(call, tmp)
@@ -99,6 +120,13 @@ CASES = {
         "the source 'Popped' has no area at frame 5, where the morph starts: its X or Y scale "
         "(or a parent's) is 0 there; start the morph where it shows"
     ],
+    "closed_3d_curve": [
+        "the source 'Closed3D' has no filled area: a 3-D curve has faces only with a bevel: "
+        "set its Shape to 2D with Fill Mode Both"
+    ],
+    "unfilled_curve": ["'Unfilled' has no filled area: set its Fill Mode to Both"],
+    "open_curve": ["'Open2D' has no filled area: close its splines"],
+    "unfilled_text": ["'Hollow' has no filled area: set its Fill Mode to Both"],
 }
 
 
@@ -124,6 +152,12 @@ def test_a_title_that_cannot_be_read_is_refused_with_what_to_do(results, case):
     for part in CASES[case]:
         assert part.lower() in r["message"].lower(), r["message"]
     assert r["unchanged"], case
+
+
+@pytest.mark.parametrize("case", ["unfilled_curve", "closed_3d_curve"])
+def test_a_curve_that_is_closed_is_not_told_to_close(results, case):
+    message = results[case]["message"].lower()
+    assert "close the curve" not in message and "close its" not in message, message
 
 
 def test_a_bold_font_no_letter_uses_does_not_stop_the_bake(results):
