@@ -384,6 +384,23 @@ def _flat_message(obj: bpy.types.Object, role: str, frame: int, meets: str) -> s
     )
 
 
+def _no_pixel_message(obj, role: str, flat: np.ndarray, canvas: raster.Canvas, raise_it) -> str:
+    """Why the title covers no pixel of the canvas: too small for the resolution, or (its
+    size or scale near 0) smaller than any resolution could show beside the other title."""
+    extent = float(np.ptp(flat.reshape(-1, 2), axis=0).max())
+    where = f"the {role} {obj.name!r} covers no pixel at {canvas.width}x{canvas.height}"
+    # A title a few pixels across at the largest resolution would cover some.
+    needed = 4 * max(canvas.width, canvas.height) * canvas.pixel / max(extent, 1e-30)
+    if needed <= MAX_RESOLUTION:
+        return f"{where}: {raise_it}"
+    times = max(canvas.width, canvas.height) * canvas.pixel / max(extent, 1e-30)
+    return (
+        f"{where}: it is {times:.3g} times smaller than the canvas both titles share, more "
+        f"than any resolution shows; scale it up (its size, its scale or a parent's is "
+        f"near 0)"
+    )
+
+
 def _curve_hint(curve: bpy.types.Curve) -> str:
     """What makes a curve without faces fill: a 3-D curve fills only with a bevel, a 2-D
     one only its closed splines, and only with a Fill Mode."""
@@ -581,13 +598,10 @@ def _read(context, src, tgt, settings: Settings, name, plane, reuse: str) -> Pla
         if settings.resolution_mode == "RENDER"
         else "raise the resolution"
     )
-    for role, obj, mask in (("source", src, mask_s), ("target", tgt, mask_t)):
+    for role, obj, mask, flat in (("source", src, mask_s, flat_s), ("target", tgt, mask_t, flat_t)):
         count = int(mask.sum())
         if count == 0:
-            raise InputError(
-                f"the {role} {obj.name!r} covers no pixel at {canvas.width}x"
-                f"{canvas.height}: {raise_it}"
-            )
+            raise InputError(_no_pixel_message(obj, role, flat, canvas, raise_it))
         if count < settings.clusters:
             raise InputError(
                 f"the {role} {obj.name!r} covers only {count} pixels, fewer than "

@@ -5,7 +5,8 @@ A text whose font file is missing (the .blend opened on another machine) is draw
 Blender as boxes (5.0) or in its own font (4.2), so the morph would start from those; a
 title read at the morph's first or last frame is read as its animation has it there
 (turned, scaled to nothing), which the message has to say; a curve or a text without
-faces is told which of its settings leaves it without.
+faces is told which of its settings leaves it without, and a title too small to cover a
+pixel whether a higher resolution would show it.
 """
 
 from __future__ import annotations
@@ -61,6 +62,9 @@ square("Unfilled", "2D", "NONE", True)
 square("Open2D", "2D", "BOTH", False)
 hollow = text("Hollow", "Hollow")
 hollow.data.fill_mode = "NONE"
+# Sizes 0 (Blender keeps 0.0001) and 0.004: beside "OK" at 128 px, neither covers a pixel.
+text("Dot", "Dot", location=(0.3, 0.0, 0.0)).data.size = 0.0
+text("Speck", "Speck", location=(0.3, 0.0, 0.0)).data.size = 0.004
 bpy.context.scene.frame_set(1)
 
 def evaluated_vertices(name):
@@ -88,6 +92,8 @@ for case, source, target in [
     ("unfilled_curve", "Unfilled", "OK"),
     ("open_curve", "Open2D", "OK"),
     ("unfilled_text", "Hollow", "OK"),
+    ("size_0_text", "Dot", "OK"),
+    ("small_text", "Speck", "OK"),
 ]:
     call = lambda: bpy.ops.emm.bake(source=source, target=target, start=5, length=10)
     out[case] = refusal(call, tmp)
@@ -127,6 +133,12 @@ CASES = {
     "unfilled_curve": ["'Unfilled' has no filled area: set its Fill Mode to Both"],
     "open_curve": ["'Open2D' has no filled area: close its splines"],
     "unfilled_text": ["'Hollow' has no filled area: set its Fill Mode to Both"],
+    "size_0_text": [
+        "the source 'Dot' covers no pixel at ",
+        "times smaller than the canvas both titles share, more than any resolution shows; "
+        "scale it up",
+    ],
+    "small_text": ["the source 'Speck' covers no pixel at ", ": raise the resolution"],
 }
 
 
@@ -158,6 +170,10 @@ def test_a_title_that_cannot_be_read_is_refused_with_what_to_do(results, case):
 def test_a_curve_that_is_closed_is_not_told_to_close(results, case):
     message = results[case]["message"].lower()
     assert "close the curve" not in message and "close its" not in message, message
+
+
+def test_a_title_no_resolution_can_show_is_not_told_to_raise_it(results):
+    assert "raise the resolution" not in results["size_0_text"]["message"].lower()
 
 
 def test_a_bold_font_no_letter_uses_does_not_stop_the_bake(results):
