@@ -158,10 +158,52 @@ def check_inputs(context, src: bpy.types.Object, tgt: bpy.types.Object) -> None:
             # result takes the active object from it.
             raise InputError(f"the {role} {obj.name!r} is in Edit Mode; leave it (Tab) to bake")
         _check_in_scene(context, obj, role)
+        if obj.type == "FONT":
+            _check_fonts(obj, role)
         try:
             visibility.check_title(obj, role)
         except visibility.VisibilityError as exc:
             raise InputError(str(exc)) from None
+
+
+def fonts_used(curve: bpy.types.TextCurve) -> list[bpy.types.VectorFont]:
+    """The fonts a text's characters are drawn in: bold, italic and bold italic ones in
+    their own font where it is set (Blender falls back to the regular one otherwise)."""
+    styled = {
+        (True, False): curve.font_bold,
+        (False, True): curve.font_italic,
+        (True, True): curve.font_bold_italic,
+    }
+    used = [curve.font]
+    for ch, fmt in zip(curve.body, curve.body_format, strict=False):
+        font = styled.get((fmt.use_bold, fmt.use_italic))
+        if font is not None and font not in used and not ch.isspace():
+            used.append(font)
+    return [f for f in used if f is not None]
+
+
+def missing_font_file(font: bpy.types.VectorFont) -> str | None:
+    """The absolute path of the font's file where it is not there (nor packed), else None."""
+    if font.packed_file is not None or font.filepath in ("", "<builtin>"):
+        return None
+    path = bpy.path.abspath(font.filepath, library=font.library)
+    return None if os.path.isfile(path) else path
+
+
+def _check_fonts(obj: bpy.types.Object, role: str) -> None:
+    """Refuse a text whose font file is missing (a .blend opened on another machine, a
+    render farm): Blender draws its letters as boxes (5.0) or in its own font (4.2), and
+    the morph would start or end in them."""
+    for font in fonts_used(obj.data):
+        path = missing_font_file(font)
+        if path is not None:
+            raise InputError(
+                f"the {role} text {obj.name!r} uses the font {font.name!r}, whose file "
+                f"{path!r} is missing, so Blender draws its letters in its fallback (boxes "
+                f"or its own font); put the font file there, open another in its Font panel "
+                f"(Object Data properties), or pack it where it is found (File > External "
+                f"Data > Pack Resources)"
+            )
 
 
 def _view_layer(context) -> bpy.types.ViewLayer:
@@ -315,13 +357,66 @@ def _shape_triangles(obj: bpy.types.Object, role: str, context) -> np.ndarray:
         raise InputError(f"the {role} text {obj.name!r} is empty; type some text into it")
     tris = _triangles_at(context, obj)
     if len(tris) == 0:
-        hint = {
-            "CURVE": "close the curve and set its Fill Mode to Both (2D) so it has area",
-            "MESH": "give the mesh faces",
-            "FONT": "check its font and size",
-        }[obj.type]
+        if obj.type == "CURVE":
+            hint = _curve_hint(obj.data)
+        elif obj.type == "MESH":
+            hint = "give the mesh faces"
+        elif obj.data.fill_mode == "NONE":
+            hint = "set its Fill Mode to Both (Object Data properties > Shape)"
+        else:
+            hint = "check its font and size"
         raise InputError(f"the {role} {obj.name!r} has no filled area: {hint}")
     return tris
+
+
+def _flat_message(obj: bpy.types.Object, role: str, frame: int, meets: str) -> str:
+    """Why the title has no plane to be read in at `frame` (where the morph `meets` it)."""
+    m = np.array(obj.matrix_world.to_3x3(), np.float64)
+    if np.linalg.norm(np.cross(m[:, 0], m[:, 1])) == 0:
+        why = "its X or Y scale (or a parent's) is 0 there"
+        do = "start the morph where it shows, or key its scale above 0 at that frame"
+    else:
+        why = "its faces have no area there"
+        do = "give it faces with area"
+    return (
+        f"the {role} {obj.name!r} has no area at frame {frame}, where the morph {meets}: "
+        f"{why}; {do}"
+    )
+
+
+def _no_pixel_message(obj, role: str, flat: np.ndarray, canvas: raster.Canvas, raise_it) -> str:
+    """Why the title covers no pixel of the canvas: too small for the resolution, or (its
+    size or scale near 0) smaller than any resolution could show beside the other title."""
+    extent = float(np.ptp(flat.reshape(-1, 2), axis=0).max())
+    where = f"the {role} {obj.name!r} covers no pixel at {canvas.width}x{canvas.height}"
+    # A title a few pixels across at the largest resolution would cover some.
+    needed = 4 * max(canvas.width, canvas.height) * canvas.pixel / max(extent, 1e-30)
+    if needed <= MAX_RESOLUTION:
+        return f"{where}: {raise_it}"
+    times = max(canvas.width, canvas.height) * canvas.pixel / max(extent, 1e-30)
+    return (
+        f"{where}: it is {times:.3g} times smaller than the canvas both titles share, more "
+        f"than any resolution shows; scale it up (its size, its scale or a parent's is "
+        f"near 0)"
+    )
+
+
+def _curve_hint(curve: bpy.types.Curve) -> str:
+    """What makes a curve without faces fill: a 3-D curve fills only with a bevel, a 2-D
+    one only its closed splines, and only with a Fill Mode."""
+    if curve.dimensions == "3D":
+        return (
+            "a 3-D curve has faces only with a bevel: set its Shape to 2D with Fill Mode "
+            "Both (Object Data properties > Shape), or give it a Bevel Depth"
+        )
+    todo = []
+    if any(not sp.use_cyclic_u for sp in curve.splines):
+        todo.append("close its splines (Edit Mode > Curve > Toggle Cyclic, Alt+C)")
+    if curve.fill_mode == "NONE":
+        todo.append("set its Fill Mode to Both (Object Data properties > Shape)")
+    if not todo:
+        return "close the curve and set its Fill Mode to Both (2D) so it has area"
+    return " and ".join(todo) + " so it has area"
 
 
 def long_side(context, settings: Settings) -> int:
@@ -467,13 +562,20 @@ def _read(context, src, tgt, settings: Settings, name, plane, reuse: str) -> Pla
         tris_t = _shape_triangles(tgt, "target", context)
         n_t = geometry.object_normal(tgt, tris_t)
         point_t = geometry.object_plane_point(tgt, tris_t)
-    if n_s is None or n_t is None:
-        raise InputError("the source or the target has no filled area")
+    for role, obj, normal, frame, meets in (
+        ("source", src, n_s, first, "starts"),
+        ("target", tgt, n_t, last, "ends"),
+    ):
+        if normal is None:
+            raise InputError(_flat_message(obj, role, frame, meets))
     if abs(float(np.dot(n_s, n_t))) < raster.PARALLEL_COS:
         angle = np.degrees(np.arccos(min(1.0, abs(float(np.dot(n_s, n_t))))))
+        # Each title is read where it meets the morph: turned by its animation there,
+        # titles parallel at the playhead need not be.
         raise InputError(
-            f"{src.name!r} and {tgt.name!r} lie in planes {angle:.1f} degrees apart; "
-            f"rotate them into parallel planes"
+            f"{src.name!r} at frame {first}, where the morph starts, and {tgt.name!r} at "
+            f"frame {last}, where it ends, lie in planes {angle:.1f} degrees apart; rotate "
+            f"them into parallel planes at those frames"
         )
     u, v = raster.plane_basis(n_s, axis_x)
     n = np.cross(u, v)
@@ -496,13 +598,10 @@ def _read(context, src, tgt, settings: Settings, name, plane, reuse: str) -> Pla
         if settings.resolution_mode == "RENDER"
         else "raise the resolution"
     )
-    for role, obj, mask in (("source", src, mask_s), ("target", tgt, mask_t)):
+    for role, obj, mask, flat in (("source", src, mask_s, flat_s), ("target", tgt, mask_t, flat_t)):
         count = int(mask.sum())
         if count == 0:
-            raise InputError(
-                f"the {role} {obj.name!r} covers no pixel at {canvas.width}x"
-                f"{canvas.height}: {raise_it}"
-            )
+            raise InputError(_no_pixel_message(obj, role, flat, canvas, raise_it))
         if count < settings.clusters:
             raise InputError(
                 f"the {role} {obj.name!r} covers only {count} pixels, fewer than "
