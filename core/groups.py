@@ -436,13 +436,17 @@ def grown(
     appear: bool,
     ride: Sequence[float] = (0.0, 0.0),
     bounds: tuple[int, int, int, int] | None = None,
+    anchor: Sequence[float] | None = None,
 ) -> GroupMorph:
-    """A part with no counterpart: it grows from nothing at its centre (or shrinks away).
+    """A part with no counterpart: it grows from nothing at its anchor (or shrinks away).
 
     Its area is linear in the group's transport value, as a morph's is: scale sqrt(t).
     ride: how far (dy, dx) its neighbour moves over the morph; the part moves with it,
     arriving at its place (or leaving from it), kept within `bounds` (y0, x0, y1, x1:
     the canvas, say) so that riding never cuts it off at the canvas's edge.
+    anchor: the canvas point (y, x) it grows from (default: its centre); letters that grow
+    together share one (their run's foot beside the letter they follow), so they grow as
+    a word does, on their baseline and without gaps between them.
     """
     ride = np.asarray(ride, np.float64)
     margin = 2
@@ -454,6 +458,7 @@ def grown(
     smooth = ndimage.gaussian_filter(soft, sigma)
     ys, xs = np.nonzero(crop)
     centre = (float(ys.mean()) + org[0], float(xs.mean()) + org[1])
+    anchor = np.asarray(centre if anchor is None else anchor, np.float64)
     nothing = np.zeros((1, 1), np.float32), (0, 0)
 
     def frame(i: int) -> tuple[np.ndarray, tuple[int, int]]:
@@ -464,7 +469,7 @@ def grown(
             return nothing
         t = float(times[i])
         k = float(np.sqrt(share))
-        to = np.add(centre, (t - 1.0 if appear else t) * ride)
+        to = anchor + k * (np.asarray(centre) - anchor) + (t - 1.0 if appear else t) * ride
         if bounds is not None:
             # The part's extent about its centre, scaled, must lie on the canvas.
             lo = np.array(centre) - (np.array([ys.min(), xs.min()]) + org)

@@ -200,9 +200,10 @@ def morph(
     return result
 
 
-def _ride(part: np.ndarray, appear: bool, units: list, morphs: list) -> np.ndarray:
+def _ride(part: np.ndarray, appear: bool, units: list, morphs: list) -> tuple[np.ndarray, int]:
     """How far (dy, dx) a part with no counterpart moves over the morph: as the word
-    around it moves at its place.
+    around it moves at its place; and on which side the letter it moves with lies (-1
+    before it on its line, 1 after it, 0 either side, on another line or none).
 
     A letter that grows from nothing (or shrinks away) where it stands is passed through
     by the letters that move (THE END -> END: END slides over THE's shrinking E; X -> MAX:
@@ -229,9 +230,49 @@ def _ride(part: np.ndarray, appear: bool, units: list, morphs: list) -> np.ndarr
             continue
         (left if gx.mean() <= here_x else right).append((abs(gx.mean() - here_x), move))
     if left and right:
-        return np.zeros(2)
+        return np.zeros(2), 0
     near = left or right or others
-    return min(near, key=lambda e: e[0])[1] if near else np.zeros(2)
+    if not near:
+        return np.zeros(2), 0
+    side = -1 if near is left else (1 if near is right else 0)
+    return min(near, key=lambda e: e[0])[1], side
+
+
+def _anchors(units: list, morphs: list) -> list:
+    """The point each part with no counterpart grows from (None for the others).
+
+    Such parts next to each other in reading order, on one line and growing (or
+    shrinking) alike, are a run ("ed" of play -> played) and share one point: the foot
+    of the run on the side of the letter they ride with (its middle where they stand
+    between two), so the run grows as a word does. Grown each from its own centre, the
+    letters floated above the baseline with gaps between them.
+    """
+    out: list = [None] * len(units)
+    runs: list[list[int]] = []
+    for rank, (g, gs, gd, _, _) in enumerate(units):
+        if morphs[rank] is not None:
+            continue
+        part = gd if g.target else gs
+        ys = np.flatnonzero(part.any(axis=1))
+        if runs:
+            last = runs[-1][-1]
+            lg, ls, ld = units[last][:3]
+            prev = ld if lg.target else ls
+            py = np.flatnonzero(prev.any(axis=1))
+            same_line = ys.min() <= py.max() and py.min() <= ys.max()
+            if last == rank - 1 and bool(lg.target) == bool(g.target) and same_line:
+                runs[-1].append(rank)
+                continue
+        runs.append([rank])
+    for run in runs:
+        masks = [units[r][2] if units[r][0].target else units[r][1] for r in run]
+        joint = np.logical_or.reduce(masks)
+        ys, xs = np.nonzero(joint)
+        _, side = _ride(joint, bool(units[run[0]][0].target), units, morphs)
+        x = {-1: xs.min(), 1: xs.max(), 0: 0.5 * (xs.min() + xs.max())}[side]
+        for r in run:
+            out[r] = (float(ys.max()), float(x))
+    return out
 
 
 def _stays_on_canvas(shape: np.ndarray, sim: Similarity, steps: int = 12) -> bool:
@@ -375,12 +416,13 @@ def _compose(
             body = morphs[-1]
     # A part riding with its neighbour stays a pixel inside the canvas: never cut off.
     inside = (1, 1, s.shape[0] - 1, s.shape[1] - 1)
+    anchors = _anchors(units, morphs)
     for rank, (g, gs, gd, parent, _) in enumerate(units):
         if morphs[rank] is None:
             times = _local_times(alphas, parent, count, stagger)
             part = gd if g.target else gs
-            ride = _ride(part, bool(g.target), units, morphs)
-            morphs[rank] = grown(g, times, part, bool(g.target), ride, inside)
+            ride, _ = _ride(part, bool(g.target), units, morphs)
+            morphs[rank] = grown(g, times, part, bool(g.target), ride, inside, anchors[rank])
     if progress is not None and progress(1.0) is False:
         raise CancelledError("the morph was cancelled")
 

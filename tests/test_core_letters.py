@@ -100,11 +100,19 @@ def test_letters_with_no_counterpart_grow_beside_the_kept_ones():
     assert sorted(m.groups[6:]) == [((), (7,)), ((), (8,))]
     kept = ps > 0
     new = (pd == 7) | (pd == 8)
+    # The e and r grow as a word does, from their foot beside the n: in their box.
+    ys, xs = np.nonzero(new)
+    room = np.zeros_like(new)
+    room[ys.min() - 2 : ys.max() + 3, xs.min() - 2 : xs.max() + 3] = True
     for i, a in enumerate(m.alphas):
         frame = m.binary[i]
-        assert q.iou(frame & ~ndimage.binary_dilation(new, iterations=2), kept) > 0.97
-        grown = (frame & ndimage.binary_dilation(new, iterations=2)).sum()
+        assert q.iou(frame & ~room, kept) > 0.97
+        grown = (frame & room).sum()
         assert grown == pytest.approx(a * new.sum(), abs=0.06 * new.sum() + 4)
+        if 0 < a < 1:
+            # On the baseline, beside the n: the run's lowest row and leftmost column.
+            gy, gx = np.nonzero(frame & room)
+            assert gy.max() >= ys.max() - 1 and gx.min() <= xs.min() + 2
     assert m.flows.matrix.sum() == pytest.approx(1.0)
 
 
