@@ -21,6 +21,11 @@ from .topology import pieces, speck_size
 # Groups with more pieces than this a side are morphed whole: a text cut into dozens of
 # pieces is a drawing, not a letter, and the assignment would pair them arbitrarily.
 MAX_PIECES = 8
+# A source letter may have at most MAX_EXTRA pieces more than its counterpart and still
+# morph piece by piece, where each of those is at most MARK_SHARE of its area (an accent,
+# a dot).
+MAX_EXTRA = 2
+MARK_SHARE = 0.2
 
 
 def _pieces_of(mask: np.ndarray, least: float) -> np.ndarray | None:
@@ -89,15 +94,19 @@ def split(
             gs, gd = np.isin(labels_s[box_s], g.source), np.isin(labels_d[box_d], g.target)
             least = max(1.0, speck_size(gs, gd, fraction))
             pieces_s, pieces_d = _pieces_of(gs, least), _pieces_of(gd, least)
-        k = 0 if pieces_s is None or pieces_d is None else int(pieces_s.max())
-        if k < 2 or k > MAX_PIECES or int(pieces_d.max()) != k:
+        ks = 0 if pieces_s is None else int(pieces_s.max())
+        kd = 0 if pieces_d is None else int(pieces_d.max())
+        if not _piecewise(pieces_s, pieces_d, ks, kd):
             units.append(g)
             parents.append(index)
             continue
         # Each piece goes to the one at its place in the other side (relative to the
-        # side's centre and size, so a group that moves or grows pairs the same).
-        places_s, places_d = _places(pieces_s, k), _places(pieces_d, k)
+        # side's centre and size, so a group that moves or grows pairs the same), and of
+        # its size: an accent or a dot the other side has not is left over.
+        places_s, places_d = _places(pieces_s, ks), _places(pieces_d, kd)
+        share_s, share_d = _shares(pieces_s, ks), _shares(pieces_d, kd)
         cost = ((places_s[:, None, :] - places_d[None, :, :]) ** 2).sum(axis=2)
+        cost += (share_s[:, None] - share_d[None, :]) ** 2
         rows, cols = linear_sum_assignment(cost)
         if out_s is labels_s:
             out_s, out_d = labels_s.copy(), labels_d.copy()
@@ -108,4 +117,35 @@ def split(
             parents.append(index)
             next_s += 1
             next_d += 1
+        # A piece with no counterpart (é -> e's accent, ï -> i's second dot) shrinks away
+        # where it is, as a letter with none does, over the whole morph: morphed with the
+        # rest, its mass ran into the body in the first few frames.
+        for i in sorted(set(range(ks)) - set(rows.tolist())):
+            out_s[box_s][pieces_s == i + 1] = next_s
+            units.append(Group((next_s,), ()))
+            parents.append(index)
+            next_s += 1
     return out_s, out_d, units, parents
+
+
+def _shares(labels: np.ndarray, k: int) -> np.ndarray:
+    """Each piece's share of its side's area."""
+    sizes = np.bincount(labels.ravel(), minlength=k + 1)[1:].astype(np.float64)
+    return sizes / sizes.sum()
+
+
+def _piecewise(pieces_s, pieces_d, ks: int, kd: int) -> bool:
+    """Whether a letter and its counterpart morph piece by piece: as many pieces (two or
+    more), or a few more in the source that are small (accents and dots, not a disk
+    split in two, which morphs whole)."""
+    if ks == 0 or kd == 0 or max(ks, kd) < 2 or max(ks, kd) > MAX_PIECES:
+        return False
+    if ks == kd:
+        return True
+    # Only the source's marks are left over: they shrink away. A target's mark grown from
+    # nothing would pop up beside its letter (8 -> i's dot); it comes out of the letter.
+    if not 0 < ks - kd <= MAX_EXTRA:
+        return False
+    # The extra pieces are the smallest ones: each must be small beside the letter.
+    shares = np.sort(_shares(pieces_s, ks))
+    return bool(shares[: ks - kd].max() <= MARK_SHARE)

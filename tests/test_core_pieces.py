@@ -70,7 +70,8 @@ def test_pieces_pair_by_place_not_by_size():
     assert np.array_equal(out_s == 2, labels_s == 2)
 
 
-def test_groups_with_different_piece_counts_or_one_shape_stay_whole():
+def test_groups_whose_piece_counts_differ_by_large_pieces_or_of_one_shape_stay_whole():
+    # (A disk split in two morphs whole: its halves are no accent or dot.)
     labels_s = np.zeros((30, 30), np.int32)
     labels_d = np.zeros((30, 30), np.int32)
     labels_s[2:8, 2:8] = 1
@@ -127,3 +128,20 @@ def test_a_group_that_merges_letters_is_not_split_into_pieces():
     out_s, out_d, units, parents = pieces.split(labels_s, labels_d, groups, 0.005)
     assert units == groups and parents == [0]
     assert out_s is labels_s and out_d is labels_d
+
+
+def test_an_accent_with_no_counterpart_shrinks_away_over_the_whole_morph():
+    # café -> cafe: the é is one part of two pieces, the e of one. Morphed whole, the
+    # accent's mass ran into the e's body in the first few frames; now the body morphs
+    # into the e and the accent shrinks away where it is, its area linear.
+    size = (108, 192)
+    ps = text_parts("café", size, "serif", fit=["cafe"])
+    pd = text_parts("cafe", size, "serif", fit=["café"])
+    m = core.morph(ps > 0, pd > 0, 9, source_parts=ps, target_parts=pd)
+    lab, n = ndimage.label(ps == 4, np.ones((3, 3)))
+    sizes = np.bincount(lab.ravel())[1:]
+    accent = lab == 1 + int(np.argmin(sizes))
+    near = ndimage.binary_dilation(accent, iterations=2) & ~ndimage.binary_dilation(pd > 0)
+    for a, frame in zip(m.alphas, m.binary, strict=True):
+        have = int((frame & near).sum())
+        assert have == pytest.approx((1 - a) * accent.sum(), abs=0.15 * accent.sum() + 3)
