@@ -165,15 +165,21 @@ def remove_popups(
         touching[np.unique(labels[before])] = True
         # A piece the end shape has there, born away from everything before it (the
         # apostrophe of Rock'n'Roll out of the &), is that piece arriving: removed, it
-        # would pop in whole at the end instead.
+        # would pop in whole on the last frame instead. (A stroke arriving at a piece
+        # the rest already reaches, the third of a w out of a t, is still removed: kept,
+        # it is a pop-up the metrics count, where attached on the last frame it is not.)
+        sizes = np.bincount(labels.ravel(), minlength=n + 1)
         later = ends[ends > t]
         if len(later):
             end_labels, m = pieces(out[later[0]])
             new = np.ones(m + 1, bool)
             new[np.unique(end_labels[before])] = False
             new[0] = False
-            touching[np.unique(labels[new[end_labels]])] = True
-        small = np.bincount(labels.ravel(), minlength=n + 1) <= max_size
+            # (Not while a speck: it would be one for a frame.)
+            arriving = np.zeros(n + 1, bool)
+            arriving[np.unique(labels[new[end_labels]])] = True
+            touching |= arriving & (sizes * POPUP_LIMIT >= max_size)
+        small = sizes <= max_size
         drop = ~touching & small
         drop[0] = False
         out[t][drop[labels]] = False
