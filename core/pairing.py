@@ -18,7 +18,7 @@ from scipy import ndimage
 from scipy.optimize import linear_sum_assignment
 
 from .parts import reading_order
-from .similarity import Similarity, _iou_at, filled
+from .similarity import Similarity, filled, warp
 
 # Parts whose outlines overlap at least this much, once moved and scaled onto each
 # other, are the same shape.
@@ -94,7 +94,15 @@ def shape_distance(a: _Part, b: _Part) -> float:
     )
     side = max(*sa.shape, *sb.shape)
     zoom = min(1.0, 64.0 / side)
-    return 1.0 - _iou_at(sa, sb, sim, zoom)
+    # Both laid on one grid by one resampling: zoomed apart, each on a grid rounded to
+    # whole pixels, the IoU moved by several per cent between a title at 256 and at 512
+    # px, enough to flip a near tie of the alignment (EMM -> OK: EM -> O or MM -> K).
+    out = (int(np.ceil(sb.shape[0] * zoom)), int(np.ceil(sb.shape[1] * zoom)))
+    scaled = Similarity(sim.c_from, tuple(zoom * np.asarray(sim.c_to)), zoom * sim.scale)
+    moved = warp(sa.astype(np.float32), scaled, out) >= 0.5
+    want = warp(sb.astype(np.float32), Similarity((0.0, 0.0), (0.0, 0.0), zoom), out) >= 0.5
+    union = np.count_nonzero(moved | want)
+    return 1.0 - (np.count_nonzero(moved & want) / union if union else 1.0)
 
 
 def _places(parts: list[_Part]) -> np.ndarray:
