@@ -383,7 +383,9 @@ def _carried(group, times, sim, crop_s, org, soft_s, soft_d, margin, progress) -
     unchanged = sim.is_identity and np.array_equal(soft_s, soft_d)
     area_s, area_d = float(soft_s.sum()), float(soft_d.sum())
     # Pieces and holes both ends have, which every frame of a carried letter keeps.
-    kept = _topology(crop_s) if _topology(crop_s) == _topology(soft_d >= 0.5) else None
+    kept = _topology(crop_s)
+    if kept != _topology(soft_d >= 0.5):
+        kept = None
 
     def frame(i: int) -> tuple[np.ndarray, tuple[int, int]]:
         t = float(times[i])
