@@ -11,7 +11,16 @@ TEMPORAL_WEIGHT = 0.3
 # Cuts are repeated, at most AREA_PASSES times, until every frame's area is within
 # this fraction of the linear interpolation.
 AREA_TOLERANCE = 0.01
-AREA_PASSES = 3
+AREA_PASSES = 8
+# Passes after the first AREA_FULL_STEPS move the aim by AREA_DAMPING of the miss. A
+# cut's area jumps where a serif or a hairline comes and goes with the threshold, and
+# the whole miss then swings the aim from one side of the jump to the other: three full
+# steps left small hairline letters (an S of 220 px) up to 8 % off in some frames, in
+# every serif font. Half steps after them bring 11 of 12 such letter pairs in three
+# serif fonts within 1-5 % (STIX m -> a from 25 % to 13 %). Frames that the full steps
+# bring within AREA_TOLERANCE are cut as before; only the frames still off are cut again.
+AREA_FULL_STEPS = 3
+AREA_DAMPING = 0.5
 # The in-frame Potts term also links diagonal neighbours, weighted as Boykov and
 # Kolmogorov's Cauchy-Crofton rule gives (w ~ angle share / edge length): with 4
 # neighbours alone a 45-degree edge costs 41 % more than an axis one, which squares off
@@ -180,17 +189,18 @@ def area_keeping_cut(
     weights `smoothness` within a frame and TEMPORAL_WEIGHT times that between frames.
     The Potts term trims or fills what the threshold alone would decide (thin parts,
     corners, gaps), so the area after a cut misses the target; further cuts aim past it
-    by the miss, cutting again only the frames still more than AREA_TOLERANCE off, and
-    each frame keeps the pass that came closest. aim: the areas the
-    first cut's thresholds aim at (default: the targets); the aim a further cut would
-    use is returned, so a later labelling of a similar volume can start from it.
+    by the miss (by AREA_DAMPING of it after AREA_FULL_STEPS), cutting again only the frames
+    still more than AREA_TOLERANCE off, and each frame keeps the pass that came closest.
+    aim: the areas the first cut's thresholds aim at (default: the targets); the aim a
+    further cut would use is returned, so a later labelling of a similar volume can
+    start from it.
     """
     aim = areas.copy() if aim is None else aim.copy()
     fixed = np.asarray(fixed, bool)
     best_labels = best_thresholds = None
     best_miss = np.full(len(areas), np.inf)
     hold = fixed
-    for _ in range(passes):
+    for n in range(passes):
         thresholds = thresholds_for_area(blend, np.maximum(aim, 1))
         labels = graph_cut(
             blend,
@@ -211,7 +221,7 @@ def area_keeping_cut(
         else:
             best_labels[better], best_thresholds[better] = labels[better], thresholds[better]
         best_miss[better] = rel[better]
-        aim[cut] += miss[cut]
+        aim[cut] += (1.0 if n < AREA_FULL_STEPS else AREA_DAMPING) * miss[cut]
         # Only the frames that still miss are cut again, the others held as they are:
         # a further pass costs what those frames cost, not the whole volume.
         hold = fixed | (best_miss <= AREA_TOLERANCE)

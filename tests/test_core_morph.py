@@ -7,7 +7,7 @@ from scipy import ndimage
 import core
 from core import denoise
 from tools import metrics as q
-from tools.samples import annulus, disk, holed_disk, pairs
+from tools.samples import annulus, disk, holed_disk, pairs, text_parts
 
 N = 128
 FRAMES = 16
@@ -103,6 +103,20 @@ def test_the_frames_of_a_long_morph_keep_their_area_up_to_the_end():
     m = core.morph(s, d, 150)
     off = np.abs(q.areas(m.frames) / q.linear_areas(s, d, m.alphas) - 1)
     assert off.max() <= 0.03, (off.max(), off.argmax())
+
+
+@pytest.mark.parametrize(
+    "font, a, b", [("thin", "S", "F"), ("thin", "m", "a"), ("stix", "e", "l"), ("serif", "m", "a")]
+)
+def test_a_small_hairline_letter_keeps_its_area_at_every_frame(font, a, b):
+    # Letters of 190-290 px, as a small title's are: a cut's area jumps where a hairline
+    # comes and goes, and full corrections of the aim swung across the jump (6-8 % off).
+    pytest.importorskip("PIL")
+    s = text_parts(a, (44, 44), font, fit=[b]) > 0
+    d = text_parts(b, (44, 44), font, fit=[a]) > 0
+    m = core.morph(s, d, 24)
+    off = np.abs(q.areas(m.frames) / q.linear_areas(s, d, m.alphas) - 1)
+    assert off.max() <= 0.05, (off.max(), off.argmax())
 
 
 def test_result_types_and_ranges(ring):
