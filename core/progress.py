@@ -15,27 +15,33 @@ class CancelledError(Exception):
 
 
 class Progress:
-    """Calls the user's progress callback and turns a False answer into CancelledError."""
+    """Calls the user's progress callback and turns a False answer into CancelledError.
+
+    The fractions reported never go down: a stage run again (the pipeline's fallback to
+    the density blend) reports the highest fraction so far until it passes it.
+    """
 
     def __init__(self, callback: Callable[[float], bool | None] | None) -> None:
         self.callback = callback
+        self.highest = 0.0
 
     def __call__(self, fraction: float) -> None:
-        if self.callback is not None and self.callback(min(1.0, fraction)) is False:
+        self.highest = max(self.highest, min(1.0, fraction))
+        if self.callback is not None and self.callback(self.highest) is False:
             raise CancelledError("the morph was cancelled")
 
 
 class Stopwatch:
-    """Seconds per stage: each `lap(name)` books the time since the previous lap."""
+    """Seconds per stage: each `lap(name)` adds the time since the previous lap."""
 
     def __init__(self) -> None:
         self.start = self.last = time.perf_counter()
         self.timings: dict[str, float] = {}
 
     def lap(self, stage: str) -> None:
-        """Book the time since the previous lap under `stage`."""
+        """Add the time since the previous lap to `stage` (a stage may run twice)."""
         now = time.perf_counter()
-        self.timings[stage] = now - self.last
+        self.timings[stage] = self.timings.get(stage, 0.0) + now - self.last
         self.last = now
 
     def total(self) -> dict[str, float]:

@@ -346,12 +346,15 @@ def blend_volume(
     ends: tuple[np.ndarray, np.ndarray],
     sigma: float,
     done: Callable[[float], None] = lambda fraction: None,
+    frame: Callable[[Deposits, Deposits, float, tuple[int, int]], np.ndarray] | None = None,
 ) -> np.ndarray:
     """I_blend at every transport time on the working grid, smoothed by sigma ramped over it.
 
     ends: the coverage of the source and the target, the blend at times 0 and 1.
     done: called with the fraction of the frames made after each frame.
+    frame: the blend of one frame (default `blend_frame`, eq. 8).
     """
+    frame_at = frame or blend_frame
     cov_s, cov_d = ends
     blend = np.empty((len(times), *cov_s.shape), np.float32)
     for i, a in enumerate(times):
@@ -360,9 +363,9 @@ def blend_volume(
         elif a == 1.0:
             blend[i] = cov_d
         else:
-            frame = blend_frame(forward, backward, float(a), cov_s.shape)
+            one = frame_at(forward, backward, float(a), cov_s.shape)
             if sigma * ramp(float(a)) > 0:
-                frame = _smoothed_blend(frame, sigma * ramp(float(a)))
-            blend[i] = frame
+                one = _smoothed_blend(one, sigma * ramp(float(a)))
+            blend[i] = one
         done((i + 1) / len(times))
     return blend

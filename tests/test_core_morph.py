@@ -6,6 +6,7 @@ from scipy import ndimage
 
 import core
 from core import denoise
+from core.progress import Progress, Stopwatch
 from tools import metrics as q
 from tools.samples import annulus, disk, holed_disk, pairs, text_parts
 
@@ -296,6 +297,20 @@ def test_progress_is_reported_and_can_cancel():
 
     with pytest.raises(core.CancelledError):
         core.morph(s, d, 8, clusters=40, progress=stop_half_way)
+
+
+def test_progress_never_goes_back_and_laps_add_up():
+    seen = []
+    report = Progress(seen.append)
+    for fraction in (0.2, 0.5, 0.3, 0.6, 1.4):
+        report(fraction)
+    assert seen == [0.2, 0.5, 0.5, 0.6, 1.0]
+    clock = Stopwatch()
+    clock.lap("transport")
+    first = clock.timings["transport"]
+    clock.lap("transport")
+    assert clock.timings["transport"] >= first
+    assert set(clock.total()) == {"transport", "total"}
 
 
 def test_linear_pacing_moves_the_clusters_at_constant_speed(ring):
