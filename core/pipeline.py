@@ -7,6 +7,7 @@ from collections.abc import Callable, Sequence
 
 import numpy as np
 
+from . import shapeblend
 from .bridges import join_torn, significant, torn_piece_size
 from .counters import carve, counter_cores, matched_counters
 from .denoise import area_keeping_cut
@@ -30,7 +31,7 @@ from .progress import STAGES, Progress, Stopwatch
 from .refine import CanvasFrames, edge_field
 from .result import MorphResult
 from .topology import popup_radius, speck_size
-from .transport import TRANSPORTS, blend_volume, both_ways
+from .transport import TRANSPORTS, blend_frame, blend_volume, both_ways
 
 __all__ = ["PACINGS", "TRANSPORTS", "morph"]
 
@@ -105,7 +106,11 @@ def morph(
         convex function and never folds a shape onto itself, so a shape squeezed into an
         unrelated one does not pile its mass into ridges (the lumps of 8 -> i); holes
         open and pieces part where the map tears. "auto" (default): the flows, unless
-        they fold a shape (`core.transport.FOLD_RATIO`), then the map.
+        they fold a shape (`core.transport.FOLD_RATIO`), then the map; and where both
+        shapes' strokes suit it, one plan between their pixels moves both, and each
+        frame is the halves' mean shape instead of eq. (8)'s blend (`core.shapeblend`:
+        unrelated letters keep their strokes), unless that tears a stroke or makes a
+        hole flicker.
     coherent: where the flows move the pixels, move each pixel as a whole where its
         clusters' flows agree (within BRANCH_RADIUS cluster spacings), scattering only
         clusters whose mass splits. Not in the paper: it keeps translated, scaled and
@@ -177,11 +182,14 @@ def morph(
     clock.lap("flows")
     report(STAGES["flows"])
 
-    fwd, bwd = both_ways(
-        flows, (pts_s, wts_s, hist_s), (pts_d, wts_d, hist_d), coherent, grid.work_spacing,
-        cov_s.shape, transport,
-    )  # fmt: skip
+    # Where both shapes' strokes suit it, the frames are the halves' mean shape, so
+    # unrelated letters keep their strokes (core.shapeblend); if that breaks a stroke
+    # into pieces or opens and shuts a hole, the density blend of eq. (8) is used.
     sigma = opt["blur"] * grid.work_spacing
+    source, target = (pts_s, wts_s, hist_s), (pts_d, wts_d, hist_d)
+    shaped = transport == "auto" and shapeblend.applies(
+        (pts_s, wts_s), (pts_d, wts_d), sigma, cov_s.shape
+    )
     # Frames are cut in order of alpha, so that temporal neighbours are alpha neighbours.
     order = np.argsort(alphas, kind="stable")
     a_sorted = alphas[order]
@@ -192,47 +200,63 @@ def morph(
     # Counters both shapes have are carved out of the blend on the way (core.counters).
     least = torn_piece_size(s, d, opt["min_feature"]) / grid.factor**2
     counters = matched_counters(cov_s >= 0.5, cov_d >= 0.5, least)
-
-    def volume(times: np.ndarray, first: str, last: str) -> np.ndarray:
-        lo, hi = STAGES[first], STAGES[last]
-        vol = blend_volume(
-            fwd, bwd, times, (cov_s, cov_d), sigma, lambda done: report(lo + (hi - lo) * done)
-        )
-        return carve(vol, counter_cores(counters, times, cov_s.shape)) if counters else vol
-
-    def cut(
-        vol: np.ndarray, keep: np.ndarray = fixed, kept: np.ndarray = ends, **kwargs
-    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        return area_keeping_cut(vol, areas, keep, kept, opt["smoothness"], **kwargs)
-
-    vol, times, aim = volume(a_sorted, "flows", "transport"), a_sorted, None
-    clock.lap("transport")
-    if pacing == "even":
-        times, vol, aim = pace_evenly(
-            vol,
-            a_sorted,
-            lambda v: cut(v, passes=1)[::2],
-            lambda t: volume(t, "transport", "pacing"),
-        )
-    report(STAGES["pacing"])
-    clock.lap("pacing")
-
     speck = speck_size(s, d, opt["min_feature"]) / grid.factor**2
     reach = popup_radius(length, grid.factor)
-
-    def labelling(vol: np.ndarray, keep: np.ndarray, kept: np.ndarray):
-        labels, thresholds, _ = cut(vol, keep, kept, aim=aim)
-        return (clean(labels, keep, speck, reach) if speck > 0 else labels), thresholds
-
-    labels, thresholds = labelling(vol, fixed, ends)
-    # Strokes torn into pieces mid-way are joined back along the blend's ridges.
     allowed = spare_pieces + max(significant(cov_s >= 0.5, least), significant(cov_d >= 0.5, least))
-    blink = BLINK_LIMIT * speck
-    labels, thresholds, vol = join_torn(
-        labels, thresholds, vol, fixed, allowed, least, labelling, blink, spare_pieces,
-        counter_cores(counters, times, cov_s.shape) if counters else None,
-        FRAGMENT_LIMIT * speck,
-    )  # fmt: skip
+
+    def frames_cut(shaped: bool):
+        """The labelling, thresholds, volume and times with the shape or the density blend."""
+        if shaped:
+            fwd, bwd = shapeblend.one_plan(source, target, grid.work_spacing, cov_s.shape)
+            frame, blur = shapeblend.blend_frame, sigma * shapeblend.BLUR_SCALE
+        else:
+            fwd, bwd = both_ways(
+                flows, source, target, coherent, grid.work_spacing, cov_s.shape, transport
+            )
+            frame, blur = blend_frame, sigma
+
+        def volume(times: np.ndarray, first: str, last: str) -> np.ndarray:
+            lo, hi = STAGES[first], STAGES[last]
+            vol = blend_volume(
+                fwd, bwd, times, (cov_s, cov_d), blur,
+                lambda done: report(lo + (hi - lo) * done), frame,
+            )  # fmt: skip
+            return carve(vol, counter_cores(counters, times, cov_s.shape)) if counters else vol
+
+        def cut(
+            vol: np.ndarray, keep: np.ndarray = fixed, kept: np.ndarray = ends, **kwargs
+        ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+            return area_keeping_cut(vol, areas, keep, kept, opt["smoothness"], **kwargs)
+
+        vol, times, aim = volume(a_sorted, "flows", "transport"), a_sorted, None
+        clock.lap("transport")
+        if pacing == "even":
+            times, vol, aim = pace_evenly(
+                vol,
+                a_sorted,
+                lambda v: cut(v, passes=1)[::2],
+                lambda t: volume(t, "transport", "pacing"),
+            )
+        report(STAGES["pacing"])
+        clock.lap("pacing")
+
+        def labelling(vol: np.ndarray, keep: np.ndarray, kept: np.ndarray):
+            labels, thresholds, _ = cut(vol, keep, kept, aim=aim)
+            return (clean(labels, keep, speck, reach) if speck > 0 else labels), thresholds
+
+        labels, thresholds = labelling(vol, fixed, ends)
+        # Strokes torn into pieces mid-way are joined back along the blend's ridges.
+        blink = BLINK_LIMIT * speck
+        labels, thresholds, vol = join_torn(
+            labels, thresholds, vol, fixed, allowed, least, labelling, blink, spare_pieces,
+            counter_cores(counters, times, cov_s.shape) if counters else None,
+            FRAGMENT_LIMIT * speck,
+        )  # fmt: skip
+        return labels, thresholds, vol, times
+
+    labels, thresholds, vol, times = frames_cut(shaped)
+    if shaped and not shapeblend.keeps_topology(labels, ends, least, spare_pieces):
+        labels, thresholds, vol, times = frames_cut(False)
     field = edge_field(vol, labels, thresholds, grid.factor)
     clock.lap("denoise")
     report(1.0)

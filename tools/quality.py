@@ -42,7 +42,9 @@ from .samples import pairs
 # the Q's ring breaking early under the monotone map and its bay turning into the S's
 # spine in one step at 1024 (2.1 x sdf_morph's; the flows' 1.3 x),
 # the walking figure's and the years' steps at 1024 (1.21 and 1.27 x sdf_morph's,
-# against 1.2: a frame held by one area pass next to one cut again), and the four-holed
+# against 1.2: a frame held by one area pass next to one cut again; the years' first
+# step 1.6 x since the shape blend: the 5 -> 6's first frame already has the smoothed
+# outline of the halves' mean shape, 1.8 % of the area in one step), and the four-holed
 # disk's outline a little above the wobble bound while its holes open (1.36 against
 # 1.30). EMM -> OK at 1024 pairs E -> O and MM -> K (EM -> O and M -> K at 256 and 512:
 # a near tie of the alignment that the font's rastering at each size tips), whose outline
@@ -61,7 +63,7 @@ KNOWN_MISSES = {
     ("Q-S", "stability"): 0.13,
     ("v1.2-v1.3", "stability"): 0.045,
     ("walker", "stability"): 0.038,
-    ("2025-2026", "stability"): 0.016,
+    ("2025-2026", "stability"): 0.018,
     # The wider classes added after the outside review: a bare tree's twigs shrinking
     # faster than linear into a cloud that has none (and its outline and steps with
     # them). % -> &'s outline at 1024 px (1.78 against 1.70), since its counters travel
