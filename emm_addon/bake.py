@@ -94,6 +94,10 @@ class BakeOperator:
         self.backend.activate(context, result)
         if self._plan.warning:
             self.report({"WARNING"}, self._plan.warning[:1].upper() + self._plan.warning[1:])
+        if isinstance(result, bpy.types.Object) and (
+            hidden := checks.hidden_problem(context.scene, result)
+        ):
+            self.report({"WARNING"}, hidden[:1].upper() + hidden[1:])
         summary = self.backend.summary(self._plan, result)
         self.report({"INFO"}, summary[:1].upper() + summary[1:])
         return {"FINISHED"}

@@ -242,11 +242,52 @@ def moved_problems(scene: bpy.types.Scene) -> list[str]:
     return out
 
 
+def _rendered_collections(scene: bpy.types.Scene) -> set:
+    """The scene's collections whose objects render: not disabled in renders (the camera
+    icon), nor only under collections that are."""
+    out: set = set()
+    todo = [scene.collection]
+    while todo:
+        for child in todo.pop().children:
+            if not child.hide_render and child not in out:
+                out.add(child)
+                todo.append(child)
+    return out
+
+
+def hidden_problem(scene: bpy.types.Scene, obj: bpy.types.Object) -> str | None:
+    """Why a morph's plane never renders in `scene` (all its collections are disabled in
+    renders, as a collection the titles share may be), or None."""
+    homes = obj.users_collection
+    if scene.collection in homes or not homes:
+        return None
+    if any(c in _rendered_collections(scene) for c in homes):
+        return None
+    off = [
+        c
+        for c in scene.collection.children_recursive
+        if c.hide_render and (c in homes or any(h in c.children_recursive for h in homes))
+    ]
+    name = off[0].name if off else homes[0].name
+    return (
+        f"the morph {obj.name!r} does not render: its collection {name!r} is disabled in "
+        f"renders (the camera icon in the Outliner); enable it there, or move the "
+        f"morph's collection {homes[0].name!r} out of it"
+    )
+
+
+def hidden_problems(scene: bpy.types.Scene) -> list[str]:
+    """One sentence per morph of the scene that no render of it shows (see hidden_problem)."""
+    found = (hidden_problem(scene, o) for o in scene.objects if o.emm.is_result)
+    return [p for p in found if p]
+
+
 @persistent
 def warn_before_render(scene: bpy.types.Scene, *_args) -> None:
     """Print, before a render starts, every morph whose frames are missing or out of step."""
     remap = remap_problem(scene)
-    for problem in scene_problems(scene) + moved_problems(scene) + ([remap] if remap else []):
+    found = scene_problems(scene) + moved_problems(scene) + hidden_problems(scene)
+    for problem in found + ([remap] if remap else []):
         print(f"Earth Mover's Morphing: {problem}", file=sys.stderr, flush=True)
 
 

@@ -14,7 +14,7 @@ from dataclasses import replace
 
 import bpy
 
-from . import compat, geometry_result, options, strip_result, strip_transition, transition
+from . import checks, compat, geometry_result, options, strip_result, strip_transition, transition
 from .bake import run_headless, user_error
 from .settings import ROWS, Settings
 
@@ -154,6 +154,10 @@ def _run(argv: list[str]) -> int:
     result = run_headless(plan, backend, progress=_Progress())
     if plan.warning:
         print(f"emm: warning: {plan.warning}", flush=True)
+    if isinstance(result, bpy.types.Object) and (
+        hidden := checks.hidden_problem(bpy.context.scene, result)
+    ):
+        print(f"emm: warning: {hidden}", flush=True)
     print(f"emm: {backend.summary(plan, result)}", flush=True)
     if not args.no_save:
         try:

@@ -40,6 +40,7 @@ def draw_result(layout, pg, role: str, inputs: str, problems: list[str], ops: tu
 
 MISSING = "Frames missing on disk: copy them back or re-bake"
 IN_TEMP = "Frames in a temporary folder: re-bake to keep them beside the file"
+HIDDEN = "Not rendered: a collection it is in is disabled in renders"
 
 
 def draw_settings(layout, pg, with_objects: bool) -> None:
@@ -95,6 +96,8 @@ class EMM_PT_result(bpy.types.Panel):
         problems = [MISSING] if checks.last_problem("object", result.name) else []
         if not problems and checks.in_temp(pg.folder):
             problems.append(IN_TEMP)
+        if checks.hidden_problem(context.scene, result):
+            problems.append(HIDDEN)
         ops = (("emm.rebake", "FILE_REFRESH"), ("emm.remove", "TRASH"))
         draw_result(layout, pg, options.OBJECT, " \u2192 ".join(names), problems, ops)
 

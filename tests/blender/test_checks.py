@@ -124,3 +124,57 @@ def test_a_render_larger_than_the_bake_is_told_to_re_bake(blender):
     assert r["strip_same"] == []
     (strip,) = r["strip_bigger"]
     assert "baked for a 128x72 render, and the render is 256x144 now" in strip
+
+
+HIDDEN = """
+import io, sys
+load_addon()
+from emm_src.emm_addon import checks, ui
+new_file()
+scene = bpy.context.scene
+text("Title1", "EMM"); text("Title2", "OK")
+# The user keeps the titles in a collection of their own, disabled in renders.
+titles = bpy.data.collections.new("Titles")
+scene.collection.children.link(titles)
+for name in ("Title1", "Title2"):
+    obj = bpy.data.objects[name]
+    titles.objects.link(obj)
+    scene.collection.objects.unlink(obj)
+titles.hide_render = True
+cam = bpy.data.objects.new("Cam", bpy.data.cameras.new("Cam"))
+scene.collection.objects.link(cam)
+scene.camera = cam
+settings(length=4)
+bpy.ops.emm.bake(source="Title1", target="Title2")
+result = bpy.data.objects[[o.name for o in scene.objects if o.emm.is_result][0]]
+errors = []
+ui.EMM_PT_result.draw(Panel([], errors), bpy.context)
+scene.render.engine = "BLENDER_WORKBENCH"
+scene.render.resolution_x = scene.render.resolution_y = 16
+caught, sys.stderr = sys.stderr, io.StringIO()
+try:
+    bpy.ops.render.render()
+    log = sys.stderr.getvalue()
+finally:
+    sys.stderr = caught
+out = {"name": result.name, "home": [c.name for c in result.users_collection],
+       "hidden": checks.hidden_problems(scene), "panel": errors, "log": log}
+titles.hide_render = False
+out["shown"] = checks.hidden_problems(scene)
+emit(out)
+"""
+
+
+def test_a_morph_in_a_collection_disabled_in_renders_says_it_will_not_render(blender):
+    # The morph goes into the titles' collection, so that it is hidden, held out and
+    # light-linked with them; when that collection is disabled in renders nothing said
+    # that the morph would not render either.
+    r = blender(HIDDEN, name="hidden")
+    (hidden,) = r["hidden"]
+    assert f"the morph {r['name']!r} does not render: its collection 'Titles' is disabled" in hidden
+    assert f"move the morph's collection {r['home'][0]!r} out of it" in hidden
+    assert r["panel"] == ["Not rendered: a collection it is in is disabled in renders"]
+    assert f"Earth Mover's Morphing: {hidden}" in r["log"]
+    # The bake said so too.
+    assert f"The morph {r['name']!r} does not render" in blender.stdout + blender.stderr
+    assert r["shown"] == []
