@@ -159,6 +159,9 @@ finally:
     sys.stderr = caught
 out = {"name": result.name, "home": [c.name for c in result.users_collection],
        "hidden": checks.hidden_problems(scene), "panel": errors, "log": log}
+# The command line says so as well (a farm's headless bake), and exits 0: it is a warning.
+from emm_src.emm_addon import cli
+out["cli"] = cli.execute(["rebake", "--result", result.name, "--no-save"])
 titles.hide_render = False
 out["shown"] = checks.hidden_problems(scene)
 emit(out)
@@ -177,4 +180,5 @@ def test_a_morph_in_a_collection_disabled_in_renders_says_it_will_not_render(ble
     assert f"Earth Mover's Morphing: {hidden}" in r["log"]
     # The bake said so too.
     assert f"The morph {r['name']!r} does not render" in blender.stdout + blender.stderr
+    assert r["cli"] == 0 and f"emm: warning: {hidden}" in blender.stdout
     assert r["shown"] == []
