@@ -255,7 +255,9 @@ def morph(
         return labels, thresholds, vol, times
 
     labels, thresholds, vol, times = frames_cut(shaped)
-    if shaped and not shapeblend.keeps_topology(labels, ends, least, spare_pieces):
+    if shaped and not shapeblend.keeps_topology(
+        labels, (cov_s >= 0.5, cov_d >= 0.5), least, allowed
+    ):
         labels, thresholds, vol, times = frames_cut(False)
     field = edge_field(vol, labels, thresholds, grid.factor)
     clock.lap("denoise")

@@ -21,8 +21,9 @@ import numpy as np
 from scipy import ndimage
 
 from . import monotone
+from .bridges import significant
 from .fcm import Histogram
-from .topology import hole_sizes, piece_sizes
+from .topology import hole_sizes
 from .transport import Deposits, _bilinear, _smoothed
 
 # Strokes' median half-width, in working pixels at least and in blur widths at most,
@@ -176,15 +177,17 @@ def _holes(mask: np.ndarray, least: float) -> int:
     return int((hole_sizes(mask) >= least).sum())
 
 
-def keeps_topology(labels: np.ndarray, ends: np.ndarray, least: float, spare: int = 0) -> bool:
-    """Whether no frame has more pieces than the larger end, and holes only come or go.
+def keeps_topology(
+    labels: np.ndarray, ends: tuple[np.ndarray, np.ndarray], least: float, allowed: int
+) -> bool:
+    """Whether no frame has more than `allowed` pieces, and holes only come or go.
 
-    labels: (T, H, W) frames in time order, ends among them; least: the pixels a piece or
-    a hole needs to count; spare: pieces a frame may have beyond the larger end's.
+    labels: (T, H, W) frames in time order (the ends need not be among them: alphas may
+    be given without 0 or 1); ends: the source and target masks; least: the pixels a
+    piece or a hole needs to count.
     """
-    pieces = [int((piece_sizes(frame) >= least).sum()) for frame in labels]
-    holes = np.array([_holes(frame, least) for frame in labels])
-    first, last = _holes(ends[0], least), _holes(ends[-1], least)
-    if max(pieces) > spare + max(int((piece_sizes(e) >= least).sum()) for e in ends):
+    if max(significant(frame, least) for frame in labels) > allowed:
         return False
-    return int(np.abs(np.diff(holes)).sum()) <= abs(first - last)
+    holes = np.array([_holes(frame, least) for frame in labels])
+    needed = abs(_holes(ends[0], least) - _holes(ends[1], least))
+    return int(np.abs(np.diff(holes)).sum()) <= needed

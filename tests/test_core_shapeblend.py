@@ -60,20 +60,24 @@ def _ringed(holes, size=40):
     return out
 
 
+def _check(frames, allowed):
+    return shapeblend.keeps_topology(frames, (frames[0], frames[-1]), 10, allowed)
+
+
 def test_topology_check_refuses_extra_pieces_and_flickering_holes():
-    ok = _frames([1, 1, 2, 2])
-    assert shapeblend.keeps_topology(ok, ok[[0, -1]], 10)
+    assert _check(_frames([1, 1, 2, 2]), 2)
     torn = _frames([1, 2, 3, 2, 2])
-    assert not shapeblend.keeps_topology(torn, torn[[0, -1]], 10)
-    assert shapeblend.keeps_topology(torn, torn[[0, -1]], 10, spare=1)
+    assert not _check(torn, 2)
+    assert _check(torn, 3)  # one spare piece
     # Small bits (under `least`) do not count.
     specked = _frames([1, 1, 1])
     specked[1, 30, 30] = True
-    assert shapeblend.keeps_topology(specked, specked[[0, -1]], 10)
+    assert _check(specked, 1)
+    assert _check(_ringed([0, 1, 1, 2]), 1)
+    assert not _check(_ringed([0, 1, 0, 1, 1]), 1)
+    # Judged against the ends even when the frames do not hold them.
     opening = _ringed([0, 1, 1, 2])
-    assert shapeblend.keeps_topology(opening, opening[[0, -1]], 10)
-    flicker = _ringed([0, 1, 0, 1, 1])
-    assert not shapeblend.keeps_topology(flicker, flicker[[0, -1]], 10)
+    assert not shapeblend.keeps_topology(opening[1:], (opening[0], opening[0]), 10, 1)
 
 
 def test_unrelated_letters_keep_more_of_their_strokes_than_with_the_density_blend(
@@ -89,6 +93,9 @@ def test_unrelated_letters_keep_more_of_their_strokes_than_with_the_density_blen
     # As every morph does: the ends exact, the pieces never more than the larger end's.
     assert np.array_equal(shaped.binary[0], s) and np.array_equal(shaped.binary[-1], d)
     assert q.piece_counts(shaped.binary).max() <= 4
+    # Alphas given without the ends (an eased middle section): the check still runs.
+    middle = core.morph(s, d, [0.25, 0.5, 0.75], source_parts=ps, target_parts=pd)
+    assert len(middle.frames) == 3 and q.piece_counts(middle.binary).max() <= 4
 
 
 def test_where_the_shape_blend_would_tear_a_letter_the_density_blend_is_used(monkeypatch):
