@@ -255,30 +255,38 @@ def _rendered_collections(scene: bpy.types.Scene) -> set:
     return out
 
 
-def hidden_problem(scene: bpy.types.Scene, obj: bpy.types.Object) -> str | None:
+def hidden_problem(
+    scene: bpy.types.Scene, obj: bpy.types.Object, rendered: set | None = None
+) -> str | None:
     """Why a morph's plane never renders in `scene` (all its collections are disabled in
-    renders, as a collection the titles share may be), or None."""
+    renders, as a collection the titles share may be), or None. rendered: the scene's
+    `_rendered_collections`, when the caller checks several morphs."""
     homes = obj.users_collection
     if scene.collection in homes or not homes:
         return None
-    if any(c in _rendered_collections(scene) for c in homes):
+    rendered = _rendered_collections(scene) if rendered is None else rendered
+    if any(c in rendered for c in homes):
         return None
-    off = [
-        c
-        for c in scene.collection.children_recursive
-        if c.hide_render and (c in homes or any(h in c.children_recursive for h in homes))
-    ]
-    name = off[0].name if off else homes[0].name
+    # The outermost collection disabled in renders above the morph's (depth first).
+    off = next(
+        (
+            c
+            for c in scene.collection.children_recursive
+            if c.hide_render and (c in homes or any(h in c.children_recursive for h in homes))
+        ),
+        homes[0],
+    )
     return (
-        f"the morph {obj.name!r} does not render: its collection {name!r} is disabled in "
-        f"renders (the camera icon in the Outliner); enable it there, or move the "
+        f"the morph {obj.name!r} does not render: its collection {off.name!r} is disabled "
+        f"in renders (the camera icon in the Outliner); enable it there, or move the "
         f"morph's collection {homes[0].name!r} out of it"
     )
 
 
 def hidden_problems(scene: bpy.types.Scene) -> list[str]:
     """One sentence per morph of the scene that no render of it shows (see hidden_problem)."""
-    found = (hidden_problem(scene, o) for o in scene.objects if o.emm.is_result)
+    rendered = _rendered_collections(scene)
+    found = (hidden_problem(scene, o, rendered) for o in scene.objects if o.emm.is_result)
     return [p for p in found if p]
 
 
