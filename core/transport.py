@@ -346,7 +346,7 @@ def blend_volume(
     ends: tuple[np.ndarray, np.ndarray],
     sigma: float,
     done: Callable[[float], None] = lambda fraction: None,
-    frame: Callable[[Deposits, Deposits, float, tuple[int, int]], np.ndarray] | None = None,
+    frame: Callable[[Deposits, Deposits, float, tuple[int, int]], np.ndarray] = blend_frame,
 ) -> np.ndarray:
     """I_blend at every transport time on the working grid, smoothed by sigma ramped over it.
 
@@ -354,7 +354,6 @@ def blend_volume(
     done: called with the fraction of the frames made after each frame.
     frame: the blend of one frame (default `blend_frame`, eq. 8).
     """
-    frame_at = frame or blend_frame
     cov_s, cov_d = ends
     blend = np.empty((len(times), *cov_s.shape), np.float32)
     for i, a in enumerate(times):
@@ -363,7 +362,7 @@ def blend_volume(
         elif a == 1.0:
             blend[i] = cov_d
         else:
-            one = frame_at(forward, backward, float(a), cov_s.shape)
+            one = frame(forward, backward, float(a), cov_s.shape)
             if sigma * ramp(float(a)) > 0:
                 one = _smoothed_blend(one, sigma * ramp(float(a)))
             blend[i] = one
